@@ -1,0 +1,25 @@
+# Thin wrapper: set-up script + CMake. CMake is the build.
+BUILD ?= build
+JOBS ?= $(shell nproc)
+
+.PHONY: setup build run test bench clean
+setup:
+	./scripts/setup.sh
+
+build: setup
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DGRANFLOW_TESTS=ON
+	cmake --build $(BUILD) -j $(JOBS)
+
+run: build
+	./$(BUILD)/granflow md --overwrite -o $(BUILD)/default_run.h5 --summary-json $(BUILD)/default_run.json
+
+test: build
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+bench: setup
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DGRANFLOW_BENCH=ON
+	cmake --build $(BUILD) -j $(JOBS)
+	./bench/run_md_vs_lammps.sh
+
+clean:
+	rm -rf $(BUILD)
