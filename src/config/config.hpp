@@ -1,0 +1,80 @@
+// Typed, validated run configuration. TOML is parsed only here; the rest of
+// granflow sees these structs. Every key has a default and a one-line doc.
+#pragma once
+#include <cstdint>
+#include <filesystem>
+#include <stdexcept>
+#include <string>
+#include <vector>
+
+namespace granflow {
+
+// Thrown for any bad configuration input; the message names the key (or
+// file) and says what is allowed.
+struct ConfigError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+struct SystemConfig {
+  int dimension = 3;              // 2 (disks) or 3 (spheres)
+  std::int64_t particles = 4096;  // N, even: N/2 small + N/2 large
+  double volume_fraction = 0.66;  // phi
+  double size_ratio = 1.4;        // R_L / R_S (R_S = 0.5)
+  std::uint64_t seed = 1;
+  std::string initial = "random"; // "random" or a file (xyz, LAMMPS data, granflow .h5)
+};
+
+struct ContactConfig {
+  double stiffness = 1.0;    // k_s
+  double restitution = 0.7;  // e in (0, 1]; sets eta
+};
+
+struct ShearConfig {
+  double rate = 2.5e-5;         // gammadot * t0
+  double strain = 2.0;          // total strain of the run
+  std::string scheme = "sllod"; // "sllod" | "affine-remap"
+};
+
+struct MdConfig {
+  double dt = 0.0;         // 0 = t_c / 50
+  double skin = 0.2;       // pair-list skin, in units of R_S = 0.5 lengths (absolute length)
+  std::int64_t steps = 0;  // 0 = derived from shear.strain; else replaces it
+};
+
+struct PackingConfig {
+  double relax_kinetic_energy = 1e-12;  // stop relaxing when K/N falls below this
+  std::int64_t relax_max_steps = 200000;
+};
+
+struct OutputConfig {
+  std::int64_t sample_every = 100;  // steps between time-series samples
+  double snapshot_every = 0.0;      // strain between frames; 0 = only the last frame
+  double checkpoint_every = 600.0;  // wall seconds between checkpoints; 0 = never (except on signal)
+  double steady_strain = 1.0;       // statistics use gamma > this
+};
+
+struct Config {
+  SystemConfig system;
+  ContactConfig contact;
+  ShearConfig shear;
+  MdConfig md;
+  PackingConfig packing;
+  OutputConfig output;
+};
+
+// Defaults, then FILE (if given), then each "key=value" of `overrides`
+// (value in TOML syntax). Unknown keys, wrong types and out-of-range values
+// throw ConfigError naming the key. `file` may be empty.
+Config load_config(const std::filesystem::path& file, const std::vector<std::string>& overrides);
+
+// The full config as TOML; with_docs adds a comment line above every key
+// giving its meaning and allowed values.
+std::string to_toml(const Config& config, bool with_docs);
+
+// Parses TOML text produced by to_toml (e.g. stored in a run file).
+Config config_from_toml(const std::string& text, const std::string& origin);
+
+// Dotted names of the keys whose values differ between a and b.
+std::vector<std::string> differing_keys(const Config& a, const Config& b);
+
+}  // namespace granflow
