@@ -1,0 +1,264 @@
+// Cell list + half pair list for the Lees-Edwards box, with the co-moving
+// rebuild test of SCIENCE.md section 3.
+//
+// Cells are slabs in fractional coordinates of the sheared lattice, sized
+// from the face distances, so the plain 3^d stencil (with periodic wrap in
+// lattice coordinates) is complete for any offset: no special case at the
+// shear boundary. Each pair is stored once (i < j) with the lattice image of
+// j it uses; between builds positions are not wrapped and the offset is kept
+// continuous, so a stored image stays the right one.
+#pragma once
+#include <omp.h>
+
+#include <algorithm>
+#include <cstdint>
+#include <stdexcept>
+#include <vector>
+
+#include "box.hpp"
+#include "particles.hpp"
+
+namespace granflow {
+
+// Image of a stored pair, packed with the partner index: low bits j, high
+// bits the image code sum_a (n_a + 1) 3^a.
+struct PairEntry {
+  static constexpr int kCodeShift = 27;
+  static constexpr std::uint32_t kIndexMask = (1u << kCodeShift) - 1;
+  static std::uint32_t pack(std::uint32_t j, int code) { return j | (std::uint32_t(code) << kCodeShift); }
+  static std::uint32_t index(std::uint32_t e) { return e & kIndexMask; }
+  static int code(std::uint32_t e) { return int(e >> kCodeShift); }
+};
+
+template <int D>
+constexpr int kImageCodes = D == 3 ? 27 : 9;
+
+template <int D>
+inline int image_code(const Image<D>& n) {
+  int code = 0, scale = 1;
+  for (int a = 0; a < D; ++a) { code += (n[a] + 1) * scale; scale *= 3; }
+  return code;
+}
+
+template <int D>
+inline Image<D> image_of_code(int code) {
+  Image<D> n;
+  for (int a = 0; a < D; ++a) { n[a] = code % 3 - 1; code /= 3; }
+  return n;
+}
+
+template <int D>
+class PairList {
+ public:
+  // max_contact_distance: the largest R_i + R_j in the system.
+  PairList(double skin, double max_contact_distance)
+      : skin_(skin), max_contact_(max_contact_distance) {}
+
+  double skin() const { return skin_; }
+  double list_cutoff() const { return max_contact_ + skin_; }
+
+  // Start of a new list: folds the offset, wraps positions into the primary
+  // cell, sorts particles by cell (locality) and builds the pair list.
+  void rebuild(Particles<D>& p, Box<D>& box, double strain) {
+    box.offset = box.wrapped_offset();
+    for (auto& r : p.position) r = box.wrap(r);
+    assign_cells(p, box);
+    p.permute(sort_by_cell());
+    build(p, box, strain);
+  }
+
+  // Builds the list from the positions as they are (no wrap, no sort): also
+  // how a checkpoint restores the list it was written with.
+  void build(const Particles<D>& p, const Box<D>& box, double strain) {
+    build_position_ = p.position;
+    build_offset_ = box.offset;
+    build_strain_ = strain;
+    if (p.size() > PairEntry::kIndexMask) throw std::runtime_error("too many particles for the pair list");
+    assign_cells(p, box);
+    fill_pairs(p, box);
+    fill_reverse(p.size());
+    ++builds_;
+  }
+
+  // Restores the build state of a checkpoint and rebuilds the same list.
+  void restore(const Particles<D>& p, const std::vector<Vec<D>>& build_position,
+               double build_offset, double build_strain, const Box<D>& box) {
+    Particles<D> at_build = p;
+    at_build.position = build_position;
+    Box<D> b = box;
+    b.offset = build_offset;
+    build(at_build, b, build_strain);
+  }
+
+  // The list stays valid while 2 max|d_i| + |Gamma| (r_cut + s) <= s, with
+  // d_i the displacement relative to the affine flow since the build.
+  bool needs_rebuild(const Particles<D>& p, double strain) const {
+    const double gamma = strain - build_strain_;
+    const double budget = skin_ - std::abs(gamma) * list_cutoff();
+    if (budget <= 0) return true;
+    const double limit2 = 0.25 * budget * budget;
+    const std::int64_t n = std::int64_t(p.size());
+    int exceeded = 0;
+#pragma omp parallel for schedule(static) reduction(| : exceeded)
+    for (std::int64_t i = 0; i < n; ++i) {
+      Vec<D> d = p.position[i] - build_position_[i];
+      d[0] -= gamma * build_position_[i][1];
+      exceeded |= norm2(d) > limit2;
+    }
+    return exceeded != 0;
+  }
+
+  std::size_t pair_count() const { return entry_.size(); }
+  std::int64_t builds() const { return builds_; }
+  const std::vector<std::uint32_t>& start() const { return start_; }
+  const std::vector<std::uint32_t>& entries() const { return entry_; }
+  // first_members()[q]: the particle i whose list holds stored pair q.
+  const std::vector<std::uint32_t>& first_members() const { return first_; }
+  // Pairs in which particle j is the second member, as indices into entries().
+  const std::vector<std::uint32_t>& reverse_start() const { return reverse_start_; }
+  const std::vector<std::uint32_t>& reverse_pairs() const { return reverse_pair_; }
+  std::vector<Vec<D>>& pair_force_scratch() { return pair_force_; }
+
+  const std::vector<Vec<D>>& build_position() const { return build_position_; }
+  double build_offset() const { return build_offset_; }
+  double build_strain() const { return build_strain_; }
+  const Image<D>& cells() const { return ncell_; }
+
+ private:
+  void assign_cells(const Particles<D>& p, const Box<D>& b) {
+    for (int m = 0; m < D; ++m) {
+      ncell_[m] = int(b.face_distance(m) / list_cutoff());
+      if (ncell_[m] < 1)
+        throw std::runtime_error("box too small for the pair-list cut-off: L = " + std::to_string(b.L) +
+                                 ", cut-off + skin = " + std::to_string(list_cutoff()));
+    }
+    cell_of_.resize(p.size());
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      const Vec<D> s = b.fractional(p.position[i]);
+      int c = 0, scale = 1;
+      for (int m = 0; m < D; ++m) {
+        int k = int(std::floor(s[m] * ncell_[m]));
+        k = ((k % ncell_[m]) + ncell_[m]) % ncell_[m];
+        c += k * scale;
+        scale *= ncell_[m];
+      }
+      cell_of_[i] = c;
+    }
+  }
+
+  int cell_count() const {
+    int n = 1;
+    for (int m = 0; m < D; ++m) n *= ncell_[m];
+    return n;
+  }
+
+  // Stable counting sort by cell; also leaves cell_start_ for the build.
+  std::vector<std::uint32_t> sort_by_cell() {
+    const int nc = cell_count();
+    std::vector<std::uint32_t> count(nc + 1, 0), order(cell_of_.size());
+    for (int c : cell_of_) ++count[c + 1];
+    for (int c = 0; c < nc; ++c) count[c + 1] += count[c];
+    std::vector<std::uint32_t> next(count.begin(), count.end() - 1);
+    for (std::size_t i = 0; i < cell_of_.size(); ++i) order[next[cell_of_[i]]++] = std::uint32_t(i);
+    return order;
+  }
+
+  void index_cells() {
+    const int nc = cell_count();
+    cell_start_.assign(nc + 1, 0);
+    cell_members_.resize(cell_of_.size());
+    for (int c : cell_of_) ++cell_start_[c + 1];
+    for (int c = 0; c < nc; ++c) cell_start_[c + 1] += cell_start_[c];
+    std::vector<std::uint32_t> next(cell_start_.begin(), cell_start_.end() - 1);
+    for (std::size_t i = 0; i < cell_of_.size(); ++i) cell_members_[next[cell_of_[i]]++] = std::uint32_t(i);
+  }
+
+  // Neighbour cells of cell coordinate k with the lattice image each one is
+  // seen through.
+  void stencil(const Image<D>& k, std::vector<std::pair<int, int>>& out) const {
+    out.clear();
+    for (int code = 0; code < kImageCodes<D>; ++code) {
+      const Image<D> off = image_of_code<D>(code);
+      Image<D> n{};
+      int c = 0, scale = 1;
+      for (int m = 0; m < D; ++m) {
+        int q = k[m] + off[m];
+        n[m] = q < 0 ? -1 : (q >= ncell_[m] ? 1 : 0);
+        q -= n[m] * ncell_[m];
+        c += q * scale;
+        scale *= ncell_[m];
+      }
+      out.emplace_back(c, image_code<D>(n));
+    }
+  }
+
+  void fill_pairs(const Particles<D>& p, const Box<D>& box) {
+    index_cells();
+    const std::int64_t n = std::int64_t(p.size());
+    const double skin = skin_;
+    std::vector<Vec<D>> shift(kImageCodes<D>);
+    for (int code = 0; code < kImageCodes<D>; ++code) shift[code] = box.shift(image_of_code<D>(code));
+    const int nthreads = omp_get_max_threads();
+    std::vector<std::vector<std::uint32_t>> local(nthreads);
+    std::vector<std::uint32_t> count(n, 0);
+    // Each thread takes one contiguous range of i; concatenating the ranges
+    // in order gives the same list for any thread count.
+#pragma omp parallel num_threads(nthreads)
+    {
+      const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+      const std::int64_t lo = n * t / nt, hi = n * (t + 1) / nt;
+      std::vector<std::pair<int, int>> cells;
+      auto& out = local[t];
+      out.clear();
+      for (std::int64_t i = lo; i < hi; ++i) {
+        Image<D> k;
+        int c = cell_of_[i];
+        for (int m = 0; m < D; ++m) { k[m] = c % ncell_[m]; c /= ncell_[m]; }
+        stencil(k, cells);
+        const Vec<D> ri = p.position[i];
+        for (auto [cell, code] : cells) {
+          for (std::uint32_t q = cell_start_[cell]; q < cell_start_[cell + 1]; ++q) {
+            const std::uint32_t j = cell_members_[q];
+            if (j <= i) continue;
+            const Vec<D> dr = ri - p.position[j] - shift[code];
+            const double reach = p.radius[i] + p.radius[j] + skin;
+            if (norm2(dr) < reach * reach) {
+              out.push_back(PairEntry::pack(j, code));
+              ++count[i];
+            }
+          }
+        }
+      }
+    }
+    start_.assign(n + 1, 0);
+    for (std::int64_t i = 0; i < n; ++i) start_[i + 1] = start_[i] + count[i];
+    entry_.clear();
+    entry_.reserve(start_[n]);
+    for (auto& part : local) entry_.insert(entry_.end(), part.begin(), part.end());
+    first_.resize(entry_.size());
+    for (std::int64_t i = 0; i < n; ++i)
+      std::fill(first_.begin() + start_[i], first_.begin() + start_[i + 1], std::uint32_t(i));
+    pair_force_.resize(entry_.size());
+  }
+
+  void fill_reverse(std::size_t n) {
+    reverse_start_.assign(n + 1, 0);
+    for (auto e : entry_) ++reverse_start_[PairEntry::index(e) + 1];
+    for (std::size_t j = 0; j < n; ++j) reverse_start_[j + 1] += reverse_start_[j];
+    reverse_pair_.resize(entry_.size());
+    std::vector<std::uint32_t> next(reverse_start_.begin(), reverse_start_.end() - 1);
+    for (std::uint32_t q = 0; q < entry_.size(); ++q) reverse_pair_[next[PairEntry::index(entry_[q])]++] = q;
+  }
+
+  double skin_, max_contact_;
+  Image<D> ncell_{};
+  std::vector<int> cell_of_;
+  std::vector<std::uint32_t> cell_start_, cell_members_;
+  std::vector<std::uint32_t> start_, entry_, first_, reverse_start_, reverse_pair_;
+  std::vector<Vec<D>> pair_force_;
+  std::vector<Vec<D>> build_position_;
+  double build_offset_ = 0, build_strain_ = 0;
+  std::int64_t builds_ = 0;
+};
+
+}  // namespace granflow

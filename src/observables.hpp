@@ -1,0 +1,76 @@
+// Observables of a state (SCIENCE.md section 4) from the contact sums of a
+// force evaluation and the nonaffine velocities.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "box.hpp"
+#include "forces.hpp"
+#include "io/records.hpp"
+#include "particles.hpp"
+
+namespace granflow {
+
+template <int D>
+double kinetic_energy(const Particles<D>& p) {
+  double k = 0;
+  for (const auto& v : p.velocity) k += norm2(v);
+  return 0.5 * p.mass * k;
+}
+
+// Iteratively removes rattlers (particles with fewer than d+1 contacts among
+// the remaining ones) and returns the coordination of what stays, 2 N_c / N'.
+template <int D>
+double coordination_without_rattlers(std::size_t n, const PairList<D>& list, const std::vector<std::uint8_t>& in_contact) {
+  std::vector<std::uint32_t> a, b;
+  const auto& start = list.start();
+  const auto& entry = list.entries();
+  for (std::size_t i = 0; i < n; ++i)
+    for (std::uint32_t q = start[i]; q < start[i + 1]; ++q)
+      if (in_contact[q]) { a.push_back(std::uint32_t(i)); b.push_back(PairEntry::index(entry[q])); }
+  std::vector<std::uint8_t> alive(n, 1);
+  std::vector<int> z(n);
+  for (bool changed = true; changed;) {
+    changed = false;
+    std::fill(z.begin(), z.end(), 0);
+    for (std::size_t c = 0; c < a.size(); ++c)
+      if (alive[a[c]] && alive[b[c]]) { ++z[a[c]]; ++z[b[c]]; }
+    for (std::size_t i = 0; i < n; ++i)
+      if (alive[i] && z[i] < D + 1) { alive[i] = 0; changed = true; }
+  }
+  std::int64_t kept = 0, contacts = 0;
+  for (std::size_t i = 0; i < n; ++i)
+    if (alive[i]) { ++kept; contacts += z[i]; }
+  return kept > 0 ? double(contacts) / double(kept) : 0.0;
+}
+
+template <int D>
+StateObservables make_observables(const Particles<D>& p, const Box<D>& box, const PairList<D>& list,
+                                  const ContactSums<D>& sums) {
+  StateObservables o;
+  const double inv_v = 1.0 / box.volume();
+  o.potential_energy = sums.energy;
+  o.kinetic_energy = kinetic_energy(p);
+  o.pressure_tensor.assign(D * D, 0.0);
+  o.pressure_tensor_kinetic.assign(D * D, 0.0);
+  o.pressure_tensor_elastic.assign(D * D, 0.0);
+  o.pressure_tensor_damping.assign(D * D, 0.0);
+  for (const auto& v : p.velocity)
+    for (int a = 0; a < D; ++a)
+      for (int b = 0; b < D; ++b) o.pressure_tensor_kinetic[a * D + b] += p.mass * v[a] * v[b];
+  for (int k = 0; k < D * D; ++k) {
+    o.pressure_tensor_kinetic[k] *= inv_v;
+    o.pressure_tensor_elastic[k] = sums.virial_elastic[k] * inv_v;
+    o.pressure_tensor_damping[k] = sums.virial_damping[k] * inv_v;
+    o.pressure_tensor[k] = o.pressure_tensor_kinetic[k] + o.pressure_tensor_elastic[k] + o.pressure_tensor_damping[k];
+  }
+  double trace = 0;
+  for (int a = 0; a < D; ++a) trace += o.pressure_tensor[a * D + a];
+  o.pressure = trace / D;
+  o.shear_stress = -0.5 * (o.pressure_tensor[0 * D + 1] + o.pressure_tensor[1 * D + 0]);
+  o.coordination = 2.0 * double(sums.contacts) / double(p.size());
+  o.coordination_no_rattlers = coordination_without_rattlers<D>(p.size(), list, sums.in_contact);
+  return o;
+}
+
+}  // namespace granflow

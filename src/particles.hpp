@@ -1,0 +1,50 @@
+// Per-property particle arrays in the engine's internal order (re-sorted at
+// pair-list builds for locality); tag[i] is particle i's stable identity.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "vec.hpp"
+
+namespace granflow {
+
+template <int D>
+struct Particles {
+  std::vector<Vec<D>> position;  // wrapped at pair-list builds, continuous between them
+  std::vector<Vec<D>> velocity;  // nonaffine (peculiar) velocity du
+  std::vector<Vec<D>> force;
+  std::vector<double> radius;
+  std::vector<int> species;      // 0 = small, 1 = large
+  std::vector<std::int64_t> tag;
+  double mass = 1.0;             // equal masses (SCIENCE.md section 1)
+
+  std::size_t size() const { return position.size(); }
+
+  void resize(std::size_t n) {
+    position.resize(n); velocity.resize(n); force.resize(n);
+    radius.resize(n); species.resize(n); tag.resize(n);
+  }
+
+  // Reorders every array so that new index k holds old index order[k].
+  void permute(const std::vector<std::uint32_t>& order) {
+    apply(position, order); apply(velocity, order); apply(force, order);
+    apply(radius, order); apply(species, order); apply(tag, order);
+  }
+
+  // index_of_tag[t] = internal index of the particle with tag t.
+  std::vector<std::uint32_t> index_of_tag() const {
+    std::vector<std::uint32_t> idx(size());
+    for (std::size_t i = 0; i < size(); ++i) idx[tag[i]] = static_cast<std::uint32_t>(i);
+    return idx;
+  }
+
+ private:
+  template <class T>
+  static void apply(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
+    std::vector<T> out(v.size());
+    for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
+    v.swap(out);
+  }
+};
+
+}  // namespace granflow
