@@ -40,7 +40,8 @@ target_link_libraries(granflow_core PUBLIC OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES
 target_compile_definitions(granflow_core PUBLIC
   GRANFLOW_VERSION="${PROJECT_VERSION}" GRANFLOW_GIT="${GRANFLOW_GIT}"
   GRANFLOW_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
-target_compile_options(granflow_core PUBLIC -Wall -Wextra)
+# -fno-math-errno lets sqrt vectorise; it changes no result.
+target_compile_options(granflow_core PUBLIC -Wall -Wextra -fno-math-errno)
 if(GRANFLOW_NATIVE)
   target_compile_options(granflow_core PUBLIC -march=native)
 endif()

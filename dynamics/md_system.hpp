@@ -47,7 +47,7 @@ class MdSystem {
   }
 
   // One step; with_sums also returns the contact sums of the new state's
-  // force evaluation (same forces, bit for bit).
+  // force evaluation (the forces, and so the trajectory, are the same).
   std::optional<ContactSums<D>> advance(bool with_sums) {
     const double h = 0.5 * par_.dt, gd = par_.gammadot, inv_m = 1.0 / p_.mass;
     const std::int64_t n = std::int64_t(p_.size());
@@ -76,9 +76,10 @@ class MdSystem {
     time_ += dt;
     ++step_;
     if (list_.needs_rebuild(p_, strain_)) list_.rebuild(p_, box_, strain_);
+    compute_forces(p_, box_, list_, par_.law, gd);
+    // The dashpot sums use the half-step velocities the forces were made of.
     std::optional<ContactSums<D>> sums;
-    if (with_sums) sums = compute_forces_and_sums(p_, box_, list_, par_.law, gd);
-    else compute_forces(p_, box_, list_, par_.law, gd);
+    if (with_sums) sums = contact_sums(p_, box_, list_, par_.law, gd);
     x = p_.position.data();
     v = p_.velocity.data();
     f = p_.force.data();
@@ -91,13 +92,9 @@ class MdSystem {
     return sums;
   }
 
-  // Observables of the current state (recomputes the contact sums on a copy
-  // of the forces, so the trajectory is untouched).
-  StateObservables observe() {
-    const auto saved = p_.force;
-    const auto sums = compute_forces_and_sums(p_, box_, list_, par_.law, par_.gammadot);
-    p_.force = saved;
-    return make_observables(p_, box_, list_, sums);
+  // Observables of the current state (full-step velocities).
+  StateObservables observe() const {
+    return make_observables(p_, box_, list_, contact_sums(p_, box_, list_, par_.law, par_.gammadot));
   }
 
   StateObservables observables_from(const ContactSums<D>& sums) const {

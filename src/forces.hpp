@@ -43,17 +43,27 @@ namespace detail {
 // the totals are identical for any thread count.
 constexpr std::int64_t kSumBlock = 512;
 
-// Pass 1 computes every stored pair's force independently (branch-free, so
-// the compiler can vectorise it); pass 2 sums them per particle.
-template <int D, bool kSums>
-void pair_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const SpringDashpot& law,
-                 double gammadot, ContactSums<D>* sums) {
-  const std::int64_t n = std::int64_t(p.size());
+template <int D>
+std::array<double, kImageCodes<D> * D> image_shifts(const Box<D>& box) {
   std::array<double, kImageCodes<D> * D> shift;
   for (int code = 0; code < kImageCodes<D>; ++code) {
     const Vec<D> s = box.shift(image_of_code<D>(code));
     for (int a = 0; a < D; ++a) shift[code * D + a] = s[a];
   }
+  return shift;
+}
+
+}  // namespace detail
+
+// Forces on every particle from the contact law, for shear rate gammadot
+// (which enters the relative velocity of the dashpot). Pass 1 computes every
+// stored pair's force independently (branch-free, so the compiler
+// vectorises it); pass 2 sums them per particle in list order.
+template <int D>
+void compute_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const SpringDashpot& law,
+                    double gammadot) {
+  const std::int64_t n = std::int64_t(p.size());
+  const auto shift = detail::image_shifts(box);
   const std::uint32_t* start = list.start().data();
   const std::uint32_t* entry = list.entries().data();
   const std::uint32_t* first = list.first_members().data();
@@ -64,22 +74,17 @@ void pair_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const Sp
   const double k = law.stiffness, eta = law.damping;
   const std::int64_t npairs = std::int64_t(list.pair_count());
 
-  const std::int64_t nblocks = (n + kSumBlock - 1) / kSumBlock;
-  std::vector<ContactSums<D>> block_sums(kSums ? nblocks : 0);
-  if constexpr (kSums) sums->in_contact.assign(npairs, 0);
-
 #pragma omp parallel for simd schedule(static)
   for (std::int64_t q = 0; q < npairs; ++q) {
     const std::uint32_t e = entry[q];
     const std::uint32_t i = first[q], j = PairEntry::index(e);
     const int code = PairEntry::code(e);
-    double dr[D], dv[D];
+    double dr[D];
     double r2 = 0, vdr = 0;
     for (int a = 0; a < D; ++a) {
       dr[a] = x[i * D + a] - x[j * D + a] - shift[code * D + a];
-      dv[a] = v[i * D + a] - v[j * D + a];
       r2 += dr[a] * dr[a];
-      vdr += dv[a] * dr[a];
+      vdr += (v[i * D + a] - v[j * D + a]) * dr[a];
     }
     const double r = std::sqrt(r2);
     const double inv_r = 1.0 / r;
@@ -91,8 +96,8 @@ void pair_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const Sp
   }
 
   Vec<D>* f = p.force.data();
-  const auto& rstart = list.reverse_start();
-  const auto& rpair = list.reverse_pairs();
+  const std::uint32_t* rstart = list.reverse_start().data();
+  const std::uint32_t* rpair = list.reverse_pairs().data();
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
     Vec<D> fi{};
@@ -100,55 +105,47 @@ void pair_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const Sp
     for (std::uint32_t q = rstart[i]; q < rstart[i + 1]; ++q) fi -= pf[rpair[q]];
     f[i] = fi;
   }
-
-  if constexpr (kSums) {
-    // Energy and virials per block of first members, added in block order.
-#pragma omp parallel for schedule(static)
-    for (std::int64_t b = 0; b < nblocks; ++b) {
-      ContactSums<D> acc;
-      const std::int64_t hi = std::min(n, (b + 1) * kSumBlock);
-      for (std::int64_t i = b * kSumBlock; i < hi; ++i)
-        for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
-          const std::uint32_t e = entry[q];
-          const std::uint32_t j = PairEntry::index(e);
-          Vec<D> dr = p.position[i] - p.position[j];
-          for (int a = 0; a < D; ++a) dr[a] -= shift[PairEntry::code(e) * D + a];
-          const double r = std::sqrt(norm2(dr));
-          const double zeta = p.radius[i] + p.radius[j] - r;
-          if (!(zeta > 0)) continue;
-          const double vn = (dot(p.velocity[i] - p.velocity[j], dr) + gammadot * dr[1] * dr[0]) / r;
-          const double f_el = k * zeta, f_d = -eta * vn;
-          acc.energy += 0.5 * k * zeta * zeta;
-          for (int a = 0; a < D; ++a)
-            for (int c = 0; c < D; ++c) {
-              acc.virial_elastic[a * D + c] += dr[a] * dr[c] * (f_el / r);
-              acc.virial_damping[a * D + c] += dr[a] * dr[c] * (f_d / r);
-            }
-          ++acc.contacts;
-          sums->in_contact[q] = 1;
-        }
-      block_sums[b] = acc;
-    }
-    for (const auto& bs : block_sums) sums->add(bs);
-  }
 }
 
-}  // namespace detail
-
-// Forces on every particle from the contact law, for shear rate gammadot
-// (which enters the relative velocity of the dashpot).
+// Energy, spring and dashpot virials and contacts of the current state
+// (velocities as they are now), without touching the forces.
 template <int D>
-void compute_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const SpringDashpot& law,
-                    double gammadot) {
-  detail::pair_forces<D, false>(p, box, list, law, gammadot, nullptr);
-}
-
-// The same forces plus energy, virials and contacts.
-template <int D>
-ContactSums<D> compute_forces_and_sums(Particles<D>& p, const Box<D>& box, PairList<D>& list,
-                                       const SpringDashpot& law, double gammadot) {
+ContactSums<D> contact_sums(const Particles<D>& p, const Box<D>& box, const PairList<D>& list,
+                            const SpringDashpot& law, double gammadot) {
+  const std::int64_t n = std::int64_t(p.size());
+  const auto shift = detail::image_shifts(box);
+  const auto& start = list.start();
+  const auto& entry = list.entries();
   ContactSums<D> sums;
-  detail::pair_forces<D, true>(p, box, list, law, gammadot, &sums);
+  sums.in_contact.assign(entry.size(), 0);
+  const std::int64_t nblocks = (n + detail::kSumBlock - 1) / detail::kSumBlock;
+  std::vector<ContactSums<D>> block_sums(nblocks);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t b = 0; b < nblocks; ++b) {
+    ContactSums<D>& acc = block_sums[b];
+    const std::int64_t hi = std::min(n, (b + 1) * detail::kSumBlock);
+    for (std::int64_t i = b * detail::kSumBlock; i < hi; ++i)
+      for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
+        const std::uint32_t e = entry[q];
+        const std::uint32_t j = PairEntry::index(e);
+        Vec<D> dr = p.position[i] - p.position[j];
+        for (int a = 0; a < D; ++a) dr[a] -= shift[PairEntry::code(e) * D + a];
+        const double r = std::sqrt(norm2(dr));
+        const double zeta = p.radius[i] + p.radius[j] - r;
+        if (!(zeta > 0)) continue;
+        const double vn = (dot(p.velocity[i] - p.velocity[j], dr) + gammadot * dr[1] * dr[0]) / r;
+        const double f_el = law.elastic(zeta), f_d = law.dashpot(vn);
+        acc.energy += law.energy(zeta);
+        for (int a = 0; a < D; ++a)
+          for (int c = 0; c < D; ++c) {
+            acc.virial_elastic[a * D + c] += dr[a] * dr[c] * (f_el / r);
+            acc.virial_damping[a * D + c] += dr[a] * dr[c] * (f_d / r);
+          }
+        ++acc.contacts;
+        sums.in_contact[q] = 1;
+      }
+  }
+  for (const auto& bs : block_sums) sums.add(bs);
   return sums;
 }
 

@@ -1,0 +1,54 @@
+#include <fmt/format.h>
+
+#include <filesystem>
+#include <fstream>
+#include <memory>
+
+#include "cli/commands.hpp"
+#include "io/io_error.hpp"
+#include "io/run_file.hpp"
+#include "io/xyz.hpp"
+
+namespace granflow::cli {
+
+namespace {
+
+struct ExportOptions {
+  std::filesystem::path run_file, output;
+  std::int64_t frame = -1;
+  bool overwrite = false;
+};
+
+int export_frame(const ExportOptions& o) {
+  if (std::filesystem::exists(o.output) && !o.overwrite)
+    throw IoError(fmt::format("'{}' exists; pass --overwrite to replace it", o.output.string()));
+  RunFileReader reader(o.run_file);
+  const RunHeader header = reader.header();
+  const Frame frame = reader.frame(o.frame);
+  const std::filesystem::path tmp = o.output.string() + ".tmp";
+  {
+    std::ofstream out(tmp);
+    if (!out) throw IoError(fmt::format("cannot create '{}'", o.output.string()));
+    write_xyz(out, header, frame);
+    out.flush();
+    if (!out) throw IoError(fmt::format("cannot write '{}'", o.output.string()));
+  }
+  std::filesystem::rename(tmp, o.output);
+  fmt::print("wrote frame {} (step {}, strain {:.6g}) of '{}' to '{}'\n", o.frame, frame.step, frame.strain,
+             o.run_file.string(), o.output.string());
+  return 0;
+}
+
+}  // namespace
+
+void add_export_command(CLI::App& app, Action& action) {
+  auto opt = std::make_shared<ExportOptions>();
+  CLI::App* cmd = app.add_subcommand("export", "Export a frame of a run file to extended XYZ (OVITO)");
+  cmd->add_option("run_file", opt->run_file, "granflow run file (.h5)")->required();
+  cmd->add_option("--frame", opt->frame, "frame index; negative counts from the end (-1 = last)")->capture_default_str();
+  cmd->add_option("-o,--output", opt->output, "extended XYZ file to write")->required();
+  cmd->add_flag("--overwrite", opt->overwrite, "replace an existing output file");
+  cmd->callback([&action, opt] { action = [opt] { return export_frame(*opt); }; });
+}
+
+}  // namespace granflow::cli

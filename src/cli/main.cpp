@@ -1,0 +1,44 @@
+// granflow: one binary, one sub-command per mode. Errors at the boundary
+// become one line on stderr and a non-zero exit code.
+#include <fmt/format.h>
+
+#include <CLI/CLI.hpp>
+#include <exception>
+
+#include "cli/commands.hpp"
+#include "config/config.hpp"
+#include "dynamics/md_system.hpp"
+#include "io/io_error.hpp"
+#include "provenance.hpp"
+
+int main(int argc, char** argv) {
+  std::string command_line;
+  for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
+  CLI::App app{"granflow: sheared dense granular matter by MD and AQS"};
+  app.set_version_flag("--version", granflow::code_version());
+  app.require_subcommand(1);
+  granflow::cli::Action action;
+  granflow::cli::add_md_command(app, action, command_line);
+  granflow::cli::add_export_command(app, action);
+  try {
+    app.parse(argc, argv);
+  } catch (const CLI::ParseError& e) {
+    return app.exit(e);
+  }
+  const std::string mode = app.get_subcommands().front()->get_name();
+  try {
+    return action();
+  } catch (const granflow::ConfigError& e) {
+    fmt::print(stderr, "granflow {}: config error: {}\n", mode, e.what());
+    return 2;
+  } catch (const granflow::IoError& e) {
+    fmt::print(stderr, "granflow {}: file error: {}\n", mode, e.what());
+    return 3;
+  } catch (const granflow::NonFiniteError& e) {
+    fmt::print(stderr, "granflow {}: {}\n", mode, e.what());
+    return 4;
+  } catch (const std::exception& e) {
+    fmt::print(stderr, "granflow {}: error: {}\n", mode, e.what());
+    return 1;
+  }
+}

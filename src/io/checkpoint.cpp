@@ -1,0 +1,166 @@
+// Checkpoint files; see checkpoint.hpp for the layout.
+#include "io/checkpoint.hpp"
+
+#include <fcntl.h>
+#include <unistd.h>
+
+#include <cerrno>
+#include <cstring>
+#include <string>
+#include <system_error>
+
+#include <fmt/format.h>
+
+#include "io/run_file.hpp"
+
+namespace granflow {
+namespace {
+
+constexpr const char* kCheckpointFormat = "1";
+
+// Per-particle vectors of d values each, stored as [N, d] datasets.
+struct VectorField {
+  const char* name;
+  std::vector<double> Checkpoint::*member;
+};
+constexpr VectorField kVectorFields[] = {
+    {"position", &Checkpoint::position},
+    {"velocity", &Checkpoint::velocity},
+    {"force", &Checkpoint::force},
+    {"build_position", &Checkpoint::build_position},
+};
+
+struct DoubleField {
+  const char* name;
+  double Checkpoint::*member;
+};
+constexpr DoubleField kDoubleFields[] = {
+    {"box_length", &Checkpoint::box_length},
+    {"time", &Checkpoint::time},
+    {"strain", &Checkpoint::strain},
+    {"lees_edwards_offset", &Checkpoint::lees_edwards_offset},
+    {"build_offset", &Checkpoint::build_offset},
+    {"build_strain", &Checkpoint::build_strain},
+};
+
+struct CountField {
+  const char* name;
+  std::int64_t Checkpoint::*member;
+};
+constexpr CountField kCountFields[] = {
+    {"step", &Checkpoint::step},
+    {"frames_written", &Checkpoint::frames_written},
+    {"samples_written", &Checkpoint::samples_written},
+};
+
+void validate(const Checkpoint& c, const std::string& name) {
+  if (c.dimension != 2 && c.dimension != 3)
+    throw IoError(fmt::format("cannot write checkpoint '{}': dimension is {}, must be 2 or 3",
+                              name, c.dimension));
+  for (const auto& [field, member] : kVectorFields)
+    if ((c.*member).size() % static_cast<std::size_t>(c.dimension) != 0)
+      throw IoError(fmt::format("cannot write checkpoint '{}': {} has {} values, not a multiple of {}",
+                                name, field, (c.*member).size(), c.dimension));
+}
+
+void write_contents(hid_t file, const Checkpoint& c) {
+  const h5::Group g = h5::create_group(file, kCheckpointGroup);
+  h5::write_attribute(g, "format_version", std::string(kCheckpointFormat));
+  h5::write_attribute(g, "dimension", c.dimension);
+  for (const auto& [field, member] : kDoubleFields) h5::write_attribute(g, field, c.*member);
+  for (const auto& [field, member] : kCountFields) h5::write_attribute(g, field, c.*member);
+  h5::write_string_dataset(g, "config", c.config_toml);
+  h5::write_dataset(g, "tag", {c.tag.size()}, c.tag);
+  h5::write_dataset(g, "species", {c.species.size()}, c.species);
+  h5::write_dataset(g, "radius", {c.radius.size()}, c.radius);
+  const auto d = static_cast<hsize_t>(c.dimension);
+  for (const auto& [field, member] : kVectorFields)
+    h5::write_dataset(g, field, {(c.*member).size() / d, d}, c.*member);
+}
+
+// Writes and closes the HDF5 file; the close must succeed, since it writes
+// the metadata that makes the file readable.
+void write_file(const std::filesystem::path& path, const Checkpoint& c) {
+  h5::File file = h5::create_file(path, /*truncate=*/true);
+  write_contents(file, c);
+  if (!file.close()) throw IoError(fmt::format("cannot close '{}' after writing", path.string()));
+}
+
+void fsync_path(const std::filesystem::path& path, int flags, const char* what) {
+  const int fd = ::open(path.c_str(), flags);
+  if (fd < 0)
+    throw IoError(fmt::format("cannot open {} '{}' to sync it: {}", what, path.string(),
+                              std::strerror(errno)));
+  const int status = ::fsync(fd);
+  const int error = errno;
+  ::close(fd);
+  if (status != 0)
+    throw IoError(fmt::format("cannot sync {} '{}': {}", what, path.string(), std::strerror(error)));
+}
+
+std::filesystem::path directory_of(const std::filesystem::path& path) {
+  const std::filesystem::path parent = path.parent_path();
+  return parent.empty() ? std::filesystem::path(".") : parent;
+}
+
+h5::Group open_checkpoint_group(hid_t file, const std::string& name) {
+  if (!h5::exists(file, kCheckpointGroup))
+    throw IoError(fmt::format("'{}' has no {}: not a granflow checkpoint", name, kCheckpointGroup));
+  h5::Group g = h5::open_group(file, kCheckpointGroup);
+  const auto version = h5::read_attribute<std::string>(g, "format_version");
+  if (version != kCheckpointFormat)
+    throw IoError(fmt::format("'{}': checkpoint format_version '{}' is not supported (expected '{}')",
+                              name, version, kCheckpointFormat));
+  return g;
+}
+
+}  // namespace
+
+void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint) {
+  validate(checkpoint, path.string());
+  std::filesystem::path tmp = path;
+  tmp += ".tmp";
+  std::error_code ec;
+  try {
+    write_file(tmp, checkpoint);
+    fsync_path(tmp, O_RDONLY, "file");
+    std::filesystem::rename(tmp, path, ec);
+    if (ec)
+      throw IoError(fmt::format("cannot rename '{}' to '{}': {}", tmp.string(), path.string(),
+                                ec.message()));
+  } catch (...) {
+    std::filesystem::remove(tmp, ec);  // never leave a stale .tmp behind
+    throw;
+  }
+  // The rename is durable only once the directory entry is on disk.
+  fsync_path(directory_of(path), O_RDONLY | O_DIRECTORY, "directory");
+}
+
+Checkpoint read_checkpoint(const std::filesystem::path& path) {
+  const std::string name = path.string();
+  const h5::File file = h5::open_file(path, /*writable=*/false);
+  const h5::Group g = open_checkpoint_group(file, name);
+  Checkpoint c;
+  c.dimension = h5::read_attribute<int>(g, "dimension");
+  for (const auto& [field, member] : kDoubleFields) c.*member = h5::read_attribute<double>(g, field);
+  for (const auto& [field, member] : kCountFields)
+    c.*member = h5::read_attribute<std::int64_t>(g, field);
+  c.config_toml = h5::read_string_dataset(g, "config");
+  c.tag = h5::read_all<std::int64_t>(g, "tag");
+  c.species = h5::read_all<int>(g, "species");
+  c.radius = h5::read_all<double>(g, "radius");
+  for (const auto& [field, member] : kVectorFields) c.*member = h5::read_all<double>(g, field);
+  return c;
+}
+
+// Declared in run_file.hpp; lives here with the checkpoint layout it tests.
+bool is_checkpoint_file(const std::filesystem::path& path) {
+  std::error_code ec;
+  if (!std::filesystem::is_regular_file(path, ec)) return false;
+  h5::silence_errors();
+  if (H5Fis_hdf5(path.c_str()) <= 0) return false;
+  const h5::File file = h5::open_file(path, /*writable=*/false);
+  return h5::exists(file, kCheckpointGroup);
+}
+
+}  // namespace granflow

@@ -1,0 +1,27 @@
+// Checkpoint files: everything needed to continue a run bit for bit, in a
+// separate small HDF5 file. Layout: group /granflow/checkpoint with
+//   attributes format_version ("1"), dimension, box_length, step, time,
+//              strain, lees_edwards_offset, build_offset, build_strain,
+//              frames_written, samples_written
+//   datasets   config (string), tag [N] int64, species [N] int, radius [N],
+//              position, velocity, force, build_position [N,d] double
+// Doubles are stored as IEEE little-endian binary64, so they round-trip
+// bitwise (NaN payloads and signed zeros included).
+#pragma once
+#include <filesystem>
+
+#include "io/h5.hpp"
+#include "io/records.hpp"
+
+namespace granflow {
+
+// The group whose presence marks a file as a checkpoint.
+inline constexpr const char* kCheckpointGroup = "/granflow/checkpoint";
+
+// Atomic replace: writes path+".tmp", fsyncs it, renames it over path and
+// fsyncs the directory, so path always holds a complete checkpoint.
+void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint);
+
+Checkpoint read_checkpoint(const std::filesystem::path& path);
+
+}  // namespace granflow

@@ -1,0 +1,96 @@
+#include "io/initial_state.hpp"
+
+#include <fstream>
+#include <string>
+
+#include "io/checkpoint.hpp"
+#include "io/io_error.hpp"
+#include "io/lammps_data.hpp"
+#include "io/run_file.hpp"
+#include "io/xyz.hpp"
+
+namespace granflow {
+namespace {
+
+bool is_hdf5(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
+  char sig[8] = {};
+  in.read(sig, 8);
+  return in && std::string(sig, 8) == "\x89HDF\r\n\x1a\n";
+}
+
+// An extended XYZ file starts with a bare particle count.
+bool looks_like_xyz(const std::filesystem::path& file) {
+  std::ifstream in(file);
+  std::string first;
+  std::getline(in, first);
+  const auto b = first.find_first_not_of(" \t");
+  if (b == std::string::npos) return false;
+  const auto e = first.find_last_not_of(" \t\r");
+  return first.substr(b, e - b + 1).find_first_not_of("0123456789") == std::string::npos;
+}
+
+void check_dimension_of(const std::filesystem::path& file, int found, int wanted) {
+  if (found != wanted)
+    throw IoError("'" + file.string() + "' holds a " + std::to_string(found) + "D state but system.dimension = " +
+                  std::to_string(wanted));
+}
+
+InitialState from_checkpoint(const std::filesystem::path& file, int dimension) {
+  const Checkpoint c = read_checkpoint(file);
+  check_dimension_of(file, c.dimension, dimension);
+  InitialState s;
+  s.dimension = c.dimension;
+  s.box_length = c.box_length;
+  s.lees_edwards_offset = c.lees_edwards_offset - c.box_length * std::floor(c.lees_edwards_offset / c.box_length + 0.5);
+  s.strain = c.strain;
+  const std::size_t n = c.tag.size(), d = std::size_t(c.dimension);
+  s.position.resize(n * d);
+  s.velocity.resize(n * d);
+  s.radius.resize(n);
+  s.species.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    const std::size_t t = std::size_t(c.tag[i]);
+    s.radius[t] = c.radius[i];
+    s.species[t] = c.species[i];
+    for (std::size_t a = 0; a < d; ++a) {
+      s.position[t * d + a] = c.position[i * d + a];
+      s.velocity[t * d + a] = c.velocity[i * d + a];
+    }
+  }
+  return s;
+}
+
+InitialState from_run_file(const std::filesystem::path& file, int dimension) {
+  RunFileReader reader(file);
+  const RunHeader h = reader.header();
+  check_dimension_of(file, h.dimension, dimension);
+  const Frame f = reader.frame(-1);
+  InitialState s;
+  s.dimension = h.dimension;
+  s.box_length = h.box_length;
+  s.lees_edwards_offset = f.lees_edwards_offset;
+  s.strain = f.strain;
+  s.position = f.position;
+  s.velocity = f.velocity;
+  s.radius = h.radius;
+  s.species = h.species;
+  return s;
+}
+
+}  // namespace
+
+InitialState read_initial_state(const std::filesystem::path& file, int dimension) {
+  std::error_code ec;
+  if (!std::filesystem::exists(file, ec))
+    throw IoError("system.initial = '" + file.string() + "': no such file");
+  if (std::filesystem::is_directory(file, ec))
+    throw IoError("system.initial = '" + file.string() + "': is a directory, not a state file");
+  std::ifstream probe(file);
+  if (!probe) throw IoError("system.initial = '" + file.string() + "': cannot be read");
+  if (is_hdf5(file)) return is_checkpoint_file(file) ? from_checkpoint(file, dimension) : from_run_file(file, dimension);
+  if (looks_like_xyz(file)) return read_xyz(file, dimension);
+  return read_lammps_data(file, dimension);
+}
+
+}  // namespace granflow
