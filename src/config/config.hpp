@@ -42,7 +42,7 @@ struct MdConfig {
 };
 
 struct PackingConfig {
-  double relax_kinetic_energy = 1e-12;  // stop relaxing when K/N falls below this
+  double relax_kinetic_energy = 1e-7;  // stop relaxing when K/N falls below this
   std::int64_t relax_max_steps = 200000;
 };
 

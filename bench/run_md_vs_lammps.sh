@@ -1,0 +1,58 @@
+#!/usr/bin/env bash
+# Sheared-MD throughput of granflow and LAMMPS, side by side, same machine,
+# same states, same cores, one run at a time. Writes a Markdown table.
+#
+# usage: bench/run_md_vs_lammps.sh [GRANFLOW_BINARY] > table.md
+# env:   LAMMPS_DECKS (default ../shared/peers/lammps), REPS (default 3),
+#        STEPS_8192 (default 5000), STEPS_65536 (default 1000)
+# Needs: lmp and mpirun (apt-get install lammps openmpi-bin).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+gf=${1:-$root/build/granflow}
+decks=${LAMMPS_DECKS:-$root/../shared/peers/lammps}
+reps=${REPS:-3}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cp -r "$decks"/. "$work"/
+mkdir -p "$work/bench"
+python3 "$root/bench/replicate_data.py" "$work/states/state_N8192_phi0.64.data" "$work/states/state_N65536_phi0.64.data" 2
+python3 "$root/bench/replicate_data.py" "$work/states/state_N8192_phi0.66.data" "$work/states/state_N65536_phi0.66.data" 2
+
+# LAMMPS: timesteps/s of the timed run (its "Performance" line) times N.
+lammps_rate() {  # N PHI NP STEPS
+  local log="$work/bench/lmp_$1_$2_$3.log"
+  local cmd=(lmp -in in.md_bench.lmp -var data "states/state_N$1_phi$2.data" -var skin 0.2 -var nsteps "$4"
+             -var nwarm 200 -log "$log" -screen none)
+  if [ "$3" = 1 ]; then (cd "$work" && "${cmd[@]}" >/dev/null)
+  else (cd "$work" && mpirun -np "$3" --allow-run-as-root --oversubscribe "${cmd[@]}" >/dev/null); fi
+  awk -v n="$1" '/TIMED RUN BEGINS/{f=1} f && /^Performance/{for(i=1;i<=NF;i++) if($(i+1) ~ /timesteps\/s/) {printf "%.4g", $i*n; exit}}' "$log"
+}
+
+# granflow: atom_steps_per_second of the shear run (set-up excluded), and peak RSS.
+granflow_rate() {  # N PHI THREADS STEPS
+  local out="$work/gf_$1_$2_$3"
+  /usr/bin/time -f "%M" -o "$out.rss" "$gf" md --quiet --overwrite -o "$out.h5" --summary-json "$out.json" \
+      --threads "$3" --set "system.initial=\"$work/states/state_N$1_phi$2.data\"" --set md.steps="$4" \
+      --set md.skin=0.2 --set shear.rate=2.5e-5 --set output.sample_every=1000 >/dev/null
+  python3 -c "import json,sys; print('%.4g' % json.load(open(sys.argv[1]))['atom_steps_per_second'])" "$out.json"
+}
+
+median() { tr ' ' '\n' | sort -g | awk '{a[NR]=$1} END{print a[int((NR+1)/2)]}'; }
+
+echo "| N | phi | cores | LAMMPS atom-steps/s | granflow atom-steps/s | ratio | granflow peak RSS (bytes/particle) |"
+echo "|---|---|---|---|---|---|---|"
+for n in 8192 65536; do
+  steps=$([ "$n" = 8192 ] && echo "${STEPS_8192:-5000}" || echo "${STEPS_65536:-1000}")
+  for phi in 0.64 0.66; do
+    for cores in 1 2; do
+      l=""; g=""
+      for _ in $(seq "$reps"); do  # interleaved, so drifts of the machine hit both
+        l="$l $(lammps_rate $n $phi $cores $steps)"
+        g="$g $(granflow_rate $n $phi $cores $steps)"
+      done
+      lm=$(echo $l | median); gm=$(echo $g | median)
+      rss=$(cat "$work/gf_${n}_${phi}_${cores}.rss")
+      echo "| $n | $phi | $cores | $lm | $gm | $(awk -v a="$gm" -v b="$lm" 'BEGIN{printf "%.2f", a/b}') | $(awk -v k="$rss" -v n="$n" 'BEGIN{printf "%.0f", k*1024/n}') |"
+    done
+  done
+done
