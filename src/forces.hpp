@@ -63,7 +63,7 @@ template <int D>
 void compute_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const SpringDashpot& law,
                     double gammadot) {
   const std::int64_t n = std::int64_t(p.size());
-  const auto shift = detail::image_shifts(box);
+  const double L = box.L, offset = box.offset;
   const std::uint32_t* start = list.start().data();
   const std::uint32_t* entry = list.entries().data();
   const std::uint32_t* first = list.first_members().data();
@@ -82,7 +82,9 @@ void compute_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const
     double dr[D];
     double r2 = 0, vdr = 0;
     for (int a = 0; a < D; ++a) {
-      dr[a] = x[i * D + a] - x[j * D + a] - shift[code * D + a];
+      double s = PairEntry::image(code, a) * L;
+      if (a == 0) s += PairEntry::image(code, 1) * offset;
+      dr[a] = x[i * D + a] - x[j * D + a] - s;
       r2 += dr[a] * dr[a];
       vdr += (v[i * D + a] - v[j * D + a]) * dr[a];
     }

@@ -21,29 +21,44 @@
 namespace granflow {
 
 // Image of a stored pair, packed with the partner index: low bits j, high
-// bits the image code sum_a (n_a + 1) 3^a.
+// bits the image code, 2 bits per dimension holding n_a + 1 (so the force
+// loop decodes it with shifts, no table).
 struct PairEntry {
-  static constexpr int kCodeShift = 27;
+  static constexpr int kCodeShift = 26;
   static constexpr std::uint32_t kIndexMask = (1u << kCodeShift) - 1;
   static std::uint32_t pack(std::uint32_t j, int code) { return j | (std::uint32_t(code) << kCodeShift); }
   static std::uint32_t index(std::uint32_t e) { return e & kIndexMask; }
   static int code(std::uint32_t e) { return int(e >> kCodeShift); }
+  // n_a of the image code.
+  static int image(int code, int a) { return ((code >> (2 * a)) & 3) - 1; }
 };
 
+// Number of image codes (table size; only 3^d of them occur).
 template <int D>
-constexpr int kImageCodes = D == 3 ? 27 : 9;
+constexpr int kImageCodes = 1 << (2 * D);
+
+// The 3^d neighbour offsets of the cell stencil.
+template <int D>
+constexpr int kStencilSize = D == 3 ? 27 : 9;
 
 template <int D>
 inline int image_code(const Image<D>& n) {
-  int code = 0, scale = 1;
-  for (int a = 0; a < D; ++a) { code += (n[a] + 1) * scale; scale *= 3; }
+  int code = 0;
+  for (int a = 0; a < D; ++a) code |= (n[a] + 1) << (2 * a);
   return code;
 }
 
 template <int D>
 inline Image<D> image_of_code(int code) {
   Image<D> n;
-  for (int a = 0; a < D; ++a) { n[a] = code % 3 - 1; code /= 3; }
+  for (int a = 0; a < D; ++a) n[a] = PairEntry::image(code, a);
+  return n;
+}
+
+template <int D>
+inline Image<D> stencil_offset(int k) {
+  Image<D> n;
+  for (int a = 0; a < D; ++a) { n[a] = k % 3 - 1; k /= 3; }
   return n;
 }
 
@@ -177,8 +192,8 @@ class PairList {
   // seen through.
   void stencil(const Image<D>& k, std::vector<std::pair<int, int>>& out) const {
     out.clear();
-    for (int code = 0; code < kImageCodes<D>; ++code) {
-      const Image<D> off = image_of_code<D>(code);
+    for (int k_off = 0; k_off < kStencilSize<D>; ++k_off) {
+      const Image<D> off = stencil_offset<D>(k_off);
       Image<D> n{};
       int c = 0, scale = 1;
       for (int m = 0; m < D; ++m) {
