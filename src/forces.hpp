@@ -16,6 +16,7 @@
 #include "box.hpp"
 #include "contact.hpp"
 #include "neighbours.hpp"
+#include "pair_kernel.hpp"
 #include "particles.hpp"
 
 namespace granflow {
@@ -57,55 +58,56 @@ std::array<double, kImageCodes<D> * D> image_shifts(const Box<D>& box) {
 
 // Forces on every particle from the contact law, for shear rate gammadot
 // (which enters the relative velocity of the dashpot). Pass 1 computes every
-// stored pair's force independently (branch-free, so the compiler
-// vectorises it); pass 2 sums them per particle in list order.
+// stored pair's force independently (pair_kernel.hpp); pass 2 sums them per
+// particle in list order: own pairs, then the pairs where it is the partner.
 template <int D>
 void compute_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const SpringDashpot& law,
                     double gammadot) {
   const std::int64_t n = std::int64_t(p.size());
-  const double L = box.L, offset = box.offset;
-  const std::uint32_t* start = list.start().data();
-  const std::uint32_t* entry = list.entries().data();
-  const std::uint32_t* first = list.first_members().data();
-  Vec<D>* pf = list.pair_force_scratch().data();
-  const double* x = p.position.data()->c.data();
-  const double* v = p.velocity.data()->c.data();
-  const double* rad = p.radius.data();
-  const double k = law.stiffness, eta = law.damping;
   const std::int64_t npairs = std::int64_t(list.pair_count());
-
-#pragma omp parallel for simd schedule(static)
-  for (std::int64_t q = 0; q < npairs; ++q) {
-    const std::uint32_t e = entry[q];
-    const std::uint32_t i = first[q], j = PairEntry::index(e);
-    const int code = PairEntry::code(e);
-    double dr[D];
-    double r2 = 0, vdr = 0;
-    for (int a = 0; a < D; ++a) {
-      double s = PairEntry::image(code, a) * L;
-      if (a == 0) s += PairEntry::image(code, 1) * offset;
-      dr[a] = x[i * D + a] - x[j * D + a] - s;
-      r2 += dr[a] * dr[a];
-      vdr += (v[i * D + a] - v[j * D + a]) * dr[a];
+  ForceScratch& scratch = list.force_scratch();
+  PackedParticle* packed = scratch.particles.data();
+  const Vec<D>* x = p.position.data();
+  const Vec<D>* v = p.velocity.data();
+  const double* rad = p.radius.data();
+  PairKernelInput in{packed, list.entries().data(), list.first_members().data(), 0, npairs,
+                     box.L, box.offset, law.stiffness, law.damping, gammadot};
+  const PairForces out{scratch.fx.data(), scratch.fy.data(), scratch.fz.data()};
+  // Pair blocks of 8 (one SIMD block); the split between threads changes
+  // which thread computes a pair, never its value.
+  const std::int64_t nblocks = (npairs + 7) / 8;
+#pragma omp parallel
+  {
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+      PackedParticle& r = packed[i];
+      r.x = x[i][0]; r.y = x[i][1]; r.z = D == 3 ? x[i][D - 1] : 0.0;
+      r.radius = rad[i];
+      r.vx = v[i][0]; r.vy = v[i][1]; r.vz = D == 3 ? v[i][D - 1] : 0.0;
+      r.unused = 0.0;
     }
-    const double r = std::sqrt(r2);
-    const double inv_r = 1.0 / r;
-    const double zeta = rad[i] + rad[j] - r;
-    // True relative velocity: peculiar part plus the shear flow across dr.
-    const double vn = (vdr + gammadot * dr[1] * dr[0]) * inv_r;
-    const double fmag = zeta > 0 ? (k * zeta - eta * vn) * inv_r : 0.0;
-    for (int a = 0; a < D; ++a) pf[q][a] = dr[a] * fmag;
-  }
-
-  Vec<D>* f = p.force.data();
-  const std::uint32_t* rstart = list.reverse_start().data();
-  const std::uint32_t* rpair = list.reverse_pairs().data();
-#pragma omp parallel for schedule(static)
-  for (std::int64_t i = 0; i < n; ++i) {
-    Vec<D> fi{};
-    for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) fi += pf[q];
-    for (std::uint32_t q = rstart[i]; q < rstart[i + 1]; ++q) fi -= pf[rpair[q]];
-    f[i] = fi;
+#pragma omp for schedule(static)
+    for (std::int64_t b = 0; b < nblocks; ++b) {
+      PairKernelInput part = in;
+      part.begin = b * 8;
+      part.end = std::min(npairs, part.begin + 8);
+      pair_forces<D>(part, out);
+    }
+    const std::uint32_t* start = list.start().data();
+    const std::uint32_t* rstart = list.reverse_start().data();
+    const std::uint32_t* rpair = list.reverse_pairs().data();
+    const double* fx = out.fx; const double* fy = out.fy; const double* fz = out.fz;
+    Vec<D>* f = p.force.data();
+#pragma omp for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) {
+      double s[3] = {0, 0, 0};
+      for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) { s[0] += fx[q]; s[1] += fy[q]; s[2] += fz[q]; }
+      for (std::uint32_t q = rstart[i]; q < rstart[i + 1]; ++q) {
+        const std::uint32_t k = rpair[q];
+        s[0] -= fx[k]; s[1] -= fy[k]; s[2] -= fz[k];
+      }
+      for (int a = 0; a < D; ++a) f[i][a] = s[a];
+    }
   }
 }
 

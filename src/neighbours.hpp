@@ -17,6 +17,7 @@
 
 #include "box.hpp"
 #include "particles.hpp"
+#include "pair_kernel_types.hpp"
 
 namespace granflow {
 
@@ -132,7 +133,8 @@ class PairList {
   // Pairs in which particle j is the second member, as indices into entries().
   const std::vector<std::uint32_t>& reverse_start() const { return reverse_start_; }
   const std::vector<std::uint32_t>& reverse_pairs() const { return reverse_pair_; }
-  std::vector<Vec<D>>& pair_force_scratch() { return pair_force_; }
+  // Work arrays of the force evaluation, sized with the list.
+  ForceScratch& force_scratch() { return scratch_; }
 
   const std::vector<Vec<D>>& build_position() const { return build_position_; }
   double build_offset() const { return build_offset_; }
@@ -253,7 +255,7 @@ class PairList {
     first_.resize(entry_.size());
     for (std::int64_t i = 0; i < n; ++i)
       std::fill(first_.begin() + start_[i], first_.begin() + start_[i + 1], std::uint32_t(i));
-    pair_force_.resize(entry_.size());
+    scratch_.resize(n, entry_.size());
   }
 
   void fill_reverse(std::size_t n) {
@@ -270,7 +272,7 @@ class PairList {
   std::vector<int> cell_of_;
   std::vector<std::uint32_t> cell_start_, cell_members_;
   std::vector<std::uint32_t> start_, entry_, first_, reverse_start_, reverse_pair_;
-  std::vector<Vec<D>> pair_force_;
+  ForceScratch scratch_;
   std::vector<Vec<D>> build_position_;
   double build_offset_ = 0, build_strain_ = 0;
   std::int64_t builds_ = 0;

@@ -1,0 +1,51 @@
+// The vectorised pair kernel against the scalar reference loop.
+#include <gtest/gtest.h>
+
+#include <algorithm>
+#include <cmath>
+
+#include "forces.hpp"
+#include "packing.hpp"
+
+using namespace granflow;
+
+namespace {
+
+template <int D>
+void compare_kernels(double phi, double offset_fraction) {
+  const std::int64_t n = 600;
+  Box<D> box{box_length_for<D>(n, 1.4, phi), 0.0};
+  box.offset = offset_fraction * box.L;
+  Particles<D> p = random_mixture<D>(n, 1.4, box, 11);
+  std::mt19937_64 gen(5);
+  for (auto& v : p.velocity)
+    for (int a = 0; a < D; ++a) v[a] = unit_uniform(gen) - 0.5;
+  PairList<D> list(0.3, 1.4);
+  list.rebuild(p, box, 0.0);
+  const SpringDashpot law = SpringDashpot::from_restitution(1.0, 0.7);
+  compute_forces(p, box, list, law, 0.01);  // fills the packed records and runs the dispatching kernel
+  ForceScratch& s = list.force_scratch();
+  const std::vector<double> fx = s.fx, fy = s.fy, fz = s.fz;
+  const std::int64_t npairs = std::int64_t(list.pair_count());
+  ASSERT_GT(npairs, 8 * 20);
+  PairKernelInput in{s.particles.data(), list.entries().data(), list.first_members().data(), 0, npairs,
+                     box.L, box.offset, law.stiffness, law.damping, 0.01};
+  std::vector<double> gx(npairs), gy(npairs), gz(npairs);
+  pair_forces_scalar<D>(in, PairForces{gx.data(), gy.data(), gz.data()}, 0, npairs);
+  int contacts = 0;
+  for (std::int64_t q = 0; q < npairs; ++q) {
+    // Same expression in both; only the compiler's fused multiply-adds in
+    // the scalar loop may differ, by a few ulps of the force.
+    const double scale = 1e-13 * std::max(1.0, std::abs(gx[q]) + std::abs(gy[q]) + std::abs(gz[q]));
+    EXPECT_NEAR(fx[q], gx[q], scale) << "pair " << q;
+    EXPECT_NEAR(fy[q], gy[q], scale) << "pair " << q;
+    EXPECT_NEAR(fz[q], gz[q], scale) << "pair " << q;
+    contacts += gx[q] != 0 || gy[q] != 0;
+  }
+  EXPECT_GT(contacts, npairs / 4) << "the state must have many contacts for the test to mean something";
+}
+
+}  // namespace
+
+TEST(PairKernel, VectorisedMatchesScalar3D) { compare_kernels<3>(0.64, 0.37); }
+TEST(PairKernel, VectorisedMatchesScalar2D) { compare_kernels<2>(0.84, -0.45); }
