@@ -73,8 +73,8 @@ void compute_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const
   PairKernelInput in{packed, list.entries().data(), list.first_members().data(), 0, npairs,
                      box.L, box.offset, law.stiffness, law.damping, gammadot};
   const PairForces out{scratch.fx.data(), scratch.fy.data(), scratch.fz.data()};
-  // Pair blocks of 8 (one SIMD block); the split between threads changes
-  // which thread computes a pair, never its value.
+  // Each thread takes a contiguous range of whole 8-pair SIMD blocks; which
+  // thread computes a pair never changes its value.
   const std::int64_t nblocks = (npairs + 7) / 8;
 #pragma omp parallel
   {
@@ -86,12 +86,14 @@ void compute_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const
       r.vx = v[i][0]; r.vy = v[i][1]; r.vz = D == 3 ? v[i][D - 1] : 0.0;
       r.unused = 0.0;
     }
-#pragma omp for schedule(static)
-    for (std::int64_t b = 0; b < nblocks; ++b) {
+    {
+      const int t = omp_get_thread_num(), nt = omp_get_num_threads();
       PairKernelInput part = in;
-      part.begin = b * 8;
-      part.end = std::min(npairs, part.begin + 8);
+      part.begin = std::min(npairs, nblocks * t / nt * 8);
+      part.end = std::min(npairs, nblocks * (t + 1) / nt * 8);
+#pragma omp barrier
       pair_forces<D>(part, out);
+#pragma omp barrier
     }
     const std::uint32_t* start = list.start().data();
     const std::uint32_t* rstart = list.reverse_start().data();

@@ -181,6 +181,7 @@ class PairList {
   }
 
   void index_cells() {
+    sorted_ = std::is_sorted(cell_of_.begin(), cell_of_.end());
     const int nc = cell_count();
     cell_start_.assign(nc + 1, 0);
     cell_members_.resize(cell_of_.size());
@@ -218,43 +219,60 @@ class PairList {
     const int nthreads = omp_get_max_threads();
     std::vector<std::vector<std::uint32_t>> local(nthreads);
     std::vector<std::uint32_t> count(n, 0);
+    std::vector<std::pair<std::int64_t, std::int64_t>> range(nthreads, {0, 0});
     // Each thread takes one contiguous range of i; concatenating the ranges
     // in order gives the same list for any thread count.
 #pragma omp parallel num_threads(nthreads)
     {
       const int t = omp_get_thread_num(), nt = omp_get_num_threads();
       const std::int64_t lo = n * t / nt, hi = n * (t + 1) / nt;
+      range[t] = {lo, hi};
       std::vector<std::pair<int, int>> cells;
+      int cells_of = -1;  // the cell whose stencil `cells` holds (sorted particles share it)
       auto& out = local[t];
-      out.clear();
+      std::size_t len = 0;
       for (std::int64_t i = lo; i < hi; ++i) {
-        Image<D> k;
-        int c = cell_of_[i];
-        for (int m = 0; m < D; ++m) { k[m] = c % ncell_[m]; c /= ncell_[m]; }
-        stencil(k, cells);
+        if (cell_of_[i] != cells_of) {
+          cells_of = cell_of_[i];
+          Image<D> k;
+          int c = cells_of;
+          for (int m = 0; m < D; ++m) { k[m] = c % ncell_[m]; c /= ncell_[m]; }
+          stencil(k, cells);
+        }
         const Vec<D> ri = p.position[i];
+        const double reach_i = p.radius[i] + skin;
+        const std::size_t before = len;
         for (auto [cell, code] : cells) {
-          for (std::uint32_t q = cell_start_[cell]; q < cell_start_[cell + 1]; ++q) {
+          std::uint32_t q = cell_start_[cell];
+          const std::uint32_t q_end = cell_start_[cell + 1];
+          // With particles sorted by cell, a cell's members are a run of
+          // consecutive indices: start the run after i.
+          if (sorted_) q = std::clamp<std::uint32_t>(std::uint32_t(i + 1), q, q_end);
+          if (out.size() < len + (q_end - q)) out.resize(2 * (len + (q_end - q)) + 64);
+          for (; q < q_end; ++q) {
             const std::uint32_t j = cell_members_[q];
-            if (j <= i) continue;
             const Vec<D> dr = ri - p.position[j] - shift[code];
-            const double reach = p.radius[i] + p.radius[j] + skin;
-            if (norm2(dr) < reach * reach) {
-              out.push_back(PairEntry::pack(j, code));
-              ++count[i];
-            }
+            const double reach = reach_i + p.radius[j];
+            // Branch-free append: always write, keep it when it is a pair.
+            out[len] = PairEntry::pack(j, code);
+            len += (j > i) & (norm2(dr) < reach * reach);
           }
         }
+        count[i] = std::uint32_t(len - before);
       }
+      out.resize(len);
     }
     start_.assign(n + 1, 0);
     for (std::int64_t i = 0; i < n; ++i) start_[i + 1] = start_[i] + count[i];
-    entry_.clear();
-    entry_.reserve(start_[n]);
-    for (auto& part : local) entry_.insert(entry_.end(), part.begin(), part.end());
-    first_.resize(entry_.size());
-    for (std::int64_t i = 0; i < n; ++i)
-      std::fill(first_.begin() + start_[i], first_.begin() + start_[i + 1], std::uint32_t(i));
+    entry_.resize(start_[n]);
+    first_.resize(start_[n]);
+#pragma omp parallel for schedule(static, 1)
+    for (int t = 0; t < nthreads; ++t) {
+      const auto [lo, hi] = range[t];
+      std::copy(local[t].begin(), local[t].end(), entry_.begin() + start_[lo]);
+      for (std::int64_t i = lo; i < hi; ++i)
+        for (std::uint32_t q = start_[i]; q < start_[i + 1]; ++q) first_[q] = std::uint32_t(i);
+    }
     scratch_.resize(n, entry_.size());
   }
 
@@ -270,6 +288,7 @@ class PairList {
   double skin_, max_contact_;
   Image<D> ncell_{};
   std::vector<int> cell_of_;
+  bool sorted_ = false;  // particles are in cell order (after rebuild)
   std::vector<std::uint32_t> cell_start_, cell_members_;
   std::vector<std::uint32_t> start_, entry_, first_, reverse_start_, reverse_pair_;
   ForceScratch scratch_;

@@ -83,7 +83,7 @@ inline void transpose8(const __m512d rows[8], __m512d col[7]) {
 }
 
 template <int D>
-inline void pair_forces_block(const PairKernelInput& in, const PairForces& out, std::int64_t q0, int lanes) {
+[[gnu::always_inline]] inline void pair_forces_block(const PairKernelInput& in, const PairForces& out, std::int64_t q0, int lanes) {
   __m512d ri[8], rj[8], ci[7], cj[7];
   alignas(64) double n0[8], n1[8], n2[8];
   for (int k = 0; k < 8; ++k) {
