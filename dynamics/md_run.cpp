@@ -209,7 +209,13 @@ RunStats run_dimension(const Context& ctx) {
     const std::int64_t next = sys.step() + 1;
     const bool sample = next % out.sample_every == 0;
     const bool frame = (snap > 0 && next % snap == 0) || next == total;
-    const auto sums = sys.advance(sample || frame);
+    std::optional<ContactSums<D>> sums;
+    try {
+      sums = sys.advance(sample || frame);
+    } catch (const std::domain_error& e) {  // found by the pair-list rebuild
+      throw NonFiniteError(fmt::format("the run went non-finite at step {}: {}; the last checkpoint '{}' is kept",
+                                       next, e.what(), ctx.checkpoint.string()));
+    }
     if (sums) {
       const StateObservables obs = sys.observables_from(*sums);
       if (sample) writer.append_sample(Sample{next, sys.time(), sys.strain(), obs});

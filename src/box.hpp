@@ -98,9 +98,8 @@ struct Box {
   Vec<D> reciprocal_vector(int m) const {
     const double k = 2.0 * M_PI / L;
     Vec<D> b;
-    if (m == 0) { b[0] = k; }
-    else if (m == 1) { b[0] = -k * offset / L; b[1] = k; }
-    else { b[m] = k; }
+    b[m] = k;
+    if (m == 0) b[1] = -k * offset / L;
     return b;
   }
 

@@ -76,6 +76,10 @@ class PairList {
   // Start of a new list: folds the offset, wraps positions into the primary
   // cell, sorts particles by cell (locality) and builds the pair list.
   void rebuild(Particles<D>& p, Box<D>& box, double strain) {
+    for (std::size_t i = 0; i < p.size(); ++i)
+      for (int a = 0; a < D; ++a)
+        if (!std::isfinite(p.position[i][a]))
+          throw std::domain_error("particle " + std::to_string(p.tag[i]) + " (tag) has a non-finite position");
     box.offset = box.wrapped_offset();
     for (auto& r : p.position) r = box.wrap(r);
     assign_cells(p, box);
@@ -84,8 +88,15 @@ class PairList {
   }
 
   // Builds the list from the positions as they are (no wrap, no sort): also
-  // how a checkpoint restores the list it was written with.
+  // how a checkpoint restores the list it was written with. Positions must
+  // lie in the primary cell (fractional coordinates in [0, 1)).
   void build(const Particles<D>& p, const Box<D>& box, double strain) {
+    for (const auto& r : p.position) {
+      const Vec<D> s = box.fractional(r);
+      for (int m = 0; m < D; ++m)
+        if (!(s[m] >= 0.0 && s[m] < 1.0))
+          throw std::invalid_argument("PairList::build: a position lies outside the primary cell (wrap it first)");
+    }
     build_position_ = p.position;
     build_offset_ = box.offset;
     build_strain_ = strain;
