@@ -163,22 +163,41 @@ RunHeader header_of(const Context& ctx, const MdSystem<D>& sys) {
   return h;
 }
 
+// What a non-finite stop leaves behind, for its message.
+std::string kept_checkpoint(const Context& ctx) {
+  return fs::exists(ctx.checkpoint) ? fmt::format("the last checkpoint '{}' is kept", ctx.checkpoint.string())
+                                    : std::string("no checkpoint had been written");
+}
+
+// Stops the run when a coordinate, velocity or force is not finite, or the
+// sampled energies overflowed (a runaway particle).
+template <int D>
+void check_finite(const Context& ctx, const MdSystem<D>& sys, const StateObservables* obs = nullptr) {
+  if (auto i = sys.first_non_finite())
+    throw NonFiniteError(fmt::format("the run went non-finite at step {}: particle {} (tag) has a non-finite "
+                                     "position, velocity or force; {}",
+                                     sys.step(), sys.particles().tag[*i], kept_checkpoint(ctx)));
+  if (obs && !(std::isfinite(obs->kinetic_energy) && std::isfinite(obs->potential_energy) && std::isfinite(obs->pressure))) {
+    const auto& v = sys.particles().velocity;
+    std::size_t fastest = 0;
+    for (std::size_t i = 0; i < v.size(); ++i)
+      if (norm2(v[i]) > norm2(v[fastest])) fastest = i;
+    throw NonFiniteError(fmt::format("the run went non-finite at step {}: the energies overflowed (fastest particle {} "
+                                     "(tag)); {}",
+                                     sys.step(), sys.particles().tag[fastest], kept_checkpoint(ctx)));
+  }
+}
+
+// A checkpoint is only ever written of a finite state.
 template <int D>
 void save_checkpoint(const Context& ctx, const MdSystem<D>& sys, RunFileWriter& writer) {
+  check_finite(ctx, sys);
   writer.flush();
   Checkpoint c = sys.checkpoint();
   c.config_toml = ctx.config_toml;
   c.frames_written = writer.frames_written();
   c.samples_written = writer.samples_written();
   write_checkpoint(ctx.checkpoint, c);
-}
-
-template <int D>
-void check_finite(const Context& ctx, const MdSystem<D>& sys) {
-  if (auto i = sys.first_non_finite())
-    throw NonFiniteError(fmt::format("the run went non-finite at step {}: particle {} (tag) has a non-finite "
-                                     "position, velocity or force; the last checkpoint '{}' is kept",
-                                     sys.step(), sys.particles().tag[*i], ctx.checkpoint.string()));
 }
 
 template <int D>
@@ -197,6 +216,7 @@ RunStats run_dimension(const Context& ctx) {
     if (ctx.options.overwrite && fs::exists(ctx.checkpoint)) fs::remove(ctx.checkpoint);
     Frame first = sys.frame();
     first.observables = sys.observe();
+    check_finite(ctx, sys, &first.observables);
     writer.write_frame(first);
   }
 
@@ -213,11 +233,11 @@ RunStats run_dimension(const Context& ctx) {
     try {
       sums = sys.advance(sample || frame);
     } catch (const std::domain_error& e) {  // found by the pair-list rebuild
-      throw NonFiniteError(fmt::format("the run went non-finite at step {}: {}; the last checkpoint '{}' is kept",
-                                       next, e.what(), ctx.checkpoint.string()));
+      throw NonFiniteError(fmt::format("the run went non-finite at step {}: {}; {}", next, e.what(), kept_checkpoint(ctx)));
     }
     if (sums) {
       const StateObservables obs = sys.observables_from(*sums);
+      check_finite(ctx, sys, &obs);
       if (sample) writer.append_sample(Sample{next, sys.time(), sys.strain(), obs});
       if (frame) {
         Frame f = sys.frame();

@@ -76,12 +76,14 @@ class PairList {
   // Start of a new list: folds the offset, wraps positions into the primary
   // cell, sorts particles by cell (locality) and builds the pair list.
   void rebuild(Particles<D>& p, Box<D>& box, double strain) {
-    for (std::size_t i = 0; i < p.size(); ++i)
-      for (int a = 0; a < D; ++a)
-        if (!std::isfinite(p.position[i][a]))
-          throw std::domain_error("particle " + std::to_string(p.tag[i]) + " (tag) has a non-finite position");
     box.offset = box.wrapped_offset();
-    for (auto& r : p.position) r = box.wrap(r);
+    for (std::size_t i = 0; i < p.size(); ++i) {
+      p.position[i] = box.wrap(p.position[i]);
+      const Vec<D> s = box.fractional(p.position[i]);
+      for (int m = 0; m < D; ++m)  // false for NaN too
+        if (!(s[m] >= 0.0 && s[m] < 1.0))
+          throw std::domain_error("particle " + std::to_string(p.tag[i]) + " (tag) has a non-finite or runaway position");
+    }
     assign_cells(p, box);
     p.permute(sort_by_cell());
     build(p, box, strain);

@@ -34,7 +34,8 @@ int export_frame(const ExportOptions& o) {
     if (!out) throw IoError(fmt::format("cannot write '{}'", o.output.string()));
   }
   std::filesystem::rename(tmp, o.output);
-  fmt::print("wrote frame {} (step {}, strain {:.6g}) of '{}' to '{}'\n", o.frame, frame.step, frame.strain,
+  const std::int64_t index = o.frame < 0 ? reader.frame_count() + o.frame : o.frame;
+  fmt::print("wrote frame {} (step {}, strain {:.6g}) of '{}' to '{}'\n", index, frame.step, frame.strain,
              o.run_file.string(), o.output.string());
   return 0;
 }

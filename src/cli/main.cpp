@@ -1,8 +1,10 @@
 // granflow: one binary, one sub-command per mode. Errors at the boundary
 // become one line on stderr and a non-zero exit code.
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include <CLI/CLI.hpp>
+#include <algorithm>
 #include <exception>
 
 #include "cli/commands.hpp"
@@ -17,9 +19,17 @@ int main(int argc, char** argv) {
   CLI::App app{"granflow: sheared dense granular matter by MD and AQS"};
   app.set_version_flag("--version", granflow::code_version());
   app.require_subcommand(1);
+  // One line per parse error (CLI11 adds a "Run with --help" line by default).
+  app.failure_message([](const CLI::App*, const CLI::Error& e) { return "granflow: " + std::string(e.what()) + "\n"; });
   granflow::cli::Action action;
   granflow::cli::add_md_command(app, action, command_line);
   granflow::cli::add_export_command(app, action);
+  std::vector<std::string> modes;
+  for (const CLI::App* sub : app.get_subcommands({})) modes.push_back(sub->get_name());
+  if (argc > 1 && argv[1][0] != '-' && std::find(modes.begin(), modes.end(), argv[1]) == modes.end()) {
+    fmt::print(stderr, "granflow: unknown mode '{}'; modes are {}\n", argv[1], fmt::join(modes, ", "));
+    return 2;
+  }
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
