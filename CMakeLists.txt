@@ -41,7 +41,9 @@ target_compile_definitions(granflow_core PUBLIC
   GRANFLOW_VERSION="${PROJECT_VERSION}" GRANFLOW_GIT="${GRANFLOW_GIT}"
   GRANFLOW_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
 # -fno-math-errno lets sqrt vectorise; it changes no result.
-target_compile_options(granflow_core PUBLIC -Wall -Wextra -fno-math-errno)
+# -ffp-contract=off: no implicit fused multiply-adds, so one expression gives
+# the same bits at every call site (wrap and cell assignment must agree).
+target_compile_options(granflow_core PUBLIC -Wall -Wextra -fno-math-errno -ffp-contract=off)
 if(GRANFLOW_NATIVE)
   target_compile_options(granflow_core PUBLIC -march=native)
 endif()

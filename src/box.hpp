@@ -67,17 +67,27 @@ struct Box {
     return dr;
   }
 
-  // Maps r into the primary cell (fractional coordinates in [0, 1)).
+  // Maps r into the primary cell: fractional coordinates in [0, 1), as
+  // fractional() computes them. Lattice vectors are subtracted y first (it
+  // moves x by the offset); a coordinate that round-off leaves a few ulps
+  // outside is put exactly on the lower face.
   Vec<D> wrap(Vec<D> r) const {
-    const Vec<D> s = fractional(r);
-    Image<D> n;
-    for (int a = 0; a < D; ++a) n[a] = static_cast<int>(std::floor(s[a]));
-    r -= shift(n);
-    // Round-off can leave a coordinate exactly at the upper face.
-    const Vec<D> t = fractional(r);
-    if (t[1] >= 1.0) { r[1] -= L; r[0] -= offset; }
-    if (fractional(r)[0] >= 1.0) r[0] -= L;
-    if constexpr (D == 3) if (r[2] >= L) r[2] -= L;
+    for (int m : {1, 0, 2}) {
+      if (m >= D) continue;
+      Image<D> n{};
+      n[m] = static_cast<int>(std::floor(fractional(r)[m]));
+      r -= shift(n);
+      for (int pass = 0; pass < 2; ++pass) {
+        const double t = fractional(r)[m];
+        if (t >= 1.0) { n[m] = 1; r -= shift(n); }
+        else if (t < 0.0) { n[m] = -1; r -= shift(n); }
+      }
+      const double t = fractional(r)[m];
+      if (!(t >= 0.0 && t < 1.0)) {  // still out by round-off: onto the face
+        if (m == 0) r[0] = offset * (r[1] / L);
+        else r[m] = 0.0;
+      }
+    }
     return r;
   }
 

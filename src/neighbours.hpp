@@ -167,8 +167,8 @@ class PairList {
       const Vec<D> s = b.fractional(p.position[i]);
       int c = 0, scale = 1;
       for (int m = 0; m < D; ++m) {
-        int k = int(std::floor(s[m] * ncell_[m]));
-        k = ((k % ncell_[m]) + ncell_[m]) % ncell_[m];
+        // s is in [0, 1); the product can round up to ncell_ at the upper face.
+        const int k = std::clamp(int(std::floor(s[m] * ncell_[m])), 0, ncell_[m] - 1);
         c += k * scale;
         scale *= ncell_[m];
       }
