@@ -49,20 +49,20 @@ class MdSystem {
   // One step; with_sums also returns the contact sums of the new state's
   // force evaluation (the forces, and so the trajectory, are the same).
   std::optional<ContactSums<D>> advance(bool with_sums) {
-    const double h = 0.5 * par_.dt, gd = par_.gammadot, inv_m = 1.0 / p_.mass;
+    const double h = 0.5 * par_.dt, gd = par_.gammadot, inv_m = 1.0 / p_.mass, dt = par_.dt;
     const std::int64_t n = std::int64_t(p_.size());
+    const bool sllod = par_.scheme == ShearScheme::sllod;
+    const double dgamma = sllod ? 0.0 : gd * dt;  // the affine remap
+    const double new_strain = strain_ + gd * dt;
     Vec<D>* x = p_.position.data();
     Vec<D>* v = p_.velocity.data();
     const Vec<D>* f = p_.force.data();
-    const double dt = par_.dt;
-    if (par_.scheme == ShearScheme::affine_remap) {
-      const double dgamma = gd * dt;
-#pragma omp parallel for schedule(static)
-      for (std::int64_t i = 0; i < n; ++i) x[i][0] += dgamma * x[i][1];
-    }
-    const bool sllod = par_.scheme == ShearScheme::sllod;
-#pragma omp parallel for schedule(static)
+    PackedParticle* records = list_.force_scratch().particles.data();
+    // Kick, drift, the pair kernel's records and the rebuild test in one pass.
+    double max_d2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : max_d2)
     for (std::int64_t i = 0; i < n; ++i) {
+      x[i][0] += dgamma * x[i][1];
       Vec<D> u = v[i];
       if (sllod) u[0] -= h * gd * u[1];
       u += f[i] * (h * inv_m);
@@ -70,25 +70,31 @@ class MdSystem {
       x[i] += u * dt;
       if (sllod) x[i][0] += gd * dt * 0.5 * (y0 + x[i][1]);
       v[i] = u;
+      pack_particle(p_, i, records[i]);
+      max_d2 = std::max(max_d2, list_.nonaffine_displacement2(i, x[i], new_strain));
     }
-    strain_ += gd * dt;
+    strain_ = new_strain;
     box_.offset += gd * dt * box_.L;
     time_ += dt;
     ++step_;
-    if (list_.needs_rebuild(p_, strain_)) list_.rebuild(p_, box_, strain_);
-    compute_forces(p_, box_, list_, par_.law, gd);
-    // The dashpot sums use the half-step velocities the forces were made of.
-    std::optional<ContactSums<D>> sums;
-    if (with_sums) sums = contact_sums(p_, box_, list_, par_.law, gd);
-    x = p_.position.data();
-    v = p_.velocity.data();
-    f = p_.force.data();
-#pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < n; ++i) {
-      Vec<D> u = v[i] + f[i] * (h * inv_m);
+    const bool rebuild = list_.needs_rebuild_given(max_d2, strain_);
+    if (rebuild) list_.rebuild(p_, box_, strain_);
+    // The second half kick, once particle i's new force is known.
+    const auto kick = [this, h, gd, inv_m, sllod](std::int64_t i) {
+      Vec<D> u = p_.velocity[i] + p_.force[i] * (h * inv_m);
       if (sllod) u[0] -= h * gd * u[1];
-      v[i] = u;
+      p_.velocity[i] = u;
+    };
+    if (!with_sums) {
+      compute_forces(p_, box_, list_, par_.law, gd, kick, !rebuild);
+      return std::nullopt;
     }
+    // The dashpot sums use the half-step velocities the forces were made of,
+    // so here the kick waits for them (same arithmetic, same trajectory).
+    compute_forces(p_, box_, list_, par_.law, gd, NoFollowUp{}, !rebuild);
+    std::optional<ContactSums<D>> sums = contact_sums(p_, box_, list_, par_.law, gd);
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i) kick(i);
     return sums;
   }
 

@@ -56,20 +56,32 @@ std::array<double, kImageCodes<D> * D> image_shifts(const Box<D>& box) {
 
 }  // namespace detail
 
+// Writes particle i's record for the pair kernel.
+template <int D>
+inline void pack_particle(const Particles<D>& p, std::int64_t i, PackedParticle& r) {
+  r.x = p.position[i][0]; r.y = p.position[i][1]; r.z = D == 3 ? p.position[i][D - 1] : 0.0;
+  r.radius = p.radius[i];
+  r.vx = p.velocity[i][0]; r.vy = p.velocity[i][1]; r.vz = D == 3 ? p.velocity[i][D - 1] : 0.0;
+  r.unused = 0.0;
+}
+
+struct NoFollowUp {
+  void operator()(std::int64_t) const {}
+};
+
 // Forces on every particle from the contact law, for shear rate gammadot
 // (which enters the relative velocity of the dashpot). Pass 1 computes every
 // stored pair's force independently (pair_kernel.hpp); pass 2 sums them per
 // particle in list order: own pairs, then the pairs where it is the partner.
-template <int D>
+// follow_up(i) runs as soon as particle i's force is final (the integrator's
+// half kick), and records_packed says the caller already packed the records.
+template <int D, class FollowUp = NoFollowUp>
 void compute_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const SpringDashpot& law,
-                    double gammadot) {
+                    double gammadot, FollowUp&& follow_up = {}, bool records_packed = false) {
   const std::int64_t n = std::int64_t(p.size());
   const std::int64_t npairs = std::int64_t(list.pair_count());
   ForceScratch& scratch = list.force_scratch();
   PackedParticle* packed = scratch.particles.data();
-  const Vec<D>* x = p.position.data();
-  const Vec<D>* v = p.velocity.data();
-  const double* rad = p.radius.data();
   PairKernelInput in{packed, list.entries().data(), list.first_members().data(), 0, npairs,
                      box.L, box.offset, law.stiffness, law.damping, gammadot};
   const PairForces out{scratch.fx.data(), scratch.fy.data(), scratch.fz.data()};
@@ -78,13 +90,9 @@ void compute_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const
   const std::int64_t nblocks = (npairs + 7) / 8;
 #pragma omp parallel
   {
+    if (!records_packed) {
 #pragma omp for schedule(static)
-    for (std::int64_t i = 0; i < n; ++i) {
-      PackedParticle& r = packed[i];
-      r.x = x[i][0]; r.y = x[i][1]; r.z = D == 3 ? x[i][D - 1] : 0.0;
-      r.radius = rad[i];
-      r.vx = v[i][0]; r.vy = v[i][1]; r.vz = D == 3 ? v[i][D - 1] : 0.0;
-      r.unused = 0.0;
+      for (std::int64_t i = 0; i < n; ++i) pack_particle(p, i, packed[i]);
     }
     {
       const int t = omp_get_thread_num(), nt = omp_get_num_threads();
@@ -109,6 +117,7 @@ void compute_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const
         s[0] -= fx[k]; s[1] -= fy[k]; s[2] -= fz[k];
       }
       for (int a = 0; a < D; ++a) f[i][a] = s[a];
+      follow_up(i);
     }
   }
 }

@@ -122,19 +122,25 @@ class PairList {
   // The list stays valid while 2 max|d_i| + |Gamma| (r_cut + s) <= s, with
   // d_i the displacement relative to the affine flow since the build.
   bool needs_rebuild(const Particles<D>& p, double strain) const {
-    const double gamma = strain - build_strain_;
-    const double budget = skin_ - std::abs(gamma) * list_cutoff();
-    if (budget <= 0) return true;
-    const double limit2 = 0.25 * budget * budget;
     const std::int64_t n = std::int64_t(p.size());
-    int exceeded = 0;
-#pragma omp parallel for schedule(static) reduction(| : exceeded)
-    for (std::int64_t i = 0; i < n; ++i) {
-      Vec<D> d = p.position[i] - build_position_[i];
-      d[0] -= gamma * build_position_[i][1];
-      exceeded |= norm2(d) > limit2;
-    }
-    return exceeded != 0;
+    double max_d2 = 0;
+#pragma omp parallel for schedule(static) reduction(max : max_d2)
+    for (std::int64_t i = 0; i < n; ++i) max_d2 = std::max(max_d2, nonaffine_displacement2(i, p.position[i], strain));
+    return needs_rebuild_given(max_d2, strain);
+  }
+
+  // |d_i|^2 of particle i at position r and total strain `strain`.
+  double nonaffine_displacement2(std::int64_t i, const Vec<D>& r, double strain) const {
+    Vec<D> d = r - build_position_[i];
+    d[0] -= (strain - build_strain_) * build_position_[i][1];
+    return norm2(d);
+  }
+
+  // The same test for a max |d_i|^2 the caller computed (the MD step does it
+  // inside its position update, saving a pass over the particles).
+  bool needs_rebuild_given(double max_d2, double strain) const {
+    const double budget = skin_ - std::abs(strain - build_strain_) * list_cutoff();
+    return budget <= 0 || max_d2 > 0.25 * budget * budget;
   }
 
   std::size_t pair_count() const { return entry_.size(); }
