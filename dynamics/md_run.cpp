@@ -51,6 +51,7 @@ struct RunStats {
   std::int64_t particles = 0, steps_run = 0;
   double wall_seconds = 0, volume_fraction = 0;
   std::int64_t builds = 0;
+  std::size_t engine_bytes = 0;  // particle arrays + cell/pair lists + force work arrays
   int exit_code = 0;
 };
 
@@ -263,6 +264,7 @@ RunStats run_dimension(const Context& ctx) {
   stats.wall_seconds = seconds_since(start);
   stats.steps_run = sys.step() - first_step;
   stats.builds = sys.pair_list().builds() - builds_before;
+  stats.engine_bytes = sys.particles().memory_bytes() + sys.pair_list().memory_bytes();
   progress.finish();
   if (stats.exit_code == 0) save_checkpoint(ctx, sys, writer);
   return stats;
@@ -309,6 +311,7 @@ void summarise(const Context& ctx, const RunStats& stats) {
   j["wall_seconds"] = stats.wall_seconds;
   j["atom_steps_per_second"] = rate;
   j["pair_list_builds"] = stats.builds;
+  j["engine_bytes_per_particle"] = double(stats.engine_bytes) / double(stats.particles);
   j["threads"] = omp_get_max_threads();
   j["steady_samples"] = sigma.size();
   const auto put = [&](const char* name, const MeanEstimate& e) {

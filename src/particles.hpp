@@ -31,6 +31,11 @@ struct Particles {
     apply(radius, order); apply(species, order); apply(tag, order);
   }
 
+  // Bytes held by the arrays (capacity), for memory accounting.
+  std::size_t memory_bytes() const {
+    return bytes(position) + bytes(velocity) + bytes(force) + bytes(radius) + bytes(species) + bytes(tag);
+  }
+
   // index_of_tag[t] = internal index of the particle with tag t.
   std::vector<std::uint32_t> index_of_tag() const {
     std::vector<std::uint32_t> idx(size());
@@ -39,6 +44,9 @@ struct Particles {
   }
 
  private:
+  template <class T>
+  static std::size_t bytes(const std::vector<T>& v) { return v.capacity() * sizeof(T); }
+
   template <class T>
   static void apply(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
     std::vector<T> out(v.size());

@@ -37,7 +37,7 @@ struct ShearConfig {
 
 struct MdConfig {
   double dt = 0.0;         // 0 = t_c / 50
-  double skin = 0.2;       // pair-list skin, in units of R_S = 0.5 lengths (absolute length)
+  double skin = 0.2;       // pair-list skin (a length; R_S = 0.5)
   std::int64_t steps = 0;  // 0 = derived from shear.strain; else replaces it
 };
 
@@ -49,7 +49,7 @@ struct PackingConfig {
 struct OutputConfig {
   std::int64_t sample_every = 100;  // steps between time-series samples
   double snapshot_every = 0.0;      // strain between frames; 0 = only the last frame
-  double checkpoint_every = 600.0;  // wall seconds between checkpoints; 0 = never (except on signal)
+  double checkpoint_every = 600.0;  // wall seconds between checkpoints; 0 = only on a signal and at the end
   double steady_strain = 1.0;       // statistics use gamma > this
 };
 
