@@ -197,6 +197,9 @@ class PairList {
   }
 
   // Stable counting sort by cell; also leaves cell_start_ for the build.
+  // Stable counting sort of the particles by cell index (row-major cells:
+  // x-neighbours are adjacent in memory). A Z-order curve over the cells
+  // measured slower here (bench/RESULTS.md).
   std::vector<std::uint32_t> sort_by_cell() {
     const int nc = cell_count();
     std::vector<std::uint32_t> count(nc + 1, 0), order(cell_of_.size());
@@ -208,7 +211,6 @@ class PairList {
   }
 
   void index_cells() {
-    sorted_ = std::is_sorted(cell_of_.begin(), cell_of_.end());
     const int nc = cell_count();
     cell_start_.assign(nc + 1, 0);
     cell_members_.resize(cell_of_.size());
@@ -216,6 +218,11 @@ class PairList {
     for (int c = 0; c < nc; ++c) cell_start_[c + 1] += cell_start_[c];
     std::vector<std::uint32_t> next(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < cell_of_.size(); ++i) cell_members_[next[cell_of_[i]]++] = std::uint32_t(i);
+    // After a sort every cell's members are a run of consecutive indices.
+    contiguous_ = true;
+    for (int c = 0; c < nc && contiguous_; ++c)
+      for (std::uint32_t q = cell_start_[c] + 1; q < cell_start_[c + 1]; ++q)
+        if (cell_members_[q] != cell_members_[q - 1] + 1) { contiguous_ = false; break; }
   }
 
   // Neighbour cells of cell coordinate k with the lattice image each one is
@@ -272,9 +279,12 @@ class PairList {
         for (auto [cell, code] : cells) {
           std::uint32_t q = cell_start_[cell];
           const std::uint32_t q_end = cell_start_[cell + 1];
-          // With particles sorted by cell, a cell's members are a run of
-          // consecutive indices: start the run after i.
-          if (sorted_) q = std::clamp<std::uint32_t>(std::uint32_t(i + 1), q, q_end);
+          // When a cell's members are a run of consecutive particle
+          // indices, only the part of the run after i can hold partners j > i.
+          if (contiguous_ && q < q_end) {
+            const std::int64_t skip = i + 1 - std::int64_t(cell_members_[q]);
+            q += std::uint32_t(std::clamp<std::int64_t>(skip, 0, q_end - q));
+          }
           if (out.size() < len + (q_end - q)) out.resize(2 * (len + (q_end - q)) + 64);
           for (; q < q_end; ++q) {
             const std::uint32_t j = cell_members_[q];
@@ -315,7 +325,7 @@ class PairList {
   double skin_, max_contact_;
   Image<D> ncell_{};
   std::vector<int> cell_of_;
-  bool sorted_ = false;  // particles are in cell order (after rebuild)
+  bool contiguous_ = false;  // each cell's members are consecutive indices (after a sort)
   std::vector<std::uint32_t> cell_start_, cell_members_;
   std::vector<std::uint32_t> start_, entry_, first_, reverse_start_, reverse_pair_;
   ForceScratch scratch_;
