@@ -14,6 +14,9 @@ namespace granflow {
 template <int D>
 using Image = std::array<int, D>;
 
+// An offset folded into [-L/2, L/2): LAMMPS's "flip"; the lattice is unchanged.
+inline double folded_offset(double offset, double L) { return offset - L * std::floor(offset / L + 0.5); }
+
 template <int D>
 struct Box {
   double L = 1;       // side length
@@ -21,8 +24,7 @@ struct Box {
 
   double volume() const { return std::pow(L, D); }
 
-  // The offset folded into [-L/2, L/2): LAMMPS's "flip"; the lattice is unchanged.
-  double wrapped_offset() const { return offset - L * std::floor(offset / L + 0.5); }
+  double wrapped_offset() const { return folded_offset(offset, L); }
 
   // Lattice vector m (0 = x, 1 = y, 2 = z).
   Vec<D> lattice_vector(int m) const {

@@ -44,16 +44,6 @@ namespace detail {
 // the totals are identical for any thread count.
 constexpr std::int64_t kSumBlock = 512;
 
-template <int D>
-std::array<double, kImageCodes<D> * D> image_shifts(const Box<D>& box) {
-  std::array<double, kImageCodes<D> * D> shift;
-  for (int code = 0; code < kImageCodes<D>; ++code) {
-    const Vec<D> s = box.shift(image_of_code<D>(code));
-    for (int a = 0; a < D; ++a) shift[code * D + a] = s[a];
-  }
-  return shift;
-}
-
 }  // namespace detail
 
 // Writes particle i's record for the pair kernel.
@@ -128,7 +118,7 @@ template <int D>
 ContactSums<D> contact_sums(const Particles<D>& p, const Box<D>& box, const PairList<D>& list,
                             const SpringDashpot& law, double gammadot) {
   const std::int64_t n = std::int64_t(p.size());
-  const auto shift = detail::image_shifts(box);
+  const auto shift = image_shift_table(box);
   const auto& start = list.start();
   const auto& entry = list.entries();
   ContactSums<D> sums;
@@ -143,8 +133,7 @@ ContactSums<D> contact_sums(const Particles<D>& p, const Box<D>& box, const Pair
       for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
         const std::uint32_t e = entry[q];
         const std::uint32_t j = PairEntry::index(e);
-        Vec<D> dr = p.position[i] - p.position[j];
-        for (int a = 0; a < D; ++a) dr[a] -= shift[PairEntry::code(e) * D + a];
+        const Vec<D> dr = p.position[i] - p.position[j] - shift[PairEntry::code(e)];
         const double r = std::sqrt(norm2(dr));
         const double zeta = p.radius[i] + p.radius[j] - r;
         if (!(zeta > 0)) continue;

@@ -56,6 +56,14 @@ inline Image<D> image_of_code(int code) {
   return n;
 }
 
+// Lattice shift of every image code for the box's current offset.
+template <int D>
+inline std::array<Vec<D>, kImageCodes<D>> image_shift_table(const Box<D>& box) {
+  std::array<Vec<D>, kImageCodes<D>> shift;
+  for (int code = 0; code < kImageCodes<D>; ++code) shift[code] = box.shift(image_of_code<D>(code));
+  return shift;
+}
+
 template <int D>
 inline Image<D> stencil_offset(int k) {
   Image<D> n;
@@ -248,8 +256,7 @@ class PairList {
     index_cells();
     const std::int64_t n = std::int64_t(p.size());
     const double skin = skin_;
-    std::vector<Vec<D>> shift(kImageCodes<D>);
-    for (int code = 0; code < kImageCodes<D>; ++code) shift[code] = box.shift(image_of_code<D>(code));
+    const auto shift = image_shift_table(box);
     const int nthreads = omp_get_max_threads();
     std::vector<std::vector<std::uint32_t>> local(nthreads);
     std::vector<std::uint32_t> count(n, 0);

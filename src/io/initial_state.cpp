@@ -3,6 +3,7 @@
 #include <fstream>
 #include <string>
 
+#include "box.hpp"
 #include "io/checkpoint.hpp"
 #include "io/io_error.hpp"
 #include "io/lammps_data.hpp"
@@ -42,7 +43,7 @@ InitialState from_checkpoint(const std::filesystem::path& file, int dimension) {
   InitialState s;
   s.dimension = c.dimension;
   s.box_length = c.box_length;
-  s.lees_edwards_offset = c.lees_edwards_offset - c.box_length * std::floor(c.lees_edwards_offset / c.box_length + 0.5);
+  s.lees_edwards_offset = folded_offset(c.lees_edwards_offset, c.box_length);
   s.strain = c.strain;
   const std::size_t n = c.tag.size(), d = std::size_t(c.dimension);
   s.position.resize(n * d);
