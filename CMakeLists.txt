@@ -29,27 +29,59 @@ if(NOT GRANFLOW_GIT)
   set(GRANFLOW_GIT "unknown")
 endif()
 
-file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS
-  ${CMAKE_SOURCE_DIR}/src/*.cpp ${CMAKE_SOURCE_DIR}/dynamics/*.cpp)
-list(FILTER CORE_SOURCES EXCLUDE REGEX ".*/src/cli/main\\.cpp$")
-add_library(granflow_core STATIC ${CORE_SOURCES})
-target_include_directories(granflow_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
-target_include_directories(granflow_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(granflow_core PUBLIC OpenMP::OpenMP_CXX ${HDF5_C_LIBRARIES}
-  CLI11::CLI11 fmt::fmt nlohmann_json::nlohmann_json PkgConfig::TOMLPP)
-target_compile_definitions(granflow_core PUBLIC
-  GRANFLOW_VERSION="${PROJECT_VERSION}" GRANFLOW_GIT="${GRANFLOW_GIT}"
-  GRANFLOW_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+# The layering is in the targets' links: the engine (src/*.hpp: box,
+# particles, pair list, kernels, contact laws, observables, packing) needs
+# OpenMP only; config, io, the shared driver plumbing (run), each driver,
+# and the CLI build on it in that order. cmake/check_layering.cmake refuses,
+# at every build, an include that crosses the layering the wrong way.
+add_library(granflow_engine INTERFACE)
+target_include_directories(granflow_engine INTERFACE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
+target_link_libraries(granflow_engine INTERFACE OpenMP::OpenMP_CXX)
 # -fno-math-errno lets sqrt vectorise; it changes no result.
 # -ffp-contract=off: no implicit fused multiply-adds, so one expression gives
 # the same bits at every call site (wrap and cell assignment must agree).
-target_compile_options(granflow_core PUBLIC -Wall -Wextra -fno-math-errno -ffp-contract=off)
+target_compile_options(granflow_engine INTERFACE -Wall -Wextra -fno-math-errno -ffp-contract=off)
 if(GRANFLOW_NATIVE)
-  target_compile_options(granflow_core PUBLIC -march=native)
+  target_compile_options(granflow_engine INTERFACE -march=native)
 endif()
 
+add_custom_target(granflow_layering ALL
+  COMMAND ${CMAKE_COMMAND} -DSOURCE_DIR=${CMAKE_SOURCE_DIR} -P ${CMAKE_SOURCE_DIR}/cmake/check_layering.cmake
+  COMMENT "Checking the include layering")
+
+function(granflow_library name folder)
+  file(GLOB sources CONFIGURE_DEPENDS ${CMAKE_SOURCE_DIR}/${folder}/*.cpp)
+  list(FILTER sources EXCLUDE REGEX ".*/src/cli/main\\.cpp$")
+  add_library(${name} STATIC ${sources})
+  add_dependencies(${name} granflow_layering)
+endfunction()
+
+granflow_library(granflow_config src/config)
+target_link_libraries(granflow_config PUBLIC granflow_engine fmt::fmt PRIVATE PkgConfig::TOMLPP)
+
+granflow_library(granflow_io src/io)
+target_include_directories(granflow_io SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
+target_link_libraries(granflow_io PUBLIC granflow_engine ${HDF5_C_LIBRARIES} fmt::fmt
+  PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::TOMLPP)
+target_compile_definitions(granflow_io PRIVATE
+  GRANFLOW_VERSION="${PROJECT_VERSION}" GRANFLOW_GIT="${GRANFLOW_GIT}"
+  GRANFLOW_COMPILER="${CMAKE_CXX_COMPILER_ID} ${CMAKE_CXX_COMPILER_VERSION}")
+
+granflow_library(granflow_run src/run)
+target_link_libraries(granflow_run PUBLIC granflow_io granflow_config nlohmann_json::nlohmann_json)
+
+granflow_library(granflow_md dynamics)
+target_link_libraries(granflow_md PUBLIC granflow_run)
+
+granflow_library(granflow_cli src/cli)
+target_link_libraries(granflow_cli PUBLIC granflow_md CLI11::CLI11)
+
+# Everything, for the tests and the benchmarks.
+add_library(granflow_core INTERFACE)
+target_link_libraries(granflow_core INTERFACE granflow_cli)
+
 add_executable(granflow src/cli/main.cpp)
-target_link_libraries(granflow PRIVATE granflow_core)
+target_link_libraries(granflow PRIVATE granflow_cli)
 
 if(GRANFLOW_TESTS)
   enable_testing()

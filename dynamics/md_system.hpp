@@ -12,10 +12,11 @@
 #include "box.hpp"
 #include "contact.hpp"
 #include "forces.hpp"
-#include "io/records.hpp"
+#include "errors.hpp"
 #include "neighbours.hpp"
 #include "observables.hpp"
 #include "particles.hpp"
+#include "shear.hpp"
 
 namespace granflow {
 
@@ -29,25 +30,24 @@ struct MdParameters {
   double skin = 0.2;
 };
 
-// Thrown when a coordinate, velocity or force is no longer finite.
-struct NonFiniteError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-
 template <int D>
 class MdSystem {
  public:
   MdSystem(Particles<D> particles, Box<D> box, MdParameters par)
       : p_(std::move(particles)), box_(box), par_(par), list_(par.skin, 2.0 * max_radius(p_)) {}
 
-  // Builds the pair list and the forces of the current state.
-  void start() {
+  // Builds the pair list and the forces of the current state; their contact
+  // sums are those of the run's first frame.
+  ContactSums<D> start() {
     list_.rebuild(p_, box_, strain_);
-    compute_forces(p_, box_, list_, par_.law, par_.gammadot);
+    ContactSums<D> sums;
+    compute_forces(p_, box_, list_, par_.law, par_.gammadot, NoFollowUp{}, false, &sums);
+    return sums;
   }
 
   // One step; with_sums also returns the contact sums of the new state's
-  // force evaluation (the forces, and so the trajectory, are the same).
+  // force evaluation, made in the same pass from the velocities the forces
+  // were made of (the forces, and so the trajectory, are the same).
   std::optional<ContactSums<D>> advance(bool with_sums) {
     const double h = 0.5 * par_.dt, gd = par_.gammadot, inv_m = 1.0 / p_.mass, dt = par_.dt;
     const std::int64_t n = std::int64_t(p_.size());
@@ -60,9 +60,10 @@ class MdSystem {
     PackedParticle* records = list_.force_scratch().particles.data();
     // Kick, drift, the pair kernel's records and the rebuild test in one pass.
     double max_d2 = 0;
-#pragma omp parallel for schedule(static) reduction(max : max_d2)
+    bool non_finite = false;
+#pragma omp parallel for schedule(static) reduction(max : max_d2) reduction(|| : non_finite)
     for (std::int64_t i = 0; i < n; ++i) {
-      x[i][0] += dgamma * x[i][1];
+      affine_shift(x[i], dgamma);
       Vec<D> u = v[i];
       if (sllod) u[0] -= h * gd * u[1];
       u += f[i] * (h * inv_m);
@@ -71,13 +72,16 @@ class MdSystem {
       if (sllod) x[i][0] += gd * dt * 0.5 * (y0 + x[i][1]);
       v[i] = u;
       pack_particle(p_, i, records[i]);
-      max_d2 = std::max(max_d2, list_.nonaffine_displacement2(i, x[i], new_strain));
+      const double d2 = list_.nonaffine_displacement2(i, x[i], new_strain);
+      max_d2 = std::max(max_d2, d2);
+      non_finite = non_finite || !std::isfinite(d2);  // std::max drops a NaN
     }
     strain_ = new_strain;
     box_.offset += gd * dt * box_.L;
     time_ += dt;
     ++step_;
-    const bool rebuild = list_.needs_rebuild_given(max_d2, strain_);
+    // A non-finite position forces the rebuild, whose check names the particle.
+    const bool rebuild = non_finite || list_.needs_rebuild_given(max_d2, strain_);
     if (rebuild) list_.rebuild(p_, box_, strain_);
     // The second half kick, once particle i's new force is known.
     const auto kick = [this, h, gd, inv_m, sllod](std::int64_t i) {
@@ -89,94 +93,37 @@ class MdSystem {
       compute_forces(p_, box_, list_, par_.law, gd, kick, !rebuild);
       return std::nullopt;
     }
-    // The dashpot sums use the half-step velocities the forces were made of,
-    // so here the kick waits for them (same arithmetic, same trajectory).
-    compute_forces(p_, box_, list_, par_.law, gd, NoFollowUp{}, !rebuild);
-    std::optional<ContactSums<D>> sums = contact_sums(p_, box_, list_, par_.law, gd);
-#pragma omp parallel for schedule(static)
-    for (std::int64_t i = 0; i < n; ++i) kick(i);
+    ContactSums<D> sums;
+    compute_forces(p_, box_, list_, par_.law, gd, kick, !rebuild, &sums);
     return sums;
   }
 
-  // Observables of the current state (full-step velocities).
+  // Observables of the current state (full-step velocities), computed afresh.
   StateObservables observe() const {
     return make_observables(p_, box_, list_, contact_sums(p_, box_, list_, par_.law, par_.gammadot));
   }
 
-  StateObservables observables_from(const ContactSums<D>& sums) const {
-    return make_observables(p_, box_, list_, sums);
+  // Observables from the sums of a force evaluation of this state.
+  StateObservables observables_from(const ContactSums<D>& sums, bool with_rattlers) const {
+    return make_observables(p_, box_, list_, sums, with_rattlers);
   }
 
   // Internal index of the first particle with a non-finite coordinate,
   // velocity or force, if any.
-  std::optional<std::size_t> first_non_finite() const {
-    for (std::size_t i = 0; i < p_.size(); ++i)
-      for (int a = 0; a < D; ++a)
-        if (!std::isfinite(p_.position[i][a]) || !std::isfinite(p_.velocity[i][a]) || !std::isfinite(p_.force[i][a]))
-          return i;
-    return std::nullopt;
+  std::optional<std::size_t> first_non_finite() const { return granflow::first_non_finite(p_); }
+
+  // Continues a checkpointed run exactly: the clocks, and the pair list as
+  // it was built (same order, same list).
+  void restore(std::int64_t step, double time, double strain, const std::vector<Vec<D>>& build_position,
+               double build_offset, double build_strain) {
+    step_ = step;
+    time_ = time;
+    strain_ = strain;
+    list_.restore(p_, build_position, build_offset, build_strain, box_);
   }
 
-  // Positions (wrapped into the cell of the folded offset) and velocities in tag order.
-  Frame frame() const {
-    Frame fr;
-    fr.step = step_;
-    fr.time = time_;
-    fr.strain = strain_;
-    Box<D> folded = box_;
-    folded.offset = box_.wrapped_offset();
-    fr.lees_edwards_offset = folded.offset;
-    fr.position.assign(p_.size() * D, 0.0);
-    fr.velocity.assign(p_.size() * D, 0.0);
-    for (std::size_t i = 0; i < p_.size(); ++i) {
-      const Vec<D> r = folded.wrap(p_.position[i]);
-      for (int a = 0; a < D; ++a) {
-        fr.position[p_.tag[i] * D + a] = r[a];
-        fr.velocity[p_.tag[i] * D + a] = p_.velocity[i][a];
-      }
-    }
-    return fr;
-  }
-
-  Checkpoint checkpoint() const {
-    Checkpoint c;
-    c.dimension = D;
-    c.box_length = box_.L;
-    c.step = step_;
-    c.time = time_;
-    c.strain = strain_;
-    c.lees_edwards_offset = box_.offset;
-    c.tag = p_.tag;
-    c.species = p_.species;
-    c.radius = p_.radius;
-    c.position = flatten(p_.position);
-    c.velocity = flatten(p_.velocity);
-    c.force = flatten(p_.force);
-    c.build_position = flatten(list_.build_position());
-    c.build_offset = list_.build_offset();
-    c.build_strain = list_.build_strain();
-    return c;
-  }
-
-  // Continues exactly where checkpoint() left off: same order, same list, same forces.
-  static MdSystem from_checkpoint(const Checkpoint& c, MdParameters par) {
-    if (c.dimension != D) throw std::runtime_error("checkpoint dimension mismatch");
-    Particles<D> p;
-    p.resize(c.tag.size());
-    p.tag = c.tag;
-    p.species = c.species;
-    p.radius = c.radius;
-    p.position = unflatten(c.position);
-    p.velocity = unflatten(c.velocity);
-    p.force = unflatten(c.force);
-    Box<D> box{c.box_length, c.lees_edwards_offset};
-    MdSystem s(std::move(p), box, par);
-    s.step_ = c.step;
-    s.time_ = c.time;
-    s.strain_ = c.strain;
-    s.list_.restore(s.p_, unflatten(c.build_position), c.build_offset, c.build_strain, s.box_);
-    return s;
-  }
+  // A run started from a file continues its strain.
+  void set_strain(double strain) { strain_ = strain; }
 
   const Particles<D>& particles() const { return p_; }
   Particles<D>& particles() { return p_; }
@@ -189,19 +136,6 @@ class MdSystem {
   double strain() const { return strain_; }
   // Restarts the clocks (after the relaxation that precedes a shear run).
   void reset_clock() { step_ = 0; time_ = 0; }
-
-  static std::vector<double> flatten(const std::vector<Vec<D>>& v) {
-    std::vector<double> out(v.size() * D);
-    for (std::size_t i = 0; i < v.size(); ++i)
-      for (int a = 0; a < D; ++a) out[i * D + a] = v[i][a];
-    return out;
-  }
-  static std::vector<Vec<D>> unflatten(const std::vector<double>& v) {
-    std::vector<Vec<D>> out(v.size() / D);
-    for (std::size_t i = 0; i < out.size(); ++i)
-      for (int a = 0; a < D; ++a) out[i][a] = v[i * D + a];
-    return out;
-  }
 
  private:
   static double max_radius(const Particles<D>& p) {

@@ -1,11 +1,44 @@
-// The frictionless linear spring-dashpot contact law (SCIENCE.md section 2)
-// as a small evaluator: parameters in a plain struct, one pair in, force out.
+// The contact laws (SCIENCE.md section 2) as small evaluators: parameters in
+// a plain struct, one pair's geometry in, force and energy out. Every place
+// that evaluates a contact (the scalar and the SIMD pair kernels, the
+// observables, the minimisers' energy) calls these, so the law is written
+// once. T is double or a SIMD lane type with the same operators.
 #pragma once
 #include <cmath>
 
 namespace granflow {
 
+// The separation r_ij = r_i - r_j of a stored pair and what the laws need.
+template <class T>
+struct PairGeometry {
+  T dx, dy, dz;  // r_ij (dz = 0 in 2D)
+  T r, inv_r;
+  T zeta;        // overlap R_i + R_j - r; a contact when > 0
+};
+
+template <class T>
+[[gnu::always_inline]] inline PairGeometry<T> pair_geometry(T dx, T dy, T dz, T contact_distance) {
+  using std::sqrt;
+  const T r = sqrt(dx * dx + dy * dy + dz * dz);
+  const T inv_r = T(1.0) / r;
+  return {dx, dy, dz, r, inv_r, contact_distance - r};
+}
+
+// Normal relative velocity v_ij . n_ij of the true velocities: the peculiar
+// part du_ij plus the affine flow gammadot r_ij,y e_x across the pair. For a
+// Lees-Edwards image r_ij,y carries n_y L, so this includes the image's
+// streaming velocity n_y gammadot L e_x (Box::image_velocity).
+template <class T>
+[[gnu::always_inline]] inline T normal_velocity(const PairGeometry<T>& g, T dvx, T dvy, T dvz, T gammadot) {
+  return (dvx * g.dx + dvy * g.dy + dvz * g.dz + gammadot * g.dy * g.dx) * g.inv_r;
+}
+
+// x where the pair touches (zeta > 0), else 0.
+inline double where_touching(double zeta, double x) { return zeta > 0 ? x : 0.0; }
+
+// Frictionless linear spring-dashpot: f_ij = (k zeta - eta v_n) n_ij.
 struct SpringDashpot {
+  static constexpr bool uses_velocity = true;
   double stiffness = 1.0;  // k_s
   double damping = 0.0;    // eta
 
@@ -28,11 +61,36 @@ struct SpringDashpot {
   // Time unit t0 = eta / k_s (for e = 1 there is no damping: use t_c).
   double time_unit() const { return damping > 0 ? damping / stiffness : collision_time(); }
 
-  // Normal force magnitude along n_ij (positive = repulsive) for overlap
-  // zeta > 0 and normal relative velocity vn = v_ij . n_ij.
-  double elastic(double zeta) const { return stiffness * zeta; }
-  double dashpot(double vn) const { return -damping * vn; }
-  double energy(double zeta) const { return 0.5 * stiffness * zeta * zeta; }
+  // Force on i divided by r (so f_ij = r_ij * this), before the contact
+  // test; vn = normal_velocity(g, ...).
+  template <class T>
+  T force_over_r(const PairGeometry<T>& g, T vn) const {
+    return (T(stiffness) * g.zeta - T(damping) * vn) * g.inv_r;
+  }
+  // Its spring and dashpot parts, for the virials.
+  template <class T>
+  T elastic_over_r(const PairGeometry<T>& g) const { return T(stiffness) * g.zeta * g.inv_r; }
+  template <class T>
+  T damping_over_r(const PairGeometry<T>& g, T vn) const { return T(0.0) - T(damping) * vn * g.inv_r; }
+  // U = k zeta^2 / 2, whose gradient is the spring part.
+  template <class T>
+  T energy(T zeta) const { return T(0.5 * stiffness) * zeta * zeta; }
+};
+
+// The velocity-free case: the harmonic energy U = k zeta^2 / 2 and its
+// force, what the minimisers see (SCIENCE.md section 3, AQS).
+struct Harmonic {
+  static constexpr bool uses_velocity = false;
+  double stiffness = 1.0;
+
+  template <class T>
+  T force_over_r(const PairGeometry<T>& g, T) const { return elastic_over_r(g); }
+  template <class T>
+  T elastic_over_r(const PairGeometry<T>& g) const { return T(stiffness) * g.zeta * g.inv_r; }
+  template <class T>
+  T damping_over_r(const PairGeometry<T>&, T) const { return T(0.0); }
+  template <class T>
+  T energy(T zeta) const { return T(0.5 * stiffness) * zeta * zeta; }
 };
 
 }  // namespace granflow

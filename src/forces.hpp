@@ -1,16 +1,18 @@
-// Force (and, on request, energy and virial) evaluation: positions and
-// velocities in, forces out; no integrator inside, so MD and minimisers
-// share it.
+// Force evaluation: positions and velocities in, forces out, and on request
+// the contact sums of the same pass (energy, virials, contacts); no
+// integrator inside, so MD and the minimisers share it.
 //
 // Determinism: pair forces are computed once per pair (half list) and the
 // force on i is summed in a fixed order, first over i's own pairs, then over
 // the pairs where i is the partner (read back from a per-pair buffer). The
-// order depends only on the pair list, never on the thread count.
+// contact sums are added per fixed block of pairs, blocks in order. Neither
+// order depends on the thread count, and asking for the sums changes no force.
 #pragma once
 #include <omp.h>
 
 #include <array>
 #include <cstdint>
+#include <stdexcept>
 #include <vector>
 
 #include "box.hpp"
@@ -21,30 +23,32 @@
 
 namespace granflow {
 
-// Contact sums of one evaluation. Virials are sum over pairs of
-// r_ij,a f_ij,b, split into the spring and dashpot parts.
+// Contact sums of one evaluation. Virials are sums over pairs of
+// r_ij,a f_ij,b (row-major d x d), split into the spring and dashpot parts.
 template <int D>
 struct ContactSums {
   double energy = 0;
   std::array<double, D * D> virial_elastic{};
   std::array<double, D * D> virial_damping{};
   std::int64_t contacts = 0;
-  std::vector<std::uint8_t> in_contact;  // per stored pair, for rattler analysis
 
-  void add(const ContactSums& o) {
-    energy += o.energy;
-    for (int k = 0; k < D * D; ++k) { virial_elastic[k] += o.virial_elastic[k]; virial_damping[k] += o.virial_damping[k]; }
-    contacts += o.contacts;
+  void add(const PairSums& s) {
+    // Symmetric component k = (a, b) of xx yy zz xy xz yz.
+    constexpr int a_of[kSymmetric] = {0, 1, 2, 0, 0, 1}, b_of[kSymmetric] = {0, 1, 2, 1, 2, 2};
+    energy += s.energy;
+    contacts += s.contacts;
+    for (int k = 0; k < kSymmetric; ++k) {
+      const int a = a_of[k], b = b_of[k];
+      if (a >= D || b >= D) continue;
+      virial_elastic[a * D + b] += s.virial_elastic[k];
+      virial_damping[a * D + b] += s.virial_damping[k];
+      if (a != b) {
+        virial_elastic[b * D + a] += s.virial_elastic[k];
+        virial_damping[b * D + a] += s.virial_damping[k];
+      }
+    }
   }
 };
-
-namespace detail {
-
-// Blocks of fixed size make per-block partial sums, added in block order:
-// the totals are identical for any thread count.
-constexpr std::int64_t kSumBlock = 512;
-
-}  // namespace detail
 
 // Writes particle i's record for the pair kernel.
 template <int D>
@@ -59,40 +63,66 @@ struct NoFollowUp {
   void operator()(std::int64_t) const {}
 };
 
-// Forces on every particle from the contact law, for shear rate gammadot
-// (which enters the relative velocity of the dashpot). Pass 1 computes every
-// stored pair's force independently (pair_kernel.hpp); pass 2 sums them per
-// particle in list order: own pairs, then the pairs where it is the partner.
-// follow_up(i) runs as soon as particle i's force is final (the integrator's
-// half kick), and records_packed says the caller already packed the records.
-template <int D, class FollowUp = NoFollowUp>
-void compute_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const SpringDashpot& law,
-                    double gammadot, FollowUp&& follow_up = {}, bool records_packed = false) {
+namespace detail {
+
+template <int D>
+bool records_match(const Particles<D>& p, const std::vector<PackedParticle>& packed) {
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    PackedParticle r;
+    pack_particle(p, std::int64_t(i), r);
+    const PackedParticle& s = packed[i];
+    if (r.x != s.x || r.y != s.y || r.z != s.z || r.radius != s.radius || r.vx != s.vx || r.vy != s.vy || r.vz != s.vz)
+      return false;
+  }
+  return true;
+}
+
+// Pass 1 over the pairs of thread t of nt: whole blocks of kSumPairs pairs.
+template <int D, bool kSums, class Law>
+void thread_pairs(const Law& law, const PairKernelInput& in, const PairForces& out, PairSums* sums, int t, int nt) {
+  const std::int64_t npairs = in.end, nblocks = (npairs + kSumPairs - 1) / kSumPairs;
+  PairKernelInput part = in;
+  part.begin = std::min(npairs, nblocks * t / nt * kSumPairs);
+  part.end = std::min(npairs, nblocks * (t + 1) / nt * kSumPairs);
+  pair_forces<D, kSums>(law, part, out, sums);
+}
+
+}  // namespace detail
+
+// Forces on every particle from contact law `law` (SpringDashpot or
+// Harmonic) at shear rate gammadot (which enters the dashpot's relative
+// velocity). Pass 1 computes every stored pair's force (pair_kernel.hpp);
+// pass 2 sums them per particle in list order: own pairs, then the pairs
+// where it is the partner. follow_up(i) runs as soon as particle i's force
+// is final (the integrator's half kick). records_packed says the caller
+// already packed the records of the current positions and velocities
+// (checked in debug builds). With `sums`, the contact sums of this
+// evaluation are written there, from the velocities the forces were made of.
+template <int D, class Law, class FollowUp = NoFollowUp>
+void compute_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const Law& law, double gammadot,
+                    FollowUp&& follow_up = {}, bool records_packed = false, ContactSums<D>* sums = nullptr) {
   const std::int64_t n = std::int64_t(p.size());
   const std::int64_t npairs = std::int64_t(list.pair_count());
   ForceScratch& scratch = list.force_scratch();
   PackedParticle* packed = scratch.particles.data();
-  PairKernelInput in{packed, list.entries().data(), list.first_members().data(), 0, npairs,
-                     box.L, box.offset, law.stiffness, law.damping, gammadot};
+#ifndef NDEBUG
+  if (records_packed && !detail::records_match(p, scratch.particles))
+    throw std::logic_error("compute_forces: the packed records are stale (records_packed was passed wrongly)");
+#endif
+  const PairKernelInput in{packed, list.entries().data(), list.first_members().data(), 0, npairs,
+                           box.L, box.offset, gammadot};
   const PairForces out{scratch.fx.data(), scratch.fy.data(), scratch.fz.data()};
-  // Each thread takes a contiguous range of whole 8-pair SIMD blocks; which
-  // thread computes a pair never changes its value.
-  const std::int64_t nblocks = (npairs + 7) / 8;
+  PairSums* block_sums = scratch.block_sums.data();
 #pragma omp parallel
   {
     if (!records_packed) {
 #pragma omp for schedule(static)
       for (std::int64_t i = 0; i < n; ++i) pack_particle(p, i, packed[i]);
     }
-    {
-      const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-      PairKernelInput part = in;
-      part.begin = std::min(npairs, nblocks * t / nt * 8);
-      part.end = std::min(npairs, nblocks * (t + 1) / nt * 8);
+    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
+    if (sums) detail::thread_pairs<D, true>(law, in, out, block_sums, t, nt);
+    else detail::thread_pairs<D, false>(law, in, out, nullptr, t, nt);
 #pragma omp barrier
-      pair_forces<D>(part, out);
-#pragma omp barrier
-    }
     const std::uint32_t* start = list.start().data();
     const std::uint32_t* rstart = list.reverse_start().data();
     const std::uint32_t* rpair = list.reverse_pairs().data();
@@ -110,47 +140,57 @@ void compute_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const
       follow_up(i);
     }
   }
+  if (sums) {
+    *sums = ContactSums<D>{};
+    for (std::size_t b = 0; b < scratch.block_sums.size(); ++b) sums->add(block_sums[b]);
+  }
 }
 
-// Energy, spring and dashpot virials and contacts of the current state
-// (velocities as they are now), without touching the forces.
+// The harmonic energy U = sum k zeta^2 / 2 and the forces -grad U of the
+// positions alone (velocities ignored), with the virial: what a minimiser
+// evaluates. No allocation; thread-count invariant like compute_forces.
 template <int D>
-ContactSums<D> contact_sums(const Particles<D>& p, const Box<D>& box, const PairList<D>& list,
-                            const SpringDashpot& law, double gammadot) {
-  const std::int64_t n = std::int64_t(p.size());
-  const auto shift = image_shift_table(box);
-  const auto& start = list.start();
-  const auto& entry = list.entries();
+ContactSums<D> energy_and_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const Harmonic& law) {
   ContactSums<D> sums;
-  sums.in_contact.assign(entry.size(), 0);
-  const std::int64_t nblocks = (n + detail::kSumBlock - 1) / detail::kSumBlock;
-  std::vector<ContactSums<D>> block_sums(nblocks);
-#pragma omp parallel for schedule(static)
-  for (std::int64_t b = 0; b < nblocks; ++b) {
-    ContactSums<D>& acc = block_sums[b];
-    const std::int64_t hi = std::min(n, (b + 1) * detail::kSumBlock);
-    for (std::int64_t i = b * detail::kSumBlock; i < hi; ++i)
-      for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
-        const std::uint32_t e = entry[q];
-        const std::uint32_t j = PairEntry::index(e);
-        const Vec<D> dr = p.position[i] - p.position[j] - shift[PairEntry::code(e)];
-        const double r = std::sqrt(norm2(dr));
-        const double zeta = p.radius[i] + p.radius[j] - r;
-        if (!(zeta > 0)) continue;
-        const double vn = (dot(p.velocity[i] - p.velocity[j], dr) + gammadot * dr[1] * dr[0]) / r;
-        const double f_el = law.elastic(zeta), f_d = law.dashpot(vn);
-        acc.energy += law.energy(zeta);
-        for (int a = 0; a < D; ++a)
-          for (int c = 0; c < D; ++c) {
-            acc.virial_elastic[a * D + c] += dr[a] * dr[c] * (f_el / r);
-            acc.virial_damping[a * D + c] += dr[a] * dr[c] * (f_d / r);
-          }
-        ++acc.contacts;
-        sums.in_contact[q] = 1;
-      }
-  }
-  for (const auto& bs : block_sums) sums.add(bs);
+  compute_forces(p, box, list, law, 0.0, NoFollowUp{}, false, &sums);
   return sums;
+}
+
+// Energy, virials and contacts of the current state (velocities as they are
+// now), leaving the particles' forces and the list's work arrays untouched.
+template <int D, class Law>
+ContactSums<D> contact_sums(const Particles<D>& p, const Box<D>& box, const PairList<D>& list, const Law& law,
+                            double gammadot) {
+  const std::int64_t npairs = std::int64_t(list.pair_count());
+  ForceScratch scratch;
+  scratch.resize(p.size(), list.pair_count());
+  for (std::size_t i = 0; i < p.size(); ++i) pack_particle(p, std::int64_t(i), scratch.particles[i]);
+  const PairKernelInput in{scratch.particles.data(), list.entries().data(), list.first_members().data(), 0, npairs,
+                           box.L, box.offset, gammadot};
+  const PairForces out{scratch.fx.data(), scratch.fy.data(), scratch.fz.data()};
+#pragma omp parallel
+  detail::thread_pairs<D, true>(law, in, out, scratch.block_sums.data(), omp_get_thread_num(), omp_get_num_threads());
+  ContactSums<D> sums;
+  for (const PairSums& b : scratch.block_sums) sums.add(b);
+  return sums;
+}
+
+// in_contact[q] = 1 when stored pair q touches (zeta > 0), from the
+// positions; the pair geometry is the kernel's. For the rattler analysis.
+template <int D>
+void contact_flags(const Particles<D>& p, const Box<D>& box, const PairList<D>& list, std::vector<std::uint8_t>& in_contact) {
+  const std::int64_t n = std::int64_t(p.size());
+  std::vector<PackedParticle> packed(p.size());
+  for (std::int64_t i = 0; i < n; ++i) pack_particle(p, i, packed[i]);
+  const std::int64_t npairs = std::int64_t(list.pair_count());
+  const PairKernelInput in{packed.data(), list.entries().data(), list.first_members().data(), 0, npairs,
+                           box.L, box.offset, 0.0};
+  in_contact.assign(list.pair_count(), 0);
+#pragma omp parallel for schedule(static)
+  for (std::int64_t q = 0; q < npairs; ++q) {
+    const PackedParticle *a, *b;
+    in_contact[q] = stored_pair<D>(in, q, a, b).zeta > 0;
+  }
 }
 
 }  // namespace granflow

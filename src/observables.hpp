@@ -6,7 +6,7 @@
 
 #include "box.hpp"
 #include "forces.hpp"
-#include "io/records.hpp"
+#include "state_observables.hpp"
 #include "particles.hpp"
 
 namespace granflow {
@@ -44,9 +44,11 @@ double coordination_without_rattlers(std::size_t n, const PairList<D>& list, con
   return kept > 0 ? double(contacts) / double(kept) : 0.0;
 }
 
+// From the contact sums of an evaluation of this state; the coordination
+// without rattlers costs a pass of its own and is left NaN unless asked for.
 template <int D>
 StateObservables make_observables(const Particles<D>& p, const Box<D>& box, const PairList<D>& list,
-                                  const ContactSums<D>& sums) {
+                                  const ContactSums<D>& sums, bool with_rattlers = true) {
   StateObservables o;
   const double inv_v = 1.0 / box.volume();
   o.potential_energy = sums.energy;
@@ -69,7 +71,11 @@ StateObservables make_observables(const Particles<D>& p, const Box<D>& box, cons
   o.pressure = trace / D;
   o.shear_stress = -0.5 * (o.pressure_tensor[0 * D + 1] + o.pressure_tensor[1 * D + 0]);
   o.coordination = 2.0 * double(sums.contacts) / double(p.size());
-  o.coordination_no_rattlers = coordination_without_rattlers<D>(p.size(), list, sums.in_contact);
+  if (with_rattlers) {
+    std::vector<std::uint8_t> in_contact;
+    contact_flags(p, box, list, in_contact);
+    o.coordination_no_rattlers = coordination_without_rattlers<D>(p.size(), list, in_contact);
+  }
   return o;
 }
 

@@ -1,19 +1,24 @@
-// The innermost loop: the spring-dashpot force of every stored pair,
-// written to per-pair arrays (fx, fy, fz). Each particle's position, radius
-// and velocity are packed into one 64-byte record, so an AVX-512 build loads
-// one cache line per particle and transposes 8 of them into lanes, instead
-// of gathering component by component. The scalar loop is the reference and
-// the fallback; both evaluate the same expression for each pair.
+// The innermost loop: the contact force of every stored pair, written to
+// per-pair arrays (fx, fy, fz), and on request the pair sums of a sampled
+// step (energy, spring and dashpot virials, contacts) in the same pass.
+// Each particle's position, radius and velocity are packed into one 64-byte
+// record, so an AVX-512 build loads one cache line per particle and
+// transposes 8 of them into lanes instead of gathering. The scalar loop is
+// the reference and the fallback; both evaluate the law of contact.hpp.
+//
+// Pair sums are made per block of kSumPairs consecutive stored pairs, and a
+// thread always takes whole blocks: the block sums, and their total added in
+// block order, do not depend on the thread count.
 #pragma once
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 
-#if defined(__AVX512F__)
-#include <immintrin.h>
-#endif
-
+#include "contact.hpp"
 #include "neighbours.hpp"
 #include "pair_kernel_types.hpp"
+#include "simd.hpp"
 
 namespace granflow {
 
@@ -23,7 +28,7 @@ struct PairKernelInput {
   const std::uint32_t* first;  // first member of each pair
   std::int64_t begin, end;     // pair range
   double L, offset;            // lattice: shift = (n0 L + n1 offset, n1 L, n2 L)
-  double stiffness, damping, gammadot;
+  double gammadot;
 };
 
 struct PairForces {
@@ -32,29 +37,70 @@ struct PairForces {
   double* fz;
 };
 
+template <class T>
+struct SumLanes {
+  T energy{0.0}, contacts{0.0};
+  std::array<T, kSymmetric> elastic, damping;
+  SumLanes() { elastic.fill(T(0.0)); damping.fill(T(0.0)); }
+};
+
+template <class Law, class T>
+[[gnu::always_inline]] inline void accumulate_contact(SumLanes<T>& s, const Law& law, const PairGeometry<T>& g, T vn) {
+  const T el = where_touching(g.zeta, law.elastic_over_r(g));
+  const T dm = where_touching(g.zeta, law.damping_over_r(g, vn));
+  const std::array<T, kSymmetric> rr{g.dx * g.dx, g.dy * g.dy, g.dz * g.dz, g.dx * g.dy, g.dx * g.dz, g.dy * g.dz};
+  for (int k = 0; k < kSymmetric; ++k) {
+    s.elastic[k] += rr[k] * el;
+    if constexpr (Law::uses_velocity) s.damping[k] += rr[k] * dm;
+  }
+  s.energy += where_touching(g.zeta, law.energy(g.zeta));
+  s.contacts += where_touching(g.zeta, T(1.0));
+}
+
+inline PairSums reduce_lanes(const SumLanes<double>& s) {
+  PairSums out;
+  out.energy = s.energy;
+  out.contacts = std::int64_t(s.contacts);
+  out.virial_elastic = s.elastic;
+  out.virial_damping = s.damping;
+  return out;
+}
+
+// Geometry of stored pair q from the packed records; a, b receive them.
 template <int D>
-inline void pair_forces_scalar(const PairKernelInput& in, const PairForces& out, std::int64_t begin,
-                               std::int64_t end) {
-  for (std::int64_t q = begin; q < end; ++q) {
-    const std::uint32_t e = in.entry[q];
-    const PackedParticle& a = in.particles[in.first[q]];
-    const PackedParticle& b = in.particles[PairEntry::index(e)];
-    const int code = PairEntry::code(e);
-    const double n0 = PairEntry::image(code, 0), n1 = PairEntry::image(code, 1);
-    const double dx = a.x - b.x - (n0 * in.L + n1 * in.offset);
-    const double dy = a.y - b.y - n1 * in.L;
-    const double dz = D == 3 ? a.z - b.z - PairEntry::image(code, 2) * in.L : 0.0;
-    const double r2 = dx * dx + dy * dy + dz * dz;
-    const double vdr = (a.vx - b.vx) * dx + (a.vy - b.vy) * dy + (a.vz - b.vz) * dz;
-    const double r = std::sqrt(r2);
-    const double inv_r = 1.0 / r;
-    const double zeta = a.radius + b.radius - r;
-    // True relative velocity: peculiar part plus the shear flow across dr.
-    const double vn = (vdr + in.gammadot * dy * dx) * inv_r;
-    const double fmag = zeta > 0 ? (in.stiffness * zeta - in.damping * vn) * inv_r : 0.0;
-    out.fx[q] = dx * fmag;
-    out.fy[q] = dy * fmag;
-    out.fz[q] = dz * fmag;
+[[gnu::always_inline]] inline PairGeometry<double> stored_pair(const PairKernelInput& in, std::int64_t q,
+                                                               const PackedParticle*& a, const PackedParticle*& b) {
+  const std::uint32_t e = in.entry[q];
+  a = &in.particles[in.first[q]];
+  b = &in.particles[PairEntry::index(e)];
+  const int code = PairEntry::code(e);
+  const double n0 = PairEntry::image(code, 0), n1 = PairEntry::image(code, 1);
+  const double dx = a->x - b->x - (n0 * in.L + n1 * in.offset);
+  const double dy = a->y - b->y - n1 * in.L;
+  const double dz = D == 3 ? a->z - b->z - PairEntry::image(code, 2) * in.L : 0.0;
+  return pair_geometry(dx, dy, dz, a->radius + b->radius);
+}
+
+// Pairs [begin, end); with sums, begin is a multiple of kSumPairs and block
+// q / kSumPairs gets its sums in sums[q / kSumPairs].
+template <int D, bool kSums, class Law>
+inline void pair_forces_scalar(const Law& law, const PairKernelInput& in, const PairForces& out, std::int64_t begin,
+                               std::int64_t end, PairSums* sums = nullptr) {
+  for (std::int64_t b0 = begin; b0 < end;) {
+    const std::int64_t b1 = std::min(end, (b0 / kSumPairs + 1) * kSumPairs);
+    SumLanes<double> acc;
+    for (std::int64_t q = b0; q < b1; ++q) {
+      const PackedParticle *a, *b;
+      const PairGeometry<double> g = stored_pair<D>(in, q, a, b);
+      const double vn = Law::uses_velocity ? normal_velocity(g, a->vx - b->vx, a->vy - b->vy, a->vz - b->vz, in.gammadot) : 0.0;
+      const double fmag = where_touching(g.zeta, law.force_over_r(g, vn));
+      out.fx[q] = g.dx * fmag;
+      out.fy[q] = g.dy * fmag;
+      out.fz[q] = g.dz * fmag;
+      if constexpr (kSums) accumulate_contact(acc, law, g, vn);
+    }
+    if constexpr (kSums) sums[b0 / kSumPairs] = reduce_lanes(acc);
+    b0 = b1;
   }
 }
 
@@ -82,8 +128,28 @@ inline void transpose8(const __m512d rows[8], __m512d col[7]) {
   col[3] = _mm512_shuffle_f64x2(d1, d3, kEven);
 }
 
-template <int D>
-[[gnu::always_inline]] inline void pair_forces_block(const PairKernelInput& in, const PairForces& out, std::int64_t q0, int lanes) {
+inline PairSums reduce_lanes(const SumLanes<V8>& s) {
+  alignas(64) double lane[8];
+  const auto sum = [&](V8 x) {
+    _mm512_store_pd(lane, x.v);
+    double t = 0;
+    for (double v : lane) t += v;  // fixed lane order
+    return t;
+  };
+  PairSums out;
+  out.energy = sum(s.energy);
+  out.contacts = std::int64_t(sum(s.contacts));
+  for (int k = 0; k < kSymmetric; ++k) {
+    out.virial_elastic[k] = sum(s.elastic[k]);
+    out.virial_damping[k] = sum(s.damping[k]);
+  }
+  return out;
+}
+
+// Pairs q0 .. q0 + lanes - 1.
+template <int D, bool kSums, class Law>
+[[gnu::always_inline]] inline void pair_forces_block(const Law& law, const PairKernelInput& in, const PairForces& out,
+                                                     std::int64_t q0, int lanes, SumLanes<V8>& acc) {
   __m512d ri[8], rj[8], ci[7], cj[7];
   alignas(64) double n0[8], n1[8], n2[8];
   for (int k = 0; k < 8; ++k) {
@@ -98,43 +164,41 @@ template <int D>
   }
   transpose8(ri, ci);
   transpose8(rj, cj);
-  const __m512d L = _mm512_set1_pd(in.L), off = _mm512_set1_pd(in.offset);
-  const __m512d m0 = _mm512_load_pd(n0), m1 = _mm512_load_pd(n1);
-  const __m512d dx = _mm512_sub_pd(_mm512_sub_pd(ci[0], cj[0]),
-                                   _mm512_add_pd(_mm512_mul_pd(m0, L), _mm512_mul_pd(m1, off)));
-  const __m512d dy = _mm512_sub_pd(_mm512_sub_pd(ci[1], cj[1]), _mm512_mul_pd(m1, L));
-  const __m512d dz = D == 3 ? _mm512_sub_pd(_mm512_sub_pd(ci[2], cj[2]), _mm512_mul_pd(_mm512_load_pd(n2), L))
-                            : _mm512_setzero_pd();
-  const __m512d r2 = _mm512_add_pd(_mm512_add_pd(_mm512_mul_pd(dx, dx), _mm512_mul_pd(dy, dy)), _mm512_mul_pd(dz, dz));
-  const __m512d vdr = _mm512_add_pd(
-      _mm512_add_pd(_mm512_mul_pd(_mm512_sub_pd(ci[4], cj[4]), dx), _mm512_mul_pd(_mm512_sub_pd(ci[5], cj[5]), dy)),
-      _mm512_mul_pd(_mm512_sub_pd(ci[6], cj[6]), dz));
-  const __m512d r = _mm512_sqrt_pd(r2);
-  const __m512d inv_r = _mm512_div_pd(_mm512_set1_pd(1.0), r);
-  const __m512d zeta = _mm512_sub_pd(_mm512_add_pd(ci[3], cj[3]), r);
-  const __m512d vn = _mm512_mul_pd(_mm512_add_pd(vdr, _mm512_mul_pd(_mm512_mul_pd(_mm512_set1_pd(in.gammadot), dy), dx)), inv_r);
-  const __m512d f = _mm512_mul_pd(_mm512_sub_pd(_mm512_mul_pd(_mm512_set1_pd(in.stiffness), zeta),
-                                                _mm512_mul_pd(_mm512_set1_pd(in.damping), vn)),
-                                  inv_r);
-  const __mmask8 touching = _mm512_cmp_pd_mask(zeta, _mm512_setzero_pd(), _CMP_GT_OQ);
-  const __m512d fmag = _mm512_maskz_mov_pd(touching, f);
+  const V8 L(in.L), off(in.offset);
+  const V8 dx = (V8(ci[0]) - V8(cj[0])) - (V8(_mm512_load_pd(n0)) * L + V8(_mm512_load_pd(n1)) * off);
+  const V8 dy = (V8(ci[1]) - V8(cj[1])) - V8(_mm512_load_pd(n1)) * L;
+  const V8 dz = D == 3 ? (V8(ci[2]) - V8(cj[2])) - V8(_mm512_load_pd(n2)) * L : V8(0.0);
   const __mmask8 valid = __mmask8((1u << lanes) - 1u);
-  _mm512_mask_storeu_pd(out.fx + q0, valid, _mm512_mul_pd(dx, fmag));
-  _mm512_mask_storeu_pd(out.fy + q0, valid, _mm512_mul_pd(dy, fmag));
-  _mm512_mask_storeu_pd(out.fz + q0, valid, _mm512_mul_pd(dz, fmag));
+  // Idle lanes get no overlap, so they add nothing to the sums.
+  const V8 contact_distance(_mm512_mask_mov_pd(_mm512_set1_pd(-1.0), valid, _mm512_add_pd(ci[3], cj[3])));
+  const PairGeometry<V8> g = pair_geometry(dx, dy, dz, contact_distance);
+  V8 vn(0.0);
+  if constexpr (Law::uses_velocity)
+    vn = normal_velocity(g, V8(ci[4]) - V8(cj[4]), V8(ci[5]) - V8(cj[5]), V8(ci[6]) - V8(cj[6]), V8(in.gammadot));
+  const V8 fmag = where_touching(g.zeta, law.force_over_r(g, vn));
+  _mm512_mask_storeu_pd(out.fx + q0, valid, (dx * fmag).v);
+  _mm512_mask_storeu_pd(out.fy + q0, valid, (dy * fmag).v);
+  _mm512_mask_storeu_pd(out.fz + q0, valid, (dz * fmag).v);
+  if constexpr (kSums) accumulate_contact(acc, law, g, vn);
 }
 
 }  // namespace simd
 #endif
 
-// Forces of the pairs [in.begin, in.end).
-template <int D>
-inline void pair_forces(const PairKernelInput& in, const PairForces& out) {
+// Forces (and with kSums the block sums) of the pairs [in.begin, in.end).
+template <int D, bool kSums, class Law>
+inline void pair_forces(const Law& law, const PairKernelInput& in, const PairForces& out, PairSums* sums = nullptr) {
 #if defined(__AVX512F__)
-  for (std::int64_t q = in.begin; q < in.end; q += 8)
-    simd::pair_forces_block<D>(in, out, q, int(std::min<std::int64_t>(8, in.end - q)));
+  for (std::int64_t b0 = in.begin; b0 < in.end;) {
+    const std::int64_t b1 = std::min(in.end, (b0 / kSumPairs + 1) * kSumPairs);
+    SumLanes<simd::V8> acc;
+    for (std::int64_t q = b0; q < b1; q += 8)
+      simd::pair_forces_block<D, kSums>(law, in, out, q, int(std::min<std::int64_t>(8, b1 - q)), acc);
+    if constexpr (kSums) sums[b0 / kSumPairs] = simd::reduce_lanes(acc);
+    b0 = b1;
+  }
 #else
-  pair_forces_scalar<D>(in, out, in.begin, in.end);
+  pair_forces_scalar<D, kSums>(law, in, out, in.begin, in.end, sums);
 #endif
 }
 

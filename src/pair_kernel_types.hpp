@@ -1,5 +1,6 @@
 // Data layout shared by the pair list (which sizes it) and the force kernel.
 #pragma once
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -10,15 +11,31 @@ struct alignas(64) PackedParticle {
   double x, y, z, radius, vx, vy, vz, unused;
 };
 
+// Pair sums are made per block of this many consecutive stored pairs.
+constexpr std::int64_t kSumPairs = 512;
+
+// Symmetric tensor components in the order xx, yy, zz, xy, xz, yz.
+constexpr int kSymmetric = 6;
+
+// Sums over the contacts of one block of stored pairs.
+struct PairSums {
+  double energy = 0;
+  std::array<double, kSymmetric> virial_elastic{};  // sum r_a f_b of the spring part
+  std::array<double, kSymmetric> virial_damping{};  // and of the dashpot part
+  std::int64_t contacts = 0;
+};
+
 struct ForceScratch {
   std::vector<PackedParticle> particles;
-  std::vector<double> fx, fy, fz;  // per stored pair: force on the first member
+  std::vector<double> fx, fy, fz;    // per stored pair: force on the first member
+  std::vector<PairSums> block_sums;  // per block of kSumPairs stored pairs
 
   void resize(std::size_t n, std::size_t pairs) {
     particles.resize(n);
     fx.resize(pairs);
     fy.resize(pairs);
     fz.resize(pairs);
+    block_sums.resize((pairs + kSumPairs - 1) / kSumPairs);
   }
 };
 

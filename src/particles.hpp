@@ -1,7 +1,9 @@
 // Per-property particle arrays in the engine's internal order (re-sorted at
 // pair-list builds for locality); tag[i] is particle i's stable identity.
 #pragma once
+#include <cmath>
 #include <cstdint>
+#include <optional>
 #include <vector>
 
 #include "vec.hpp"
@@ -54,5 +56,16 @@ struct Particles {
     v.swap(out);
   }
 };
+
+// Index of the first particle with a non-finite position, velocity or
+// force, if any.
+template <int D>
+std::optional<std::size_t> first_non_finite(const Particles<D>& p) {
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (int a = 0; a < D; ++a)
+      if (!std::isfinite(p.position[i][a]) || !std::isfinite(p.velocity[i][a]) || !std::isfinite(p.force[i][a]))
+        return i;
+  return std::nullopt;
+}
 
 }  // namespace granflow

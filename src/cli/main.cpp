@@ -9,9 +9,9 @@
 
 #include "cli/commands.hpp"
 #include "config/config.hpp"
-#include "dynamics/md_system.hpp"
+#include "errors.hpp"
 #include "io/io_error.hpp"
-#include "provenance.hpp"
+#include "io/provenance.hpp"
 
 int main(int argc, char** argv) {
   std::string command_line;

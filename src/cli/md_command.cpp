@@ -9,7 +9,8 @@
 namespace granflow::cli {
 
 void add_md_command(CLI::App& app, Action& action, const std::string& command_line) {
-  auto opt = std::make_shared<MdRunOptions>();
+  auto opt = std::make_shared<DriverOptions>();
+  opt->output = "granflow_md.h5";
   auto print_config = std::make_shared<bool>(false);
   opt->command_line = command_line;
   CLI::App* md = app.add_subcommand("md", "Sheared molecular dynamics with Lees-Edwards boundaries");

@@ -81,6 +81,13 @@ const std::vector<Key>& registry() {
        .get = [](const Config& c) -> Value { return c.system.initial; },
        .set = [](Config& c, const Value& v) { c.system.initial = as_string(v); }},
 
+      {.name = "system.initial_strain", .type = Type::string,
+       .doc = "strain of a run started from a file: \"continue\" the file's (its offset and strain agree, and "
+              "output.steady_strain counts from the file's start) or start the count from \"zero\" on purpose",
+       .allowed = "\"continue\" or \"zero\"",
+       .valid = [](const Value& v) { return as_string(v) == "continue" || as_string(v) == "zero"; },
+       .get = [](const Config& c) -> Value { return c.system.initial_strain; },
+       .set = [](Config& c, const Value& v) { c.system.initial_strain = as_string(v); }},
       {.name = "contact.stiffness", .type = Type::floating,
        .doc = "contact spring stiffness k_s (reduced units use 1)",
        .allowed = "> 0",
@@ -153,6 +160,13 @@ const std::vector<Key>& registry() {
        .valid = [](const Value& v) { return as_int(v) >= 1; },
        .get = [](const Config& c) -> Value { return c.output.sample_every; },
        .set = [](Config& c, const Value& v) { c.output.sample_every = as_int(v); }},
+      {.name = "output.rattler_every", .type = Type::integer,
+       .doc = "steps between samples of the coordination without rattlers (a pass of its own); "
+              "0 = at stored frames only; the series holds NaN at the other samples",
+       .allowed = "an integer >= 0",
+       .valid = [](const Value& v) { return as_int(v) >= 0; },
+       .get = [](const Config& c) -> Value { return c.output.rattler_every; },
+       .set = [](Config& c, const Value& v) { c.output.rattler_every = as_int(v); }},
       {.name = "output.snapshot_every", .type = Type::floating,
        .doc = "shear strain between stored frames; 0 = store only the last frame",
        .allowed = ">= 0",

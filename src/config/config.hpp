@@ -22,6 +22,7 @@ struct SystemConfig {
   double size_ratio = 1.4;        // R_L / R_S (R_S = 0.5)
   std::uint64_t seed = 1;
   std::string initial = "random"; // "random" or a file (xyz, LAMMPS data, granflow .h5)
+  std::string initial_strain = "continue";  // "continue" the file's strain, or count from "zero"
 };
 
 struct ContactConfig {
@@ -48,6 +49,7 @@ struct PackingConfig {
 
 struct OutputConfig {
   std::int64_t sample_every = 100;  // steps between time-series samples
+  std::int64_t rattler_every = 0;   // steps between samples of Z without rattlers; 0 = at frames only
   double snapshot_every = 0.0;      // strain between frames; 0 = only the last frame
   double checkpoint_every = 600.0;  // wall seconds between checkpoints; 0 = only on a signal and at the end
   double steady_strain = 1.0;       // statistics use gamma > this

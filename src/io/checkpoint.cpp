@@ -5,18 +5,20 @@
 #include <unistd.h>
 
 #include <cerrno>
+#include <cmath>
 #include <cstring>
 #include <string>
 #include <system_error>
 
 #include <fmt/format.h>
 
+#include "io/format_version.hpp"
 #include "io/run_file.hpp"
 
 namespace granflow {
 namespace {
 
-constexpr const char* kCheckpointFormat = "1";
+constexpr const char* kTableRowsPrefix = "rows_";  // attributes rows_<table> of Checkpoint::table_rows
 
 // Per-particle vectors of d values each, stored as [N, d] datasets.
 struct VectorField {
@@ -38,7 +40,7 @@ constexpr DoubleField kDoubleFields[] = {
     {"box_length", &Checkpoint::box_length},
     {"time", &Checkpoint::time},
     {"strain", &Checkpoint::strain},
-    {"lees_edwards_offset", &Checkpoint::lees_edwards_offset},
+    {"continuous_offset", &Checkpoint::continuous_offset},
     {"build_offset", &Checkpoint::build_offset},
     {"build_strain", &Checkpoint::build_strain},
 };
@@ -65,8 +67,9 @@ void validate(const Checkpoint& c, const std::string& name) {
 
 void write_contents(hid_t file, const Checkpoint& c) {
   const h5::Group g = h5::create_group(file, kCheckpointGroup);
-  h5::write_attribute(g, "format_version", std::string(kCheckpointFormat));
+  write_format_version(file);
   h5::write_attribute(g, "dimension", c.dimension);
+  for (const auto& [table, rows] : c.table_rows) h5::write_attribute(g, kTableRowsPrefix + table, rows);
   for (const auto& [field, member] : kDoubleFields) h5::write_attribute(g, field, c.*member);
   for (const auto& [field, member] : kCountFields) h5::write_attribute(g, field, c.*member);
   h5::write_string_dataset(g, "config", c.config_toml);
@@ -106,12 +109,37 @@ std::filesystem::path directory_of(const std::filesystem::path& path) {
 h5::Group open_checkpoint_group(hid_t file, const std::string& name) {
   if (!h5::exists(file, kCheckpointGroup))
     throw IoError(fmt::format("'{}' has no {}: not a granflow checkpoint", name, kCheckpointGroup));
-  h5::Group g = h5::open_group(file, kCheckpointGroup);
-  const auto version = h5::read_attribute<std::string>(g, "format_version");
-  if (version != kCheckpointFormat)
-    throw IoError(fmt::format("'{}': checkpoint format_version '{}' is not supported (expected '{}')",
-                              name, version, kCheckpointFormat));
-  return g;
+  check_format_version(file, name, "checkpoint");
+  return h5::open_group(file, kCheckpointGroup);
+}
+
+// A truncated or edited checkpoint: sizes, tags, species, radii and the
+// state must agree with each other before a run continues from it.
+void check_consistent(const Checkpoint& c, const std::string& name) {
+  const auto bad = [&](const std::string& why) {
+    throw IoError(fmt::format("checkpoint '{}' is damaged or was edited: {}; resume from another checkpoint or "
+                              "start again with --overwrite", name, why));
+  };
+  if (c.dimension != 2 && c.dimension != 3) bad(fmt::format("dimension {}", c.dimension));
+  const std::size_t n = c.tag.size(), d = std::size_t(c.dimension);
+  if (n == 0) bad("it holds no particles");
+  if (c.species.size() != n) bad(fmt::format("{} tags but {} species", n, c.species.size()));
+  if (c.radius.size() != n) bad(fmt::format("{} tags but {} radii", n, c.radius.size()));
+  // Positions always; the other arrays are the driver's and may be absent.
+  for (const auto& [field, member] : kVectorFields)
+    if ((c.*member).size() != n * d && ((c.*member).size() != 0 || member == &Checkpoint::position))
+      bad(fmt::format("{} has {} values, expected {} x {}", field, (c.*member).size(), n, d));
+  std::vector<char> seen(n, 0);
+  for (std::int64_t t : c.tag) {
+    if (t < 0 || std::size_t(t) >= n || seen[std::size_t(t)]) bad(fmt::format("the tags are not 0..{} once each", n - 1));
+    seen[std::size_t(t)] = 1;
+  }
+  for (std::size_t i = 0; i < n; ++i) {
+    if (c.species[i] != 0 && c.species[i] != 1) bad(fmt::format("species {} of tag {}", c.species[i], c.tag[i]));
+    if (!(std::isfinite(c.radius[i]) && c.radius[i] > 0)) bad(fmt::format("radius {} of tag {}", c.radius[i], c.tag[i]));
+  }
+  if (!(std::isfinite(c.box_length) && c.box_length > 0)) bad(fmt::format("box_length {}", c.box_length));
+  if (c.step < 0 || c.frames_written < 0 || c.samples_written < 0) bad("negative counters");
 }
 
 }  // namespace
@@ -150,6 +178,10 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   c.species = h5::read_all<int>(g, "species");
   c.radius = h5::read_all<double>(g, "radius");
   for (const auto& [field, member] : kVectorFields) c.*member = h5::read_all<double>(g, field);
+  const std::string prefix = kTableRowsPrefix;
+  for (const std::string& attr : h5::attribute_names(g))
+    if (attr.rfind(prefix, 0) == 0) c.table_rows.emplace_back(attr.substr(prefix.size()), h5::read_attribute<std::int64_t>(g, attr));
+  check_consistent(c, name);
   return c;
 }
 

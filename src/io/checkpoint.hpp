@@ -1,8 +1,10 @@
 // Checkpoint files: everything needed to continue a run bit for bit, in a
 // separate small HDF5 file. Layout: group /granflow/checkpoint with
-//   attributes format_version ("1"), dimension, box_length, step, time,
-//              strain, lees_edwards_offset, build_offset, build_strain,
-//              frames_written, samples_written
+//   /granflow attribute format_version (io/format_version.hpp)
+//   attributes dimension, box_length, step, time, strain, continuous_offset
+//              (the offset as the engine holds it, not folded), build_offset,
+//              build_strain, frames_written, samples_written, and rows_<table>
+//              for each of the driver's own tables
 //   datasets   config (string), tag [N] int64, species [N] int, radius [N],
 //              position, velocity, force, build_position [N,d] double
 // Doubles are stored as IEEE little-endian binary64, so they round-trip
@@ -22,6 +24,7 @@ inline constexpr const char* kCheckpointGroup = "/granflow/checkpoint";
 // fsyncs the directory, so path always holds a complete checkpoint.
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint);
 
+// Reads and checks a checkpoint: sizes, tags and values must be consistent.
 Checkpoint read_checkpoint(const std::filesystem::path& path);
 
 }  // namespace granflow

@@ -43,7 +43,7 @@ InitialState from_checkpoint(const std::filesystem::path& file, int dimension) {
   InitialState s;
   s.dimension = c.dimension;
   s.box_length = c.box_length;
-  s.lees_edwards_offset = folded_offset(c.lees_edwards_offset, c.box_length);
+  s.lees_edwards_offset = folded_offset(c.continuous_offset, c.box_length);
   s.strain = c.strain;
   const std::size_t n = c.tag.size(), d = std::size_t(c.dimension);
   s.position.resize(n * d);
@@ -73,7 +73,8 @@ InitialState from_run_file(const std::filesystem::path& file, int dimension) {
   s.lees_edwards_offset = f.lees_edwards_offset;
   s.strain = f.strain;
   s.position = f.position;
-  s.velocity = f.velocity;
+  // An aqs frame has no velocities: the state is at rest.
+  s.velocity = f.velocity.empty() ? std::vector<double>(f.position.size(), 0.0) : f.velocity;
   s.radius = h.radius;
   s.species = h.species;
   return s;

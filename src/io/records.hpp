@@ -5,31 +5,38 @@
 #include <string>
 #include <vector>
 
+#include "state_observables.hpp"
+
 namespace granflow {
+
+// What a driver's frames and series hold (the run-file contract): md frames
+// carry nonaffine velocities and a time; aqs frames carry the nonaffine
+// displacement since the previous frame and have no time.
+struct RunContents {
+  bool velocity = true;
+  bool displacement = false;
+  bool time = true;
+
+  static RunContents md() { return {true, false, true}; }
+  static RunContents aqs() { return {false, true, false}; }
+};
+
+// One resume of a run, recorded in its provenance.
+struct ResumeRecord {
+  std::string time, command_line;
+  int threads = 0;
+};
 
 // Per-particle constants and the provenance written once per run file.
 struct RunHeader {
   int dimension = 3;
+  RunContents contents;
   double box_length = 0;             // L
   std::vector<int> species;          // tag order; 0 = small, 1 = large
   std::vector<double> radius;        // tag order
   std::string config_toml;           // full resolved config
   std::string mode;                  // "md", later "aqs"
   std::vector<std::pair<std::string, std::string>> provenance;  // name -> value
-};
-
-// Observables of one state (pressure tensors flat d*d, row-major P[a*d+b]).
-struct StateObservables {
-  double potential_energy = 0;
-  double kinetic_energy = 0;
-  std::vector<double> pressure_tensor;          // total
-  std::vector<double> pressure_tensor_kinetic;
-  std::vector<double> pressure_tensor_elastic;
-  std::vector<double> pressure_tensor_damping;
-  double pressure = 0;       // tr(P)/d
-  double shear_stress = 0;   // -(P_xy + P_yx)/2
-  double coordination = 0;   // 2 N_contacts / N
-  double coordination_no_rattlers = 0;
 };
 
 // A stored frame (H5MD particles + observables group).
@@ -39,7 +46,8 @@ struct Frame {
   double strain = 0;
   double lees_edwards_offset = 0;   // wrapped into [-L/2, L/2)
   std::vector<double> position;     // wrapped, tag order
-  std::vector<double> velocity;     // nonaffine velocity, tag order
+  std::vector<double> velocity;     // nonaffine velocity, tag order (md)
+  std::vector<double> displacement; // nonaffine displacement since the previous frame, tag order (aqs)
   StateObservables observables;
 };
 
@@ -60,7 +68,7 @@ struct Checkpoint {
   std::int64_t step = 0;
   double time = 0;
   double strain = 0;
-  double lees_edwards_offset = 0;   // continuous (not wrapped) offset
+  double continuous_offset = 0;     // the offset as the engine holds it (not folded)
   std::vector<std::int64_t> tag;
   std::vector<int> species;
   std::vector<double> radius;
@@ -72,6 +80,8 @@ struct Checkpoint {
   double build_strain = 0;          // strain at the last build
   std::int64_t frames_written = 0;
   std::int64_t samples_written = 0;
+  // Rows of the driver's own tables (e.g. aqs steps and events) at the checkpoint.
+  std::vector<std::pair<std::string, std::int64_t>> table_rows;
 };
 
 // An initial state read from a file (xyz, LAMMPS data, granflow run/checkpoint).

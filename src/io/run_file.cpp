@@ -5,18 +5,20 @@
 #include <cstdio>
 #include <cstdlib>
 #include <functional>
+#include <limits>
 #include <optional>
 #include <string_view>
 #include <system_error>
 
 #include <fmt/format.h>
+#include <fmt/ranges.h>
 
 #include "io/checkpoint.hpp"
+#include "io/format_version.hpp"
 
 namespace granflow {
 namespace {
 
-constexpr const char* kFormatVersion = "1";
 constexpr std::size_t kSampleBlock = 1024;  // samples buffered before a write
 constexpr hsize_t kSeriesChunk = 1024;      // rows per chunk of /granflow/series
 constexpr hsize_t kFrameChunk = 64;         // rows per chunk of small per-frame data
@@ -26,8 +28,8 @@ const std::string kProvenance = "/granflow/provenance";
 
 // Provenance attributes granflow writes itself; header.provenance may not
 // reuse them, so reading the header back gives exactly what was written.
-constexpr std::string_view kReservedProvenance[] = {"mode", "format_version",
-                                                    "hdf5_version"};
+constexpr std::string_view kReservedProvenance[] = {"mode", "hdf5_version"};
+const std::string kResumes = kProvenance + "/resumes";
 
 // The StateObservables members that are one number or a d x d tensor.
 struct ScalarMember {
@@ -85,7 +87,15 @@ FrameElement frame_array(const std::string& path, std::vector<hsize_t> row,
           [member](Frame& f, std::vector<double>&& v) { f.*member = std::move(v); }};
 }
 
-std::vector<FrameElement> frame_elements(int d, std::int64_t particles, double box_length) {
+// The datasets of each frame element: H5MD's value and step, and time where
+// the driver has one.
+std::vector<std::string> element_parts(const RunContents& contents) {
+  std::vector<std::string> parts{"/value", "/step"};
+  if (contents.time) parts.push_back("/time");
+  return parts;
+}
+
+std::vector<FrameElement> frame_elements(int d, std::int64_t particles, double box_length, const RunContents& contents) {
   const auto ud = static_cast<hsize_t>(d);
   const auto n = static_cast<hsize_t>(particles);
   std::vector<FrameElement> elements;
@@ -95,7 +105,9 @@ std::vector<FrameElement> frame_elements(int d, std::int64_t particles, double b
        [](Frame&, std::vector<double>&&) {}});  // the offset is read from its observable
   // One frame per chunk: frames are large and read one at a time.
   elements.push_back(frame_array(kParticles + "/position", {n, ud}, 1, &Frame::position));
-  elements.push_back(frame_array(kParticles + "/velocity", {n, ud}, 1, &Frame::velocity));
+  if (contents.velocity) elements.push_back(frame_array(kParticles + "/velocity", {n, ud}, 1, &Frame::velocity));
+  if (contents.displacement)
+    elements.push_back(frame_array(kParticles + "/displacement", {n, ud}, 1, &Frame::displacement));
   elements.push_back(frame_scalar("/observables/strain", &Frame::strain));
   elements.push_back(frame_scalar("/observables/lees_edwards_offset", &Frame::lees_edwards_offset));
   for (const auto& [name, member] : kScalarMembers) {
@@ -121,10 +133,11 @@ struct SeriesField {
   std::function<void(Sample&, const double*)> take;
 };
 
-std::vector<SeriesField> series_fields(int d) {
+std::vector<SeriesField> series_fields(int d, const RunContents& contents) {
   std::vector<SeriesField> fields;
-  fields.push_back({"time", 1, [](const Sample& s, std::vector<double>& out) { out.push_back(s.time); },
-                    [](Sample& s, const double* v) { s.time = *v; }});
+  if (contents.time)
+    fields.push_back({"time", 1, [](const Sample& s, std::vector<double>& out) { out.push_back(s.time); },
+                      [](Sample& s, const double* v) { s.time = *v; }});
   fields.push_back({"strain", 1, [](const Sample& s, std::vector<double>& out) { out.push_back(s.strain); },
                     [](Sample& s, const double* v) { s.strain = *v; }});
   for (const auto& [name, member] : kScalarMembers) {
@@ -202,21 +215,21 @@ void write_particle_constants(hid_t file, const RunHeader& header) {
   h5::write_dataset(file, kParticles + "/radius", {n}, header.radius);
 }
 
-void create_frame_element(hid_t file, const FrameElement& element) {
+void create_frame_element(hid_t file, const FrameElement& element, const RunContents& contents) {
   const h5::Group group = h5::create_group(file, element.path);
   h5::create_extendible<double>(group, "value", element.row, element.chunk_rows);
   h5::create_extendible<std::int64_t>(group, "step", {}, kFrameChunk);
-  h5::create_extendible<double>(group, "time", {}, kFrameChunk);
+  if (contents.time) h5::create_extendible<double>(group, "time", {}, kFrameChunk);
 }
 
 void describe(hid_t file, const std::string& path, const std::string& text) {
   h5::write_attribute(h5::open_group(file, path), "description", text);
 }
 
-void create_series(hid_t file, int d) {
+void create_series(hid_t file, int d, const RunContents& contents) {
   const h5::Group series = h5::create_group(file, kSeries);
   h5::create_extendible<std::int64_t>(series, "step", {}, kSeriesChunk);
-  for (const SeriesField& field : series_fields(d))
+  for (const SeriesField& field : series_fields(d, contents))
     h5::create_extendible<double>(series, field.name, series_row(field, d), kSeriesChunk);
 }
 
@@ -224,7 +237,6 @@ void write_provenance(hid_t file, const RunHeader& header) {
   const h5::Group group = h5::create_group(file, kProvenance, /*track_attribute_order=*/true);
   h5::write_string_dataset(group, "config", header.config_toml);
   h5::write_attribute(group, "mode", header.mode);
-  h5::write_attribute(group, "format_version", std::string(kFormatVersion));
   h5::write_attribute(group, "hdf5_version", h5::library_version());
   for (const auto& [name, value] : header.provenance) h5::write_attribute(group, name, value);
   h5::write_attribute(h5::open_group(file, "/granflow"), "box_length", header.box_length);
@@ -234,15 +246,20 @@ void write_layout(hid_t file, const RunHeader& header) {
   write_h5md_metadata(file, header);
   write_particle_constants(file, header);
   const auto n = static_cast<std::int64_t>(header.species.size());
-  for (const FrameElement& element : frame_elements(header.dimension, n, header.box_length))
-    create_frame_element(file, element);
+  for (const FrameElement& element : frame_elements(header.dimension, n, header.box_length, header.contents))
+    create_frame_element(file, element, header.contents);
   describe(file, kParticles + "/position", "positions wrapped into the Lees-Edwards box");
-  describe(file, kParticles + "/velocity",
-           "nonaffine velocity: particle velocity minus the affine shear flow (rate * y along x)");
+  if (header.contents.velocity)
+    describe(file, kParticles + "/velocity",
+             "nonaffine velocity: particle velocity minus the affine shear flow (rate * y along x)");
+  if (header.contents.displacement)
+    describe(file, kParticles + "/displacement",
+             "nonaffine displacement since the previous frame: displacement minus the affine strain (dgamma * y along x)");
   describe(file, kParticles + "/box/edges",
            "rows are the lattice vectors; a2 = (lees_edwards_offset, L[, 0])");
-  create_series(file, header.dimension);
+  create_series(file, header.dimension, header.contents);
   write_provenance(file, header);
+  write_format_version(file);
 }
 
 // ---- opening -------------------------------------------------------------
@@ -257,16 +274,28 @@ void require_run_layout(hid_t file, const std::string& name) {
   for (const std::string& path : required)
     if (!h5::exists(file, path))
       throw IoError(fmt::format("'{}' has no {}: not a granflow run file", name, path));
+  check_format_version(file, name, "run file");
+}
+
+// What the file's frames and series hold, from the datasets present.
+RunContents read_contents(hid_t file) {
+  RunContents c;
+  c.velocity = h5::exists(file, kParticles + "/velocity");
+  c.displacement = h5::exists(file, kParticles + "/displacement");
+  c.time = h5::exists(file, kParticles + "/position/time");
+  return c;
 }
 
 struct RunShape {
   int dimension;
   std::int64_t particles;
   double box_length;
+  RunContents contents;
 };
 
 RunShape read_shape(hid_t file, const std::string& name) {
   RunShape s{};
+  s.contents = read_contents(file);
   s.dimension = h5::read_attribute<int>(h5::open_group(file, kParticles + "/box"), "dimension");
   if (s.dimension != 2 && s.dimension != 3)
     throw IoError(fmt::format("'{}': box dimension is {}, must be 2 or 3", name, s.dimension));
@@ -281,16 +310,16 @@ hsize_t rows(hid_t file, const std::string& path) {
 }
 
 // Frames fully present: the shortest of every element's value/step/time.
-std::int64_t complete_frames(hid_t file, const std::vector<FrameElement>& elements) {
+std::int64_t complete_frames(hid_t file, const std::vector<FrameElement>& elements, const RunContents& contents) {
   hsize_t count = rows(file, elements.front().path + "/value");
   for (const FrameElement& e : elements)
-    for (const char* part : {"/value", "/step", "/time"}) count = std::min(count, rows(file, e.path + part));
+    for (const std::string& part : element_parts(contents)) count = std::min(count, rows(file, e.path + part));
   return static_cast<std::int64_t>(count);
 }
 
-std::int64_t complete_samples(hid_t file, int d) {
+std::int64_t complete_samples(hid_t file, int d, const RunContents& contents) {
   hsize_t count = rows(file, kSeries + "/step");
-  for (const SeriesField& field : series_fields(d))
+  for (const SeriesField& field : series_fields(d, contents))
     count = std::min(count, rows(file, kSeries + "/" + field.name));
   return static_cast<std::int64_t>(count);
 }
@@ -302,15 +331,16 @@ void check_keep(const std::string& name, const char* what, std::int64_t keep, st
                               name, have, what, keep));
 }
 
-void truncate_frames(hid_t file, const std::vector<FrameElement>& elements, std::int64_t keep) {
+void truncate_frames(hid_t file, const std::vector<FrameElement>& elements, const RunContents& contents,
+                     std::int64_t keep) {
   for (const FrameElement& e : elements)
-    for (const char* part : {"/value", "/step", "/time"})
+    for (const std::string& part : element_parts(contents))
       h5::resize_rows(h5::open_dataset(file, e.path + part), static_cast<hsize_t>(keep));
 }
 
-void truncate_series(hid_t file, int d, std::int64_t keep) {
+void truncate_series(hid_t file, int d, const RunContents& contents, std::int64_t keep) {
   h5::resize_rows(h5::open_dataset(file, kSeries + "/step"), static_cast<hsize_t>(keep));
-  for (const SeriesField& field : series_fields(d))
+  for (const SeriesField& field : series_fields(d, contents))
     h5::resize_rows(h5::open_dataset(file, kSeries + "/" + field.name), static_cast<hsize_t>(keep));
 }
 
@@ -331,18 +361,66 @@ void put_rows(hid_t file, const std::string& path, hsize_t first, const std::vec
   h5::write_rows(dset, first, data.data(), count);
 }
 
+// ---- driver tables ---------------------------------------------------------
+
+std::string table_path(const std::string& table) { return "/granflow/" + table; }
+
+// A table's column names, kept as one comma-separated attribute.
+std::vector<std::string> table_columns(hid_t file, const std::string& path) {
+  std::vector<std::string> out;
+  const std::string all = h5::read_attribute<std::string>(h5::open_group(file, path), "columns");
+  for (std::size_t b = 0; b < all.size();) {
+    const std::size_t e = std::min(all.find(',', b), all.size());
+    out.push_back(all.substr(b, e - b));
+    b = e + 1;
+  }
+  return out;
+}
+
+// Rows present in every column of a table (0 when it does not exist yet).
+std::int64_t table_length(hid_t file, const std::string& table) {
+  const std::string path = table_path(table);
+  if (!h5::exists(file, path)) return 0;
+  std::int64_t n = -1;
+  for (const std::string& column : table_columns(file, path)) {
+    const auto r = static_cast<std::int64_t>(rows(file, path + "/" + column));
+    n = n < 0 ? r : std::min(n, r);
+  }
+  return std::max<std::int64_t>(n, 0);
+}
+
+void truncate_table(hid_t file, const std::string& table, std::int64_t keep, const std::string& name) {
+  const std::string path = table_path(table);
+  if (!h5::exists(file, path)) {
+    if (keep != 0) throw IoError(fmt::format("cannot resume '{}': its checkpoint needs {} rows of {} it lacks", name, keep, path));
+    return;
+  }
+  check_keep(name, path.c_str(), keep, table_length(file, table));
+  for (const std::string& column : table_columns(file, path))
+    h5::resize_rows(h5::open_dataset(file, path + "/" + column), static_cast<hsize_t>(keep));
+}
+
+void append_resume(hid_t file, const ResumeRecord& r) {
+  const h5::Group resumes = h5::exists(file, kResumes) ? h5::open_group(file, kResumes)
+                                                       : h5::create_group(file, kResumes, /*track_attribute_order=*/true);
+  const std::string key = std::to_string(h5::attribute_names(resumes).size() / 3 + 1);
+  h5::write_attribute(resumes, key + "_time", r.time);
+  h5::write_attribute(resumes, key + "_command_line", r.command_line);
+  h5::write_attribute(resumes, key + "_threads", std::to_string(r.threads));
+}
+
 }  // namespace
 
 // ---- RunFileWriter -------------------------------------------------------
 
-RunFileWriter::RunFileWriter(h5::File file, std::string name, int dimension,
-                             std::int64_t particles, double box_length, std::int64_t frames,
-                             std::int64_t samples)
+RunFileWriter::RunFileWriter(h5::File file, std::string name, int dimension, std::int64_t particles,
+                             double box_length, RunContents contents, std::int64_t frames, std::int64_t samples)
     : file_(std::move(file)),
       name_(std::move(name)),
       dimension_(dimension),
       particles_(particles),
       box_length_(box_length),
+      contents_(contents),
       frames_(frames),
       samples_on_disk_(samples) {
   pending_.reserve(kSampleBlock);
@@ -364,24 +442,27 @@ RunFileWriter RunFileWriter::create(const std::filesystem::path& path, const Run
     std::filesystem::remove(path, ec);  // no half-written run file
     throw;
   }
-  return RunFileWriter(std::move(file), name, header.dimension,
-                       static_cast<std::int64_t>(header.species.size()), header.box_length, 0, 0);
+  return RunFileWriter(std::move(file), name, header.dimension, static_cast<std::int64_t>(header.species.size()),
+                       header.box_length, header.contents, 0, 0);
 }
 
-RunFileWriter RunFileWriter::reopen(const std::filesystem::path& path, std::int64_t frames_keep,
-                                    std::int64_t samples_keep) {
+RunFileWriter RunFileWriter::reopen(const std::filesystem::path& path, const Checkpoint& at, const ResumeRecord& resume) {
   const std::string name = path.string();
   h5::File file = h5::open_file(path, /*writable=*/true);
   require_run_layout(file, name);
   const RunShape s = read_shape(file, name);
-  const auto elements = frame_elements(s.dimension, s.particles, s.box_length);
-  check_keep(name, "frames", frames_keep, complete_frames(file, elements));
-  check_keep(name, "samples", samples_keep, complete_samples(file, s.dimension));
-  truncate_frames(file, elements, frames_keep);
-  truncate_series(file, s.dimension, samples_keep);
+  const auto elements = frame_elements(s.dimension, s.particles, s.box_length, s.contents);
+  check_keep(name, "frames", at.frames_written, complete_frames(file, elements, s.contents));
+  check_keep(name, "samples", at.samples_written, complete_samples(file, s.dimension, s.contents));
+  truncate_frames(file, elements, s.contents, at.frames_written);
+  truncate_series(file, s.dimension, s.contents, at.samples_written);
+  for (const auto& [table, keep] : at.table_rows) truncate_table(file, table, keep, name);
+  append_resume(file, resume);
   h5::check(H5Fflush(file, H5F_SCOPE_GLOBAL), file, "cannot flush");
-  return RunFileWriter(std::move(file), name, s.dimension, s.particles, s.box_length,
-                       frames_keep, samples_keep);
+  RunFileWriter w(std::move(file), name, s.dimension, s.particles, s.box_length, s.contents, at.frames_written,
+                  at.samples_written);
+  for (const auto& [table, keep] : at.table_rows) w.table_rows_[table] = keep;
+  return w;
 }
 
 RunFileWriter& RunFileWriter::operator=(RunFileWriter&& other) noexcept {
@@ -392,9 +473,11 @@ RunFileWriter& RunFileWriter::operator=(RunFileWriter&& other) noexcept {
     dimension_ = other.dimension_;
     particles_ = other.particles_;
     box_length_ = other.box_length_;
+    contents_ = other.contents_;
     frames_ = other.frames_;
     samples_on_disk_ = other.samples_on_disk_;
     pending_ = std::move(other.pending_);
+    table_rows_ = std::move(other.table_rows_);
   }
   return *this;
 }
@@ -415,7 +498,7 @@ void RunFileWriter::close_quietly() noexcept {
 
 void RunFileWriter::write_frame(const Frame& frame) {
   if (!file_) throw IoError("write_frame on a closed run file writer");
-  const auto elements = frame_elements(dimension_, particles_, box_length_);
+  const auto elements = frame_elements(dimension_, particles_, box_length_, contents_);
   // Check every entry before writing any, so a bad frame leaves the file as it was.
   std::vector<std::vector<double>> values;
   for (const FrameElement& e : elements) {
@@ -429,7 +512,7 @@ void RunFileWriter::write_frame(const Frame& frame) {
   for (std::size_t i = 0; i < elements.size(); ++i) {
     put_row(file_, elements[i].path + "/value", index, values[i].data());
     put_row(file_, elements[i].path + "/step", index, &frame.step);
-    put_row(file_, elements[i].path + "/time", index, &frame.time);
+    if (contents_.time) put_row(file_, elements[i].path + "/time", index, &frame.time);
   }
   ++frames_;
 }
@@ -444,6 +527,38 @@ void RunFileWriter::append_sample(const Sample& sample) {
   if (pending_.size() >= kSampleBlock) write_pending_samples();
 }
 
+void RunFileWriter::append_table_row(const std::string& table, const TableRow& row) {
+  if (!file_) throw IoError("append_table_row on a closed run file writer");
+  const std::string path = table_path(table);
+  if (!h5::exists(file_, path)) {
+    const h5::Group g = h5::create_group(file_, path);
+    std::vector<std::string> columns;
+    for (const auto& c : row.counts) {
+      h5::create_extendible<std::int64_t>(g, c.name, {}, kFrameChunk);
+      columns.push_back(c.name);
+    }
+    for (const auto& c : row.values) {
+      h5::create_extendible<double>(g, c.name, c.shape, c.shape.empty() ? kFrameChunk : 1);
+      columns.push_back(c.name);
+      if (!c.unit.empty()) h5::write_attribute(h5::open_dataset(g, c.name), "unit", c.unit);
+    }
+    h5::write_attribute(g, "columns", fmt::format("{}", fmt::join(columns, ",")));
+  }
+  const auto index = static_cast<hsize_t>(table_rows_[table]);
+  for (const auto& c : row.counts) put_row(file_, path + "/" + c.name, index, &c.value);
+  for (const auto& c : row.values) {
+    if (c.data.size() != h5::element_count(c.shape))
+      throw IoError(fmt::format("'{}': {}/{} needs {} values per row, got {}", name_, path, c.name,
+                                h5::element_count(c.shape), c.data.size()));
+    put_row(file_, path + "/" + c.name, index, c.data.data());
+  }
+  ++table_rows_[table];
+}
+
+std::vector<std::pair<std::string, std::int64_t>> RunFileWriter::table_rows() const {
+  return {table_rows_.begin(), table_rows_.end()};
+}
+
 void RunFileWriter::write_pending_samples() {
   if (pending_.empty()) return;
   const auto first = static_cast<hsize_t>(samples_on_disk_);
@@ -451,7 +566,7 @@ void RunFileWriter::write_pending_samples() {
   std::vector<std::int64_t> steps;
   for (const Sample& s : pending_) steps.push_back(s.step);
   put_rows(file_, kSeries + "/step", first, steps, count);
-  for (const SeriesField& field : series_fields(dimension_)) {
+  for (const SeriesField& field : series_fields(dimension_, contents_)) {
     std::vector<double> column;
     column.reserve(count * field.width);
     for (const Sample& s : pending_) field.put(s, column);
@@ -476,12 +591,28 @@ RunFileReader::RunFileReader(const std::filesystem::path& path)
   dimension_ = s.dimension;
   particles_ = s.particles;
   box_length_ = s.box_length;
+  contents_ = s.contents;
+}
+
+void RunFileReader::require(const RunContents& needed, const std::string& by) const {
+  const auto missing = [&](const char* what) {
+    throw IoError(fmt::format("'{}' holds no {} (a {} run file){}", name_, what, header_mode(),
+                              by.empty() ? "" : ": " + by + " needs it"));
+  };
+  if (needed.velocity && !contents_.velocity) missing("/particles/all/velocity");
+  if (needed.displacement && !contents_.displacement) missing("/particles/all/displacement");
+  if (needed.time && !contents_.time) missing("time");
+}
+
+std::string RunFileReader::header_mode() const {
+  return h5::read_attribute<std::string>(h5::open_group(file_, kProvenance), "mode");
 }
 
 RunHeader RunFileReader::header() const {
   RunHeader h;
   h.dimension = dimension_;
   h.box_length = box_length_;
+  h.contents = contents_;
   h.species = h5::read_all<int>(file_, kParticles + "/species");
   h.radius = h5::read_all<double>(file_, kParticles + "/radius");
   const h5::Group provenance = h5::open_group(file_, kProvenance);
@@ -493,6 +624,22 @@ RunHeader RunFileReader::header() const {
     if (!reserved) h.provenance.emplace_back(key, h5::read_attribute<std::string>(provenance, key));
   }
   return h;
+}
+
+std::vector<ResumeRecord> RunFileReader::resumes() const {
+  std::vector<ResumeRecord> out;
+  if (!h5::exists(file_, kResumes)) return out;
+  const h5::Group g = h5::open_group(file_, kResumes);
+  const std::size_t n = h5::attribute_names(g).size() / 3;
+  for (std::size_t k = 1; k <= n; ++k) {
+    const std::string key = std::to_string(k);
+    ResumeRecord r;
+    r.time = h5::read_attribute<std::string>(g, key + "_time");
+    r.command_line = h5::read_attribute<std::string>(g, key + "_command_line");
+    r.threads = std::stoi(h5::read_attribute<std::string>(g, key + "_threads"));
+    out.push_back(r);
+  }
+  return out;
 }
 
 std::int64_t RunFileReader::frame_count() const {
@@ -508,7 +655,7 @@ Frame RunFileReader::frame(std::int64_t index) const {
                               index, count - 1, count));
   const auto row = static_cast<hsize_t>(at);
   Frame frame;
-  for (FrameElement& e : frame_elements(dimension_, particles_, box_length_)) {
+  for (FrameElement& e : frame_elements(dimension_, particles_, box_length_, contents_)) {
     std::vector<double> values = h5::read_rows<double>(h5::open_dataset(file_, e.path + "/value"), row, 1);
     if (values.size() != h5::element_count(e.row))
       throw IoError(fmt::format("'{}': {}/value has {} values per frame, expected {}", name_,
@@ -517,15 +664,19 @@ Frame RunFileReader::frame(std::int64_t index) const {
   }
   const std::string position = kParticles + "/position";
   frame.step = h5::read_rows<std::int64_t>(h5::open_dataset(file_, position + "/step"), row, 1).at(0);
-  frame.time = h5::read_rows<double>(h5::open_dataset(file_, position + "/time"), row, 1).at(0);
+  frame.time = contents_.time ? h5::read_rows<double>(h5::open_dataset(file_, position + "/time"), row, 1).at(0)
+                              : std::numeric_limits<double>::quiet_NaN();
   return frame;
 }
 
 std::vector<Sample> RunFileReader::samples() const {
   const auto steps = h5::read_all<std::int64_t>(file_, kSeries + "/step");
   std::vector<Sample> samples(steps.size());
-  for (std::size_t i = 0; i < steps.size(); ++i) samples[i].step = steps[i];
-  for (const SeriesField& field : series_fields(dimension_)) {
+  for (std::size_t i = 0; i < steps.size(); ++i) {
+    samples[i].step = steps[i];
+    if (!contents_.time) samples[i].time = std::numeric_limits<double>::quiet_NaN();
+  }
+  for (const SeriesField& field : series_fields(dimension_, contents_)) {
     const std::string path = kSeries + "/" + field.name;
     const auto values = h5::read_all<double>(file_, path);
     if (values.size() != samples.size() * field.width)
@@ -534,6 +685,27 @@ std::vector<Sample> RunFileReader::samples() const {
     for (std::size_t i = 0; i < samples.size(); ++i) field.take(samples[i], &values[i * field.width]);
   }
   return samples;
+}
+
+bool RunFileReader::has_table(const std::string& table) const { return h5::exists(file_, table_path(table)); }
+
+std::vector<double> RunFileReader::table_column(const std::string& table, const std::string& column) const {
+  const std::string path = table_path(table) + "/" + column;
+  if (!h5::exists(file_, path)) throw IoError(fmt::format("'{}' has no {}", name_, path));
+  return h5::read_all<double>(file_, path);
+}
+
+std::vector<std::int64_t> RunFileReader::table_counts(const std::string& table, const std::string& column) const {
+  const std::string path = table_path(table) + "/" + column;
+  if (!h5::exists(file_, path)) throw IoError(fmt::format("'{}' has no {}", name_, path));
+  return h5::read_all<std::int64_t>(file_, path);
+}
+
+std::vector<double> RunFileReader::table_rows_of(const std::string& table, const std::string& column,
+                                                 std::int64_t first, std::int64_t count) const {
+  const std::string path = table_path(table) + "/" + column;
+  if (!h5::exists(file_, path)) throw IoError(fmt::format("'{}' has no {}", name_, path));
+  return h5::read_rows<double>(h5::open_dataset(file_, path), static_cast<hsize_t>(first), static_cast<hsize_t>(count));
 }
 
 }  // namespace granflow

@@ -8,17 +8,22 @@
 //   /particles/all/box/edges      {value [frames,d,d], step, time}; rows are the
 //                                 lattice vectors, a2 = (delta, L[, 0])
 //   /particles/all/position       {value [frames,N,d], step, time} (wrapped)
-//   /particles/all/velocity       {value [frames,N,d], step, time} (nonaffine)
+//   /particles/all/velocity       {value [frames,N,d], step, time} (md: nonaffine velocity)
+//   /particles/all/displacement   {value [frames,N,d], step} (aqs: nonaffine displacement
+//                                 since the previous frame; aqs elements have no time)
 //   /particles/all/species [N] int, /particles/all/radius [N] double
 //   /observables/<name>           {value [frames] or [frames,d,d], step, time}
-//   /granflow/series/<name>       [n] or [n,d,d]
+//   /granflow/series/<name>       [n] or [n,d,d] (time only where the driver has one)
+//   /granflow/<table>/<column>    a driver's own tables (aqs steps, events): [rows] or
+//                                 [rows, ...]; attribute columns lists them
 //   /granflow/provenance          config (string dataset); attributes mode,
-//                                 format_version, hdf5_version, then every
-//                                 header.provenance pair in order
-//   /granflow                     attribute box_length
+//                                 hdf5_version, then every header.provenance pair in order
+//   /granflow/provenance/resumes  attributes <k>_time, <k>_command_line, <k>_threads
+//   /granflow                     attributes box_length, format_version (io/format_version.hpp)
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <map>
 #include <string>
 #include <vector>
 
@@ -27,6 +32,22 @@
 
 namespace granflow {
 
+// One row of a driver table: int64 counts and double columns of any shape.
+struct TableRow {
+  struct Count {
+    std::string name;
+    std::int64_t value;
+  };
+  struct Values {
+    std::string name;
+    std::vector<double> data;
+    std::vector<hsize_t> shape;  // per row; empty = one number
+    std::string unit;
+  };
+  std::vector<Count> counts;
+  std::vector<Values> values;
+};
+
 class RunFileWriter {
  public:
   // Creates a new run file and writes the header. An existing path is
@@ -34,10 +55,10 @@ class RunFileWriter {
   static RunFileWriter create(const std::filesystem::path& path, const RunHeader& header,
                               bool overwrite);
 
-  // Reopens a run file to continue after a checkpoint: keeps the first
-  // frames_keep frames and samples_keep samples, then appends after them.
-  static RunFileWriter reopen(const std::filesystem::path& path, std::int64_t frames_keep,
-                              std::int64_t samples_keep);
+  // Reopens a run file to continue after checkpoint `at`: keeps the frames,
+  // samples and table rows it counted, drops what came after, and records
+  // the resume in the provenance.
+  static RunFileWriter reopen(const std::filesystem::path& path, const Checkpoint& at, const ResumeRecord& resume);
 
   RunFileWriter(RunFileWriter&&) noexcept = default;
   RunFileWriter& operator=(RunFileWriter&& other) noexcept;
@@ -47,16 +68,19 @@ class RunFileWriter {
 
   void write_frame(const Frame& frame);
   void append_sample(const Sample& sample);  // buffered, written in blocks
+  // Appends a row to /granflow/<table>, created with the first row's columns.
+  void append_table_row(const std::string& table, const TableRow& row);
   void flush();                              // buffered samples + H5Fflush
 
   std::int64_t frames_written() const { return frames_; }
   std::int64_t samples_written() const {
     return samples_on_disk_ + static_cast<std::int64_t>(pending_.size());
   }
+  std::vector<std::pair<std::string, std::int64_t>> table_rows() const;
 
  private:
   RunFileWriter(h5::File file, std::string name, int dimension, std::int64_t particles,
-                double box_length, std::int64_t frames, std::int64_t samples);
+                double box_length, RunContents contents, std::int64_t frames, std::int64_t samples);
   void write_pending_samples();
   void close_quietly() noexcept;
 
@@ -65,9 +89,11 @@ class RunFileWriter {
   int dimension_ = 3;
   std::int64_t particles_ = 0;
   double box_length_ = 0;
+  RunContents contents_;
   std::int64_t frames_ = 0;
   std::int64_t samples_on_disk_ = 0;
   std::vector<Sample> pending_;
+  std::map<std::string, std::int64_t> table_rows_;
 };
 
 class RunFileReader {
@@ -75,17 +101,31 @@ class RunFileReader {
   explicit RunFileReader(const std::filesystem::path& path);
 
   RunHeader header() const;
+  // What the frames hold; require() refuses, by name, what a reader needs and the file lacks.
+  const RunContents& contents() const { return contents_; }
+  void require(const RunContents& needed, const std::string& by) const;
+  std::vector<ResumeRecord> resumes() const;
   std::int64_t frame_count() const;
-  // index < 0 counts from the end (-1 = last).
+  // index < 0 counts from the end (-1 = last). A field the file lacks stays empty.
   Frame frame(std::int64_t index) const;
-  std::vector<Sample> samples() const;  // the pressure_tensor_{kinetic,elastic,damping} are not in the series
+  // The pressure_tensor_{kinetic,elastic,damping} are not in the series; time is NaN where absent.
+  std::vector<Sample> samples() const;
+  // A driver table's columns (IoError naming the path when absent).
+  bool has_table(const std::string& table) const;
+  std::vector<double> table_column(const std::string& table, const std::string& column) const;
+  std::vector<std::int64_t> table_counts(const std::string& table, const std::string& column) const;
+  std::vector<double> table_rows_of(const std::string& table, const std::string& column, std::int64_t first,
+                                    std::int64_t count) const;
 
  private:
+  std::string header_mode() const;
+
   h5::File file_;
   std::string name_;
   int dimension_ = 3;
   std::int64_t particles_ = 0;
   double box_length_ = 0;
+  RunContents contents_;
 };
 
 // True when the file is a granflow checkpoint rather than a run file.

@@ -236,8 +236,9 @@ def same(args):
         if not (need(p in a, f"{args[0]} lacks {p}") and need(p in b, f"{args[1]} lacks {p}")):
             continue
         xa, xb = a[p][()], b[p][()]
-        need(xa.shape == xb.shape and np.array_equal(xa, xb),
-             f"{p} differs (shapes {xa.shape} vs {xb.shape})")
+        # NaN marks a value not sampled at that step (coordination_no_rattlers): equal when both are.
+        same = xa.shape == xb.shape and np.array_equal(xa, xb, equal_nan=xa.dtype.kind == "f")
+        need(same, f"{p} differs (shapes {xa.shape} vs {xb.shape})")
     for name in sorted(a["/observables"].keys()):
         p = f"/observables/{name}/value"
         need(p in b and np.array_equal(a[p][()], b[p][()]), f"{p} differs")

@@ -31,6 +31,8 @@ void expect_same(const Config& a, const Config& b) {
   EXPECT_EQ(a.packing.relax_kinetic_energy, b.packing.relax_kinetic_energy);
   EXPECT_EQ(a.packing.relax_max_steps, b.packing.relax_max_steps);
   EXPECT_EQ(a.output.sample_every, b.output.sample_every);
+  EXPECT_EQ(a.output.rattler_every, b.output.rattler_every);
+  EXPECT_EQ(a.system.initial_strain, b.system.initial_strain);
   EXPECT_EQ(a.output.snapshot_every, b.output.snapshot_every);
   EXPECT_EQ(a.output.checkpoint_every, b.output.checkpoint_every);
   EXPECT_EQ(a.output.steady_strain, b.output.steady_strain);
@@ -38,10 +40,10 @@ void expect_same(const Config& a, const Config& b) {
 
 const std::vector<std::string> kAllKeys = {
     "system.dimension", "system.particles", "system.volume_fraction", "system.size_ratio",
-    "system.seed", "system.initial", "contact.stiffness", "contact.restitution", "shear.rate",
+    "system.seed", "system.initial", "system.initial_strain", "contact.stiffness", "contact.restitution", "shear.rate",
     "shear.strain", "shear.scheme", "md.dt", "md.skin", "md.steps",
     "packing.relax_kinetic_energy", "packing.relax_max_steps", "output.sample_every",
-    "output.snapshot_every", "output.checkpoint_every", "output.steady_strain"};
+    "output.rattler_every", "output.snapshot_every", "output.checkpoint_every", "output.steady_strain"};
 
 // Every field differs from its default; floats chosen to need all 17 digits.
 Config non_default() {
@@ -52,6 +54,7 @@ Config non_default() {
   c.system.size_ratio = 2.0;
   c.system.seed = (std::uint64_t{1} << 62) + 1;  // not representable as a double
   c.system.initial = "runs/dir with \"quotes\" \\ and\ttab/state.xyz";
+  c.system.initial_strain = "zero";
   c.contact.stiffness = 1.0 / 3.0;
   c.contact.restitution = 1.0;
   c.shear.rate = 1e-300;
@@ -63,6 +66,7 @@ Config non_default() {
   c.packing.relax_kinetic_energy = 2.5e-16;
   c.packing.relax_max_steps = 7;
   c.output.sample_every = 1;
+  c.output.rattler_every = 50;
   c.output.snapshot_every = 0.05;
   c.output.checkpoint_every = 0.0;
   c.output.steady_strain = 1e20;

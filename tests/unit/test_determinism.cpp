@@ -25,7 +25,7 @@
 
 #include "box.hpp"
 #include "contact.hpp"
-#include "dynamics/md_system.hpp"
+#include "dynamics/md_state.hpp"
 #include "io/checkpoint.hpp"
 #include "packing.hpp"
 #include "particles.hpp"
@@ -80,7 +80,7 @@ RunResult run_with_threads(int threads, std::int64_t n, double phi, std::uint64_
   sys.start();
   for (int s = 0; s < steps; ++s) sys.advance(false);
   RunResult r;
-  r.frame = sys.frame();
+  r.frame = md_frame(sys);
   const auto& q = sys.particles();
   r.force.assign(q.size() * 3, 0.0);
   for (std::size_t i = 0; i < q.size(); ++i)
@@ -271,11 +271,11 @@ TEST_F(DeterminismCheckpoint, ResumeIsBitIdentical) {
     ref.advance(false);
     rerun_differs += int(ref.pair_list().builds() != before) != rebuilt_at[ref.step()];
     if (ref.step() == k_quiet) {
-      quiet = ref.checkpoint();
+      quiet = md_checkpoint(ref);
       builds_at_quiet = ref.pair_list().builds();
     }
     if (ref.step() == k_fresh) {
-      fresh = ref.checkpoint();
+      fresh = md_checkpoint(ref);
       builds_at_fresh = ref.pair_list().builds();
     }
   }
@@ -295,11 +295,11 @@ TEST_F(DeterminismCheckpoint, ResumeIsBitIdentical) {
   EXPECT_NE(quiet->build_position, quiet->position);
 
   auto resume = [&](const Checkpoint& c, std::int64_t builds_at, const std::string& label) {
-    MdSystem<3> r = MdSystem<3>::from_checkpoint(c, par);
+    MdSystem<3> r = md_from_checkpoint<3>(c, par);
     // The restored build state is the checkpoint's.
     EXPECT_EQ(r.pair_list().build_strain(), c.build_strain) << label;
     EXPECT_EQ(r.pair_list().build_offset(), c.build_offset) << label;
-    EXPECT_EQ(MdSystem<3>::flatten(r.pair_list().build_position()), c.build_position) << label;
+    EXPECT_EQ(flatten(r.pair_list().build_position()), c.build_position) << label;
     const std::int64_t restored_builds = r.pair_list().builds();
     while (r.step() < kResumeSteps) r.advance(false);
     expect_same_state(ref, r, label);
@@ -316,7 +316,7 @@ TEST_F(DeterminismCheckpoint, ResumeIsBitIdentical) {
     const Checkpoint back = read_checkpoint(path);
     EXPECT_EQ(back.position, c->position);
     EXPECT_EQ(back.build_position, c->build_position);
-    EXPECT_EQ(back.lees_edwards_offset, c->lees_edwards_offset);
+    EXPECT_EQ(back.continuous_offset, c->continuous_offset);
     resume(back, builds_at, std::string("through file ") + name);
   }
 }
@@ -332,12 +332,12 @@ TEST_F(DeterminismCheckpoint, ResumeWithOtherThreadCount) {
     MdSystem<3> s = dense_system(kResumeN, kPhi, 203, par);
     while (s.step() < kResumeSteps) {
       s.advance(false);
-      if (s.step() == 700) c = s.checkpoint();
+      if (s.step() == 700) c = md_checkpoint(s);
     }
     return s;
   }();
   ThreadCount tc(1);
-  MdSystem<3> r = MdSystem<3>::from_checkpoint(*c, par);
+  MdSystem<3> r = md_from_checkpoint<3>(*c, par);
   while (r.step() < kResumeSteps) r.advance(false);
   expect_same_state(ref, r, "written with 2 threads, resumed with 1");
 }

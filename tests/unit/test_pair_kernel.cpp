@@ -29,9 +29,9 @@ void compare_kernels(double phi, double offset_fraction) {
   const std::int64_t npairs = std::int64_t(list.pair_count());
   ASSERT_GT(npairs, 8 * 20);
   PairKernelInput in{s.particles.data(), list.entries().data(), list.first_members().data(), 0, npairs,
-                     box.L, box.offset, law.stiffness, law.damping, 0.01};
+                     box.L, box.offset, 0.01};
   std::vector<double> gx(npairs), gy(npairs), gz(npairs);
-  pair_forces_scalar<D>(in, PairForces{gx.data(), gy.data(), gz.data()}, 0, npairs);
+  pair_forces_scalar<D, false>(law, in, PairForces{gx.data(), gy.data(), gz.data()}, 0, npairs);
   int contacts = 0;
   for (std::int64_t q = 0; q < npairs; ++q) {
     // Same expression in both; only the compiler's fused multiply-adds in

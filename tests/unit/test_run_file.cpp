@@ -15,9 +15,19 @@
 #include "io/checkpoint.hpp"
 #include "io/h5.hpp"
 #include "io/run_file.hpp"
+#include "io/format_version.hpp"
+#include <fmt/format.h>
 
 namespace granflow {
 namespace {
+
+// A checkpoint that counted `frames` frames and `samples` samples.
+Checkpoint kept(std::int64_t frames, std::int64_t samples) {
+  Checkpoint c;
+  c.frames_written = frames;
+  c.samples_written = samples;
+  return c;
+}
 
 namespace fs = std::filesystem;
 
@@ -221,7 +231,8 @@ TEST_F(RunFileTest, H5mdMetadata) {
   EXPECT_EQ(h5::read_attribute<std::string>(creator, "version"), "v0.1-test");
   EXPECT_FALSE(h5::read_attribute<std::string>(h5::open_group(f, "/h5md/author"), "name").empty());
   const h5::Group prov = h5::open_group(f, "/granflow/provenance");
-  EXPECT_EQ(h5::read_attribute<std::string>(prov, "format_version"), "1");
+  EXPECT_EQ(h5::read_attribute<std::string>(h5::open_group(f, "/granflow"), "format_version"),
+            fmt::format("{}.{}", kFormatMajor, kFormatMinor));
   EXPECT_EQ(h5::read_attribute<std::string>(prov, "hdf5_version"), h5::library_version());
   EXPECT_EQ(h5::read_attribute<double>(h5::open_group(f, "/granflow"), "box_length"), kBox);
 }
@@ -254,14 +265,14 @@ TEST_F(RunFileTest, ReopenKeepsPrefixThenAppends) {
   const fs::path path = file("run.h5");
   write_run(path, d, 3, 2500);
   // Truncation happens at reopen, even if nothing is appended afterwards.
-  { RunFileWriter::reopen(path, 2, 1000); }
+  { RunFileWriter::reopen(path, kept(2, 1000), ResumeRecord{}); }
   {
     const RunFileReader r(path);
     EXPECT_EQ(r.frame_count(), 2);
     EXPECT_EQ(r.samples().size(), 1000u);
   }
   {
-    RunFileWriter w = RunFileWriter::reopen(path, 2, 1000);
+    RunFileWriter w = RunFileWriter::reopen(path, kept(2, 1000), ResumeRecord{});
     EXPECT_EQ(w.frames_written(), 2);
     EXPECT_EQ(w.samples_written(), 1000);
     w.write_frame(make_frame(d, 9));
@@ -288,9 +299,9 @@ TEST_F(RunFileTest, ReopenKeepsPrefixThenAppends) {
 TEST_F(RunFileTest, ReopenRefusesToKeepMoreThanStored) {
   const fs::path path = file("run.h5");
   write_run(path, 2, 2, 100);
-  EXPECT_NE(io_error_of([&] { RunFileWriter::reopen(path, 3, 10); }).find("has 2 frames"),
+  EXPECT_NE(io_error_of([&] { RunFileWriter::reopen(path, kept(3, 10), ResumeRecord{}); }).find("has 2 frames"),
             std::string::npos);
-  EXPECT_NE(io_error_of([&] { RunFileWriter::reopen(path, 1, 101); }).find("has 100 samples"),
+  EXPECT_NE(io_error_of([&] { RunFileWriter::reopen(path, kept(1, 101), ResumeRecord{}); }).find("has 100 samples"),
             std::string::npos);
   EXPECT_EQ(RunFileReader(path).frame_count(), 2);
 }
@@ -332,7 +343,7 @@ Checkpoint make_checkpoint(int d, double seed) {
   c.step = 123456789012LL;
   c.time = 1.0 / 3.0 + seed;
   c.strain = 0.1 + seed;
-  c.lees_edwards_offset = 37.25 + seed;  // continuous, beyond L/2
+  c.continuous_offset = 37.25 + seed;  // continuous, beyond L/2
   c.tag = {4, 2, 0, 3, 1};
   c.species = {1, 0, 1, 0, 1};
   c.radius = {0.7, 0.5, 0.7, 0.5, 0.7};
@@ -346,7 +357,7 @@ Checkpoint make_checkpoint(int d, double seed) {
   c.velocity[1] = std::numeric_limits<double>::denorm_min();
   c.force[0] = std::bit_cast<double>(std::uint64_t{0x7ff8dead0000beefULL});  // NaN payload
   c.force[1] = -std::numeric_limits<double>::infinity();
-  c.build_offset = std::nextafter(c.lees_edwards_offset, 0.0);
+  c.build_offset = std::nextafter(c.continuous_offset, 0.0);
   c.build_strain = std::nextafter(c.strain, 1.0);
   c.frames_written = 17;
   c.samples_written = 4242;
@@ -368,7 +379,7 @@ void expect_checkpoint_bitwise_eq(const Checkpoint& a, const Checkpoint& b) {
   EXPECT_EQ(a.step, b.step);
   EXPECT_EQ(bits(a.time), bits(b.time));
   EXPECT_EQ(bits(a.strain), bits(b.strain));
-  EXPECT_EQ(bits(a.lees_edwards_offset), bits(b.lees_edwards_offset));
+  EXPECT_EQ(bits(a.continuous_offset), bits(b.continuous_offset));
   EXPECT_EQ(a.tag, b.tag);
   EXPECT_EQ(a.species, b.species);
   EXPECT_EQ(bits(a.radius), bits(b.radius));
@@ -420,7 +431,7 @@ TEST_F(RunFileTest, NonHdf5AndMissingFilesGiveIoErrorNamingTheFile) {
   for (const fs::path& p : {text, missing}) {
     for (const std::string& message :
          {io_error_of([&] { RunFileReader r(p); }), io_error_of([&] { read_checkpoint(p); }),
-          io_error_of([&] { RunFileWriter::reopen(p, 0, 0); })}) {
+          io_error_of([&] { RunFileWriter::reopen(p, kept(0, 0), ResumeRecord{}); })}) {
       EXPECT_NE(message.find("'" + p.string() + "'"), std::string::npos) << message;
       EXPECT_EQ(message.find('\n'), std::string::npos) << message;
     }

@@ -1,4 +1,4 @@
-#include "provenance.hpp"
+#include "io/provenance.hpp"
 
 #include <CLI/Version.hpp>
 #include <fmt/chrono.h>

@@ -1,4 +1,4 @@
-#include "dynamics/progress.hpp"
+#include "run/progress.hpp"
 
 #include <fmt/format.h>
 #include <unistd.h>

@@ -1,0 +1,60 @@
+cmake_minimum_required(VERSION 3.25)
+# The layering of granflow, checked on every build (cmake -P this file, with
+# SOURCE_DIR set): which folders' headers each folder may include.
+#   engine  src/*.hpp             OpenMP only: no files, config, CLI or drivers
+#   config  src/config            engine
+#   io      src/io                engine
+#   run     src/run               engine, io, config (the plumbing both drivers share)
+#   analysis, avalanche           engine, io (+ analysis for avalanche): run files only
+#   dynamics, minimisation        engine, io, config, run: the drivers never include each other
+#   cli     src/cli               everything
+# An include without a folder is the including file's own folder when the file
+# is there, else the engine.
+set(allowed_config "")
+set(allowed_io "")
+set(allowed_run "io;config")
+set(allowed_analysis "io")
+set(allowed_avalanche "io;analysis;config")
+set(allowed_dynamics "io;config;run")
+set(allowed_minimisation "io;config;run")
+set(layers engine config io run analysis avalanche dynamics minimisation)
+set(folder_engine "src")
+set(folder_config "src/config")
+set(folder_io "src/io")
+set(folder_run "src/run")
+set(folder_analysis "src/analysis")
+set(folder_avalanche "avalanche")
+set(folder_dynamics "dynamics")
+set(folder_minimisation "minimisation")
+set(all_prefixes config io run analysis cli dynamics minimisation avalanche)
+
+set(violations "")
+foreach(layer IN LISTS layers)
+  set(folder "${SOURCE_DIR}/${folder_${layer}}")
+  if(layer STREQUAL "engine")
+    file(GLOB files "${folder}/*.hpp" "${folder}/*.cpp")
+  else()
+    file(GLOB_RECURSE files "${folder}/*.hpp" "${folder}/*.cpp")
+  endif()
+  foreach(f IN LISTS files)
+    file(STRINGS "${f}" lines REGEX "^[ \t]*#[ \t]*include[ \t]*\"")
+    get_filename_component(dir "${f}" DIRECTORY)
+    foreach(line IN LISTS lines)
+      string(REGEX REPLACE "^[ \t]*#[ \t]*include[ \t]*\"([^\"]+)\".*" "\\1" inc "${line}")
+      if(inc MATCHES "^([a-z_]+)/")
+        set(prefix "${CMAKE_MATCH_1}")
+        if(NOT prefix IN_LIST all_prefixes OR prefix STREQUAL layer)
+          continue()
+        endif()
+        if(NOT prefix IN_LIST allowed_${layer})
+          file(RELATIVE_PATH rel "${SOURCE_DIR}" "${f}")
+          list(APPEND violations "${rel} (${layer}) includes \"${inc}\" (${prefix})")
+        endif()
+      endif()
+    endforeach()
+  endforeach()
+endforeach()
+if(violations)
+  list(JOIN violations "\n  " text)
+  message(FATAL_ERROR "layering violated (cmake/check_layering.cmake says who may include what):\n  ${text}")
+endif()

@@ -1,0 +1,39 @@
+// MdSystem <-> run-file records: md frames carry the nonaffine velocities;
+// a checkpoint holds everything needed to continue bit for bit.
+#pragma once
+#include "dynamics/md_system.hpp"
+#include "io/records.hpp"
+#include "run/state_records.hpp"
+
+namespace granflow {
+
+template <int D>
+Frame md_frame(const MdSystem<D>& s) {
+  Frame f = frame_of(s.particles(), s.box(), s.step(), s.time(), s.strain());
+  f.velocity = by_tag(s.particles(), s.particles().velocity);
+  return f;
+}
+
+template <int D>
+Checkpoint md_checkpoint(const MdSystem<D>& s) {
+  Checkpoint c;
+  put_particles(c, s.particles(), s.box());
+  c.step = s.step();
+  c.time = s.time();
+  c.strain = s.strain();
+  c.build_position = flatten(s.pair_list().build_position());
+  c.build_offset = s.pair_list().build_offset();
+  c.build_strain = s.pair_list().build_strain();
+  return c;
+}
+
+// Continues exactly where md_checkpoint() left off: same order, same list, same forces.
+template <int D>
+MdSystem<D> md_from_checkpoint(const Checkpoint& c, const MdParameters& par) {
+  if (c.dimension != D) throw std::runtime_error("checkpoint dimension mismatch");
+  MdSystem<D> s(particles_from<D>(c), Box<D>{c.box_length, c.continuous_offset}, par);
+  s.restore(c.step, c.time, c.strain, unflatten<D>(c.build_position), c.build_offset, c.build_strain);
+  return s;
+}
+
+}  // namespace granflow

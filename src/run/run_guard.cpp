@@ -1,0 +1,22 @@
+#include "run/run_guard.hpp"
+
+#include "io/checkpoint.hpp"
+
+namespace granflow {
+
+std::string kept_checkpoint_note(const std::filesystem::path& checkpoint) {
+  return std::filesystem::exists(checkpoint) ? fmt::format("the last checkpoint '{}' is kept", checkpoint.string())
+                                             : std::string("no checkpoint had been written");
+}
+
+void save_checkpoint(Checkpoint c, RunFileWriter& writer, const std::filesystem::path& path,
+                     const std::string& config_toml) {
+  writer.flush();
+  c.config_toml = config_toml;
+  c.frames_written = writer.frames_written();
+  c.samples_written = writer.samples_written();
+  c.table_rows = writer.table_rows();
+  write_checkpoint(path, c);
+}
+
+}  // namespace granflow

@@ -1,0 +1,44 @@
+// Never a silently wrong state, never a lost run: the finiteness checks a
+// driver makes before it trusts or saves a state, and the checkpoint save.
+#pragma once
+#include <filesystem>
+#include <string>
+
+#include <fmt/format.h>
+
+#include "errors.hpp"
+#include "io/records.hpp"
+#include "io/run_file.hpp"
+#include "particles.hpp"
+
+namespace granflow {
+
+// What a non-finite stop leaves behind, for its message.
+std::string kept_checkpoint_note(const std::filesystem::path& checkpoint);
+
+// Throws NonFiniteError naming the step and the particle (by tag) when a
+// position, velocity or force is not finite, or (with obs) when the sampled
+// energies or pressure overflowed.
+template <int D>
+void check_finite_state(const Particles<D>& p, std::int64_t step, const std::filesystem::path& checkpoint,
+                        const StateObservables* obs = nullptr) {
+  if (auto i = first_non_finite(p))
+    throw NonFiniteError(fmt::format("the run went non-finite at step {}: particle {} (tag) has a non-finite "
+                                     "position, velocity or force; {}",
+                                     step, p.tag[*i], kept_checkpoint_note(checkpoint)));
+  if (obs && !(std::isfinite(obs->kinetic_energy) && std::isfinite(obs->potential_energy) && std::isfinite(obs->pressure))) {
+    std::size_t fastest = 0;
+    for (std::size_t i = 0; i < p.size(); ++i)
+      if (norm2(p.velocity[i]) > norm2(p.velocity[fastest])) fastest = i;
+    throw NonFiniteError(fmt::format("the run went non-finite at step {}: the energies overflowed (fastest particle {} "
+                                     "(tag)); {}",
+                                     step, p.tag[fastest], kept_checkpoint_note(checkpoint)));
+  }
+}
+
+// Flushes the run file, then writes checkpoint c atomically with the
+// writer's counters and the config: the two always agree.
+void save_checkpoint(Checkpoint c, RunFileWriter& writer, const std::filesystem::path& path,
+                     const std::string& config_toml);
+
+}  // namespace granflow

@@ -1,0 +1,81 @@
+#include "run/run_outputs.hpp"
+
+#include <fmt/format.h>
+#include <fmt/ranges.h>
+#include <omp.h>
+
+#include <algorithm>
+#include <fstream>
+
+#include "io/checkpoint.hpp"
+#include "io/io_error.hpp"
+#include "io/provenance.hpp"
+
+namespace granflow {
+
+namespace fs = std::filesystem;
+
+fs::path checkpoint_path_for(const fs::path& output) {
+  fs::path p = output;
+  p.replace_extension();
+  return p.string() + ".checkpoint.h5";
+}
+
+void apply_thread_option(const DriverOptions& o) {
+  if (o.threads < 0) throw ConfigError(fmt::format("--threads {}: must be >= 1", o.threads));
+  if (o.resume && o.overwrite) throw ConfigError("--resume and --overwrite exclude each other");
+  if (o.threads > 0) omp_set_num_threads(o.threads);
+}
+
+std::optional<Checkpoint> prepare_outputs(const DriverOptions& o, const Config& config,
+                                          const std::vector<std::string>& ignored) {
+  const fs::path parent = fs::absolute(o.output).parent_path();
+  if (!fs::is_directory(parent))
+    throw IoError(fmt::format("cannot create '{}': directory '{}' does not exist", o.output.string(), parent.string()));
+  const fs::path checkpoint = checkpoint_path_for(o.output);
+  if (o.resume) {
+    if (!fs::exists(checkpoint))
+      throw IoError(fmt::format("--resume: no checkpoint '{}' next to '{}'", checkpoint.string(), o.output.string()));
+    if (!fs::exists(o.output))
+      throw IoError(fmt::format("--resume: run file '{}' is missing (its checkpoint exists)", o.output.string()));
+    Checkpoint c = read_checkpoint(checkpoint);
+    const Config stored = config_from_toml(c.config_toml, checkpoint.string());
+    std::vector<std::string> diff;
+    for (auto& k : differing_keys(stored, config))
+      if (std::find(ignored.begin(), ignored.end(), k) == ignored.end()) diff.push_back(k);
+    if (!diff.empty())
+      throw ConfigError(fmt::format("--resume: '{}' was made by another config (differs in {}); use its config or a new -o",
+                                    o.output.string(), fmt::join(diff, ", ")));
+    return c;
+  }
+  if (o.overwrite) return std::nullopt;
+  for (const fs::path& p : {o.output, checkpoint, o.summary_json})
+    if (!p.empty() && fs::exists(p))
+      throw IoError(fmt::format("'{}' exists; pass --overwrite to replace it or --resume to continue the run", p.string()));
+  return std::nullopt;
+}
+
+ResumeRecord resume_record(const DriverOptions& o) {
+  ResumeRecord r;
+  r.command_line = o.command_line;
+  r.threads = omp_get_max_threads();
+  for (const auto& [name, value] : provenance(o.command_line, r.threads))
+    if (name == "created") r.time = value;
+  return r;
+}
+
+void write_text_atomically(const fs::path& path, const std::string& text) {
+  const fs::path tmp = path.string() + ".tmp";
+  {
+    std::ofstream f(tmp);
+    f << text;
+    if (!f) throw IoError(fmt::format("cannot write '{}'", path.string()));
+  }
+  fs::rename(tmp, path);
+}
+
+void log_line(const DriverOptions& o, const std::string& text) {
+  if (!o.quiet) fmt::print(stderr, "{}\n", text);
+}
+
+}  // namespace granflow

@@ -1,0 +1,122 @@
+// Between the engine's state (internal order, continuous offset) and the
+// run-file records (tag order, folded offset): the conversions every driver
+// uses for its header, frames, checkpoints and initial states.
+#pragma once
+#include <omp.h>
+
+#include <string>
+#include <vector>
+
+#include "box.hpp"
+#include "io/provenance.hpp"
+#include "io/records.hpp"
+#include "particles.hpp"
+
+namespace granflow {
+
+template <int D>
+std::vector<double> flatten(const std::vector<Vec<D>>& v) {
+  std::vector<double> out(v.size() * D);
+  for (std::size_t i = 0; i < v.size(); ++i)
+    for (int a = 0; a < D; ++a) out[i * D + a] = v[i][a];
+  return out;
+}
+
+template <int D>
+std::vector<Vec<D>> unflatten(const std::vector<double>& v) {
+  std::vector<Vec<D>> out(v.size() / D);
+  for (std::size_t i = 0; i < out.size(); ++i)
+    for (int a = 0; a < D; ++a) out[i][a] = v[i * D + a];
+  return out;
+}
+
+template <int D>
+RunHeader run_header(const Particles<D>& p, double box_length, const std::string& config_toml, const std::string& mode,
+                     const RunContents& contents, const std::string& command_line) {
+  RunHeader h;
+  h.dimension = D;
+  h.contents = contents;
+  h.box_length = box_length;
+  h.species.resize(p.size());
+  h.radius.resize(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    h.species[p.tag[i]] = p.species[i];
+    h.radius[p.tag[i]] = p.radius[i];
+  }
+  h.config_toml = config_toml;
+  h.mode = mode;
+  h.provenance = provenance(command_line, omp_get_max_threads());
+  return h;
+}
+
+// In tag order, flat.
+template <int D>
+std::vector<double> by_tag(const Particles<D>& p, const std::vector<Vec<D>>& v) {
+  std::vector<double> out(p.size() * D);
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (int a = 0; a < D; ++a) out[p.tag[i] * D + a] = v[i][a];
+  return out;
+}
+
+// A frame of positions wrapped into the cell of the folded offset, in tag
+// order; the driver adds its field (velocity or displacement) and observables.
+template <int D>
+Frame frame_of(const Particles<D>& p, const Box<D>& box, std::int64_t step, double time, double strain) {
+  Frame fr;
+  fr.step = step;
+  fr.time = time;
+  fr.strain = strain;
+  Box<D> folded = box;
+  folded.offset = box.wrapped_offset();
+  fr.lees_edwards_offset = folded.offset;
+  std::vector<Vec<D>> wrapped(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) wrapped[i] = folded.wrap(p.position[i]);
+  fr.position = by_tag(p, wrapped);
+  return fr;
+}
+
+// The particle arrays of a checkpoint (internal order: a resumed run keeps it).
+template <int D>
+void put_particles(Checkpoint& c, const Particles<D>& p, const Box<D>& box) {
+  c.dimension = D;
+  c.box_length = box.L;
+  c.continuous_offset = box.offset;
+  c.tag = p.tag;
+  c.species = p.species;
+  c.radius = p.radius;
+  c.position = flatten(p.position);
+  c.velocity = flatten(p.velocity);
+  c.force = flatten(p.force);
+}
+
+template <int D>
+Particles<D> particles_from(const Checkpoint& c) {
+  Particles<D> p;
+  p.resize(c.tag.size());
+  p.tag = c.tag;
+  p.species = c.species;
+  p.radius = c.radius;
+  p.position = unflatten<D>(c.position);
+  p.velocity = unflatten<D>(c.velocity);
+  p.force = unflatten<D>(c.force);
+  return p;
+}
+
+template <int D>
+Particles<D> particles_from(const InitialState& s) {
+  Particles<D> p;
+  const std::size_t n = s.radius.size();
+  p.resize(n);
+  for (std::size_t i = 0; i < n; ++i) {
+    p.tag[i] = std::int64_t(i);
+    p.radius[i] = s.radius[i];
+    p.species[i] = s.species[i];
+    for (int a = 0; a < D; ++a) {
+      p.position[i][a] = s.position[i * D + a];
+      p.velocity[i][a] = s.velocity[i * D + a];
+    }
+  }
+  return p;
+}
+
+}  // namespace granflow
