@@ -120,7 +120,8 @@ RunStats run_dimension(const Context& ctx) {
     const ContactSums<D> sums = sys.start();
     Frame first = md_frame(sys);
     first.observables = sys.observables_from(sums, true);
-    check_finite_state(sys.particles(), sys.step(), ctx.checkpoint, &first.observables);
+    check_finite_state(sys.particles(), sys.step(), ctx.checkpoint);
+    check_finite_sums(sys.particles(), sys.step(), ctx.checkpoint, first.observables);
     writer.write_frame(first);
   }
 
@@ -143,7 +144,9 @@ RunStats run_dimension(const Context& ctx) {
     }
     if (sums) {
       const StateObservables obs = sys.observables_from(*sums, rattlers);
-      check_finite_state(sys.particles(), sys.step(), ctx.checkpoint, &obs);
+      // A non-finite position is caught in the step itself (it forces a
+      // rebuild, whose check names the particle); a sample checks its sums.
+      check_finite_sums(sys.particles(), sys.step(), ctx.checkpoint, obs);
       if (sample) writer.append_sample(Sample{next, sys.time(), sys.strain(), obs});
       if (frame) {
         Frame f = md_frame(sys);
@@ -151,7 +154,7 @@ RunStats run_dimension(const Context& ctx) {
         writer.write_frame(f);
       }
     }
-    if (sample || next % 1000 == 0 || next == total) check_finite_state(sys.particles(), sys.step(), ctx.checkpoint);
+    if (next % 1000 == 0 || next == total) check_finite_state(sys.particles(), sys.step(), ctx.checkpoint);
     progress.update(next, sys.strain());
     if (StopSignals::requested()) {
       save(ctx, sys, writer);

@@ -11,6 +11,7 @@
 #include <omp.h>
 
 #include <algorithm>
+#include <cmath>
 #include <cstdint>
 #include <stdexcept>
 #include <vector>
@@ -86,6 +87,9 @@ class PairList {
   void rebuild(Particles<D>& p, Box<D>& box, double strain) {
     box.offset = box.wrapped_offset();
     for (std::size_t i = 0; i < p.size(); ++i) {
+      for (int m = 0; m < D; ++m)  // before the wrap, which would put a NaN on a face
+        if (!std::isfinite(p.position[i][m]))
+          throw std::domain_error("particle " + std::to_string(p.tag[i]) + " (tag) has a non-finite position");
       p.position[i] = box.wrap(p.position[i]);
       const Vec<D> s = box.fractional(p.position[i]);
       for (int m = 0; m < D; ++m)  // false for NaN too

@@ -52,14 +52,17 @@ StateObservables make_observables(const Particles<D>& p, const Box<D>& box, cons
   StateObservables o;
   const double inv_v = 1.0 / box.volume();
   o.potential_energy = sums.energy;
-  o.kinetic_energy = kinetic_energy(p);
   o.pressure_tensor.assign(D * D, 0.0);
   o.pressure_tensor_kinetic.assign(D * D, 0.0);
   o.pressure_tensor_elastic.assign(D * D, 0.0);
   o.pressure_tensor_damping.assign(D * D, 0.0);
-  for (const auto& v : p.velocity)
+  double k = 0;  // one pass over the velocities for K and the kinetic tensor
+  for (const auto& v : p.velocity) {
+    k += norm2(v);
     for (int a = 0; a < D; ++a)
       for (int b = 0; b < D; ++b) o.pressure_tensor_kinetic[a * D + b] += p.mass * v[a] * v[b];
+  }
+  o.kinetic_energy = 0.5 * p.mass * k;
   for (int k = 0; k < D * D; ++k) {
     o.pressure_tensor_kinetic[k] *= inv_v;
     o.pressure_tensor_elastic[k] = sums.virial_elastic[k] * inv_v;

@@ -17,23 +17,28 @@ namespace granflow {
 std::string kept_checkpoint_note(const std::filesystem::path& checkpoint);
 
 // Throws NonFiniteError naming the step and the particle (by tag) when a
-// position, velocity or force is not finite, or (with obs) when the sampled
-// energies or pressure overflowed.
+// position, velocity or force is not finite.
 template <int D>
-void check_finite_state(const Particles<D>& p, std::int64_t step, const std::filesystem::path& checkpoint,
-                        const StateObservables* obs = nullptr) {
+void check_finite_state(const Particles<D>& p, std::int64_t step, const std::filesystem::path& checkpoint) {
   if (auto i = first_non_finite(p))
     throw NonFiniteError(fmt::format("the run went non-finite at step {}: particle {} (tag) has a non-finite "
                                      "position, velocity or force; {}",
                                      step, p.tag[*i], kept_checkpoint_note(checkpoint)));
-  if (obs && !(std::isfinite(obs->kinetic_energy) && std::isfinite(obs->potential_energy) && std::isfinite(obs->pressure))) {
-    std::size_t fastest = 0;
-    for (std::size_t i = 0; i < p.size(); ++i)
-      if (norm2(p.velocity[i]) > norm2(p.velocity[fastest])) fastest = i;
-    throw NonFiniteError(fmt::format("the run went non-finite at step {}: the energies overflowed (fastest particle {} "
-                                     "(tag)); {}",
-                                     step, p.tag[fastest], kept_checkpoint_note(checkpoint)));
-  }
+}
+
+// The same for the sampled energies and pressure (a runaway particle
+// overflows them before its coordinates): names the fastest particle.
+template <int D>
+void check_finite_sums(const Particles<D>& p, std::int64_t step, const std::filesystem::path& checkpoint,
+                       const StateObservables& obs) {
+  if (std::isfinite(obs.kinetic_energy) && std::isfinite(obs.potential_energy) && std::isfinite(obs.pressure)) return;
+  check_finite_state(p, step, checkpoint);
+  std::size_t fastest = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    if (norm2(p.velocity[i]) > norm2(p.velocity[fastest])) fastest = i;
+  throw NonFiniteError(fmt::format("the run went non-finite at step {}: the energies overflowed (fastest particle {} "
+                                   "(tag)); {}",
+                                   step, p.tag[fastest], kept_checkpoint_note(checkpoint)));
 }
 
 // Flushes the run file, then writes checkpoint c atomically with the

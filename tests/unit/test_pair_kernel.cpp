@@ -13,6 +13,9 @@ namespace {
 
 template <int D>
 void compare_kernels(double phi, double offset_fraction) {
+#if !defined(__AVX512F__)
+  GTEST_SKIP() << "this build has no AVX-512 kernel: the scalar loop is the only one";
+#endif
   const std::int64_t n = 600;
   Box<D> box{box_length_for<D>(n, 1.4, phi), 0.0};
   box.offset = offset_fraction * box.L;
@@ -31,7 +34,24 @@ void compare_kernels(double phi, double offset_fraction) {
   PairKernelInput in{s.particles.data(), list.entries().data(), list.first_members().data(), 0, npairs,
                      box.L, box.offset, 0.01};
   std::vector<double> gx(npairs), gy(npairs), gz(npairs);
-  pair_forces_scalar<D, false>(law, in, PairForces{gx.data(), gy.data(), gz.data()}, 0, npairs);
+  std::vector<PairSums> scalar_sums((npairs + kSumPairs - 1) / kSumPairs), simd_sums(scalar_sums.size());
+  pair_forces_scalar<D, true>(law, in, PairForces{gx.data(), gy.data(), gz.data()}, 0, npairs, scalar_sums.data());
+  {
+    std::vector<double> hx(npairs), hy(npairs), hz(npairs);
+    pair_forces<D, true>(law, in, PairForces{hx.data(), hy.data(), hz.data()}, simd_sums.data());
+  }
+  // Block sums: the same terms, added in lanes then across them; a
+  // relative 1e-12 bounds that reordering of 512 additions.
+  for (std::size_t b = 0; b < scalar_sums.size(); ++b) {
+    EXPECT_EQ(simd_sums[b].contacts, scalar_sums[b].contacts) << "block " << b;
+    EXPECT_NEAR(simd_sums[b].energy, scalar_sums[b].energy, 1e-12 * std::abs(scalar_sums[b].energy)) << "block " << b;
+    for (int k = 0; k < kSymmetric; ++k) {
+      EXPECT_NEAR(simd_sums[b].virial_elastic[k], scalar_sums[b].virial_elastic[k],
+                  1e-12 * std::abs(scalar_sums[b].virial_elastic[0]) + 1e-300) << "block " << b;
+      EXPECT_NEAR(simd_sums[b].virial_damping[k], scalar_sums[b].virial_damping[k],
+                  1e-10 * std::abs(scalar_sums[b].virial_elastic[0]) + 1e-300) << "block " << b;
+    }
+  }
   int contacts = 0;
   for (std::int64_t q = 0; q < npairs; ++q) {
     // Same expression in both; only the compiler's fused multiply-adds in
