@@ -48,6 +48,8 @@ if(GRANFLOW_NATIVE)
   target_compile_options(granflow_core PUBLIC -march=native)
 endif()
 
+add_subdirectory(minimisation)
+
 add_executable(granflow src/cli/main.cpp)
 target_link_libraries(granflow PRIVATE granflow_core)
 

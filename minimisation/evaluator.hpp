@@ -1,0 +1,61 @@
+// The bookkeeping every minimiser shares: it calls the objective, counts the
+// calls, applies the force test and the evaluation budget, and builds the
+// result, so the three methods cannot disagree on what "converged" means.
+#pragma once
+#include <cmath>
+#include <cstdint>
+#include <span>
+
+#include "convergence.hpp"
+#include "objective.hpp"
+#include "settings.hpp"
+
+namespace granflow::minimisation {
+
+class Evaluator {
+ public:
+  struct Point {
+    double energy = 0;
+    ForceNorms norms;
+    bool finite = true;
+    bool converged = false;
+  };
+
+  Evaluator(Objective& objective, const MinimiserSettings& settings)
+      : objective_(objective), settings_(settings) {}
+
+  Point evaluate(std::span<const double> x, std::span<double> force) {
+    ++evaluations_;
+    Point p;
+    p.energy = objective_.evaluate(x, force);
+    p.norms = force_norms(force, objective_.dimension());
+    p.finite = std::isfinite(p.energy) && p.norms.finite;
+    p.converged = p.finite && settings_.convergence.converged(p.norms, objective_.force_scale());
+    return p;
+  }
+
+  // The bound the residual must reach at the point last evaluated.
+  double threshold() const { return settings_.convergence.threshold(objective_.force_scale()); }
+
+  std::int64_t evaluations() const { return evaluations_; }
+  bool budget_exhausted() const { return evaluations_ >= settings_.max_force_evaluations; }
+
+  MinimiserResult result(Status status, std::int64_t iterations, const Point& p) const {
+    MinimiserResult r;
+    r.status = status;
+    r.iterations = iterations;
+    r.force_evaluations = evaluations_;
+    r.residual = settings_.convergence.residual(p.norms);
+    r.energy = p.energy;
+    r.max_force = p.norms.max_particle;
+    r.force_norm = p.norms.two_norm;
+    return r;
+  }
+
+ private:
+  Objective& objective_;
+  const MinimiserSettings& settings_;
+  std::int64_t evaluations_ = 0;
+};
+
+}  // namespace granflow::minimisation

@@ -1,0 +1,137 @@
+// The force test is applied inside the right-hand side: the first point at
+// which CVODE asks for F and the test holds is the result (a stage or a
+// Jacobian-product probe is as good a minimum as a step end, and checking
+// only step ends would cost one more evaluation per step). The right-hand
+// side then reports an unrecoverable failure, which ends CVode() at once.
+#include "gradient_flow.hpp"
+
+#include <cvode/cvode.h>
+#include <nvector/nvector_serial.h>
+#include <sunlinsol/sunlinsol_spgmr.h>
+#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
+
+#include <algorithm>
+#include <stdexcept>
+#include <string>
+
+#include "evaluator.hpp"
+
+namespace granflow::minimisation {
+
+namespace {
+
+enum class Stop { none, converged, budget, non_finite };
+
+struct Run {
+  Evaluator* eval = nullptr;
+  std::span<double> stop_x;
+  Stop stop = Stop::none;
+  Evaluator::Point stop_point;
+};
+
+int rhs(sunrealtype, N_Vector y, N_Vector ydot, void* data) {
+  Run& r = *static_cast<Run*>(data);
+  if (r.stop != Stop::none) return -1;
+  if (r.eval->budget_exhausted()) {
+    r.stop = Stop::budget;
+    return -1;
+  }
+  const std::size_t n = std::size_t(N_VGetLength(y));
+  const std::span<const double> x(N_VGetArrayPointer(y), n);
+  const Evaluator::Point p = r.eval->evaluate(x, std::span<double>(N_VGetArrayPointer(ydot), n));
+  if (!p.finite || p.converged) {
+    r.stop = p.finite ? Stop::converged : Stop::non_finite;
+    r.stop_point = p;
+    std::copy(x.begin(), x.end(), r.stop_x.begin());
+    return -1;
+  }
+  return 0;
+}
+
+// CVODE reports the failures it returns; the status carries them here.
+void quiet(int, const char*, const char*, char*, void*) {}
+
+// Owners of the SUNDIALS objects, freed in reverse order of creation.
+struct Sundials {
+  SUNContext context = nullptr;
+  N_Vector y = nullptr;
+  void* cvode = nullptr;
+  SUNLinearSolver linear = nullptr;
+  SUNNonlinearSolver nonlinear = nullptr;
+  ~Sundials() {
+    if (cvode) CVodeFree(&cvode);
+    if (nonlinear) SUNNonlinSolFree(nonlinear);
+    if (linear) SUNLinSolFree(linear);
+    if (y) N_VDestroy(y);
+    if (context) SUNContext_Free(&context);
+  }
+};
+
+void require(int flag, const char* call) {
+  if (flag < 0) throw std::runtime_error(std::string("CVODE: ") + call + " failed (flag " + std::to_string(flag) + ")");
+}
+
+template <class T>
+T* require_ptr(T* p, const char* call) {
+  if (!p) throw std::runtime_error(std::string("CVODE: ") + call + " failed");
+  return p;
+}
+
+}  // namespace
+
+MinimiserResult GradientFlow::minimise(Objective& objective, std::span<double> x, const MinimiserSettings& settings) {
+  detail::check_arguments(objective, x, settings);
+  const GradientFlowSettings& g = settings.gradient_flow;
+  const std::size_t n = x.size();
+  stop_x_.assign(n, 0.0);
+  Evaluator eval(objective, settings);
+  Run run;
+  run.eval = &eval;
+  run.stop_x = stop_x_;
+
+  Sundials s;
+  require(SUNContext_Create(nullptr, &s.context), "SUNContext_Create");
+  // y wraps x: CVODE copies it at CVodeInit and writes each step's end back.
+  s.y = require_ptr(N_VMake_Serial(sunindextype(n), x.data(), s.context), "N_VMake_Serial");
+  const bool bdf = g.method == FlowMethod::bdf_krylov;
+  s.cvode = require_ptr(CVodeCreate(bdf ? CV_BDF : CV_ADAMS, s.context), "CVodeCreate");
+  require(CVodeSetErrHandlerFn(s.cvode, quiet, nullptr), "CVodeSetErrHandlerFn");
+  require(CVodeInit(s.cvode, rhs, 0.0, s.y), "CVodeInit");
+  require(CVodeSStolerances(s.cvode, g.relative_tolerance, g.absolute_tolerance), "CVodeSStolerances");
+  require(CVodeSetUserData(s.cvode, &run), "CVodeSetUserData");
+  if (bdf) {
+    // Matrix-free Newton: J v by CVODE's difference quotient of F.
+    s.linear = require_ptr(SUNLinSol_SPGMR(s.y, SUN_PREC_NONE, g.krylov_dimension, s.context), "SUNLinSol_SPGMR");
+    require(CVodeSetLinearSolver(s.cvode, s.linear, nullptr), "CVodeSetLinearSolver");
+  } else {
+    s.nonlinear = require_ptr(SUNNonlinSol_FixedPoint(s.y, 0, s.context), "SUNNonlinSol_FixedPoint");
+    require(CVodeSetNonlinearSolver(s.cvode, s.nonlinear), "CVodeSetNonlinearSolver");
+  }
+
+  // With CV_ONE_STEP the output time only orients the integration and bounds
+  // the first step; the flow runs until the force test stops it.
+  constexpr sunrealtype kEndOfTime = 1e20;
+  long steps = 0;
+  int flag = 0;
+  while (run.stop == Stop::none && flag >= 0) {
+    if (steps >= settings.max_iterations) {
+      run.stop = Stop::budget;
+      break;
+    }
+    sunrealtype t = 0;
+    flag = CVode(s.cvode, kEndOfTime, s.y, &t, CV_ONE_STEP);
+    require(CVodeGetNumSteps(s.cvode, &steps), "CVodeGetNumSteps");
+  }
+  if (run.stop == Stop::converged || run.stop == Stop::non_finite) {
+    std::copy(stop_x_.begin(), stop_x_.end(), x.begin());
+    return eval.result(run.stop == Stop::converged ? Status::converged : Status::non_finite, steps, run.stop_point);
+  }
+  // Out of budget or a failed step: x holds the last step's end (CVODE
+  // writes it to y); evaluate there so the objective's state matches x.
+  const Evaluator::Point p = eval.evaluate(x, stop_x_);
+  if (!p.finite) return eval.result(Status::non_finite, steps, p);
+  if (p.converged) return eval.result(Status::converged, steps, p);
+  return eval.result(run.stop == Stop::budget ? Status::max_iterations : Status::stalled, steps, p);
+}
+
+}  // namespace granflow::minimisation

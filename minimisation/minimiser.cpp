@@ -1,0 +1,33 @@
+#include "minimiser.hpp"
+
+#include <stdexcept>
+#include <string>
+
+#include "fire.hpp"
+#include "gradient_flow.hpp"
+#include "lbfgs.hpp"
+
+namespace granflow::minimisation {
+
+std::unique_ptr<Minimiser> make_minimiser(std::string_view name) {
+  if (name == "fire") return std::make_unique<Fire>();
+  if (name == "lbfgs") return std::make_unique<Lbfgs>();
+  if (name == "gradient-flow") return std::make_unique<GradientFlow>();
+  std::string choices;
+  for (auto c : kMinimiserNames) choices += (choices.empty() ? "\"" : ", \"") + std::string(c) + "\"";
+  throw std::invalid_argument("unknown minimiser \"" + std::string(name) + "\" (choices: " + choices + ")");
+}
+
+namespace detail {
+
+void check_arguments(const Objective& objective, std::span<const double> x, const MinimiserSettings& settings) {
+  if (objective.dimension() < 1) throw std::invalid_argument("objective dimension must be at least 1");
+  if (x.size() != objective.size())
+    throw std::invalid_argument("minimise: x has " + std::to_string(x.size()) + " entries, the objective expects " +
+                                std::to_string(objective.size()));
+  settings.validate();
+}
+
+}  // namespace detail
+
+}  // namespace granflow::minimisation

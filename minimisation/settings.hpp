@@ -1,0 +1,57 @@
+// Parameters of the minimisers: the common test and budgets, and one block
+// per method (each minimiser reads only its own block).
+#pragma once
+#include <cstdint>
+
+#include "convergence.hpp"
+
+namespace granflow::minimisation {
+
+// FIRE 2.0 (Guenole et al., Comput. Mater. Sci. 175, 109584 (2020)), unit
+// mass. Times in code units (the MD step is t_c / 50 = 0.045); the factors
+// are the paper's Table 1.
+struct FireSettings {
+  double dt_start = 0.05;
+  double dt_max = 0.5;        // keeps semi-implicit Euler stable at the stiffest contacts
+  double dt_min = 0.001;      // dt is never cut below this
+  int n_delay = 20;           // steps after a restart before dt may grow
+  int max_uphill = 2000;      // consecutive uphill steps (P <= 0) before giving up (stalled)
+  double f_inc = 1.1;
+  double f_dec = 0.5;
+  double alpha_start = 0.25;
+  double f_alpha = 0.99;
+  bool initial_delay = true;  // no dt cut on uphill steps during the first n_delay steps
+  double max_step = 0.1;      // max displacement of one particle per step (code length units)
+};
+
+// L-BFGS of NLopt (NLOPT_LD_LBFGS, Luksan's limited-memory variable metric).
+struct LbfgsSettings {
+  int memory = 10;  // stored correction pairs (nlopt_set_vector_storage)
+};
+
+// Gradient flow dx/dt = F by CVODE.
+enum class FlowMethod {
+  bdf_krylov,         // BDF, Newton with matrix-free SPGMR (no preconditioner): large steps near the minimum
+  adams_fixed_point,  // Adams-Moulton with fixed-point iteration: no linear solves, steps bounded by stability
+};
+
+struct GradientFlowSettings {
+  FlowMethod method = FlowMethod::bdf_krylov;
+  double absolute_tolerance = 1e-8;  // local error per step, in length units (the path's accuracy)
+  double relative_tolerance = 0;     // 0: positions are far from the origin, a relative error means nothing
+  int krylov_dimension = 5;          // SPGMR subspace (CVODE's default)
+};
+
+struct MinimiserSettings {
+  ConvergenceCriterion convergence;
+  std::int64_t max_iterations = 100000;
+  std::int64_t max_force_evaluations = 1000000;
+  FireSettings fire;
+  LbfgsSettings lbfgs;
+  GradientFlowSettings gradient_flow;
+
+  // Throws std::invalid_argument naming the first bad value.
+  void validate() const;
+};
+
+}  // namespace granflow::minimisation
