@@ -9,7 +9,7 @@ target_include_directories(granflow_minimisation PUBLIC ${CMAKE_CURRENT_SOURCE_D
 target_link_libraries(granflow_minimisation
   PUBLIC OpenMP::OpenMP_CXX
   PRIVATE NLopt::nlopt SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
-          SUNDIALS::sunlinsolspgmr_shared SUNDIALS::sunnonlinsolfixedpoint_shared)
+          SUNDIALS::sunlinsolspgmr_shared)
 # The same arithmetic rules as the core: no implicit fused multiply-adds, so
 # one expression gives the same bits wherever it is compiled.
 target_compile_options(granflow_minimisation PUBLIC -Wall -Wextra -fno-math-errno -ffp-contract=off)

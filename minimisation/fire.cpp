@@ -84,10 +84,16 @@ MinimiserResult Fire::minimise(Objective& objective, std::span<double> x, const 
       const double keep = 1.0 - alpha, towards_f = alpha * std::sqrt(v2 / f2);
       for_each_index(n, [&](std::size_t i) { v[i] = keep * v[i] + towards_f * f[i]; });
     }
-    // Cap the largest particle displacement; v keeps its value.
+    // Cap the largest particle displacement by slowing all particles down:
+    // x then moves by exactly dt v, and the cap can only remove kinetic
+    // energy. (Shortening the step instead, with v kept, lets v grow while x
+    // lags behind, and the run escapes along the soft directions.)
     const double vmax = std::sqrt(max_particle_norm2(v, d));
-    const double h = dt * vmax > max_step ? max_step / vmax : dt;
-    for_each_index(n, [&](std::size_t i) { x[i] += h * v[i]; });
+    if (dt * vmax > max_step) {
+      const double slow = max_step / (dt * vmax);
+      for_each_index(n, [&](std::size_t i) { v[i] *= slow; });
+    }
+    for_each_index(n, [&](std::size_t i) { x[i] += dt * v[i]; });
 
     point = eval.evaluate(x, f);
     if (!point.finite) return eval.result(Status::non_finite, step, point);

@@ -8,9 +8,10 @@
 #include <cvode/cvode.h>
 #include <nvector/nvector_serial.h>
 #include <sunlinsol/sunlinsol_spgmr.h>
-#include <sunnonlinsol/sunnonlinsol_fixedpoint.h>
 
 #include <algorithm>
+#include <cmath>
+#include <exception>
 #include <stdexcept>
 #include <string>
 
@@ -20,17 +21,31 @@ namespace granflow::minimisation {
 
 namespace {
 
-enum class Stop { none, converged, budget, non_finite };
+enum class Stop { none, converged, budget, non_finite, error };
 
 struct Run {
   Evaluator* eval = nullptr;
   std::span<double> stop_x;
   Stop stop = Stop::none;
   Evaluator::Point stop_point;
+  std::exception_ptr error;  // thrown by the objective, rethrown once CVode has returned
 };
 
+int flow(N_Vector y, N_Vector ydot, Run& r);
+
+// Exceptions must not unwind through CVODE's C frames.
 int rhs(sunrealtype, N_Vector y, N_Vector ydot, void* data) {
   Run& r = *static_cast<Run*>(data);
+  try {
+    return flow(y, ydot, r);
+  } catch (...) {
+    r.error = std::current_exception();
+    r.stop = Stop::error;
+    return -1;
+  }
+}
+
+int flow(N_Vector y, N_Vector ydot, Run& r) {
   if (r.stop != Stop::none) return -1;
   if (r.eval->budget_exhausted()) {
     r.stop = Stop::budget;
@@ -57,10 +72,8 @@ struct Sundials {
   N_Vector y = nullptr;
   void* cvode = nullptr;
   SUNLinearSolver linear = nullptr;
-  SUNNonlinearSolver nonlinear = nullptr;
   ~Sundials() {
     if (cvode) CVodeFree(&cvode);
-    if (nonlinear) SUNNonlinSolFree(nonlinear);
     if (linear) SUNLinSolFree(linear);
     if (y) N_VDestroy(y);
     if (context) SUNContext_Free(&context);
@@ -89,24 +102,39 @@ MinimiserResult GradientFlow::minimise(Objective& objective, std::span<double> x
   run.eval = &eval;
   run.stop_x = stop_x_;
 
+  // F at the start: the tolerance needs the threshold there (a relative
+  // test's scale), and a state that already passes needs no integration.
+  const Evaluator::Point start = eval.evaluate(x, stop_x_);
+  if (!start.finite) return eval.result(Status::non_finite, 0, start);
+  if (start.converged) return eval.result(Status::converged, 0, start);
+
   Sundials s;
   require(SUNContext_Create(nullptr, &s.context), "SUNContext_Create");
   // y wraps x: CVODE copies it at CVodeInit and writes each step's end back.
   s.y = require_ptr(N_VMake_Serial(sunindextype(n), x.data(), s.context), "N_VMake_Serial");
-  const bool bdf = g.method == FlowMethod::bdf_krylov;
-  s.cvode = require_ptr(CVodeCreate(bdf ? CV_BDF : CV_ADAMS, s.context), "CVodeCreate");
+  s.cvode = require_ptr(CVodeCreate(CV_BDF, s.context), "CVodeCreate");
   require(CVodeSetErrHandlerFn(s.cvode, quiet, nullptr), "CVodeSetErrHandlerFn");
   require(CVodeInit(s.cvode, rhs, 0.0, s.y), "CVodeInit");
-  require(CVodeSStolerances(s.cvode, g.relative_tolerance, g.absolute_tolerance), "CVodeSStolerances");
   require(CVodeSetUserData(s.cvode, &run), "CVodeSetUserData");
-  if (bdf) {
-    // Matrix-free Newton: J v by CVODE's difference quotient of F.
-    s.linear = require_ptr(SUNLinSol_SPGMR(s.y, SUN_PREC_NONE, g.krylov_dimension, s.context), "SUNLinSol_SPGMR");
-    require(CVodeSetLinearSolver(s.cvode, s.linear, nullptr), "CVodeSetLinearSolver");
-  } else {
-    s.nonlinear = require_ptr(SUNNonlinSol_FixedPoint(s.y, 0, s.context), "SUNNonlinSol_FixedPoint");
-    require(CVodeSetNonlinearSolver(s.cvode, s.nonlinear), "CVodeSetNonlinearSolver");
-  }
+  // Matrix-free Newton: J v by CVODE's difference quotient of F.
+  s.linear = require_ptr(SUNLinSol_SPGMR(s.y, SUN_PREC_NONE, g.krylov_dimension, s.context), "SUNLinSol_SPGMR");
+  require(CVodeSetLinearSolver(s.cvode, s.linear, nullptr), "CVodeSetLinearSolver");
+  // No relative tolerance: positions are far from the origin, so an error
+  // relative to |x| would mean nothing. The absolute one follows the force
+  // threshold (settings.hpp), which a relative test may move.
+  double tolerance = 0;
+  const auto set_tolerance = [&] {
+    const double t = eval.threshold() / g.stiffness;
+    if (t > 0 && t != tolerance) require(CVodeSStolerances(s.cvode, 0.0, tolerance = t), "CVodeSStolerances");
+  };
+
+  // The first step, chosen here rather than by CVODE's estimator, whose
+  // trial points lie far off the path (and where, on a landscape with open
+  // contacts, the force test could hold): a first-order step errs by about
+  // h^2 |H F| / 2 <= h^2 stiffness max|F_i| / 2, so keep that at the tolerance.
+  set_tolerance();
+  require(CVodeSetInitStep(s.cvode, std::sqrt(2.0 * tolerance / (g.stiffness * start.norms.max_particle))),
+          "CVodeSetInitStep");
 
   // With CV_ONE_STEP the output time only orients the integration and bounds
   // the first step; the flow runs until the force test stops it.
@@ -118,10 +146,12 @@ MinimiserResult GradientFlow::minimise(Objective& objective, std::span<double> x
       run.stop = Stop::budget;
       break;
     }
+    set_tolerance();
     sunrealtype t = 0;
     flag = CVode(s.cvode, kEndOfTime, s.y, &t, CV_ONE_STEP);
     require(CVodeGetNumSteps(s.cvode, &steps), "CVodeGetNumSteps");
   }
+  if (run.error) std::rethrow_exception(run.error);
   if (run.stop == Stop::converged || run.stop == Stop::non_finite) {
     std::copy(stop_x_.begin(), stop_x_.end(), x.begin());
     return eval.result(run.stop == Stop::converged ? Status::converged : Status::non_finite, steps, run.stop_point);

@@ -12,7 +12,7 @@
 
 #include <algorithm>
 #include <cmath>
-#include <cstring>
+#include <exception>
 #include <limits>
 #include <stdexcept>
 #include <string>
@@ -26,7 +26,7 @@ namespace {
 // Luksan's fixed gradient tolerance in NLopt 2.7 (plis.c: tolg = 1e-8).
 constexpr double kNloptGradientTolerance = 1e-8;
 
-enum class Stop { none, converged, budget, non_finite };
+enum class Stop { none, converged, budget, non_finite, error };
 
 // State shared with the C callback for one NLopt run.
 struct Run {
@@ -40,16 +40,32 @@ struct Run {
   std::int64_t* descents = nullptr;  // evaluations that lowered best_energy (the iteration count)
   Stop stop = Stop::none;
   Evaluator::Point stop_point;
+  std::exception_ptr error;  // thrown by the objective, rethrown once NLopt has returned
   bool first = true;
 };
 
+double evaluate_for_nlopt(unsigned n, const double* x, double* grad, Run& r);
+
+// Exceptions must not unwind through NLopt's C frames.
 double callback(unsigned n, const double* x, double* grad, void* data) {
   Run& r = *static_cast<Run*>(data);
+  try {
+    return evaluate_for_nlopt(n, x, grad, r);
+  } catch (...) {
+    r.error = std::current_exception();
+    r.stop = Stop::error;
+    nlopt_force_stop(r.opt);
+    if (grad) std::fill(grad, grad + n, 0.0);
+    return HUGE_VAL;
+  }
+}
+
+double evaluate_for_nlopt(unsigned n, const double* x, double* grad, Run& r) {
   // After a stop request Luksan finishes its line search before it looks at
   // the flag: answer without evaluating (zero gradient ends it quickly).
   if (r.stop != Stop::none) {
     if (grad) std::fill(grad, grad + n, 0.0);
-    return r.stop == Stop::non_finite ? HUGE_VAL : r.scale * r.stop_point.energy;
+    return r.stop == Stop::converged || r.stop == Stop::budget ? r.scale * r.stop_point.energy : HUGE_VAL;
   }
   const std::span<const double> xs(x, n);
   auto halt = [&](Stop why, const Evaluator::Point& p) {
@@ -122,6 +138,7 @@ MinimiserResult Lbfgs::minimise(Objective& objective, std::span<double> x, const
     const nlopt_result outcome = nlopt_optimize(h.opt, x.data(), &minf);
     if (outcome == NLOPT_INVALID_ARGS || outcome == NLOPT_OUT_OF_MEMORY)
       throw std::runtime_error(std::string("NLopt L-BFGS: ") + nlopt_result_to_string(outcome));
+    if (run.error) std::rethrow_exception(run.error);
     best_energy = run.best_energy;
 
     if (run.stop != Stop::none) {

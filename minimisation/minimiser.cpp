@@ -26,6 +26,9 @@ void check_arguments(const Objective& objective, std::span<const double> x, cons
     throw std::invalid_argument("minimise: x has " + std::to_string(x.size()) + " entries, the objective expects " +
                                 std::to_string(objective.size()));
   settings.validate();
+  // Checked here, not in the C callbacks: an exception must not cross NLopt or CVODE.
+  if (settings.convergence.kind == ToleranceKind::relative && !objective.force_scale())
+    throw std::invalid_argument("relative force tolerance: the objective provides no force scale");
 }
 
 }  // namespace detail

@@ -34,10 +34,7 @@ void MinimiserSettings::validate() const {
   require(lbfgs.memory >= 1, "lbfgs.memory must be at least 1", lbfgs.memory);
 
   const GradientFlowSettings& g = gradient_flow;
-  require(g.absolute_tolerance > 0 && std::isfinite(g.absolute_tolerance),
-          "gradient_flow.absolute_tolerance must be positive", g.absolute_tolerance);
-  require(g.relative_tolerance >= 0 && std::isfinite(g.relative_tolerance),
-          "gradient_flow.relative_tolerance must not be negative", g.relative_tolerance);
+  require(g.stiffness > 0 && std::isfinite(g.stiffness), "gradient_flow.stiffness must be positive", g.stiffness);
   require(g.krylov_dimension >= 1, "gradient_flow.krylov_dimension must be at least 1", g.krylov_dimension);
 }
 

@@ -29,17 +29,14 @@ struct LbfgsSettings {
   int memory = 10;  // stored correction pairs (nlopt_set_vector_storage)
 };
 
-// Gradient flow dx/dt = F by CVODE.
-enum class FlowMethod {
-  bdf_krylov,         // BDF, Newton with matrix-free SPGMR (no preconditioner): large steps near the minimum
-  adams_fixed_point,  // Adams-Moulton with fixed-point iteration: no linear solves, steps bounded by stability
-};
-
+// Gradient flow dx/dt = F by CVODE: BDF with a matrix-free Newton-Krylov
+// corrector (SPGMR, no preconditioner). The local error per step is held
+// below threshold / stiffness in length units: an error e in x changes F by
+// up to lambda_max e, so with stiffness >= lambda_max (the largest Hessian
+// eigenvalue) the integration error cannot keep F above the force test.
 struct GradientFlowSettings {
-  FlowMethod method = FlowMethod::bdf_krylov;
-  double absolute_tolerance = 1e-8;  // local error per step, in length units (the path's accuracy)
-  double relative_tolerance = 0;     // 0: positions are far from the origin, a relative error means nothing
-  int krylov_dimension = 5;          // SPGMR subspace (CVODE's default)
+  double stiffness = 10;     // estimate of lambda_max; about 2 Z k_s for a packing (k_s = 1)
+  int krylov_dimension = 5;  // SPGMR subspace (CVODE's default)
 };
 
 struct MinimiserSettings {
