@@ -34,6 +34,8 @@ class Evaluator {
     return p;
   }
 
+  double residual(const Point& p) const { return settings_.convergence.residual(p.norms); }
+
   // The bound the residual must reach at the point last evaluated.
   double threshold() const { return settings_.convergence.threshold(objective_.force_scale()); }
 

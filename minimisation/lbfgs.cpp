@@ -1,11 +1,20 @@
-// NLopt's L-BFGS (Luksan's code) has a gradient test of its own that cannot
-// be switched off: it ends when max_k |dU/dx_k| <= 1e-8. granflow's test is
-// stricter, so NLopt is handed s U with s chosen so that NLopt's test can
-// only hold where granflow's already held (and stopped the run, see
-// kNloptGradientTolerance). Its other tolerances (ftol, xtol, maxeval) are
-// zero, i.e. off. When NLopt ends on its own anyway (a failed line search,
-// round-off), it is restarted from its last iterate with a fresh memory as
-// long as each run lowers the energy; otherwise the result is "stalled".
+// Three things stand between NLopt's L-BFGS (Luksan's code) and granflow's
+// force test:
+// - a gradient test of its own that cannot be switched off (it ends when
+//   max_k |dU/dx_k| <= 1e-8). NLopt is handed s U with s chosen so that its
+//   test can only hold where granflow's already held and stopped the run
+//   (kNloptGradientTolerance). Its other tolerances are zero, i.e. off.
+// - round-off in U. Near a minimum a step lowers U by about |F|^2 / lambda,
+//   which falls below the round-off of U itself (~1e-16 U) at |F| ~ 1e-9 for
+//   a packing, long before |F| ~ 1e-11; the energy-based line search then
+//   fails. Once NLopt has ended on its own, it is restarted from its last
+//   iterate x_r and handed the energy change from there by the trapezoidal
+//   rule, dU = -(F(x_r) + F(x)) . (x - x_r) / 2: exact for a quadratic U
+//   (U is quadratic between contact changes) and computed from forces and a
+//   small displacement, so accurate to round-off of dU, not of U.
+// - NLopt's own ends (failed line search, its ftol on equal energies): the
+//   run restarts as long as each run lowers the residual (or, in the first
+//   run, the energy); otherwise the result is "stalled".
 #include "lbfgs.hpp"
 
 #include <nlopt.h>
@@ -18,6 +27,7 @@
 #include <string>
 
 #include "evaluator.hpp"
+#include "reduce.hpp"
 
 namespace granflow::minimisation {
 
@@ -25,6 +35,8 @@ namespace {
 
 // Luksan's fixed gradient tolerance in NLopt 2.7 (plis.c: tolg = 1e-8).
 constexpr double kNloptGradientTolerance = 1e-8;
+// A restart must lower the best residual at least by this factor to count as progress.
+constexpr double kProgress = 0.5;
 
 enum class Stop { none, converged, budget, non_finite, error };
 
@@ -35,16 +47,69 @@ struct Run {
   nlopt_opt opt = nullptr;
   std::span<double> force;
   std::span<double> stop_x;          // where the run was stopped
-  double scale = 1;                  // s of U handed to NLopt, fixed at the run's first call
-  double best_energy = 0;            // lowest U seen in this and earlier runs
-  std::int64_t* descents = nullptr;  // evaluations that lowered best_energy (the iteration count)
+  bool trapezoidal = false;          // hand NLopt dU from the run's first point, not U
+  std::span<double> ref_x, ref_f;    // the first point of a trapezoidal run and its force
+  double scale = 1;                  // s of the energy handed to NLopt, fixed at the run's first call
+  double best_value = 0;             // lowest unscaled value handed to NLopt in this run
+  double best_residual = 0;          // lowest residual seen in this and earlier runs
+  std::int64_t* descents = nullptr;  // evaluations that lowered best_value (the iteration count)
   Stop stop = Stop::none;
   Evaluator::Point stop_point;
+  double stop_value = 0;
   std::exception_ptr error;  // thrown by the objective, rethrown once NLopt has returned
   bool first = true;
 };
 
-double evaluate_for_nlopt(unsigned n, const double* x, double* grad, Run& r);
+// -(F(x_r) + F(x)) . (x - x_r) / 2, summed block by block (thread-count invariant).
+double trapezoidal_change(const Run& r, const double* x) {
+  return -0.5 * blocked_sums<1>(r.force.size(), [&](std::size_t begin, std::size_t end) {
+           double s = 0;
+           for (std::size_t k = begin; k < end; ++k) s += (r.ref_f[k] + r.force[k]) * (x[k] - r.ref_x[k]);
+           return std::array<double, 1>{s};
+         })[0];
+}
+
+double evaluate_for_nlopt(unsigned n, const double* x, double* grad, Run& r) {
+  // After a stop request Luksan finishes its line search before it looks at
+  // the flag: answer without evaluating (a zero gradient ends it quickly).
+  if (r.stop != Stop::none) {
+    if (grad) std::fill(grad, grad + n, 0.0);
+    return r.stop == Stop::converged || r.stop == Stop::budget ? r.scale * r.stop_value : HUGE_VAL;
+  }
+  const std::span<const double> xs(x, n);
+  const Evaluator::Point p = r.eval->evaluate(xs, r.force);
+  if (r.first && p.finite) {
+    // With this s, NLopt's max_k s|dU/dx_k| <= 1e-8 implies |F|_2 <= threshold / 2.
+    const double threshold = r.eval->threshold();
+    if (threshold > 0) r.scale = 2.0 * kNloptGradientTolerance * std::sqrt(double(n)) / threshold;
+    if (r.trapezoidal) {
+      std::copy(xs.begin(), xs.end(), r.ref_x.begin());
+      std::copy(r.force.begin(), r.force.end(), r.ref_f.begin());
+    }
+  }
+  const double value = !p.finite ? HUGE_VAL : r.trapezoidal ? (r.first ? 0.0 : trapezoidal_change(r, x)) : p.energy;
+  auto halt = [&](Stop why) {
+    r.stop = why;
+    r.stop_point = p;
+    r.stop_value = value;
+    std::copy(xs.begin(), xs.end(), r.stop_x.begin());
+    nlopt_force_stop(r.opt);
+    if (grad) std::fill(grad, grad + n, 0.0);
+    return why == Stop::non_finite ? HUGE_VAL : r.scale * value;
+  };
+  if (!p.finite) return halt(Stop::non_finite);
+  if (r.first || value < r.best_value) {
+    r.best_value = value;
+    ++*r.descents;
+  }
+  r.first = false;
+  r.best_residual = std::min(r.best_residual, r.eval->residual(p));
+  if (p.converged) return halt(Stop::converged);
+  if (*r.descents >= r.settings->max_iterations || r.eval->budget_exhausted()) return halt(Stop::budget);
+  if (grad)
+    for (unsigned k = 0; k < n; ++k) grad[k] = -r.scale * r.force[k];
+  return r.scale * value;
+}
 
 // Exceptions must not unwind through NLopt's C frames.
 double callback(unsigned n, const double* x, double* grad, void* data) {
@@ -58,41 +123,6 @@ double callback(unsigned n, const double* x, double* grad, void* data) {
     if (grad) std::fill(grad, grad + n, 0.0);
     return HUGE_VAL;
   }
-}
-
-double evaluate_for_nlopt(unsigned n, const double* x, double* grad, Run& r) {
-  // After a stop request Luksan finishes its line search before it looks at
-  // the flag: answer without evaluating (zero gradient ends it quickly).
-  if (r.stop != Stop::none) {
-    if (grad) std::fill(grad, grad + n, 0.0);
-    return r.stop == Stop::converged || r.stop == Stop::budget ? r.scale * r.stop_point.energy : HUGE_VAL;
-  }
-  const std::span<const double> xs(x, n);
-  auto halt = [&](Stop why, const Evaluator::Point& p) {
-    r.stop = why;
-    r.stop_point = p;
-    std::copy(xs.begin(), xs.end(), r.stop_x.begin());
-    nlopt_force_stop(r.opt);
-    if (grad) std::fill(grad, grad + n, 0.0);
-    return why == Stop::non_finite ? HUGE_VAL : r.scale * p.energy;
-  };
-  const Evaluator::Point p = r.eval->evaluate(xs, r.force);
-  if (r.first) {
-    r.first = false;
-    // With this s, NLopt's max_k s|dU/dx_k| <= 1e-8 implies |F|_2 <= threshold / 2.
-    const double threshold = r.eval->threshold();
-    r.scale = p.finite && threshold > 0 ? 2.0 * kNloptGradientTolerance * std::sqrt(double(n)) / threshold : 1.0;
-  }
-  if (!p.finite) return halt(Stop::non_finite, p);
-  if (p.energy < r.best_energy) {
-    r.best_energy = p.energy;
-    ++*r.descents;
-  }
-  if (p.converged) return halt(Stop::converged, p);
-  if (*r.descents >= r.settings->max_iterations || r.eval->budget_exhausted()) return halt(Stop::budget, p);
-  if (grad)
-    for (unsigned k = 0; k < n; ++k) grad[k] = -r.scale * r.force[k];
-  return r.scale * p.energy;
 }
 
 struct NloptHandle {
@@ -114,9 +144,10 @@ MinimiserResult Lbfgs::minimise(Objective& objective, std::span<double> x, const
   stop_x_.assign(n, 0.0);
   Evaluator eval(objective, settings);
   std::int64_t descents = 0;
-  double best_energy = std::numeric_limits<double>::infinity();
+  double best_residual = std::numeric_limits<double>::infinity();
+  double first_run_energy = std::numeric_limits<double>::infinity();
 
-  for (;;) {
+  for (int run_index = 0;; ++run_index) {
     NloptHandle h{nlopt_create(NLOPT_LD_LBFGS, unsigned(n))};
     if (!h.opt) throw std::runtime_error("NLopt: nlopt_create failed");
     Run run;
@@ -125,9 +156,16 @@ MinimiserResult Lbfgs::minimise(Objective& objective, std::span<double> x, const
     run.opt = h.opt;
     run.force = force_;
     run.stop_x = stop_x_;
-    run.best_energy = best_energy;
+    run.trapezoidal = run_index > 0;
+    if (run.trapezoidal) {
+      ref_x_.resize(n);
+      ref_f_.resize(n);
+      run.ref_x = ref_x_;
+      run.ref_f = ref_f_;
+    }
+    run.best_residual = best_residual;
     run.descents = &descents;
-    const double energy_before = best_energy;
+    const double residual_before = best_residual;
     require(nlopt_set_min_objective(h.opt, callback, &run), "nlopt_set_min_objective");
     require(nlopt_set_vector_storage(h.opt, unsigned(settings.lbfgs.memory)), "nlopt_set_vector_storage");
     require(nlopt_set_ftol_rel(h.opt, 0), "nlopt_set_ftol_rel");
@@ -136,10 +174,10 @@ MinimiserResult Lbfgs::minimise(Objective& objective, std::span<double> x, const
     require(nlopt_set_maxeval(h.opt, 0), "nlopt_set_maxeval");
     double minf = 0;
     const nlopt_result outcome = nlopt_optimize(h.opt, x.data(), &minf);
+    if (run.error) std::rethrow_exception(run.error);
     if (outcome == NLOPT_INVALID_ARGS || outcome == NLOPT_OUT_OF_MEMORY)
       throw std::runtime_error(std::string("NLopt L-BFGS: ") + nlopt_result_to_string(outcome));
-    if (run.error) std::rethrow_exception(run.error);
-    best_energy = run.best_energy;
+    best_residual = run.best_residual;
 
     if (run.stop != Stop::none) {
       std::copy(stop_x_.begin(), stop_x_.end(), x.begin());  // the last point evaluated
@@ -148,8 +186,10 @@ MinimiserResult Lbfgs::minimise(Objective& objective, std::span<double> x, const
                                                    : Status::non_finite;
       return eval.result(s, descents, run.stop_point);
     }
-    // NLopt ended by itself, x is its last iterate: go on while runs make progress.
-    if (!(best_energy < energy_before) || eval.budget_exhausted()) {
+    // NLopt ended by itself; x is its last iterate.
+    const bool progress = run_index == 0 ? run.best_value < first_run_energy
+                                         : best_residual < kProgress * residual_before;
+    if (!progress || eval.budget_exhausted()) {
       const Evaluator::Point p = eval.evaluate(x, force_);  // the contract: the last evaluation is at x
       if (!p.finite) return eval.result(Status::non_finite, descents, p);
       return eval.result(p.converged ? Status::converged : Status::stalled, descents, p);

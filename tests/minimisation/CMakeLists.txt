@@ -8,5 +8,7 @@ foreach(src ${MINIMISATION_TESTS})
   set(name minimisation_${name})
   add_executable(${name} ${src})
   target_link_libraries(${name} PRIVATE granflow_minimisation Eigen3::Eigen GTest::gtest GTest::gtest_main)
+  # GCC 12 warns falsely inside Eigen's AVX-512 kernels under -march=native.
+  target_compile_options(${name} PRIVATE -Wno-maybe-uninitialized)
   gtest_discover_tests(${name} DISCOVERY_TIMEOUT 60 PROPERTIES TIMEOUT 120 ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 endforeach()
