@@ -29,7 +29,23 @@ struct Run {
   Stop stop = Stop::none;
   Evaluator::Point stop_point;
   std::exception_ptr error;  // thrown by the objective, rethrown once CVode has returned
+  double stiffness = 1;
+  double path_tolerance = 0;
+  double residual = 0;  // the force residual at the last evaluation
 };
+
+// Error weights 1 / tolerance for every entry, asked for by CVODE at each
+// step (settings.hpp): max(threshold, path_tolerance residual) / stiffness,
+// so they follow the force as it falls and a relative test's scale. No
+// relative part: positions are far from the origin, so an error relative
+// to |x| would mean nothing.
+int weights(N_Vector, N_Vector ewt, void* data) {
+  const Run& r = *static_cast<const Run*>(data);
+  const double t = std::max(r.eval->threshold(), r.path_tolerance * r.residual) / r.stiffness;
+  if (!(t > 0)) return -1;
+  N_VConst(1.0 / t, ewt);
+  return 0;
+}
 
 int flow(N_Vector y, N_Vector ydot, Run& r);
 
@@ -54,6 +70,7 @@ int flow(N_Vector y, N_Vector ydot, Run& r) {
   const std::size_t n = std::size_t(N_VGetLength(y));
   const std::span<const double> x(N_VGetArrayPointer(y), n);
   const Evaluator::Point p = r.eval->evaluate(x, std::span<double>(N_VGetArrayPointer(ydot), n));
+  r.residual = r.eval->residual(p);
   if (!p.finite || p.converged) {
     r.stop = p.finite ? Stop::converged : Stop::non_finite;
     r.stop_point = p;
@@ -101,6 +118,8 @@ MinimiserResult GradientFlow::minimise(Objective& objective, std::span<double> x
   Run run;
   run.eval = &eval;
   run.stop_x = stop_x_;
+  run.stiffness = g.stiffness;
+  run.path_tolerance = g.path_tolerance;
 
   // F at the start: the tolerance needs the threshold there (a relative
   // test's scale), and a state that already passes needs no integration.
@@ -119,20 +138,14 @@ MinimiserResult GradientFlow::minimise(Objective& objective, std::span<double> x
   // Matrix-free Newton: J v by CVODE's difference quotient of F.
   s.linear = require_ptr(SUNLinSol_SPGMR(s.y, SUN_PREC_NONE, g.krylov_dimension, s.context), "SUNLinSol_SPGMR");
   require(CVodeSetLinearSolver(s.cvode, s.linear, nullptr), "CVodeSetLinearSolver");
-  // No relative tolerance: positions are far from the origin, so an error
-  // relative to |x| would mean nothing. The absolute one follows the force
-  // threshold (settings.hpp), which a relative test may move.
-  double tolerance = 0;
-  const auto set_tolerance = [&] {
-    const double t = eval.threshold() / g.stiffness;
-    if (t > 0 && t != tolerance) require(CVodeSStolerances(s.cvode, 0.0, tolerance = t), "CVodeSStolerances");
-  };
+  require(CVodeWFtolerances(s.cvode, weights), "CVodeWFtolerances");
 
   // The first step, chosen here rather than by CVODE's estimator, whose
   // trial points lie far off the path (and where, on a landscape with open
   // contacts, the force test could hold): a first-order step errs by about
   // h^2 |H F| / 2 <= h^2 stiffness max|F_i| / 2, so keep that at the tolerance.
-  set_tolerance();
+  run.residual = eval.residual(start);
+  const double tolerance = std::max(eval.threshold(), g.path_tolerance * run.residual) / g.stiffness;
   require(CVodeSetInitStep(s.cvode, std::sqrt(2.0 * tolerance / (g.stiffness * start.norms.max_particle))),
           "CVodeSetInitStep");
 
@@ -146,7 +159,6 @@ MinimiserResult GradientFlow::minimise(Objective& objective, std::span<double> x
       run.stop = Stop::budget;
       break;
     }
-    set_tolerance();
     sunrealtype t = 0;
     flag = CVode(s.cvode, kEndOfTime, s.y, &t, CV_ONE_STEP);
     require(CVodeGetNumSteps(s.cvode, &steps), "CVodeGetNumSteps");

@@ -47,6 +47,7 @@ struct Run {
   nlopt_opt opt = nullptr;
   std::span<double> force;
   std::span<double> stop_x;          // where the run was stopped
+  double d = 1;                      // particle dimension
   bool trapezoidal = false;          // hand NLopt dU from the run's first point, not U
   std::span<double> ref_x, ref_f;    // the first point of a trapezoidal run and its force
   double scale = 1;                  // s of the energy handed to NLopt, fixed at the run's first call
@@ -79,9 +80,13 @@ double evaluate_for_nlopt(unsigned n, const double* x, double* grad, Run& r) {
   const std::span<const double> xs(x, n);
   const Evaluator::Point p = r.eval->evaluate(xs, r.force);
   if (r.first && p.finite) {
-    // With this s, NLopt's max_k s|dU/dx_k| <= 1e-8 implies |F|_2 <= threshold / 2.
+    // NLopt's max_k s|F_k| <= 1e-8 implies |F_i| <= sqrt(d) 1e-8 / s and
+    // |F|_2 <= sqrt(N d) 1e-8 / s: with this s, at most threshold / 2. (A
+    // far larger s would do too, but Luksan's line search breaks down when
+    // s |F| gets huge.)
     const double threshold = r.eval->threshold();
-    if (threshold > 0) r.scale = 2.0 * kNloptGradientTolerance * std::sqrt(double(n)) / threshold;
+    const double entries = r.settings->convergence.measure == ForceMeasure::max_particle ? r.d : double(n);
+    if (threshold > 0) r.scale = 2.0 * kNloptGradientTolerance * std::sqrt(entries) / threshold;
     if (r.trapezoidal) {
       std::copy(xs.begin(), xs.end(), r.ref_x.begin());
       std::copy(r.force.begin(), r.force.end(), r.ref_f.begin());
@@ -98,9 +103,10 @@ double evaluate_for_nlopt(unsigned n, const double* x, double* grad, Run& r) {
     return why == Stop::non_finite ? HUGE_VAL : r.scale * value;
   };
   if (!p.finite) return halt(Stop::non_finite);
+  // A run's first point is its start (or the last run's iterate), no descent.
   if (r.first || value < r.best_value) {
+    if (!r.first) ++*r.descents;
     r.best_value = value;
-    ++*r.descents;
   }
   r.first = false;
   r.best_residual = std::min(r.best_residual, r.eval->residual(p));
@@ -156,6 +162,7 @@ MinimiserResult Lbfgs::minimise(Objective& objective, std::span<double> x, const
     run.opt = h.opt;
     run.force = force_;
     run.stop_x = stop_x_;
+    run.d = objective.dimension();
     run.trapezoidal = run_index > 0;
     if (run.trapezoidal) {
       ref_x_.resize(n);

@@ -35,6 +35,8 @@ void MinimiserSettings::validate() const {
 
   const GradientFlowSettings& g = gradient_flow;
   require(g.stiffness > 0 && std::isfinite(g.stiffness), "gradient_flow.stiffness must be positive", g.stiffness);
+  require(g.path_tolerance >= 0 && g.path_tolerance < 1, "gradient_flow.path_tolerance must lie in [0, 1)",
+          g.path_tolerance);
   require(g.krylov_dimension >= 1, "gradient_flow.krylov_dimension must be at least 1", g.krylov_dimension);
 }
 

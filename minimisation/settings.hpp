@@ -31,12 +31,15 @@ struct LbfgsSettings {
 
 // Gradient flow dx/dt = F by CVODE: BDF with a matrix-free Newton-Krylov
 // corrector (SPGMR, no preconditioner). The local error per step is held
-// below threshold / stiffness in length units: an error e in x changes F by
-// up to lambda_max e, so with stiffness >= lambda_max (the largest Hessian
-// eigenvalue) the integration error cannot keep F above the force test.
+// below max(threshold, path_tolerance residual) / stiffness in length units:
+// an error e in x changes F by up to lambda_max e, so with stiffness >=
+// lambda_max (the largest Hessian eigenvalue) the integration error stays
+// below path_tolerance times the current force (the path keeps that
+// relative accuracy) and, at the end, below the force test's threshold.
 struct GradientFlowSettings {
-  double stiffness = 10;     // estimate of lambda_max; about 2 Z k_s for a packing (k_s = 1)
-  int krylov_dimension = 5;  // SPGMR subspace (CVODE's default)
+  double stiffness = 10;         // estimate of lambda_max; about 2 Z k_s for a packing (k_s = 1)
+  double path_tolerance = 1e-3;  // relative accuracy of the force along the path (0: threshold throughout)
+  int krylov_dimension = 5;      // SPGMR subspace (CVODE's default)
 };
 
 struct MinimiserSettings {
