@@ -8,12 +8,14 @@
 namespace granflow::minimisation {
 
 // FIRE 2.0 (Guenole et al., Comput. Mater. Sci. 175, 109584 (2020)), unit
-// mass. Times in code units (the MD step is t_c / 50 = 0.045); the factors
-// are the paper's Table 1.
+// mass. Times in code units (k_s = m = 1; the MD step is t_c / 50 = 0.045);
+// the factors are the paper's Table 1. dt_max = 0.3 took the fewest force
+// evaluations on 64-particle packings (2D phi 0.9, 3D phi 0.72, random and
+// near-minimum starts): 0.2 and 0.5 took ~45% more, 0.8 three times more.
 struct FireSettings {
-  double dt_start = 0.05;
-  double dt_max = 0.5;        // keeps semi-implicit Euler stable at the stiffest contacts
-  double dt_min = 0.001;      // dt is never cut below this
+  double dt_start = 0.1;
+  double dt_max = 0.3;
+  double dt_min = 0.002;      // dt is never cut below this (0.02 dt_start, as the paper)
   int n_delay = 20;           // steps after a restart before dt may grow
   int max_uphill = 2000;      // consecutive uphill steps (P <= 0) before giving up (stalled)
   double f_inc = 1.1;
