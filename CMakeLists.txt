@@ -70,6 +70,8 @@ target_compile_definitions(granflow_io PRIVATE
 granflow_library(granflow_run src/run)
 target_link_libraries(granflow_run PUBLIC granflow_io granflow_config nlohmann_json::nlohmann_json)
 
+add_subdirectory(minimisation)
+
 granflow_library(granflow_md dynamics)
 target_link_libraries(granflow_md PUBLIC granflow_run)
 
