@@ -73,10 +73,13 @@ target_link_libraries(granflow_run PUBLIC granflow_io granflow_config nlohmann_j
 add_subdirectory(minimisation)
 
 granflow_library(granflow_md dynamics)
-target_link_libraries(granflow_md PUBLIC granflow_run)
+target_link_libraries(granflow_md PUBLIC granflow_run granflow_minimisation)
+
+granflow_library(granflow_aqs minimisation/aqs)
+target_link_libraries(granflow_aqs PUBLIC granflow_run granflow_minimisation)
 
 granflow_library(granflow_cli src/cli)
-target_link_libraries(granflow_cli PUBLIC granflow_md CLI11::CLI11)
+target_link_libraries(granflow_cli PUBLIC granflow_md granflow_aqs CLI11::CLI11)
 
 # Everything, for the tests and the benchmarks.
 add_library(granflow_core INTERFACE)

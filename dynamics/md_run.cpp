@@ -13,10 +13,12 @@
 #include "dynamics/md_system.hpp"
 #include "io/initial_state.hpp"
 #include "io/run_file.hpp"
+#include "minimisation/minimise_energy.hpp"
 #include "packing.hpp"
 #include "run/progress.hpp"
 #include "run/run_guard.hpp"
 #include "run/run_outputs.hpp"
+#include "run/state_checks.hpp"
 #include "run/state_records.hpp"
 #include "run/steady_state.hpp"
 #include "run/stop_signal.hpp"
@@ -50,12 +52,35 @@ struct RunStats {
   int exit_code = 0;
 };
 
-// Random mixture relaxed by the dissipative dynamics at zero strain.
+// The random mixture at an energy minimum (FIRE), at rest.
+template <int D>
+Particles<D> minimised_random_mixture(const Context& ctx, Box<D>& box) {
+  const auto& sc = ctx.config.system;
+  Particles<D> p = random_mixture<D>(sc.particles, sc.size_ratio, box, sc.seed);
+  PairList<D> list(ctx.config.md.skin, 2.0 * kSmallRadius * sc.size_ratio);
+  list.rebuild(p, box, 0.0);
+  minimisation::MinimiserSettings settings;
+  settings.convergence.tolerance = ctx.config.aqs.force_tolerance;
+  settings.max_iterations = ctx.config.aqs.max_iterations;
+  const auto fire = minimisation::make_minimiser("fire");
+  const auto r = minimise_energy(p, box, list, Harmonic{ctx.config.contact.stiffness}, 0.0, *fire, settings);
+  if (r.status != minimisation::Status::converged)
+    throw MinimisationError(fmt::format("the energy minimisation of the random start ended {} with max|F_i| = {:.3g} "
+                                        "after {} iterations: raise aqs.max_iterations or loosen aqs.force_tolerance",
+                                        to_string(r.status), r.max_force, r.iterations));
+  log_line(ctx.options, fmt::format("minimised the random start: U/N = {:.6g} after {} FIRE iterations", r.energy / double(p.size()),
+                                    r.iterations));
+  return p;
+}
+
+// Random mixture relaxed at zero strain: by the dissipative dynamics until
+// K/N < packing.relax_kinetic_energy, or to an energy minimum.
 template <int D>
 MdSystem<D> relaxed_random_start(const Context& ctx) {
   const auto& sc = ctx.config.system;
   Box<D> box{box_length_for<D>(sc.particles, sc.size_ratio, sc.volume_fraction), 0.0};
   MdParameters par = ctx.setup.parameters(ctx.config.md.skin);
+  if (ctx.config.packing.relax == "minimise") return MdSystem<D>(minimised_random_mixture<D>(ctx, box), box, par);
   par.gammadot = 0;
   MdSystem<D> sys(random_mixture<D>(sc.particles, sc.size_ratio, box, sc.seed), box, par);
   sys.start();
@@ -219,20 +244,13 @@ int run_md(const DriverOptions& options) {
   ctx.resume_from = prepare_outputs(options, ctx.config);
   const auto& sc = ctx.config.system;
   if (!ctx.resume_from) {
-    if (sc.initial == "random") {
-      const double l = sc.dimension == 3 ? box_length_for<3>(sc.particles, sc.size_ratio, sc.volume_fraction)
-                                         : box_length_for<2>(sc.particles, sc.size_ratio, sc.volume_fraction);
-      check_box_size(ctx.config, l, kSmallRadius * sc.size_ratio);
-    } else {
-      ctx.initial = read_initial_state(sc.initial, sc.dimension);
-      double rmax = 0;
-      for (double r : ctx.initial->radius) rmax = std::max(rmax, r);
-      check_box_size(ctx.config, ctx.initial->box_length, rmax);
+    if (sc.initial != "random") ctx.initial = read_initial_state(sc.initial, sc.dimension);
+    check_initial_state(ctx.config, ctx.initial ? &*ctx.initial : nullptr);
+    if (ctx.initial)
       log_line(options, fmt::format("initial state '{}': N = {}, L = {:.6g}, offset = {:.6g}, strain = {:.6g}{}",
                                     sc.initial, ctx.initial->radius.size(), ctx.initial->box_length,
                                     ctx.initial->lees_edwards_offset, ctx.initial->strain,
                                     sc.initial_strain == "zero" ? " (counted from zero: system.initial_strain)" : ""));
-    }
   }
   for (const auto& w : ctx.setup.warnings) log_line(options, "warning: " + w);
 

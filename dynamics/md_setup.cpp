@@ -1,14 +1,11 @@
 #include "dynamics/md_setup.hpp"
 
+
 #include <fmt/format.h>
 
 #include <cmath>
 
 namespace granflow {
-
-double max_volume_fraction(int dimension) {
-  return dimension == 3 ? M_PI / (3.0 * std::sqrt(2.0)) : M_PI / (2.0 * std::sqrt(3.0));
-}
 
 MdSetup derive_md_setup(const Config& c) {
   MdSetup s;
@@ -41,20 +38,7 @@ MdSetup derive_md_setup(const Config& c) {
     else
       s.warnings.push_back("output.snapshot_every is a strain interval and shear.rate = 0: only the last frame is stored");
   }
-  const double phi_max = max_volume_fraction(c.system.dimension);
-  if (c.system.initial == "random" && c.system.volume_fraction >= phi_max)
-    throw ConfigError(fmt::format("system.volume_fraction = {}: too dense to pack in {}D; must be < {:.4f}",
-                                  c.system.volume_fraction, c.system.dimension, phi_max));
   return s;
-}
-
-void check_box_size(const Config& c, double box_length, double large_radius) {
-  const double needed = 2.0 * (2.0 * large_radius + c.md.skin);
-  if (box_length < needed)
-    throw ConfigError(fmt::format(
-        "box side L = {:.4g} is smaller than 2 (2 R_L + md.skin) = {:.4g}: use more particles (system.particles), "
-        "a lower system.volume_fraction or a smaller md.skin",
-        box_length, needed));
 }
 
 }  // namespace granflow

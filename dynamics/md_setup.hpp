@@ -26,14 +26,6 @@ struct MdSetup {
   MdParameters parameters(double skin) const { return {law, dt, gammadot, scheme, skin}; }
 };
 
-// Largest volume fraction a random start is allowed to have: the densest
-// packing of equal spheres (3D) or disks (2D); beyond it no relaxation can
-// remove the overlaps.
-double max_volume_fraction(int dimension);
-
 MdSetup derive_md_setup(const Config& config);
-
-// Checks that the box holds the pair-list stencil: L >= 2 (2 R_L + skin).
-void check_box_size(const Config& config, double box_length, double large_radius);
 
 }  // namespace granflow

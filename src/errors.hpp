@@ -10,3 +10,12 @@ struct NonFiniteError : std::runtime_error {
 };
 
 }  // namespace granflow
+
+namespace granflow {
+
+// A minimisation that did not converge within its budget (or stalled).
+struct MinimisationError : std::runtime_error {
+  using std::runtime_error::runtime_error;
+};
+
+}  // namespace granflow

@@ -30,12 +30,14 @@ struct ContactSums {
   double energy = 0;
   std::array<double, D * D> virial_elastic{};
   std::array<double, D * D> virial_damping{};
+  double elastic_force = 0;  // sum over contacts of k zeta
   std::int64_t contacts = 0;
 
   void add(const PairSums& s) {
     // Symmetric component k = (a, b) of xx yy zz xy xz yz.
     constexpr int a_of[kSymmetric] = {0, 1, 2, 0, 0, 1}, b_of[kSymmetric] = {0, 1, 2, 1, 2, 2};
     energy += s.energy;
+    elastic_force += s.elastic_force;
     contacts += s.contacts;
     for (int k = 0; k < kSymmetric; ++k) {
       const int a = a_of[k], b = b_of[k];

@@ -39,7 +39,7 @@ struct PairForces {
 
 template <class T>
 struct SumLanes {
-  T energy{0.0}, contacts{0.0};
+  T energy{0.0}, elastic_force{0.0}, contacts{0.0};
   std::array<T, kSymmetric> elastic, damping;
   SumLanes() { elastic.fill(T(0.0)); damping.fill(T(0.0)); }
 };
@@ -54,12 +54,14 @@ template <class Law, class T>
     if constexpr (Law::uses_velocity) s.damping[k] += rr[k] * dm;
   }
   s.energy += where_touching(g.zeta, law.energy(g.zeta));
+  s.elastic_force += el * g.r;
   s.contacts += where_touching(g.zeta, T(1.0));
 }
 
 inline PairSums reduce_lanes(const SumLanes<double>& s) {
   PairSums out;
   out.energy = s.energy;
+  out.elastic_force = s.elastic_force;
   out.contacts = std::int64_t(s.contacts);
   out.virial_elastic = s.elastic;
   out.virial_damping = s.damping;
@@ -138,6 +140,7 @@ inline PairSums reduce_lanes(const SumLanes<V8>& s) {
   };
   PairSums out;
   out.energy = sum(s.energy);
+  out.elastic_force = sum(s.elastic_force);
   out.contacts = std::int64_t(sum(s.contacts));
   for (int k = 0; k < kSymmetric; ++k) {
     out.virial_elastic[k] = sum(s.elastic[k]);

@@ -10,6 +10,7 @@ namespace granflow::cli {
 using Action = std::function<int()>;
 
 void add_md_command(CLI::App& app, Action& action, const std::string& command_line);
+void add_aqs_command(CLI::App& app, Action& action, const std::string& command_line);
 void add_export_command(CLI::App& app, Action& action);
 
 }  // namespace granflow::cli

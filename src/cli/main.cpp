@@ -23,6 +23,7 @@ int main(int argc, char** argv) {
   app.failure_message([](const CLI::App*, const CLI::Error& e) { return "granflow: " + std::string(e.what()) + "\n"; });
   granflow::cli::Action action;
   granflow::cli::add_md_command(app, action, command_line);
+  granflow::cli::add_aqs_command(app, action, command_line);
   granflow::cli::add_export_command(app, action);
   std::vector<std::string> modes;
   for (const CLI::App* sub : app.get_subcommands({})) modes.push_back(sub->get_name());
@@ -47,6 +48,9 @@ int main(int argc, char** argv) {
   } catch (const granflow::NonFiniteError& e) {
     fmt::print(stderr, "granflow {}: {}\n", mode, e.what());
     return 4;
+  } catch (const granflow::MinimisationError& e) {
+    fmt::print(stderr, "granflow {}: {}\n", mode, e.what());
+    return 5;
   } catch (const std::exception& e) {
     fmt::print(stderr, "granflow {}: error: {}\n", mode, e.what());
     return 1;

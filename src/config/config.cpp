@@ -18,11 +18,11 @@
 namespace granflow {
 namespace {
 
-enum class Type { integer, floating, string };
+enum class Type { integer, floating, string, boolean };
 
 // A key's value while it travels between TOML and the structs. Integers
 // are 64-bit signed because that is what TOML can hold.
-using Value = std::variant<std::int64_t, double, std::string>;
+using Value = std::variant<std::int64_t, double, std::string, bool>;
 
 struct Key {
   std::string_view name;     // dotted: "section.key"
@@ -37,6 +37,7 @@ struct Key {
 std::int64_t as_int(const Value& v) { return std::get<std::int64_t>(v); }
 double as_float(const Value& v) { return std::get<double>(v); }
 const std::string& as_string(const Value& v) { return std::get<std::string>(v); }
+bool as_bool(const Value& v) { return std::get<bool>(v); }
 
 // The registry, in the order keys are printed.
 const std::vector<Key>& registry() {
@@ -141,6 +142,13 @@ const std::vector<Key>& registry() {
        .get = [](const Config& c) -> Value { return c.md.steps; },
        .set = [](Config& c, const Value& v) { c.md.steps = as_int(v); }},
 
+      {.name = "packing.relax", .type = Type::string,
+       .doc = "how md relaxes a random start: \"dynamics\" (dissipative MD at zero strain until "
+              "relax_kinetic_energy) or \"minimise\" (an energy minimum by FIRE); aqs always minimises",
+       .allowed = "\"dynamics\" or \"minimise\"",
+       .valid = [](const Value& v) { return as_string(v) == "dynamics" || as_string(v) == "minimise"; },
+       .get = [](const Config& c) -> Value { return c.packing.relax; },
+       .set = [](Config& c, const Value& v) { c.packing.relax = as_string(v); }},
       {.name = "packing.relax_kinetic_energy", .type = Type::floating,
        .doc = "the initial relaxation stops when the kinetic energy per particle K/N falls below this",
        .allowed = "> 0",
@@ -153,6 +161,82 @@ const std::vector<Key>& registry() {
        .valid = [](const Value& v) { return as_int(v) > 0; },
        .get = [](const Config& c) -> Value { return c.packing.relax_max_steps; },
        .set = [](Config& c, const Value& v) { c.packing.relax_max_steps = as_int(v); }},
+
+      {.name = "aqs.strain_step", .type = Type::floating,
+       .doc = "strain increment dgamma of one AQS step (affine map, then energy minimisation)",
+       .allowed = "> 0 and <= 1e-2",
+       .valid = [](const Value& v) { return as_float(v) > 0 && as_float(v) <= 1e-2; },
+       .get = [](const Config& c) -> Value { return c.aqs.strain_step; },
+       .set = [](Config& c, const Value& v) { c.aqs.strain_step = as_float(v); }},
+      {.name = "aqs.strain", .type = Type::floating,
+       .doc = "total strain of the AQS run",
+       .allowed = "> 0",
+       .valid = [](const Value& v) { return as_float(v) > 0; },
+       .get = [](const Config& c) -> Value { return c.aqs.strain; },
+       .set = [](Config& c, const Value& v) { c.aqs.strain = as_float(v); }},
+      {.name = "aqs.minimiser", .type = Type::string,
+       .doc = "energy minimiser: \"fire\" (FIRE 2.0, fast), \"lbfgs\" (NLopt L-BFGS, fewest force "
+              "evaluations), \"gradient-flow\" (CVODE, the steepest-descent path: the reference for avalanches)",
+       .allowed = "\"fire\", \"lbfgs\" or \"gradient-flow\"",
+       .valid = [](const Value& v) { return as_string(v) == "fire" || as_string(v) == "lbfgs" || as_string(v) == "gradient-flow"; },
+       .get = [](const Config& c) -> Value { return c.aqs.minimiser; },
+       .set = [](Config& c, const Value& v) { c.aqs.minimiser = as_string(v); }},
+      {.name = "aqs.force_tolerance", .type = Type::floating,
+       .doc = "a minimisation has converged when max_i |F_i| <= this (code units k_s length; "
+              "with tolerance_kind = \"relative\": this times the mean contact force)",
+       .allowed = "> 0",
+       .valid = [](const Value& v) { return as_float(v) > 0 && std::isfinite(as_float(v)); },
+       .get = [](const Config& c) -> Value { return c.aqs.force_tolerance; },
+       .set = [](Config& c, const Value& v) { c.aqs.force_tolerance = as_float(v); }},
+      {.name = "aqs.tolerance_kind", .type = Type::string,
+       .doc = "force_tolerance is \"absolute\" or \"relative\" to the mean contact force",
+       .allowed = "\"absolute\" or \"relative\"",
+       .valid = [](const Value& v) { return as_string(v) == "absolute" || as_string(v) == "relative"; },
+       .get = [](const Config& c) -> Value { return c.aqs.tolerance_kind; },
+       .set = [](Config& c, const Value& v) { c.aqs.tolerance_kind = as_string(v); }},
+      {.name = "aqs.max_iterations", .type = Type::integer,
+       .doc = "iteration budget of one minimisation (a step that needs more stops the run)",
+       .allowed = "an integer >= 1",
+       .valid = [](const Value& v) { return as_int(v) >= 1; },
+       .get = [](const Config& c) -> Value { return c.aqs.max_iterations; },
+       .set = [](Config& c, const Value& v) { c.aqs.max_iterations = as_int(v); }},
+      {.name = "aqs.refine", .type = Type::boolean,
+       .doc = "true: bisect a step that holds an energy drop until the drop happens within "
+              "min_strain_step (one instability per event); false: events at the step's resolution",
+       .allowed = "true or false",
+       .valid = [](const Value&) { return true; },
+       .get = [](const Config& c) -> Value { return c.aqs.refine; },
+       .set = [](Config& c, const Value& v) { c.aqs.refine = as_bool(v); }},
+      {.name = "aqs.min_strain_step", .type = Type::floating,
+       .doc = "smallest strain step of the refinement",
+       .allowed = "> 0",
+       .valid = [](const Value& v) { return as_float(v) > 0; },
+       .get = [](const Config& c) -> Value { return c.aqs.min_strain_step; },
+       .set = [](Config& c, const Value& v) { c.aqs.min_strain_step = as_float(v); }},
+      {.name = "aqs.event_threshold", .type = Type::floating,
+       .doc = "a step is an event when its minimised energy falls by more than this (code units k_s length^2)",
+       .allowed = ">= 0",
+       .valid = [](const Value& v) { return as_float(v) >= 0; },
+       .get = [](const Config& c) -> Value { return c.aqs.event_threshold; },
+       .set = [](Config& c, const Value& v) { c.aqs.event_threshold = as_float(v); }},
+      {.name = "aqs.moved_threshold", .type = Type::floating,
+       .doc = "a particle moved in an event when its nonaffine displacement exceeds this (length)",
+       .allowed = "> 0",
+       .valid = [](const Value& v) { return as_float(v) > 0; },
+       .get = [](const Config& c) -> Value { return c.aqs.moved_threshold; },
+       .set = [](Config& c, const Value& v) { c.aqs.moved_threshold = as_float(v); }},
+      {.name = "aqs.field_min_drop", .type = Type::floating,
+       .doc = "events with energy_drop >= this store their nonaffine displacement field (/granflow/event_fields)",
+       .allowed = ">= 0",
+       .valid = [](const Value& v) { return as_float(v) >= 0; },
+       .get = [](const Config& c) -> Value { return c.aqs.field_min_drop; },
+       .set = [](Config& c, const Value& v) { c.aqs.field_min_drop = as_float(v); }},
+      {.name = "aqs.snapshot_every", .type = Type::integer,
+       .doc = "AQS steps between stored frames; 0 = only the last",
+       .allowed = "an integer >= 0",
+       .valid = [](const Value& v) { return as_int(v) >= 0; },
+       .get = [](const Config& c) -> Value { return c.aqs.snapshot_every; },
+       .set = [](Config& c, const Value& v) { c.aqs.snapshot_every = as_int(v); }},
 
       {.name = "output.sample_every", .type = Type::integer,
        .doc = "MD steps between time-series samples",
@@ -254,6 +338,7 @@ std::string type_noun(Type type) {
     case Type::integer: return "an integer";
     case Type::floating: return "a number";
     case Type::string: return "a string";
+    case Type::boolean: return "true or false";
   }
   return "";
 }
@@ -295,6 +380,7 @@ std::string format_float(double x) {
 std::string format_value(const Value& value) {
   if (auto* i = std::get_if<std::int64_t>(&value)) return fmt::format("{}", *i);
   if (auto* d = std::get_if<double>(&value)) return format_float(*d);
+  if (auto* b = std::get_if<bool>(&value)) return *b ? "true" : "false";
   return quote(std::get<std::string>(value));
 }
 
@@ -330,6 +416,9 @@ std::optional<Value> convert(const toml::node& node, Type type) {
       break;
     case Type::string:
       if (auto v = node.value_exact<std::string>()) return Value(*v);
+      break;
+    case Type::boolean:
+      if (auto v = node.value_exact<bool>()) return Value(*v);
       break;
   }
   return std::nullopt;

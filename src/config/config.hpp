@@ -43,8 +43,24 @@ struct MdConfig {
 };
 
 struct PackingConfig {
+  std::string relax = "dynamics";      // md's random start: "dynamics" (dissipative MD) or "minimise" (FIRE); aqs always minimises
   double relax_kinetic_energy = 1e-7;  // stop relaxing when K/N falls below this
   std::int64_t relax_max_steps = 200000;
+};
+
+struct AqsConfig {
+  double strain_step = 1e-4;        // dgamma of one AQS step
+  double strain = 0.1;              // total strain of the run
+  std::string minimiser = "fire";   // "fire" | "lbfgs" | "gradient-flow"
+  double force_tolerance = 1e-11;   // converged when max_i |F_i| <= this (absolute) or this * mean contact force (relative)
+  std::string tolerance_kind = "absolute";  // "absolute" | "relative"
+  std::int64_t max_iterations = 1000000;    // iteration budget of one minimisation
+  bool refine = false;              // bisect a step holding an event down to min_strain_step
+  double min_strain_step = 1e-7;
+  double event_threshold = 1e-12;   // an energy drop counts as an event above this (code units)
+  double moved_threshold = 0.01;    // |nonaffine displacement| above which a particle moved in an event
+  double field_min_drop = 0.0;      // events with energy_drop >= this store their displacement field
+  std::int64_t snapshot_every = 100;  // AQS steps between frames; 0 = only the last
 };
 
 struct OutputConfig {
@@ -61,6 +77,7 @@ struct Config {
   ShearConfig shear;
   MdConfig md;
   PackingConfig packing;
+  AqsConfig aqs;
   OutputConfig output;
 };
 

@@ -30,6 +30,7 @@ constexpr VectorField kVectorFields[] = {
     {"velocity", &Checkpoint::velocity},
     {"force", &Checkpoint::force},
     {"build_position", &Checkpoint::build_position},
+    {"reference_position", &Checkpoint::reference_position},
 };
 
 struct DoubleField {
@@ -43,6 +44,7 @@ constexpr DoubleField kDoubleFields[] = {
     {"continuous_offset", &Checkpoint::continuous_offset},
     {"build_offset", &Checkpoint::build_offset},
     {"build_strain", &Checkpoint::build_strain},
+    {"reference_strain", &Checkpoint::reference_strain},
 };
 
 struct CountField {

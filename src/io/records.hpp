@@ -80,6 +80,10 @@ struct Checkpoint {
   double build_strain = 0;          // strain at the last build
   std::int64_t frames_written = 0;
   std::int64_t samples_written = 0;
+  // Driver-defined reference state (aqs: positions of the last frame, tag
+  // order, and its strain), for the displacement of the next frame.
+  std::vector<double> reference_position;
+  double reference_strain = 0;
   // Rows of the driver's own tables (e.g. aqs steps and events) at the checkpoint.
   std::vector<std::pair<std::string, std::int64_t>> table_rows;
 };

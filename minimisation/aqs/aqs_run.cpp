@@ -1,0 +1,356 @@
+#include "minimisation/aqs/aqs_run.hpp"
+
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <chrono>
+#include <nlohmann/json.hpp>
+#include <optional>
+
+#include "config/config.hpp"
+#include "errors.hpp"
+#include "io/initial_state.hpp"
+#include "io/run_file.hpp"
+#include "minimisation/aqs/aqs_events.hpp"
+#include "minimisation/aqs/aqs_setup.hpp"
+#include "minimisation/aqs/aqs_system.hpp"
+#include "minimisation/minimiser.hpp"
+#include "packing.hpp"
+#include "run/progress.hpp"
+#include "run/run_guard.hpp"
+#include "run/run_outputs.hpp"
+#include "run/state_checks.hpp"
+#include "run/state_records.hpp"
+#include "run/stop_signal.hpp"
+#include "statistics.hpp"
+
+namespace granflow {
+namespace {
+
+namespace fs = std::filesystem;
+using Clock = std::chrono::steady_clock;
+using minimisation::MinimiserResult;
+using minimisation::Status;
+
+double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+
+struct Context {
+  const DriverOptions& options;
+  Config config;
+  AqsSetup setup;
+  std::string config_toml;
+  fs::path checkpoint;
+  std::optional<Checkpoint> resume_from;
+  std::optional<InitialState> initial;
+  std::unique_ptr<minimisation::Minimiser> minimiser;
+};
+
+struct Totals {
+  std::int64_t particles = 0, steps = 0, minimisations = 0, iterations = 0, evaluations = 0, events = 0;
+  double seconds = 0, energy_drop = 0;
+  std::vector<double> shear_stress;  // per full step past output.steady_strain
+  int exit_code = 0;
+};
+
+// A minimisation that did not converge is an error naming the step, the
+// residual and the key that raises the budget.
+void require_converged(const MinimiserResult& r, const Context& ctx, const std::string& where) {
+  if (r.status == Status::converged) return;
+  const std::string what = fmt::format("{}: the {} minimisation ended {} after {} iterations ({} force evaluations) "
+                                       "with max|F_i| = {:.3g} (residual {:.3g}, tolerance aqs.force_tolerance = {:g})",
+                                       where, ctx.config.aqs.minimiser, to_string(r.status), r.iterations,
+                                       r.force_evaluations, r.max_force, r.residual, ctx.config.aqs.force_tolerance);
+  if (r.status == Status::non_finite) throw NonFiniteError(what);
+  throw MinimisationError(what + (r.status == Status::max_iterations
+                                      ? "; raise aqs.max_iterations or loosen aqs.force_tolerance"
+                                      : "; try another aqs.minimiser or a looser aqs.force_tolerance"));
+}
+
+template <int D>
+AqsSystem<D> initial_system(const Context& ctx) {
+  const auto& sc = ctx.config.system;
+  const double skin = ctx.config.md.skin;
+  if (ctx.resume_from) {
+    const Checkpoint& c = *ctx.resume_from;
+    AqsSystem<D> s(particles_from<D>(c), Box<D>{c.box_length, c.continuous_offset}, skin, ctx.setup.law, c.strain);
+    s.restore(c.strain, unflatten<D>(c.build_position), c.build_offset, c.build_strain);
+    return s;
+  }
+  std::optional<AqsSystem<D>> s;
+  if (ctx.initial) {
+    const double strain = sc.initial_strain == "continue" ? ctx.initial->strain : 0.0;
+    s.emplace(particles_from<D>(*ctx.initial), Box<D>{ctx.initial->box_length, ctx.initial->lees_edwards_offset}, skin,
+              ctx.setup.law, strain);
+  } else {
+    Box<D> box{box_length_for<D>(sc.particles, sc.size_ratio, sc.volume_fraction), 0.0};
+    s.emplace(random_mixture<D>(sc.particles, sc.size_ratio, box, sc.seed), box, skin, ctx.setup.law, 0.0);
+  }
+  s->start();
+  // AQS starts from an energy minimum at the initial strain.
+  const MinimiserResult r = s->minimise(*ctx.minimiser, ctx.setup.settings);
+  require_converged(r, ctx, "the initial state");
+  log_line(ctx.options, fmt::format("initial minimum: U/N = {:.6g} after {} iterations ({} force evaluations)",
+                                    r.energy / double(s->particles().size()), r.iterations, r.force_evaluations));
+  return std::move(*s);
+}
+
+template <int D>
+TableRow step_row(const AqsSystem<D>& s, std::int64_t step, const StateObservables& o, const MinimiserResult& r) {
+  TableRow row;
+  row.counts = {{"step", step}, {"iterations", r.iterations}, {"force_evaluations", r.force_evaluations}};
+  row.values = {{"strain", {s.strain()}, {}, "1"},
+                {"potential_energy", {o.potential_energy}, {}, "k_s length^2 (code units)"},
+                {"pressure_tensor", o.pressure_tensor, {hsize_t(D), hsize_t(D)}, "k_s / length^(d-2) (code units)"},
+                {"pressure", {o.pressure}, {}, "k_s / length^(d-2) (code units)"},
+                {"shear_stress", {o.shear_stress}, {}, "k_s / length^(d-2) (code units)"},
+                {"coordination", {o.coordination}, {}, "1"},
+                {"residual", {r.residual}, {}, "k_s length (code units)"}};
+  return row;
+}
+
+template <int D>
+std::vector<double> flat(const std::vector<Vec<D>>& v) {
+  return flatten(v);
+}
+
+template <int D>
+struct Runner {
+  const Context& ctx;
+  AqsSystem<D> sys;
+  RunFileWriter writer;
+  Totals totals;
+  std::int64_t step = 0;              // full strain steps done
+  std::vector<Vec<D>> frame_position;  // at the last frame (tag order), for its displacement
+  double frame_strain = 0;
+
+  Frame frame(bool with_rattlers) const {
+    Frame f = frame_of(sys.particles(), sys.box(), step, std::numeric_limits<double>::quiet_NaN(), sys.strain());
+    f.displacement = flat<D>(sys.nonaffine_displacement(frame_position, frame_strain));
+    f.observables = sys.observe(with_rattlers);
+    return f;
+  }
+
+  void write_frame() {
+    writer.write_frame(frame(true));
+    frame_position = sys.positions_by_tag();
+    frame_strain = sys.strain();
+  }
+
+  Checkpoint checkpoint() const {
+    Checkpoint c;
+    put_particles(c, sys.particles(), sys.box());
+    c.step = step;
+    c.strain = sys.strain();
+    c.build_position = flatten(sys.pair_list().build_position());
+    c.build_offset = sys.pair_list().build_offset();
+    c.build_strain = sys.pair_list().build_strain();
+    c.reference_position = flatten(frame_position);
+    c.reference_strain = frame_strain;
+    return c;
+  }
+
+  void save() {
+    check_finite_state(sys.particles(), step, ctx.checkpoint);
+    save_checkpoint(checkpoint(), writer, ctx.checkpoint, ctx.config_toml);
+  }
+
+  // One minimisation after an affine step dgamma from the current state.
+  MinimiserResult try_step(double dgamma) {
+    sys.apply_strain(dgamma);
+    const MinimiserResult r = sys.minimise(*ctx.minimiser, ctx.setup.settings);
+    ++totals.minimisations;
+    totals.iterations += r.iterations;
+    totals.evaluations += r.force_evaluations;
+    return r;
+  }
+
+  void record_event(const typename AqsSystem<D>::Saved& before, double energy_drop, double stress_drop) {
+    const std::vector<Vec<D>> from = [&] {
+      std::vector<Vec<D>> r(before.particles.size());
+      for (std::size_t i = 0; i < r.size(); ++i) r[before.particles.tag[i]] = before.particles.position[i];
+      return r;
+    }();
+    const std::vector<Vec<D>> du = sys.nonaffine_displacement(from, before.strain);
+    const EventMeasures m = measure_event(du, sys.positions_by_tag(), sys.box(), ctx.config.aqs.moved_threshold);
+    const std::int64_t index = totals.events++;
+    totals.energy_drop += energy_drop;
+    TableRow row;
+    row.counts = {{"step", step + 1}, {"event", index}, {"moved_particles", m.moved_particles}};
+    row.values = {{"strain", {sys.strain()}, {}, "1"},
+                  {"strain_before", {before.strain}, {}, "1"},
+                  {"energy_drop", {energy_drop}, {}, "k_s length^2 (code units)"},
+                  {"stress_drop", {stress_drop}, {}, "k_s / length^(d-2) (code units)"},
+                  {"participation_ratio", {m.participation_ratio}, {}, "1"},
+                  {"radius_of_gyration", {m.radius_of_gyration}, {}, "length (code units)"}};
+    writer.append_table_row("events", row);
+    if (energy_drop >= ctx.config.aqs.field_min_drop) {
+      TableRow field;
+      field.counts = {{"event", index}};
+      field.values = {{"displacement", flat<D>(du), {hsize_t(du.size()), hsize_t(D)}, "length (code units), tag order"}};
+      writer.append_table_row("event_fields", field);
+    }
+  }
+
+  // One full strain step, bisected around energy drops when refining.
+  void full_step() {
+    const auto& a = ctx.config.aqs;
+    const double target = sys.strain() + a.strain_step;
+    double h = a.strain_step;
+    while (sys.strain() < target - 1e-3 * a.min_strain_step) {
+      const double dgamma = std::min(h, target - sys.strain());
+      const auto before = sys.save();
+      const StateObservables o0 = sys.observe(false);
+      const MinimiserResult r = try_step(dgamma);
+      if (r.status != Status::converged) {
+        sys.revert(before);
+        save();  // the last good state stays checkpointed
+        require_converged(r, ctx, fmt::format("AQS step {} (strain {:.8g} -> {:.8g})", step + 1, before.strain,
+                                              before.strain + dgamma));
+      }
+      const StateObservables o1 = sys.observe(false);
+      const double drop = o0.potential_energy - o1.potential_energy;
+      const bool event = drop > a.event_threshold;
+      if (event && a.refine && dgamma > a.min_strain_step) {
+        sys.revert(before);
+        h = 0.5 * dgamma;
+        continue;
+      }
+      writer.append_table_row("aqs", step_row(sys, step + 1, o1, r));
+      if (event) record_event(before, drop, o0.shear_stress - o1.shear_stress);
+    }
+    ++step;
+    const StateObservables o = sys.observe(false);
+    if (sys.strain() > ctx.config.output.steady_strain) totals.shear_stress.push_back(o.shear_stress);
+  }
+
+  void run() {
+    const std::int64_t total = ctx.setup.steps, snap = ctx.config.aqs.snapshot_every;
+    Progress progress("aqs", total, totals.particles, ctx.options.quiet);
+    const auto start = Clock::now();
+    auto last_checkpoint = start;
+    const std::int64_t first = step;
+    while (step < total) {
+      full_step();
+      if ((snap > 0 && step % snap == 0) || step == total) write_frame();
+      progress.update(step, sys.strain());
+      if (StopSignals::requested()) {
+        save();
+        progress.finish();
+        log_line(ctx.options, fmt::format("stopped by signal {} at step {}: checkpoint '{}' written; continue with --resume",
+                                          StopSignals::requested(), step, ctx.checkpoint.string()));
+        totals.exit_code = kStoppedExitCode;
+        break;
+      }
+      if (ctx.config.output.checkpoint_every > 0 && seconds_since(last_checkpoint) >= ctx.config.output.checkpoint_every) {
+        save();
+        last_checkpoint = Clock::now();
+      }
+    }
+    totals.steps = step - first;
+    totals.seconds = seconds_since(start);
+    progress.finish();
+    if (totals.exit_code == 0) save();
+  }
+};
+
+template <int D>
+Totals run_dimension(const Context& ctx) {
+  AqsSystem<D> sys = initial_system<D>(ctx);
+  RunFileWriter writer = ctx.resume_from
+      ? RunFileWriter::reopen(ctx.options.output, *ctx.resume_from, resume_record(ctx.options))
+      : RunFileWriter::create(ctx.options.output,
+                              run_header(sys.particles(), sys.box().L, ctx.config_toml, "aqs", RunContents::aqs(),
+                                         ctx.options.command_line),
+                              ctx.options.overwrite);
+  Runner<D> runner{ctx, std::move(sys), std::move(writer), {}, 0, {}, 0};
+  runner.totals.particles = std::int64_t(runner.sys.particles().size());
+  if (ctx.resume_from) {
+    runner.step = ctx.resume_from->step;
+    runner.frame_position = unflatten<D>(ctx.resume_from->reference_position);
+    runner.frame_strain = ctx.resume_from->reference_strain;
+  } else {
+    if (ctx.options.overwrite && fs::exists(ctx.checkpoint)) fs::remove(ctx.checkpoint);
+    runner.frame_position = runner.sys.positions_by_tag();
+    runner.frame_strain = runner.sys.strain();
+    runner.write_frame();  // the start: zero displacement
+  }
+  runner.run();
+  return runner.totals;
+}
+
+void summarise(const Context& ctx, const Totals& t) {
+  const RunFileReader reader(ctx.options.output);
+  // Over the whole run file (a resumed run included), from its tables.
+  const auto iterations = reader.table_counts("aqs", "iterations");
+  const auto evaluations = reader.table_counts("aqs", "force_evaluations");
+  const auto strain = reader.table_column("aqs", "strain");
+  const auto sigma = reader.table_column("aqs", "shear_stress");
+  std::vector<double> drops = reader.has_table("events") ? reader.table_column("events", "energy_drop") : std::vector<double>{};
+  std::vector<double> steady;
+  for (std::size_t i = 0; i < sigma.size(); ++i)
+    if (strain[i] > ctx.config.output.steady_strain) steady.push_back(sigma[i]);
+  const auto mean = [](const auto& v) {
+    double s = 0;
+    for (auto x : v) s += double(x);
+    return v.empty() ? std::numeric_limits<double>::quiet_NaN() : s / double(v.size());
+  };
+  const MeanEstimate es = block_average(steady);
+  const double per_step = t.steps > 0 ? t.seconds / double(t.steps) : std::numeric_limits<double>::quiet_NaN();
+  fmt::print("granflow aqs: {}D, N = {}, strain step {:g}, {} ({})\n", ctx.config.system.dimension, t.particles,
+             ctx.config.aqs.strain_step, ctx.config.aqs.minimiser,
+             ctx.config.aqs.refine ? "events refined" : "events at step resolution");
+  fmt::print("  {} steps in {:.1f} s ({:.3g} s per step), {:.1f} iterations and {:.1f} force evaluations per minimisation\n",
+             t.steps, t.seconds, per_step, mean(iterations), mean(evaluations));
+  fmt::print("  {} events, mean energy drop {:.4g}\n", drops.size(), mean(drops));
+  if (steady.empty())
+    fmt::print("  no steps with strain > {} (output.steady_strain): no steady-state stress\n", ctx.config.output.steady_strain);
+  else
+    fmt::print("  steady state (strain > {}): shear stress sigma = {:.6g} +- {:.2g}\n", ctx.config.output.steady_strain,
+               es.mean, es.stderr_);
+  fmt::print("  run file: {}\n", ctx.options.output.string());
+  if (ctx.options.summary_json.empty()) return;
+  const auto value = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
+  nlohmann::json j;
+  j["dimension"] = ctx.config.system.dimension;
+  j["particles"] = t.particles;
+  j["aqs_steps"] = strain.empty() ? 0 : reader.table_counts("aqs", "step").back();
+  j["minimisations"] = iterations.size();
+  j["events"] = drops.size();
+  j["mean_iterations_per_step"] = value(mean(iterations));
+  j["mean_force_evaluations_per_step"] = value(mean(evaluations));
+  j["seconds_per_step"] = value(per_step);
+  j["wall_seconds"] = t.seconds;
+  j["threads"] = omp_get_max_threads();
+  j["mean_shear_stress"] = value(es.mean);
+  j["mean_shear_stress_stderr"] = value(es.stderr_);
+  j["mean_energy_drop"] = value(mean(drops));
+  j["minimiser"] = ctx.config.aqs.minimiser;
+  j["run_file"] = ctx.options.output.string();
+  write_text_atomically(ctx.options.summary_json, j.dump(2) + "\n");
+}
+
+}  // namespace
+
+int run_aqs(const DriverOptions& options) {
+  apply_thread_option(options);
+  Context ctx{options, load_config(options.config_file, options.overrides), {}, {}, checkpoint_path_for(options.output),
+              {}, {}, {}};
+  const auto& sc = ctx.config.system;
+  ctx.config_toml = to_toml(ctx.config, false);
+  ctx.resume_from = prepare_outputs(options, ctx.config);
+  if (!ctx.resume_from) {
+    if (sc.initial != "random") ctx.initial = read_initial_state(sc.initial, sc.dimension);
+    check_initial_state(ctx.config, ctx.initial ? &*ctx.initial : nullptr);
+  }
+  double max_radius = kSmallRadius * sc.size_ratio;
+  if (ctx.initial)
+    for (double r : ctx.initial->radius) max_radius = std::max(max_radius, r);
+  ctx.setup = derive_aqs_setup(ctx.config, max_radius);
+  ctx.minimiser = minimisation::make_minimiser(ctx.config.aqs.minimiser);
+  const StopSignals signals;
+  const Totals t = sc.dimension == 3 ? run_dimension<3>(ctx) : run_dimension<2>(ctx);
+  if (t.exit_code == 0) summarise(ctx, t);
+  return t.exit_code;
+}
+
+}  // namespace granflow

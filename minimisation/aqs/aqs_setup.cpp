@@ -1,0 +1,43 @@
+#include "minimisation/aqs/aqs_setup.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+#include <limits>
+
+namespace granflow {
+
+double reachable_force_tolerance(double stiffness, double max_radius) {
+  return 16.0 * std::numeric_limits<double>::epsilon() * stiffness * 2.0 * max_radius;
+}
+
+AqsSetup derive_aqs_setup(const Config& c, double max_radius) {
+  const AqsConfig& a = c.aqs;
+  AqsSetup s;
+  s.law = Harmonic{c.contact.stiffness};
+  if (a.refine && a.min_strain_step >= a.strain_step)
+    throw ConfigError(fmt::format("aqs.min_strain_step = {} must be smaller than aqs.strain_step = {} when aqs.refine "
+                                  "= true (the refinement bisects the step down to it)",
+                                  a.min_strain_step, a.strain_step));
+  if (a.tolerance_kind == "absolute") {
+    const double reachable = reachable_force_tolerance(c.contact.stiffness, max_radius);
+    if (a.force_tolerance < reachable)
+      throw ConfigError(fmt::format("aqs.force_tolerance = {:g} is below what double precision can reach for this "
+                                    "system (about {:.2g} = 16 eps k_s 2 R_max): use a value >= {:.2g}",
+                                    a.force_tolerance, reachable, reachable));
+  } else if (a.force_tolerance < 16.0 * std::numeric_limits<double>::epsilon()) {
+    throw ConfigError(fmt::format("aqs.force_tolerance = {:g} (relative) is below what double precision can reach "
+                                  "(about {:.2g} of the mean contact force): use a value >= that",
+                                  a.force_tolerance, 16.0 * std::numeric_limits<double>::epsilon()));
+  }
+  s.settings.convergence.tolerance = a.force_tolerance;
+  s.settings.convergence.kind =
+      a.tolerance_kind == "relative" ? minimisation::ToleranceKind::relative : minimisation::ToleranceKind::absolute;
+  s.settings.max_iterations = a.max_iterations;
+  s.settings.max_force_evaluations = std::max<std::int64_t>(a.max_iterations, 10 * a.max_iterations);
+  s.steps = std::int64_t(std::ceil(a.strain / a.strain_step - 1e-9));
+  if (s.steps <= 0) throw ConfigError(fmt::format("aqs.strain = {}: gives no AQS step; must be > 0", a.strain));
+  return s;
+}
+
+}  // namespace granflow

@@ -1,0 +1,27 @@
+// From a validated Config to what the AQS driver runs with, plus the checks
+// that need derived quantities. Errors are ConfigErrors naming the key.
+#pragma once
+#include <cstdint>
+#include <string>
+
+#include "config/config.hpp"
+#include "contact.hpp"
+#include "minimisation/settings.hpp"
+
+namespace granflow {
+
+struct AqsSetup {
+  Harmonic law;
+  minimisation::MinimiserSettings settings;
+  std::int64_t steps = 0;  // full strain steps of the run
+};
+
+// The smallest max_i |F_i| double precision resolves for contacts of
+// stiffness k between particles of radius up to r_max: each pair force
+// carries a rounding error ~ eps k (2 r_max), and a particle sums ~2d of
+// them; 16 eps k (2 r_max) bounds that with margin.
+double reachable_force_tolerance(double stiffness, double max_radius);
+
+AqsSetup derive_aqs_setup(const Config& config, double max_radius);
+
+}  // namespace granflow

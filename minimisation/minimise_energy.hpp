@@ -1,0 +1,26 @@
+// Minimises the engine's harmonic energy in place: the particles, box and
+// pair list end at the minimum (with its forces), ready to be sheared or
+// integrated. Both drivers use it: AQS after every strain step, and the
+// energy-minimum start of a random packing (md with packing.relax =
+// "minimise", aqs always).
+#pragma once
+#include <vector>
+
+#include "minimisation/engine_objective.hpp"
+#include "minimisation/minimiser.hpp"
+
+namespace granflow {
+
+template <int D>
+minimisation::MinimiserResult minimise_energy(Particles<D>& p, Box<D>& box, PairList<D>& list, const Harmonic& law,
+                                              double strain, minimisation::Minimiser& minimiser,
+                                              const minimisation::MinimiserSettings& settings,
+                                              ContactSums<D>* sums = nullptr) {
+  EngineObjective<D> objective(p, box, list, law, strain);
+  std::vector<double> x = objective.positions();
+  const auto r = minimiser.minimise(objective, x, settings);
+  if (sums) *sums = objective.sums();
+  return r;
+}
+
+}  // namespace granflow

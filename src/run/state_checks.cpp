@@ -1,0 +1,45 @@
+#include "run/state_checks.hpp"
+
+#include <fmt/format.h>
+
+#include <cmath>
+
+namespace granflow {
+
+double max_volume_fraction(int dimension) {
+  return dimension == 3 ? M_PI / (3.0 * std::sqrt(2.0)) : M_PI / (2.0 * std::sqrt(3.0));
+}
+
+void check_box_size(const Config& c, double box_length, double large_radius) {
+  const double needed = 2.0 * (2.0 * large_radius + c.md.skin);
+  if (box_length < needed)
+    throw ConfigError(fmt::format(
+        "box side L = {:.4g} is smaller than 2 (2 R_L + md.skin) = {:.4g}: use more particles (system.particles), "
+        "a lower system.volume_fraction or a smaller md.skin",
+        box_length, needed));
+}
+
+}  // namespace granflow
+
+#include "packing.hpp"
+
+namespace granflow {
+
+void check_initial_state(const Config& c, const InitialState* from_file) {
+  const auto& sc = c.system;
+  if (from_file) {
+    double rmax = 0;
+    for (double r : from_file->radius) rmax = std::max(rmax, r);
+    check_box_size(c, from_file->box_length, rmax);
+    return;
+  }
+  const double phi_max = max_volume_fraction(sc.dimension);
+  if (sc.volume_fraction >= phi_max)
+    throw ConfigError(fmt::format("system.volume_fraction = {}: too dense to pack in {}D; must be < {:.4f}",
+                                  sc.volume_fraction, sc.dimension, phi_max));
+  const double l = sc.dimension == 3 ? box_length_for<3>(sc.particles, sc.size_ratio, sc.volume_fraction)
+                                     : box_length_for<2>(sc.particles, sc.size_ratio, sc.volume_fraction);
+  check_box_size(c, l, kSmallRadius * sc.size_ratio);
+}
+
+}  // namespace granflow
