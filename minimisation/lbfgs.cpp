@@ -37,8 +37,13 @@ namespace {
 constexpr double kNloptGradientTolerance = 1e-8;
 // A restart must lower the best residual at least by this factor to count as progress.
 constexpr double kProgress = 0.5;
+// A run that has not lowered its value in this many evaluations is ended
+// (Luksan's restarts can cycle on a force that is not the gradient of U),
+// and so is a trapezoidal run that has not lowered the residual, its aim.
+constexpr int kEvaluationsWithoutDescent = 200;
 
-enum class Stop { none, converged, budget, non_finite, error };
+// no_progress ends a run like NLopt ending by itself; the others end minimise().
+enum class Stop { none, no_progress, converged, budget, non_finite, error };
 
 // State shared with the C callback for one NLopt run.
 struct Run {
@@ -47,6 +52,7 @@ struct Run {
   nlopt_opt opt = nullptr;
   std::span<double> force;
   std::span<double> stop_x;          // where the run was stopped
+  std::span<double> best_x;          // where the run's value was lowest
   double d = 1;                      // particle dimension
   bool trapezoidal = false;          // hand NLopt dU from the run's first point, not U
   std::span<double> ref_x, ref_f;    // the first point of a trapezoidal run and its force
@@ -54,6 +60,8 @@ struct Run {
   double best_value = 0;             // lowest unscaled value handed to NLopt in this run
   double best_residual = 0;          // lowest residual seen in this and earlier runs
   std::int64_t* descents = nullptr;  // evaluations that lowered best_value (the iteration count)
+  int since_descent = 0;
+  int since_residual_drop = 0;
   Stop stop = Stop::none;
   Evaluator::Point stop_point;
   double stop_value = 0;
@@ -75,7 +83,8 @@ double evaluate_for_nlopt(unsigned n, const double* x, double* grad, Run& r) {
   // the flag: answer without evaluating (a zero gradient ends it quickly).
   if (r.stop != Stop::none) {
     if (grad) std::fill(grad, grad + n, 0.0);
-    return r.stop == Stop::converged || r.stop == Stop::budget ? r.scale * r.stop_value : HUGE_VAL;
+    return r.stop == Stop::converged || r.stop == Stop::budget || r.stop == Stop::no_progress ? r.scale * r.stop_value
+                                                                                                : HUGE_VAL;
   }
   const std::span<const double> xs(x, n);
   const Evaluator::Point p = r.eval->evaluate(xs, r.force);
@@ -107,11 +116,24 @@ double evaluate_for_nlopt(unsigned n, const double* x, double* grad, Run& r) {
   if (r.first || value < r.best_value) {
     if (!r.first) ++*r.descents;
     r.best_value = value;
+    r.since_descent = 0;
+    std::copy(xs.begin(), xs.end(), r.best_x.begin());
+  } else {
+    ++r.since_descent;
   }
   r.first = false;
-  r.best_residual = std::min(r.best_residual, r.eval->residual(p));
+  const double residual = r.eval->residual(p);
+  if (residual < r.best_residual) {
+    r.best_residual = residual;
+    r.since_residual_drop = 0;
+  } else {
+    ++r.since_residual_drop;
+  }
   if (p.converged) return halt(Stop::converged);
   if (*r.descents >= r.settings->max_iterations || r.eval->budget_exhausted()) return halt(Stop::budget);
+  if (r.since_descent >= kEvaluationsWithoutDescent ||
+      (r.trapezoidal && r.since_residual_drop >= kEvaluationsWithoutDescent))
+    return halt(Stop::no_progress);
   if (grad)
     for (unsigned k = 0; k < n; ++k) grad[k] = -r.scale * r.force[k];
   return r.scale * value;
@@ -148,6 +170,7 @@ MinimiserResult Lbfgs::minimise(Objective& objective, std::span<double> x, const
   if (n > std::numeric_limits<unsigned>::max()) throw std::invalid_argument("lbfgs: too many coordinates for NLopt");
   force_.assign(n, 0.0);
   stop_x_.assign(n, 0.0);
+  best_x_.assign(x.begin(), x.end());
   Evaluator eval(objective, settings);
   std::int64_t descents = 0;
   double best_residual = std::numeric_limits<double>::infinity();
@@ -162,6 +185,7 @@ MinimiserResult Lbfgs::minimise(Objective& objective, std::span<double> x, const
     run.opt = h.opt;
     run.force = force_;
     run.stop_x = stop_x_;
+    run.best_x = best_x_;
     run.d = objective.dimension();
     run.trapezoidal = run_index > 0;
     if (run.trapezoidal) {
@@ -186,14 +210,16 @@ MinimiserResult Lbfgs::minimise(Objective& objective, std::span<double> x, const
       throw std::runtime_error(std::string("NLopt L-BFGS: ") + nlopt_result_to_string(outcome));
     best_residual = run.best_residual;
 
-    if (run.stop != Stop::none) {
+    if (run.stop != Stop::none && run.stop != Stop::no_progress) {
       std::copy(stop_x_.begin(), stop_x_.end(), x.begin());  // the last point evaluated
       const Status s = run.stop == Stop::converged ? Status::converged
                        : run.stop == Stop::budget  ? Status::max_iterations
                                                    : Status::non_finite;
       return eval.result(s, descents, run.stop_point);
     }
-    // NLopt ended by itself; x is its last iterate.
+    // NLopt ended by itself (or the run made no progress): go on from the
+    // run's lowest point, which NLopt's x need not be after a failed search.
+    std::copy(best_x_.begin(), best_x_.end(), x.begin());
     const bool progress = run_index == 0 ? run.best_value < first_run_energy
                                          : best_residual < kProgress * residual_before;
     if (!progress || eval.budget_exhausted()) {

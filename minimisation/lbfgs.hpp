@@ -13,7 +13,7 @@ class Lbfgs final : public Minimiser {
   MinimiserResult minimise(Objective& objective, std::span<double> x, const MinimiserSettings& settings) override;
 
  private:
-  std::vector<double> force_, stop_x_, ref_x_, ref_f_;
+  std::vector<double> force_, stop_x_, best_x_, ref_x_, ref_f_;
 };
 
 }  // namespace granflow::minimisation

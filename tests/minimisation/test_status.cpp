@@ -154,6 +154,28 @@ TEST_P(Statuses, ObjectiveExceptionsReachTheCaller) {
   EXPECT_THROW(minimise(o, x), std::domain_error);
 }
 
+TEST_P(Statuses, AForceThatFlipsEveryEvaluationStalls) {
+  // F = (-1)^k (1, 1) at the k-th evaluation, U constant: no descent is
+  // possible, every FIRE step is uphill (P < 0), NLopt's line search and
+  // CVODE's error test fail.
+  struct Flipping final : Objective {
+    std::size_t particles() const override { return 1; }
+    int dimension() const override { return 2; }
+    double evaluate(std::span<const double>, std::span<double> f) override {
+      const double s = (calls++ % 2 == 0) ? 1.0 : -1.0;
+      f[0] = f[1] = s;
+      return 1.0;
+    }
+    int calls = 0;
+  } flipping;
+  settings.fire.max_uphill = 50;
+  Probe probe(flipping);
+  std::vector<double> x{0.0, 0.0};
+  const MinimiserResult r = minimise(probe, x);
+  EXPECT_EQ(r.status, Status::stalled) << to_string(r.status);
+  expect_contract(probe, x, r);
+}
+
 INSTANTIATE_TEST_SUITE_P(AllMinimisers, Statuses, ::testing::ValuesIn(kMinimiserNames), [](const auto& info) {
   std::string s(info.param);
   for (char& c : s)
