@@ -39,7 +39,7 @@ struct LbfgsSettings {
 // below path_tolerance times the current force (the path keeps that
 // relative accuracy) and, at the end, below the force test's threshold.
 struct GradientFlowSettings {
-  double stiffness = 10;         // estimate of lambda_max; about 2 Z k_s for a packing (k_s = 1)
+  double stiffness = 10;         // bound on lambda_max: 5.5 to 7 measured on 2D and 3D packings (k_s = 1)
   double path_tolerance = 1e-3;  // relative accuracy of the force along the path (0: threshold throughout)
   int krylov_dimension = 5;      // SPGMR subspace (CVODE's default)
 };
