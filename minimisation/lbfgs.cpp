@@ -12,9 +12,10 @@
 //   rule, dU = -(F(x_r) + F(x)) . (x - x_r) / 2: exact for a quadratic U
 //   (U is quadratic between contact changes) and computed from forces and a
 //   small displacement, so accurate to round-off of dU, not of U.
-// - NLopt's own ends (failed line search, its ftol on equal energies): the
-//   run restarts as long as each run lowers the residual (or, in the first
-//   run, the energy); otherwise the result is "stalled".
+// - NLopt's own ends (failed line search, its ftol on equal energies) and
+//   runs that stop descending: the next run starts from the lowest point of
+//   the last, as long as each trapezoidal run halves the residual;
+//   otherwise the result is "stalled".
 #include "lbfgs.hpp"
 
 #include <nlopt.h>
@@ -174,7 +175,6 @@ MinimiserResult Lbfgs::minimise(Objective& objective, std::span<double> x, const
   Evaluator eval(objective, settings);
   std::int64_t descents = 0;
   double best_residual = std::numeric_limits<double>::infinity();
-  double first_run_energy = std::numeric_limits<double>::infinity();
 
   for (int run_index = 0;; ++run_index) {
     NloptHandle h{nlopt_create(NLOPT_LD_LBFGS, unsigned(n))};
@@ -220,8 +220,7 @@ MinimiserResult Lbfgs::minimise(Objective& objective, std::span<double> x, const
     // NLopt ended by itself (or the run made no progress): go on from the
     // run's lowest point, which NLopt's x need not be after a failed search.
     std::copy(best_x_.begin(), best_x_.end(), x.begin());
-    const bool progress = run_index == 0 ? run.best_value < first_run_energy
-                                         : best_residual < kProgress * residual_before;
+    const bool progress = run_index == 0 || best_residual < kProgress * residual_before;
     if (!progress || eval.budget_exhausted()) {
       const Evaluator::Point p = eval.evaluate(x, force_);  // the contract: the last evaluation is at x
       if (!p.finite) return eval.result(Status::non_finite, descents, p);
