@@ -73,9 +73,8 @@ struct Run {
 // -(F(x_r) + F(x)) . (x - x_r) / 2, summed block by block (thread-count invariant).
 double trapezoidal_change(const Run& r, const double* x) {
   return -0.5 * blocked_sums<1>(r.force.size(), [&](std::size_t begin, std::size_t end) {
-           double s = 0;
-           for (std::size_t k = begin; k < end; ++k) s += (r.ref_f[k] + r.force[k]) * (x[k] - r.ref_x[k]);
-           return std::array<double, 1>{s};
+           return std::array<double, 1>{
+               lane_sum(begin, end, [&](std::size_t k) { return (r.ref_f[k] + r.force[k]) * (x[k] - r.ref_x[k]); })};
          })[0];
 }
 

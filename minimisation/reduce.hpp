@@ -15,10 +15,24 @@ namespace detail {
 // Entries per summation block; a multiple of 2 and 3, so with d = 2 or 3 a
 // particle never straddles two blocks.
 constexpr std::size_t kBlock = 3072;
-// Below this many blocks a parallel region costs more than it saves.
-constexpr std::size_t kParallelBlocks = 4;
+// Below this many blocks a parallel region costs more than it saves (a
+// block pass takes ~1 us; on 2 cores 4 blocks ran slower in parallel).
+constexpr std::size_t kParallelBlocks = 16;
 
 }  // namespace detail
+
+// Sum of term(i) over [begin, end) in 8 interleaved partial sums, added in
+// a fixed order at the end: eight independent add chains (and vector lanes)
+// instead of one latency-bound chain, with the same bits on every run.
+template <class Term>
+double lane_sum(std::size_t begin, std::size_t end, Term&& term) {
+  double acc[8] = {};
+  std::size_t i = begin;
+  for (; i + 8 <= end; i += 8)
+    for (std::size_t j = 0; j < 8; ++j) acc[j] += term(i + j);
+  for (std::size_t j = 0; i < end; ++i, ++j) acc[j] += term(i);
+  return ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
+}
 
 // K reductions over [0, n): block(begin, end) returns one block's K partial
 // results, combine(total, partial) folds them in block order.

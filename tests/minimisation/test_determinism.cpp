@@ -7,6 +7,7 @@
 #include <vector>
 
 #include "minimiser.hpp"
+#include "reduce.hpp"
 #include "testing/packing.hpp"
 #include "testing/quadratic_bowl.hpp"
 
@@ -49,12 +50,13 @@ TEST_P(Determinism, RepeatedRunOnAPacking) {
 }
 
 TEST_P(Determinism, OneAndTwoThreads) {
-  // 13000 entries: more than kParallelBlocks summation blocks, so the
-  // parallel paths run; a mild condition number keeps the flow short.
-  auto bowl = landscape::QuadraticBowl::with_condition_number(13000, 2, 4);
+  // More than kParallelBlocks summation blocks, so the parallel paths run;
+  // a mild condition number keeps the flow short.
+  const std::size_t n = detail::kParallelBlocks * detail::kBlock + 1000;
+  auto bowl = landscape::QuadraticBowl::with_condition_number(n, 2, 4);
   MinimiserSettings s;
   s.gradient_flow.stiffness = 4;
-  const std::vector<double> start(13000, 0.5);
+  const std::vector<double> start(n, 0.5);
   const int threads = omp_get_max_threads();
   omp_set_num_threads(1);
   const Outcome one = run(GetParam(), bowl, start, s);
