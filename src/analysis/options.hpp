@@ -1,0 +1,46 @@
+// Options of `granflow analyze`; lengths in code units (2 R_S = 1).
+#pragma once
+#include <cmath>
+#include <limits>
+#include <set>
+#include <string>
+
+namespace granflow::analysis {
+
+constexpr double kMeanDiameter = 1.2;  // d_m = R_S + R_L in code units
+
+// The parts of the pipeline, in the order they run.
+inline const std::set<std::string>& all_parts() {
+  static const std::set<std::string> parts{"pdf", "spectrum", "correlation", "vorticity", "clusters"};
+  return parts;
+}
+
+struct AnalysisOptions {
+  static constexpr double kDefault = std::numeric_limits<double>::quiet_NaN();  // "from the box"
+
+  double from_strain = -std::numeric_limits<double>::infinity();
+  double to_strain = std::numeric_limits<double>::infinity();
+  std::set<std::string> parts = all_parts();
+  bool keep_fields = false;
+  // spectrum
+  double k_max = 2 * M_PI / kMeanDiameter;      // largest shell centre
+  double fit_k_min = kDefault;                  // default 2 pi / L
+  double fit_k_max = 2 * M_PI / (3 * kMeanDiameter);
+  double nufft_tolerance = 1e-10;
+  bool direct_spectrum = false;                 // the reference sum instead of the NUFFT
+  // correlation
+  double r_max = kDefault;                      // default L / 2
+  double dr = 0.05;
+  double xi_r_min = kMeanDiameter;
+  double xi_r_max = kDefault;                   // default r_max
+  // coarse-grained fields and clusters
+  double cg_width = kMeanDiameter;
+  double cg_cut = 3 * kMeanDiameter;
+  double theta_c = M_PI / 6;
+  int pdf_bins = 101;
+  int cluster_min_size = 1;                     // smallest size in the likelihood fit
+
+  bool wants(const std::string& part) const { return parts.count(part) > 0; }
+};
+
+}  // namespace granflow::analysis

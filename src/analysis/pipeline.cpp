@@ -1,0 +1,270 @@
+#include "analysis/pipeline.hpp"
+
+#include <fmt/format.h>
+
+#include <chrono>
+#include <cmath>
+#include <limits>
+
+#include "analysis/coarse_grain.hpp"
+#include "config/config.hpp"
+
+namespace granflow::analysis {
+
+namespace {
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+double seconds_since(std::chrono::steady_clock::time_point t0) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+void require(bool ok, const std::string& message) {
+  if (!ok) throw ConfigError(message);
+}
+
+// Shell spectrum -> E(k): the shell's surface times e.
+double radial(int d, double k, double e) { return d == 3 ? 4 * M_PI * k * k * e : 2 * M_PI * k * e; }
+
+}  // namespace
+
+Analysis::Analysis(const AnalysisOptions& o, int dimension, double box_length, std::int64_t particles)
+    : options_(o), d_(dimension), L_(box_length), n_(particles) {
+  require(o.theta_c > 0 && o.theta_c < M_PI, fmt::format("--theta-c must be in (0, pi), got {:g}", o.theta_c));
+  require(o.dr > 0, fmt::format("--dr must be positive, got {:g}", o.dr));
+  require(o.cg_width > 0 && o.cg_cut > 0, fmt::format("--cg-cut must be positive, got {:g}", o.cg_cut));
+  require(o.k_max > 0, fmt::format("--k-max must be positive, got {:g}", o.k_max));
+  require(o.nufft_tolerance >= 1e-15 && o.nufft_tolerance < 1e-2,
+          fmt::format("--nufft-tolerance must be in [1e-15, 1e-2), got {:g}", o.nufft_tolerance));
+  require(o.pdf_bins >= 2, "the PDF needs at least 2 bins");
+  require(o.cluster_min_size >= 1, "--cluster-min-size must be >= 1");
+  r_max_ = std::isnan(o.r_max) ? L_ / 2 : o.r_max;
+  require(r_max_ > 0 && r_max_ <= L_, fmt::format("--r-max must be in (0, L = {:g}], got {:g}", L_, r_max_));
+  shells_ = shell_count(std::max(o.k_max, o.fit_k_max), L_);
+  require(shells_ >= 1, fmt::format("--k-max {:g} is below the first shell 2 pi / L = {:g}", o.k_max, 2 * M_PI / L_));
+  if (o.wants("spectrum")) {
+    const auto fit = fit_shells();
+    require(fit.size() >= 3,
+            fmt::format("--fit-k-min/--fit-k-max: the fit range [{:g}, {:g}] holds {} shell(s) of width 2 pi / L = "
+                        "{:g}; it needs at least 3",
+                        fit_k_min(), o.fit_k_max, fit.size(), 2 * M_PI / L_));
+  }
+  const int components = d_, omega_components = d_ == 3 ? 3 : 1;
+  du_values_.resize(components);
+  omega_values_.resize(omega_components);
+  size_count_.assign(n_ + 1, 0);
+  psi_sum_.assign(n_ + 1, 0.0);
+}
+
+double Analysis::fit_k_min() const { return std::isnan(options_.fit_k_min) ? 2 * M_PI / L_ : options_.fit_k_min; }
+
+std::vector<int> Analysis::fit_shells() const {
+  const double dk = 2 * M_PI / L_, lo = fit_k_min(), hi = options_.fit_k_max;
+  std::vector<int> m;
+  for (int s = 1; s <= shells_; ++s)
+    if (s * dk >= lo * (1 - 1e-9) && s * dk <= hi * (1 + 1e-9)) m.push_back(s - 1);
+  return m;
+}
+
+template <int D>
+void Analysis::add(const Snapshot<D>& s, const SnapshotRecord& record) {
+  if (D != d_ || std::int64_t(s.size()) != n_ || s.box.L != L_)
+    throw std::invalid_argument("Analysis::add: the snapshot's dimension, N or L differs from the analysis'");
+  using clock = std::chrono::steady_clock;
+  const AnalysisOptions& o = options_;
+  records_.push_back(record);
+  if (o.wants("spectrum")) {
+    const auto t0 = clock::now();
+    const ShellWavevectors<D> k = shell_wavevectors(s.box, shells_);
+    const auto power = o.direct_spectrum ? mode_power_direct(s, k) : mode_power_fast(s, k, o.nufft_tolerance);
+    shell_rows_.push_back(shell_sums(s, k, power));
+    timings_.spectrum += seconds_since(t0);
+  }
+  if (o.wants("correlation")) {
+    const auto t0 = clock::now();
+    pair_rows_.push_back(pair_sums(s, r_max_, o.dr));
+    timings_.correlation += seconds_since(t0);
+  }
+  const bool need_fields = o.wants("vorticity") || o.wants("clusters") || o.wants("pdf") || o.keep_fields;
+  if (!need_fields) return;
+  auto t0 = clock::now();
+  const CoarseFields<D> cg = coarse_grain(s, o.cg_width, o.cg_cut);
+  timings_.vorticity += seconds_since(t0);
+  constexpr int W = kOmegaComponents<D>;
+  if (o.wants("pdf")) {
+    t0 = clock::now();
+    std::vector<PowerSums> du(D), om(W);
+    for (std::size_t i = 0; i < s.size(); ++i) {
+      for (int a = 0; a < D; ++a) {
+        du_values_[a].push_back(s.field[i][a]);
+        du[a].add(s.field[i][a]);
+      }
+      for (int a = 0; a < W; ++a) {
+        omega_values_[a].push_back(cg.omega[i * W + a]);
+        om[a].add(cg.omega[i * W + a]);
+      }
+    }
+    du_moments_.push_back(du);
+    omega_moments_.push_back(om);
+    timings_.pdf += seconds_since(t0);
+  }
+  Clusters cl;
+  if (o.wants("clusters") || o.keep_fields) {
+    t0 = clock::now();
+    cl = vortex_clusters(s, cg.omega, o.theta_c);
+    const double psi_c = std::cos(o.theta_c);
+    for (std::size_t c = 0; c < cl.size.size(); ++c) {
+      ++size_count_[cl.size[c]];
+      psi_sum_[cl.size[c]] += cl.psi[c];
+      if (cl.size[c] >= 2) {
+        ++clusters_2plus_;
+        multiaxial_ += cl.psi[c] < psi_c;
+      }
+    }
+    timings_.clusters += seconds_since(t0);
+  }
+  if (o.keep_fields) {
+    KeptFields f;
+    f.rho = cg.rho;
+    for (const auto& v : cg.du)
+      for (int a = 0; a < D; ++a) f.du.push_back(v[a]);
+    f.omega = cg.omega;
+    f.label = cl.label;
+    kept_.push_back(std::move(f));
+  }
+}
+
+void Analysis::merge(const Analysis& b) {
+  if (b.d_ != d_ || b.L_ != L_ || b.n_ != n_)
+    throw std::invalid_argument("Analysis::merge: the analyses differ in dimension, N or L");
+  records_.insert(records_.end(), b.records_.begin(), b.records_.end());
+  shell_rows_.insert(shell_rows_.end(), b.shell_rows_.begin(), b.shell_rows_.end());
+  pair_rows_.insert(pair_rows_.end(), b.pair_rows_.begin(), b.pair_rows_.end());
+  for (std::size_t a = 0; a < du_values_.size(); ++a)
+    du_values_[a].insert(du_values_[a].end(), b.du_values_[a].begin(), b.du_values_[a].end());
+  for (std::size_t a = 0; a < omega_values_.size(); ++a)
+    omega_values_[a].insert(omega_values_[a].end(), b.omega_values_[a].begin(), b.omega_values_[a].end());
+  du_moments_.insert(du_moments_.end(), b.du_moments_.begin(), b.du_moments_.end());
+  omega_moments_.insert(omega_moments_.end(), b.omega_moments_.begin(), b.omega_moments_.end());
+  for (std::size_t c = 0; c < size_count_.size(); ++c) {
+    size_count_[c] += b.size_count_[c];
+    psi_sum_[c] += b.psi_sum_[c];
+  }
+  multiaxial_ += b.multiaxial_;
+  clusters_2plus_ += b.clusters_2plus_;
+  kept_.insert(kept_.end(), b.kept_.begin(), b.kept_.end());
+  timings_.spectrum += b.timings_.spectrum;
+  timings_.correlation += b.timings_.correlation;
+  timings_.vorticity += b.timings_.vorticity;
+  timings_.clusters += b.timings_.clusters;
+  timings_.pdf += b.timings_.pdf;
+}
+
+Results Analysis::results() const {
+  Results r;
+  const AnalysisOptions& o = options_;
+  const double dk = 2 * M_PI / L_;
+  if (o.wants("spectrum") && !shell_rows_.empty()) {
+    std::vector<double> e_sum(shells_, 0.0), count(shells_, 0.0);
+    for (const ShellSums& row : shell_rows_)
+      for (int m = 0; m < shells_; ++m) {
+        e_sum[m] += row.e_sum[m];
+        count[m] += double(row.count[m]);
+      }
+    for (int m = 0; m < shells_; ++m) {
+      r.k.push_back((m + 1) * dk);
+      r.e.push_back(e_sum[m] / count[m]);
+      r.E.push_back(radial(d_, r.k[m], r.e[m]));
+    }
+    const auto fit = fit_shells();
+    const auto fit_of = [&](const std::vector<double>& E) {
+      std::vector<double> x, y;
+      for (int m : fit) {
+        x.push_back(std::log(r.k[m]));
+        y.push_back(std::log(E[m]));
+      }
+      return fit_line(x, y);
+    };
+    const LineFit pooled = fit_of(r.E);
+    r.beta = pooled.slope;
+    r.fit_shells = int(fit.size());
+    r.fit_k_min = r.k[fit.front()];
+    r.fit_k_max = r.k[fit.back()];
+    if (shell_rows_.size() >= 2) {
+      // Scatter of the per-snapshot exponents: their standard error of the mean.
+      std::vector<double> betas;
+      for (const ShellSums& row : shell_rows_) {
+        std::vector<double> E(shells_);
+        for (int m = 0; m < shells_; ++m) E[m] = radial(d_, r.k[m], row.e_sum[m] / double(row.count[m]));
+        betas.push_back(fit_of(E).slope);
+      }
+      double mean = 0, var = 0;
+      for (double b : betas) mean += b / double(betas.size());
+      for (double b : betas) var += (b - mean) * (b - mean) / double(betas.size() - 1);
+      r.beta_stderr = std::sqrt(var / double(betas.size()));
+      r.beta_stderr_method = "scatter of the per-snapshot exponents (standard error of the mean)";
+    } else {
+      r.beta_stderr = pooled.slope_stderr;
+      r.beta_stderr_method = "least-squares residuals (one snapshot)";
+    }
+  }
+  if (o.wants("correlation") && !pair_rows_.empty()) {
+    PairSums pooled;
+    for (const PairSums& p : pair_rows_) pooled.add(p);
+    for (std::size_t b = 0; b < pooled.count.size(); ++b) r.r.push_back((b + 0.5) * o.dr);
+    r.c_pair = pair_correlation(pooled);
+    r.c_pair_stderr = pair_correlation_stderr(pooled);
+    const double hi = std::isnan(o.xi_r_max) ? r_max_ : o.xi_r_max;
+    r.xi_pair = fit_exponential_tail(r.r, r.c_pair, o.xi_r_min, hi);
+    if (!r.E.empty()) {
+      r.c_field = field_correlation(d_, r.k, r.E, r.r);
+      r.xi_field = fit_exponential_tail(r.r, r.c_field, o.xi_r_min, hi);
+    } else {
+      r.xi_field = {kNaN, kNaN, 0};
+    }
+  } else {
+    r.xi_pair = r.xi_field = {kNaN, kNaN, 0};
+  }
+  if (o.wants("pdf")) {
+    for (const auto& v : du_values_) r.du_pdf.push_back(make_pdf(v, o.pdf_bins));
+    for (const auto& v : omega_values_) r.omega_pdf.push_back(make_pdf(v, o.pdf_bins));
+  }
+  if (o.wants("clusters")) {
+    // Log bins on the integers: edges grow by 10^(1/10), at least by one.
+    std::vector<std::int64_t> edges{1};
+    while (edges.back() <= n_) edges.push_back(std::max(edges.back() + 1, std::int64_t(std::ceil(edges.back() * 1.2589254))));
+    std::int64_t total = 0;
+    double size_sum = 0;
+    for (std::int64_t s = 1; s <= n_; ++s) {
+      total += size_count_[s];
+      size_sum += double(s) * double(size_count_[s]);
+    }
+    r.cluster_count = total;
+    r.mean_cluster_size = total ? size_sum / double(total) : kNaN;
+    for (std::size_t j = 0; j + 1 < edges.size(); ++j) {
+      std::int64_t c = 0;
+      double psi = 0;
+      for (std::int64_t s = edges[j]; s < edges[j + 1] && s <= n_; ++s) {
+        c += size_count_[s];
+        psi += psi_sum_[s];
+      }
+      r.size_edges.push_back(double(edges[j]));
+      r.size_centre.push_back(std::sqrt(double(edges[j]) * double(edges[j + 1] - 1)));
+      r.size_pdf.push_back(total ? double(c) / (double(total) * double(edges[j + 1] - edges[j])) : kNaN);
+      r.psi_of_size.push_back(c ? psi / double(c) : kNaN);
+    }
+    r.size_edges.push_back(double(edges.back()));
+    r.cluster_fit = fit_cutoff_power_law(size_count_, o.cluster_min_size, n_);
+    r.xi_c = std::pow(r.cluster_fit.nu, 1.0 / d_);
+    r.multiaxial_fraction = clusters_2plus_ ? double(multiaxial_) / double(clusters_2plus_) : kNaN;
+  } else {
+    r.cluster_fit.alpha = r.cluster_fit.nu = r.cluster_fit.alpha_stderr = r.cluster_fit.nu_stderr = kNaN;
+    r.xi_c = r.multiaxial_fraction = kNaN;
+  }
+  return r;
+}
+
+template void Analysis::add<2>(const Snapshot<2>&, const SnapshotRecord&);
+template void Analysis::add<3>(const Snapshot<3>&, const SnapshotRecord&);
+
+}  // namespace granflow::analysis

@@ -1,0 +1,93 @@
+#include "analysis/run_input.hpp"
+
+#include <fmt/format.h>
+
+#include "io/run_file.hpp"
+
+namespace granflow::analysis {
+
+namespace {
+const std::string kParticles = "/particles/all";
+}
+
+std::string pick_field_path(hid_t file, const std::string& name) {
+  for (const char* element : {"/velocity", "/displacement"}) {
+    const std::string path = kParticles + element + "/value";
+    if (h5::exists(file, path)) return path;
+  }
+  throw IoError(fmt::format("'{}' has neither {}/velocity nor {}/displacement: no field to analyse", name,
+                            kParticles, kParticles));
+}
+
+RunInput open_run_input(const std::filesystem::path& path, double from_strain, double to_strain) {
+  RunInput in;
+  in.path = path;
+  const std::string name = path.string();
+  if (is_checkpoint_file(path))
+    throw IoError(fmt::format("'{}' is a granflow checkpoint, not a run file", name));
+  const RunFileReader reader(path);  // validates the layout
+  const RunHeader header = reader.header();
+  in.mode = header.mode;
+  in.dimension = header.dimension;
+  in.box_length = header.box_length;
+  in.particles = static_cast<std::int64_t>(header.species.size());
+  if (header.radius.size() != header.species.size())
+    throw IoError(fmt::format("'{}': {}/radius and {}/species differ in length", name, kParticles, kParticles));
+  const h5::File file = h5::open_file(path, false);
+  in.field_path = pick_field_path(file, name);
+  const std::int64_t count = reader.frame_count();
+  const auto strain = h5::read_all<double>(file, "/observables/strain/value");
+  const auto field_rows = static_cast<std::int64_t>(h5::shape(h5::open_dataset(file, in.field_path)).at(0));
+  const std::int64_t usable = std::min({count, static_cast<std::int64_t>(strain.size()), field_rows});
+  for (std::int64_t f = 0; f < usable; ++f)
+    if (strain[f] >= from_strain && strain[f] <= to_strain) {
+      in.frames.push_back(f);
+      in.strains.push_back(strain[f]);
+    }
+  if (in.frames.empty())
+    throw IoError(fmt::format("'{}': no frame with strain in [{:g}, {:g}] ({} frames in the file)", name,
+                              from_strain, to_strain, usable));
+  return in;
+}
+
+template <int D>
+Snapshot<D> read_snapshot(const RunInput& input, std::size_t which) {
+  const std::string name = input.path.string();
+  const h5::File file = h5::open_file(input.path, false);
+  const auto row = static_cast<hsize_t>(input.frames.at(which));
+  const auto n = static_cast<std::size_t>(input.particles);
+  const auto read_row = [&](const std::string& path, std::size_t expect) {
+    std::vector<double> v = h5::read_rows<double>(h5::open_dataset(file, path), row, 1);
+    if (v.size() != expect)
+      throw IoError(fmt::format("'{}': {} has {} values per frame, expected {}", name, path, v.size(), expect));
+    return v;
+  };
+  const auto pos = read_row(kParticles + "/position/value", n * D);
+  const auto field = read_row(input.field_path, n * D);
+  Snapshot<D> s;
+  s.box.L = input.box_length;
+  s.box.offset = read_row("/observables/lees_edwards_offset/value", 1)[0];
+  s.strain = read_row("/observables/strain/value", 1)[0];
+  s.step = h5::read_rows<std::int64_t>(h5::open_dataset(file, kParticles + "/position/step"), row, 1).at(0);
+  s.radius = h5::read_all<double>(file, kParticles + "/radius");
+  s.position.resize(n);
+  s.field.resize(n);
+  for (std::size_t i = 0; i < n; ++i)
+    for (int a = 0; a < D; ++a) {
+      s.position[i][a] = pos[i * D + a];
+      s.field[i][a] = field[i * D + a];
+    }
+  // Positions are stored wrapped; wrap again so round-off at a face cannot
+  // put one outside [0, 1) in fractional coordinates.
+  for (auto& r : s.position) {
+    for (int a = 0; a < D; ++a)
+      if (!std::isfinite(r[a])) throw IoError(fmt::format("'{}': frame {} has a non-finite position", name, row));
+    r = s.box.wrap(r);
+  }
+  return s;
+}
+
+template Snapshot<2> read_snapshot<2>(const RunInput&, std::size_t);
+template Snapshot<3> read_snapshot<3>(const RunInput&, std::size_t);
+
+}  // namespace granflow::analysis
