@@ -32,7 +32,7 @@ endif()
 file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/*.cpp ${CMAKE_SOURCE_DIR}/dynamics/*.cpp)
 list(FILTER CORE_SOURCES EXCLUDE REGEX ".*/src/cli/main\\.cpp$")
-list(FILTER CORE_SOURCES EXCLUDE REGEX ".*/src/analysis/.*")
+list(FILTER CORE_SOURCES EXCLUDE REGEX ".*/src/(analysis/.*|cli/analyze_command\\.cpp)$")
 add_library(granflow_core STATIC ${CORE_SOURCES})
 target_include_directories(granflow_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
 target_include_directories(granflow_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})

@@ -6,7 +6,8 @@ pkg_check_modules(NLOPT REQUIRED IMPORTED_TARGET nlopt)
 find_package(Eigen3 3.3 REQUIRED NO_MODULE)
 
 file(GLOB ANALYSIS_SOURCES CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/*.cpp)
-add_library(granflow_analysis STATIC ${ANALYSIS_SOURCES})
+# The analyze sub-command lives here too: it needs this library, which needs core.
+add_library(granflow_analysis STATIC ${ANALYSIS_SOURCES} ${CMAKE_SOURCE_DIR}/src/cli/analyze_command.cpp)
 target_link_libraries(granflow_analysis PUBLIC granflow_core
   PRIVATE ${FFTW3_THREADS_LIBRARY} PkgConfig::FFTW3 PkgConfig::NLOPT Eigen3::Eigen)
 set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/fits.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)  # GCC 12 false positives in the AVX-512 intrinsics Eigen uses
