@@ -66,7 +66,7 @@ PairSums pair_sums(const Snapshot<D>& s, double r_max, double dr) {
         ++p.count[b];
       }
     };
-#pragma omp for schedule(dynamic, 4)
+#pragma omp for schedule(static)  // fixed partition: the same sums on every call
     for (int c = 0; c < grid.cell_count(); ++c) {
       const Vec<D> zero{};
       for (std::uint32_t q = grid.begin(c); q < grid.end(c); ++q) visit(q, q + 1, grid.end(c), zero);

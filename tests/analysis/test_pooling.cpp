@@ -1,0 +1,141 @@
+// Run files in, results out: two inputs pooled equal one input holding
+// both (and merging two analyses equals one), the field is read from
+// velocity (MD) or displacement (AQS), and a file with neither is refused.
+#include <gtest/gtest.h>
+#include <hdf5.h>
+
+#include <filesystem>
+
+#include "analysis/pipeline.hpp"
+#include "analysis/run_input.hpp"
+#include "io/run_file.hpp"
+#include "synthetic.hpp"
+
+namespace granflow::analysis {
+namespace {
+
+namespace fs = std::filesystem;
+
+template <int D>
+Frame frame_of(const Snapshot<D>& s, int k) {
+  Frame f;
+  f.step = 100 * k;
+  f.strain = 0.1 * k;
+  f.lees_edwards_offset = s.box.offset;
+  for (std::size_t i = 0; i < s.size(); ++i)
+    for (int a = 0; a < D; ++a) {
+      f.position.push_back(s.position[i][a]);
+      f.velocity.push_back(s.field[i][a]);
+    }
+  f.observables.pressure_tensor.assign(D * D, 0.0);
+  f.observables.pressure_tensor_kinetic = f.observables.pressure_tensor_elastic =
+      f.observables.pressure_tensor_damping = f.observables.pressure_tensor;
+  return f;
+}
+
+template <int D>
+void write_run(const fs::path& path, const std::vector<Snapshot<D>>& snaps, int first) {
+  RunHeader h;
+  h.dimension = D;
+  h.box_length = snaps[0].box.L;
+  for (std::size_t i = 0; i < snaps[0].size(); ++i) {
+    h.species.push_back(int(i % 2));
+    h.radius.push_back(snaps[0].radius[i]);
+  }
+  h.config_toml = "# test";
+  h.mode = "md";
+  RunFileWriter w = RunFileWriter::create(path, h, true);
+  for (std::size_t k = 0; k < snaps.size(); ++k) w.write_frame(frame_of(snaps[k], first + int(k)));
+  w.flush();
+}
+
+template <int D>
+Analysis analyse(const std::vector<fs::path>& files, const AnalysisOptions& o) {
+  std::unique_ptr<Analysis> an;
+  for (std::size_t f = 0; f < files.size(); ++f) {
+    const RunInput in = open_run_input(files[f], -1e9, 1e9);
+    if (!an) an = std::make_unique<Analysis>(o, in.dimension, in.box_length, in.particles);
+    for (std::size_t s = 0; s < in.frames.size(); ++s) {
+      const Snapshot<D> snap = read_snapshot<D>(in, s);
+      an->add(snap, {int(f), in.frames[s], snap.step, snap.strain, snap.box.offset});
+    }
+  }
+  return std::move(*an);
+}
+
+void expect_same(const Results& a, const Results& b) {
+  EXPECT_EQ(a.e, b.e);
+  EXPECT_EQ(a.beta, b.beta);
+  EXPECT_EQ(a.beta_stderr, b.beta_stderr);
+  EXPECT_EQ(a.c_pair, b.c_pair);
+  EXPECT_EQ(a.c_field, b.c_field);
+  ASSERT_EQ(a.du_pdf.size(), b.du_pdf.size());
+  for (std::size_t c = 0; c < a.du_pdf.size(); ++c) {
+    EXPECT_EQ(a.du_pdf[c].density, b.du_pdf[c].density);
+    EXPECT_EQ(a.du_pdf[c].kurtosis, b.du_pdf[c].kurtosis);
+  }
+  for (std::size_t c = 0; c < a.omega_pdf.size(); ++c) EXPECT_EQ(a.omega_pdf[c].density, b.omega_pdf[c].density);
+  EXPECT_EQ(a.size_pdf, b.size_pdf);
+  EXPECT_EQ(a.cluster_fit.alpha, b.cluster_fit.alpha);
+  EXPECT_EQ(a.multiaxial_fraction, b.multiaxial_fraction);
+}
+
+template <int D>
+void expect_pooling_exact() {
+  const fs::path dir = fs::temp_directory_path() / ("granflow_pool_" + std::to_string(D) + "_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const double L = 8;
+  std::vector<Snapshot<D>> snaps;
+  for (int k = 0; k < 4; ++k) snaps.push_back(test::random_snapshot<D>(D == 3 ? 400 : 150, L, (0.3 * k - 0.5) * L / 2, 40 + k));
+  write_run<D>(dir / "a.h5", {snaps[0], snaps[1]}, 0);
+  write_run<D>(dir / "b.h5", {snaps[2], snaps[3]}, 2);
+  write_run<D>(dir / "both.h5", snaps, 0);
+  AnalysisOptions o;
+  o.fit_k_max = 2 * M_PI / kMeanDiameter;
+  const Results two = analyse<D>({dir / "a.h5", dir / "b.h5"}, o).results();
+  const Results one = analyse<D>({dir / "both.h5"}, o).results();
+  expect_same(two, one);
+  Analysis merged = analyse<D>({dir / "a.h5"}, o);
+  merged.merge(analyse<D>({dir / "b.h5"}, o));
+  EXPECT_EQ(merged.records().size(), 4u);
+  expect_same(merged.results(), one);
+  // Only a strain window: frames 1..2 of both.h5.
+  const RunInput window = open_run_input(dir / "both.h5", 0.05, 0.25);
+  EXPECT_EQ(window.frames, (std::vector<std::int64_t>{1, 2}));
+  EXPECT_THROW(open_run_input(dir / "both.h5", 5, 6), IoError);
+  fs::remove_all(dir);
+}
+
+TEST(Pooling, TwoInputsEqualOneHoldingBoth3D) { expect_pooling_exact<3>(); }
+TEST(Pooling, TwoInputsEqualOneHoldingBoth2D) { expect_pooling_exact<2>(); }
+
+TEST(RunInput, ReadsDisplacementWhenThereIsNoVelocity) {
+  const fs::path dir = fs::temp_directory_path() / ("granflow_aqs_" + std::to_string(getpid()));
+  fs::create_directories(dir);
+  const auto s = test::random_snapshot<3>(50, 6.0, 1.0, 2);
+  write_run<3>(dir / "aqs.h5", {s}, 0);
+  {
+    // Turn it into the AQS layout: the field becomes /particles/all/displacement.
+    h5::File f = h5::open_file(dir / "aqs.h5", true);
+    ASSERT_GE(H5Lmove(f, "/particles/all/velocity", f, "/particles/all/displacement", H5P_DEFAULT, H5P_DEFAULT), 0);
+  }
+  const RunInput in = open_run_input(dir / "aqs.h5", -1, 1);
+  EXPECT_EQ(in.field_path, "/particles/all/displacement/value");
+  const Snapshot<3> got = read_snapshot<3>(in, 0);
+  for (std::size_t i = 0; i < s.size(); ++i) EXPECT_EQ(got.field[i], s.field[i]);
+  EXPECT_NEAR(got.box.offset, 1.0, 0);
+  {
+    h5::File f = h5::open_file(dir / "aqs.h5", true);
+    ASSERT_GE(H5Ldelete(f, "/particles/all/displacement", H5P_DEFAULT), 0);
+  }
+  try {
+    open_run_input(dir / "aqs.h5", -1, 1);
+    ADD_FAILURE() << "a run file without a field was accepted";
+  } catch (const IoError& e) {
+    EXPECT_NE(std::string(e.what()).find("aqs.h5"), std::string::npos) << e.what();
+  }
+  fs::remove_all(dir);
+}
+
+}  // namespace
+}  // namespace granflow::analysis
