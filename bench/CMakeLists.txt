@@ -1,3 +1,5 @@
 find_package(benchmark REQUIRED)
 add_executable(bench_forces bench_forces.cpp)
 target_link_libraries(bench_forces PRIVATE granflow_core benchmark::benchmark)
+add_executable(bench_analysis bench_analysis.cpp)
+target_link_libraries(bench_analysis PRIVATE granflow_analysis)

@@ -1,0 +1,63 @@
+// Times each part of the analysis on one random N = 65536 3D snapshot
+// (phi = 0.66 box, Gaussian field): spectrum fast path and direct sum (the
+// direct sum on the fit shells, its cost per wavevector extrapolated to all
+// shells), C_pair to L/2, coarse-grained vorticity, clusters.
+#include <fmt/format.h>
+#include <omp.h>
+
+#include <chrono>
+#include <random>
+
+#include "analysis/clusters.hpp"
+#include "analysis/coarse_grain.hpp"
+#include "analysis/correlation.hpp"
+#include "analysis/options.hpp"
+#include "analysis/spectrum.hpp"
+
+using namespace granflow;
+using namespace granflow::analysis;
+
+template <class F>
+double seconds(F&& f) {
+  const auto t0 = std::chrono::steady_clock::now();
+  f();
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+int main() {
+  const std::size_t n = 65536;
+  const double v = 0.5 * (4.0 / 3 * M_PI) * (0.125 + 0.343);  // mean particle volume
+  const double L = std::cbrt(n * v / 0.66);
+  Snapshot<3> s;
+  s.box.L = L;
+  s.box.offset = 0.3 * L;
+  std::mt19937_64 rng(1);
+  std::uniform_real_distribution<double> u(0, 1);
+  std::normal_distribution<double> g(0, 1);
+  for (std::size_t i = 0; i < n; ++i) {
+    Vec<3> r;
+    for (int m = 0; m < 3; ++m) r += s.box.lattice_vector(m) * u(rng);
+    s.position.push_back(s.box.wrap(r));
+    s.field.push_back(Vec<3>{{g(rng), g(rng), g(rng)}});
+    s.radius.push_back(i % 2 ? 0.7 : 0.5);
+  }
+  fmt::print("N = {}, L = {:.3f}, threads = {}\n", n, L, omp_get_max_threads());
+  const auto k_all = shell_wavevectors(s.box, shell_count(2 * M_PI / kMeanDiameter, L));
+  const auto k_fit = shell_wavevectors(s.box, shell_count(2 * M_PI / (3 * kMeanDiameter), L));
+  std::vector<double> p;
+  const double t_fast = seconds([&] { p = mode_power_fast(s, k_all, 1e-10); });
+  const double t_direct_fit = seconds([&] { p = mode_power_direct(s, k_fit); });
+  const double t_direct_all = t_direct_fit * double(k_all.n.size()) / double(k_fit.n.size());
+  const double t_pair = seconds([&] { pair_sums(s, L / 2, 0.05); });
+  CoarseFields<3> cg;
+  const double t_cg = seconds([&] { cg = coarse_grain(s, kMeanDiameter, 3 * kMeanDiameter); });
+  const double t_cl = seconds([&] { vortex_clusters(s, cg.omega, M_PI / 6); });
+  fmt::print("| part | seconds |\n|---|---|\n");
+  fmt::print("| spectrum, fast path (NUFFT, {} wavevectors to 2 pi/d_m) | {:.3f} |\n", k_all.n.size(), t_fast);
+  fmt::print("| spectrum, direct sum on the {} fit-range wavevectors | {:.3f} |\n", k_fit.n.size(), t_direct_fit);
+  fmt::print("| spectrum, direct sum to 2 pi/d_m (extrapolated per wavevector) | {:.1f} |\n", t_direct_all);
+  fmt::print("| fast-path speed-up over the direct sum (to 2 pi/d_m) | {:.0f}x |\n", t_direct_all / t_fast);
+  fmt::print("| C_pair to L/2 | {:.3f} |\n", t_pair);
+  fmt::print("| coarse-grained vorticity (cut 3 d_m) | {:.3f} |\n", t_cg);
+  fmt::print("| clusters (contacts, union-find, psi) | {:.3f} |\n", t_cl);
+}

@@ -1,0 +1,7 @@
+#!/usr/bin/env bash
+# Builds and runs the analysis benchmark (one N = 65536 3D snapshot) on 2 threads.
+set -euo pipefail
+cd "$(dirname "$0")/.."
+cmake -S . -B build -DCMAKE_BUILD_TYPE=Release -DGRANFLOW_BENCH=ON >/dev/null
+cmake --build build -j2 --target bench_analysis >/dev/null
+OMP_WAIT_POLICY=passive OMP_NUM_THREADS=${THREADS:-2} build/bench/bench_analysis
