@@ -6,7 +6,7 @@ cmake_minimum_required(VERSION 3.25)
 #   config      src/config           the engine
 #   io          src/io               the engine
 #   run         src/run              io, config (the plumbing both drivers share)
-#   analysis, avalanche              io (+ analysis, config for avalanche): run files only
+#   analysis, avalanche              io, config (its errors) (+ analysis for avalanche): run files only
 #   dynamics    the MD driver        io, config, run, minimisers (an energy-minimum start)
 #   aqs         minimisation/aqs     io, config, run, minimisers: the drivers never include each other
 #   cli         src/cli              everything
@@ -17,7 +17,7 @@ set(allowed_minimisers "")
 set(allowed_config "")
 set(allowed_io "")
 set(allowed_run "io;config")
-set(allowed_analysis "io")
+set(allowed_analysis "io;config")
 set(allowed_avalanche "io;analysis;config")
 set(allowed_dynamics "io;config;run;minimisers")
 set(allowed_aqs "io;config;run;minimisers")
