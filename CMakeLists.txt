@@ -32,6 +32,8 @@ endif()
 file(GLOB_RECURSE CORE_SOURCES CONFIGURE_DEPENDS
   ${CMAKE_SOURCE_DIR}/src/*.cpp ${CMAKE_SOURCE_DIR}/dynamics/*.cpp)
 list(FILTER CORE_SOURCES EXCLUDE REGEX ".*/src/cli/main\\.cpp$")
+# fssa needs the avalanche library, which itself builds on the core.
+list(FILTER CORE_SOURCES EXCLUDE REGEX ".*/src/cli/fssa_command\\.cpp$")
 add_library(granflow_core STATIC ${CORE_SOURCES})
 target_include_directories(granflow_core PUBLIC ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
 target_include_directories(granflow_core SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
@@ -48,8 +50,10 @@ if(GRANFLOW_NATIVE)
   target_compile_options(granflow_core PUBLIC -march=native)
 endif()
 
-add_executable(granflow src/cli/main.cpp)
-target_link_libraries(granflow PRIVATE granflow_core)
+add_subdirectory(avalanche)
+
+add_executable(granflow src/cli/main.cpp src/cli/fssa_command.cpp)
+target_link_libraries(granflow PRIVATE granflow_core granflow_avalanche)
 
 if(GRANFLOW_TESTS)
   enable_testing()

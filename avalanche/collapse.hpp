@@ -1,0 +1,44 @@
+// Finite-size-scaling collapse of avalanche-size densities,
+//   P_L(S) = L^(-d_f tau) F(S / L^d_f)   (i.e. P ~ S^-tau f(S/L^d_f)),
+// judged in log-log coordinates X = ln S - d_f ln L, Y = ln P + d_f tau ln L
+// by a Houdayer-Hartmann quality: for each point, the two points of every
+// other size that bracket its X define a weighted local straight line; the
+// quality is the mean of (Y - Y_line)^2 / (dY^2 + dY_line^2) over points that
+// have such neighbours (about 1 for a collapse within the errors). tau is
+// identified by the amplitude of the normalised densities, so the form holds
+// for tau > 1 with the smallest sizes well below L^d_f.
+#pragma once
+#include <optional>
+#include <string>
+#include <vector>
+
+#include "avalanche/distributions.hpp"
+
+namespace granflow::avalanche {
+
+struct SizeCurve {
+  double box_length = 0;  // L
+  Density density;        // sizes ascending
+};
+
+struct CollapseBounds {
+  double tau_min = 0.5, tau_max = 3.5;
+  double d_f_min = 0.05, d_f_max = 4.0;
+};
+
+// Infinity when fewer than min_points points have neighbours (no overlap).
+double collapse_quality(const std::vector<SizeCurve>& curves, double tau, double d_f,
+                        std::size_t* points_used = nullptr);
+
+struct CollapseFit {
+  double tau = 0, d_f = 0, quality = 0;
+  std::size_t points_used = 0, evaluations = 0;
+};
+
+// Minimises the quality: a coarse grid over the bounds, then NLopt's
+// Nelder-Mead from the best grid point. Empty when fewer than two sizes or
+// no parameters give an overlap.
+std::optional<CollapseFit> fit_collapse(const std::vector<SizeCurve>& curves,
+                                        const CollapseBounds& bounds);
+
+}  // namespace granflow::avalanche

@@ -1,0 +1,38 @@
+// MD energy-drop events from a sampled U(t): maximal runs of strictly
+// decreasing samples whose total drop U(first) - U(last) exceeds
+//   threshold = max(absolute, relative * noise),
+// where noise is the median of |U(i+1) - U(i)| over the whole series (the
+// typical step-to-step change, which loading and fluctuations set and a few
+// large drops do not move). A run shorter than the threshold is noise and is
+// dropped whole. Each event: strain/step/time at the run's first sample,
+// size U(first) - U(last), stress drop sigma(first) - sigma(last),
+// duration and strain span between the two samples.
+#pragma once
+#include <cstdint>
+#include <vector>
+
+#include "avalanche/event_catalogue.hpp"
+
+namespace granflow::avalanche {
+
+struct DropThreshold {
+  double absolute = 0.0;  // [k_s (2R_S)^2]
+  double relative = 3.0;  // in units of the median |dU| between samples
+};
+
+struct EnergySeries {
+  std::vector<std::int64_t> step;
+  std::vector<double> time, strain, potential_energy, shear_stress;
+};
+
+// The median |U(i+1) - U(i)|; 0 for fewer than two samples.
+double step_noise(const std::vector<double>& energy);
+
+// The threshold actually applied to this series.
+double applied_threshold(const EnergySeries& series, const DropThreshold& threshold);
+
+// Throws std::invalid_argument when the columns differ in length or a value
+// is not finite.
+EventCatalogue detect_drops(const EnergySeries& series, const DropThreshold& threshold);
+
+}  // namespace granflow::avalanche

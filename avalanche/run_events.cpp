@@ -1,0 +1,71 @@
+#include "avalanche/run_events.hpp"
+
+#include <stdexcept>
+
+#include <fmt/format.h>
+
+#include "io/h5.hpp"
+#include "io/run_file.hpp"
+
+namespace granflow::avalanche {
+namespace {
+
+EnergySeries md_series(const std::filesystem::path& path) {
+  const RunFileReader reader(path);
+  EnergySeries s;
+  for (const Sample& sample : reader.samples()) {
+    s.step.push_back(sample.step);
+    s.time.push_back(sample.time);
+    s.strain.push_back(sample.strain);
+    s.potential_energy.push_back(sample.observables.potential_energy);
+    s.shear_stress.push_back(sample.observables.shear_stress);
+  }
+  return s;
+}
+
+}  // namespace
+
+EventCatalogue steady_events(const EventCatalogue& all, double steady_strain) {
+  EventCatalogue kept;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (all.strain[i] > steady_strain) kept.push_from(all, i);
+  return kept;
+}
+
+RunEvents load_run_events(const std::filesystem::path& path, const LoadOptions& options) {
+  const std::string name = path.string();
+  RunEvents run;
+  run.path = path;
+  {
+    const h5::File file = h5::open_file(path, /*writable=*/false);
+    for (const char* required : {"/granflow/provenance", "/particles/all/box", "/particles/all/radius"})
+      if (!h5::exists(file, required))
+        throw IoError(fmt::format("'{}' has no {}: not a granflow run file", name, required));
+    run.route = h5::read_attribute<std::string>(h5::open_group(file, "/granflow/provenance"), "mode");
+    run.dimension = h5::read_attribute<int>(h5::open_group(file, "/particles/all/box"), "dimension");
+    run.box_length = h5::read_attribute<double>(h5::open_group(file, "/granflow"), "box_length");
+    run.particles = static_cast<std::int64_t>(h5::shape(h5::open_dataset(file, "/particles/all/radius")).at(0));
+    if (run.dimension != 2 && run.dimension != 3)
+      throw IoError(fmt::format("'{}': box dimension is {}, must be 2 or 3", name, run.dimension));
+    if (!(run.box_length > 0))
+      throw IoError(fmt::format("'{}': box_length {} is not positive", name, run.box_length));
+    if (run.route == "aqs") {
+      if (!h5::exists(file, "/granflow/events"))
+        throw IoError(fmt::format("'{}' is an AQS run file without /granflow/events", name));
+      run.events = steady_events(read_catalogue(file, "/granflow/events"), options.steady_strain);
+      return run;
+    }
+    if (run.route != "md")
+      throw IoError(fmt::format("'{}': mode '{}' has no events (fssa reads md and aqs run files)", name, run.route));
+  }
+  const EnergySeries series = md_series(path);
+  try {
+    run.threshold = applied_threshold(series, options.threshold);
+    run.events = steady_events(detect_drops(series, options.threshold), options.steady_strain);
+  } catch (const std::invalid_argument& e) {
+    throw IoError(fmt::format("'{}': {}", name, e.what()));
+  }
+  return run;
+}
+
+}  // namespace granflow::avalanche
