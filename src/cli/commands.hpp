@@ -11,5 +11,6 @@ using Action = std::function<int()>;
 
 void add_md_command(CLI::App& app, Action& action, const std::string& command_line);
 void add_export_command(CLI::App& app, Action& action);
+void add_fssa_command(CLI::App& app, Action& action, const std::string& command_line);
 
 }  // namespace granflow::cli

@@ -1,0 +1,120 @@
+#include "avalanche/fssa.hpp"
+
+#include <algorithm>
+#include <cmath>
+#include <limits>
+#include <map>
+
+#include <fmt/format.h>
+
+#include "avalanche/units.hpp"
+#include "config/config.hpp"
+
+namespace granflow::avalanche {
+namespace {
+
+// Runs of one N and phi share L to rounding; group within a relative 1e-6.
+bool same_length(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(a, b); }
+
+std::string file_list(const std::vector<RunEvents>& runs, std::size_t max_names = 4) {
+  std::string out;
+  for (std::size_t i = 0; i < runs.size() && i < max_names; ++i)
+    out += (i ? ", '" : "'") + runs[i].path.string() + "'";
+  if (runs.size() > max_names) out += fmt::format(" and {} more", runs.size() - max_names);
+  return out;
+}
+
+std::vector<double> energies_dm(const EventCatalogue& e) {
+  std::vector<double> v;
+  for (double x : e.energy_drop) v.push_back(energy_in_dm(x));
+  return v;
+}
+
+}  // namespace
+
+std::vector<std::vector<RunEvents>> split_by_route(std::vector<RunEvents> runs) {
+  for (const RunEvents& r : runs)
+    if (r.dimension != runs.front().dimension)
+      throw ConfigError(fmt::format("mixed dimensions: '{}' is {}D but '{}' is {}D; give runs of one dimension",
+                                    runs.front().path.string(), runs.front().dimension, r.path.string(),
+                                    r.dimension));
+  std::vector<std::vector<RunEvents>> routes;
+  for (const char* route : {"md", "aqs"}) {
+    std::vector<RunEvents> of_route;
+    for (RunEvents& r : runs)
+      if (r.route == route) of_route.push_back(std::move(r));
+    if (!of_route.empty()) routes.push_back(std::move(of_route));
+  }
+  return routes;
+}
+
+RouteResult analyse_route(std::vector<RunEvents> runs, const FssaOptions& options) {
+  RouteResult result;
+  result.route = runs.front().route;
+  result.dimension = runs.front().dimension;
+  result.predicted_spectrum_exponent = std::numeric_limits<double>::quiet_NaN();
+  std::stable_sort(runs.begin(), runs.end(),
+                   [](const RunEvents& a, const RunEvents& b) { return a.box_length < b.box_length; });
+  std::size_t total_events = 0;
+  for (const RunEvents& r : runs) total_events += r.events.size();
+  if (total_events == 0)
+    throw ConfigError(fmt::format("no {} events in any run ({}); lower the drop threshold or check the runs",
+                                  result.route, file_list(runs)));
+  result.runs = std::move(runs);
+  const int d = result.dimension;
+
+  std::vector<SizeRuns> samples;
+  for (std::size_t i = 0; i < result.runs.size(); ++i) {
+    const RunEvents& r = result.runs[i];
+    if (result.sizes.empty() || !same_length(result.sizes.back().box_length, r.box_length)) {
+      SizeGroup g;
+      g.box_length = r.box_length;
+      g.box_length_dm = length_in_dm(r.box_length);
+      result.sizes.push_back(std::move(g));
+      samples.push_back(SizeRuns{length_in_dm(r.box_length), {}});
+    }
+    SizeGroup& g = result.sizes.back();
+    g.runs.push_back(i);
+    for (std::size_t e = 0; e < r.events.size(); ++e) {
+      g.events.push_from(r.events, e);
+      g.event_run.push_back(static_cast<std::int64_t>(i));
+    }
+    samples.back().runs.push_back(energies_dm(r.events));
+  }
+  // A size without events has no distribution; it is reported, not fitted.
+  std::vector<SizeRuns> with_events;
+  for (std::size_t k = 0; k < result.sizes.size(); ++k)
+    if (result.sizes[k].events.size() > 0) with_events.push_back(samples[k]);
+
+  result.edges = common_edges(with_events, options.fit.bins_per_decade);
+  for (SizeGroup& g : result.sizes) {
+    const std::vector<double> e = energies_dm(g.events);
+    std::vector<double> s;
+    for (double x : g.events.stress_drop) s.push_back(stress_in_dm(x, d));
+    g.energy = ccdf(e);
+    g.stress = ccdf(s);
+    if (!result.edges.empty()) g.density = log_binned_density(e, result.edges, options.fit.min_count);
+  }
+
+  if (with_events.size() < 2) {
+    result.fit_message = with_events.size() == result.sizes.size()
+                             ? fmt::format("only one system size (L = {:.4g} d_m): the collapse fit needs two or more",
+                                           result.sizes.front().box_length_dm)
+                             : "fewer than two system sizes have events: the collapse fit needs two or more";
+    return result;
+  }
+  const auto best = fit_collapse(fit_curves(with_events, result.edges, options.fit), options.fit.bounds);
+  if (!best) {
+    result.fit_message = "the scaled distributions of the sizes never overlap: no collapse to fit";
+    return result;
+  }
+  RouteFit fit;
+  fit.best = *best;
+  fit.bootstrap = bootstrap_collapse(with_events, result.edges, options.fit, options.bootstrap, options.seed,
+                                     options.confidence);
+  result.fit = fit;
+  result.predicted_spectrum_exponent = d - 1 - best->d_f;
+  return result;
+}
+
+}  // namespace granflow::avalanche

@@ -1,0 +1,302 @@
+#include "avalanche/fssa_output.hpp"
+
+#include <cmath>
+#include <limits>
+#include <system_error>
+
+#include <fmt/format.h>
+
+#include "avalanche/units.hpp"
+#include "io/h5.hpp"
+
+namespace granflow::avalanche {
+namespace {
+
+const double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+void column(hid_t loc, const std::string& name, const std::vector<double>& v, const std::string& unit,
+            const std::string& description) {
+  h5::write_dataset(loc, name, {v.size()}, v);
+  const h5::Dataset d = h5::open_dataset(loc, name);
+  h5::write_attribute(d, "unit", unit);
+  h5::write_attribute(d, "description", description);
+}
+
+void int_column(hid_t loc, const std::string& name, const std::vector<std::int64_t>& v, const std::string& unit,
+                const std::string& description) {
+  h5::write_dataset(loc, name, {v.size()}, v);
+  const h5::Dataset d = h5::open_dataset(loc, name);
+  h5::write_attribute(d, "unit", unit);
+  h5::write_attribute(d, "description", description);
+}
+
+void strings(hid_t loc, const std::string& name, const std::vector<std::string>& v) {
+  // HDF5 cannot store an empty fixed-length string array; "" marks none.
+  h5::write_attribute(loc, name, v.empty() ? std::vector<std::string>{""} : v);
+}
+
+std::vector<std::string> names(const std::vector<std::filesystem::path>& paths) {
+  std::vector<std::string> out;
+  for (const auto& p : paths) out.push_back(p.string());
+  return out;
+}
+
+struct FitNumbers {
+  double tau = kNaN, tau_lo = kNaN, tau_hi = kNaN, d_f = kNaN, d_f_lo = kNaN, d_f_hi = kNaN, quality = kNaN;
+};
+FitNumbers fit_numbers(const RouteResult& r) {
+  FitNumbers n;
+  if (!r.fit) return n;
+  n.tau = r.fit->best.tau;
+  n.d_f = r.fit->best.d_f;
+  n.quality = r.fit->best.quality;
+  n.tau_lo = r.fit->bootstrap.tau_low;
+  n.tau_hi = r.fit->bootstrap.tau_high;
+  n.d_f_lo = r.fit->bootstrap.d_f_low;
+  n.d_f_hi = r.fit->bootstrap.d_f_high;
+  return n;
+}
+
+std::size_t event_count(const RouteResult& r) {
+  std::size_t n = 0;
+  for (const auto& g : r.sizes) n += g.events.size();
+  return n;
+}
+
+void write_collapsed(hid_t group, const SizeGroup& g, const RouteResult& r, const FitNumbers& f) {
+  const h5::Group c = h5::create_group(group, "collapsed");
+  h5::write_attribute(c, "tau", f.tau);
+  h5::write_attribute(c, "d_f", f.d_f);
+  const double scale = std::pow(g.box_length_dm, f.d_f);
+  const std::string x_unit = fmt::format("{} / d_m^d_f", energy_unit());
+  std::vector<double> x, scaled;
+  for (std::size_t i = 0; i < g.energy.value.size(); ++i) {
+    x.push_back(g.energy.value[i] / scale);
+    scaled.push_back(g.energy.probability[i] * std::pow(g.box_length_dm, f.d_f * (f.tau - 1)));
+  }
+  column(c, "x", x, x_unit, "Delta E / L^d_f (the seed's collapse variable), one per ccdf_energy_drop point");
+  column(c, "ccdf", g.energy.probability, "1", "P(>= Delta E), unscaled");
+  column(c, "ccdf_scaled", scaled, "d_m^(d_f (tau - 1))", "L^(d_f (tau - 1)) P(>= Delta E)");
+  std::vector<double> dx, dy, de;
+  const double amp = std::pow(g.box_length_dm, f.d_f * f.tau);
+  for (std::size_t i = 0; i < g.density.size.size(); ++i) {
+    dx.push_back(g.density.size[i] / scale);
+    dy.push_back(g.density.density[i] * amp);
+    de.push_back(g.density.error[i] * amp);
+  }
+  const std::string y_unit = fmt::format("d_m^(d_f tau) / ({})", energy_unit());
+  column(c, "density_x", dx, x_unit, "Delta E / L^d_f at the density bins");
+  column(c, "density_scaled", dy, y_unit, "L^(d_f tau) P(Delta E), the collapsed density");
+  column(c, "density_scaled_error", de, y_unit, "Poisson error of density_scaled");
+  (void)r;
+}
+
+void write_size(hid_t route_group, std::size_t k, const SizeGroup& g, const RouteResult& r, const FitNumbers& f) {
+  const h5::Group group = h5::create_group(route_group, fmt::format("L_{}", k));
+  h5::write_attribute(group, "box_length", g.box_length_dm);
+  h5::write_attribute(group, "box_length_unit", length_unit());
+  h5::write_attribute(group, "box_length_code", g.box_length);
+  h5::write_attribute(group, "box_length_code_unit", std::string("2 R_S"));
+  h5::write_attribute(group, "runs", static_cast<std::int64_t>(g.runs.size()));
+  h5::write_attribute(group, "events", static_cast<std::int64_t>(g.events.size()));
+  std::vector<std::string> files;
+  for (std::size_t i : g.runs) files.push_back(r.runs[i].path.string());
+  strings(group, "files", files);
+
+  write_catalogue(group, "catalogue", g.events);
+  int_column(h5::open_group(group, "catalogue"), "run", g.event_run, "index",
+             "index of the event's run in /fssa/<route>/runs");
+
+  const h5::Group ce = h5::create_group(group, "ccdf_energy_drop");
+  column(ce, "energy_drop", g.energy.value, energy_unit(), "distinct energy drops Delta E, ascending");
+  column(ce, "probability", g.energy.probability, "1", "fraction of events with a drop >= energy_drop");
+  const h5::Group cs = h5::create_group(group, "ccdf_stress_drop");
+  column(cs, "stress_drop", g.stress.value, stress_unit(r.dimension),
+         "distinct stress drops Delta sigma, ascending (negative ones included)");
+  column(cs, "probability", g.stress.probability, "1", "fraction of events with a drop >= stress_drop");
+  const h5::Group dd = h5::create_group(group, "density_energy_drop");
+  column(dd, "energy_drop", g.density.size, energy_unit(), "geometric centre of the log bin");
+  column(dd, "density", g.density.density, "1 / (" + energy_unit() + ")", "count / (events * bin width)");
+  column(dd, "error", g.density.error, "1 / (" + energy_unit() + ")", "sqrt(count) / (events * bin width)");
+  std::vector<std::int64_t> counts(g.density.count.begin(), g.density.count.end());
+  int_column(dd, "count", counts, "events", "events in the bin");
+  if (r.fit) write_collapsed(group, g, r, f);
+}
+
+void write_route(hid_t file, const RouteResult& r, const std::vector<MeasuredSpectrum>& measured) {
+  const h5::Group group = h5::create_group(file, "/fssa/" + r.route, /*track_attribute_order=*/true);
+  const FitNumbers f = fit_numbers(r);
+  const CombinedExponent m = combine_measured(measured, r.route);
+  h5::write_attribute(group, "dimension", r.dimension);
+  h5::write_attribute(group, "sizes", static_cast<std::int64_t>(r.sizes.size()));
+  h5::write_attribute(group, "runs", static_cast<std::int64_t>(r.runs.size()));
+  h5::write_attribute(group, "events", static_cast<std::int64_t>(event_count(r)));
+  h5::write_attribute(group, "fit_status", r.fit ? std::string("ok") : r.fit_message);
+  h5::write_attribute(group, "tau", f.tau);
+  h5::write_attribute(group, "tau_ci_low", f.tau_lo);
+  h5::write_attribute(group, "tau_ci_high", f.tau_hi);
+  h5::write_attribute(group, "d_f", f.d_f);
+  h5::write_attribute(group, "d_f_ci_low", f.d_f_lo);
+  h5::write_attribute(group, "d_f_ci_high", f.d_f_hi);
+  h5::write_attribute(group, "collapse_quality", f.quality);
+  h5::write_attribute(group, "collapse_points", static_cast<std::int64_t>(r.fit ? r.fit->best.points_used : 0));
+  h5::write_attribute(group, "bootstrap_successes",
+                      static_cast<std::int64_t>(r.fit ? r.fit->bootstrap.tau.size() : 0));
+  h5::write_attribute(group, "bootstrap_failures", static_cast<std::int64_t>(r.fit ? r.fit->bootstrap.failures : 0));
+  h5::write_attribute(group, "predicted_spectrum_exponent", r.predicted_spectrum_exponent);
+  h5::write_attribute(group, "measured_spectrum_exponent", m.value);
+  h5::write_attribute(group, "measured_spectrum_exponent_stderr", m.stderr_);
+  h5::write_attribute(group, "measured_spectrum_files", static_cast<std::int64_t>(m.files));
+  h5::write_attribute(group, "units", std::string("tau, d_f, exponents, quality: 1 (dimensionless)"));
+
+  const h5::Group runs = h5::create_group(group, "runs");
+  std::vector<std::string> files;
+  std::vector<double> lengths, thresholds;
+  std::vector<std::int64_t> events;
+  for (const RunEvents& run : r.runs) {
+    files.push_back(run.path.string());
+    lengths.push_back(length_in_dm(run.box_length));
+    thresholds.push_back(energy_in_dm(run.threshold));
+    events.push_back(static_cast<std::int64_t>(run.events.size()));
+  }
+  strings(runs, "file", files);
+  column(runs, "box_length", lengths, length_unit(), "L of the run");
+  int_column(runs, "events", events, "events", "events of the run in the steady state");
+  column(runs, "drop_threshold", thresholds, energy_unit(), "MD: the energy-drop threshold applied; AQS: 0");
+  column(group, "energy_bin_edges", r.edges, energy_unit(), "log-bin edges of the Delta E densities");
+  const h5::Group boot = h5::create_group(group, "bootstrap");
+  column(boot, "tau", r.fit ? r.fit->bootstrap.tau : std::vector<double>{}, "1", "tau of each bootstrap refit");
+  column(boot, "d_f", r.fit ? r.fit->bootstrap.d_f : std::vector<double>{}, "1", "d_f of each bootstrap refit");
+  for (std::size_t k = 0; k < r.sizes.size(); ++k) write_size(group, k, r.sizes[k], r, f);
+}
+
+void write_all(hid_t file, const FssaReport& rep) {
+  const h5::Group top = h5::create_group(file, "/fssa", /*track_attribute_order=*/true);
+  std::vector<std::string> routes;
+  for (const auto& r : rep.routes) routes.push_back(r.route);
+  h5::write_attribute(top, "format_version", std::string("1"));
+  strings(top, "routes", routes);
+  h5::write_attribute(top, "primary_route", routes.front());
+  h5::write_attribute(top, "dimension", rep.routes.front().dimension);
+  h5::write_attribute(top, "confidence", rep.options.confidence);
+  h5::write_attribute(top, "bootstrap_replicates", rep.options.bootstrap);
+  h5::write_attribute(top, "bootstrap_seed", static_cast<std::int64_t>(rep.options.seed));
+  h5::write_attribute(top, "bins_per_decade", rep.options.fit.bins_per_decade);
+  h5::write_attribute(top, "min_bin_count", static_cast<std::int64_t>(rep.options.fit.min_count));
+  h5::write_attribute(top, "fit_min_size", rep.options.fit.fit_min_size);
+  h5::write_attribute(top, "fit_min_size_unit", energy_unit());
+  h5::write_attribute(top, "steady_strain", rep.load.steady_strain);
+  h5::write_attribute(top, "drop_threshold_absolute", rep.load.threshold.absolute);
+  h5::write_attribute(top, "drop_threshold_absolute_unit", std::string("k_s (2 R_S)^2 (code units, as in the run files)"));
+  h5::write_attribute(top, "drop_threshold_relative", rep.load.threshold.relative);
+  h5::write_attribute(top, "units", fmt::format("lengths {}, energies {}, stresses {} (SCIENCE.md section 1); "
+                                                "catalogue groups keep the run files' code units",
+                                                length_unit(), energy_unit(), stress_unit(rep.routes.front().dimension)));
+  const h5::Group prov = h5::create_group(file, "/fssa/provenance", true);
+  for (const auto& [k, v] : rep.provenance) h5::write_attribute(prov, k, v);
+  const h5::Group inputs = h5::create_group(file, "/fssa/inputs");
+  strings(inputs, "run_files", names(rep.run_files));
+  strings(inputs, "analysis_files", names(rep.analysis_files));
+  for (const auto& r : rep.routes) write_route(file, r, rep.measured);
+}
+
+nlohmann::json number(double v) { return std::isfinite(v) ? nlohmann::json(v) : nlohmann::json(nullptr); }
+
+void put_route(nlohmann::json& j, const std::string& prefix, const RouteResult& r,
+               const std::vector<MeasuredSpectrum>& measured) {
+  const FitNumbers f = fit_numbers(r);
+  const CombinedExponent m = combine_measured(measured, r.route);
+  j[prefix + "d_f"] = number(f.d_f);
+  j[prefix + "d_f_ci_low"] = number(f.d_f_lo);
+  j[prefix + "d_f_ci_high"] = number(f.d_f_hi);
+  j[prefix + "tau"] = number(f.tau);
+  j[prefix + "tau_ci_low"] = number(f.tau_lo);
+  j[prefix + "tau_ci_high"] = number(f.tau_hi);
+  j[prefix + "collapse_quality"] = number(f.quality);
+  nlohmann::json sizes = nlohmann::json::array();
+  for (const auto& g : r.sizes)
+    sizes.push_back({{"box_length", g.box_length_dm}, {"runs", g.runs.size()}, {"events", g.events.size()}});
+  j[prefix + "events_per_size"] = sizes;
+  j[prefix + "predicted_spectrum_exponent"] = number(r.predicted_spectrum_exponent);
+  j[prefix + "measured_spectrum_exponent"] = number(m.value);
+  j[prefix + "measured_spectrum_exponent_stderr"] = number(m.stderr_);
+  j[prefix + "fit_status"] = r.fit ? std::string("ok") : r.fit_message;
+}
+
+std::string cell(double v, const char* fmt_spec = "{:.4g}") {
+  return std::isfinite(v) ? fmt::format(fmt::runtime(fmt_spec), v) : std::string("-");
+}
+
+}  // namespace
+
+void write_fssa_file(const std::filesystem::path& path, const FssaReport& report, bool overwrite) {
+  std::error_code ec;
+  if (!overwrite && std::filesystem::exists(path, ec))
+    throw IoError(fmt::format("'{}' exists; pass --overwrite to replace it", path.string()));
+  const std::filesystem::path tmp = path.string() + ".tmp";
+  try {
+    h5::File file = h5::create_file(tmp, /*truncate=*/true);
+    write_all(file, report);
+    if (!file.close()) throw IoError(fmt::format("cannot close '{}'", tmp.string()));
+    std::filesystem::rename(tmp, path);
+  } catch (...) {
+    std::filesystem::remove(tmp, ec);
+    throw;
+  }
+}
+
+nlohmann::json fssa_summary(const FssaReport& report) {
+  nlohmann::json j;
+  const RouteResult& primary = report.routes.front();
+  put_route(j, "", primary, report.measured);
+  j["route"] = primary.route;
+  nlohmann::json routes = nlohmann::json::array();
+  for (const auto& r : report.routes) routes.push_back(r.route);
+  j["routes"] = routes;
+  if (report.routes.size() > 1)
+    for (const auto& r : report.routes) put_route(j, r.route + "_", r, report.measured);
+  j["dimension"] = primary.dimension;
+  j["confidence"] = report.options.confidence;
+  j["bootstrap_replicates"] = report.options.bootstrap;
+  j["bootstrap_seed"] = report.options.seed;
+  j["units"] = {{"box_length", length_unit()}, {"energy_drop", energy_unit()}, {"exponents", "1"}};
+  return j;
+}
+
+std::string fssa_table(const FssaReport& report) {
+  std::string out;
+  for (const auto& r : report.routes) {
+    out += fmt::format("{} ({}D): {} runs\n", r.route, r.dimension, r.runs.size());
+    out += fmt::format("  {:>10} {:>5} {:>8} {:>14} {:>14} {:>14}\n", "L [d_m]", "runs", "events",
+                       "<dE> [k_s d_m^2]", "max dE", "<dsigma>");
+    for (const auto& g : r.sizes) {
+      double mean_e = 0, max_e = 0, mean_s = 0;
+      for (std::size_t i = 0; i < g.events.size(); ++i) {
+        mean_e += energy_in_dm(g.events.energy_drop[i]);
+        max_e = std::max(max_e, energy_in_dm(g.events.energy_drop[i]));
+        mean_s += stress_in_dm(g.events.stress_drop[i], r.dimension);
+      }
+      const double n = static_cast<double>(g.events.size());
+      out += fmt::format("  {:>10.4g} {:>5} {:>8} {:>14} {:>14} {:>14}\n", g.box_length_dm, g.runs.size(),
+                         g.events.size(), cell(n > 0 ? mean_e / n : kNaN), cell(n > 0 ? max_e : kNaN),
+                         cell(n > 0 ? mean_s / n : kNaN));
+    }
+    out += fmt::format("  (dsigma in {})\n", stress_unit(r.dimension));
+    const FitNumbers f = fit_numbers(r);
+    const CombinedExponent m = combine_measured(report.measured, r.route);
+    const int pct = static_cast<int>(std::lround(100 * report.options.confidence));
+    if (r.fit) {
+      out += fmt::format("  tau = {} [{}, {}]   d_f = {} [{}, {}]   ({}% bootstrap, {} refits)   collapse quality {}\n",
+                         cell(f.tau), cell(f.tau_lo), cell(f.tau_hi), cell(f.d_f), cell(f.d_f_lo), cell(f.d_f_hi), pct,
+                         r.fit->bootstrap.tau.size(), cell(f.quality, "{:.3g}"));
+    } else {
+      out += fmt::format("  no collapse fit: {}\n", r.fit_message);
+    }
+    out += fmt::format("  E(k) exponent: predicted d - 1 - d_f = {}   measured = {}{}\n",
+                       cell(r.predicted_spectrum_exponent), cell(m.value),
+                       std::isfinite(m.stderr_) ? fmt::format(" +- {:.2g}", m.stderr_) : std::string());
+  }
+  return out;
+}
+
+}  // namespace granflow::avalanche

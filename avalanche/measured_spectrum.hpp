@@ -1,0 +1,33 @@
+// The measured E(k) exponent that `granflow analyze` writes: attributes
+// `exponent` and `exponent_stderr` of /analysis/spectrum in its output file.
+// The route of an analysis file is the `mode` attribute of
+// /granflow/provenance or of /analysis when present, else unknown (then it
+// is compared with every route).
+#pragma once
+#include <filesystem>
+#include <string>
+#include <vector>
+
+namespace granflow::avalanche {
+
+struct MeasuredSpectrum {
+  std::filesystem::path path;
+  std::string route;  // "md", "aqs" or "" (unknown)
+  double exponent = 0;
+  double stderr_ = 0;  // NaN when the file has none
+};
+
+// Throws IoError naming the file when /analysis/spectrum or `exponent` is missing.
+MeasuredSpectrum read_measured_spectrum(const std::filesystem::path& path);
+
+struct CombinedExponent {
+  double value, stderr_;  // NaN when no file applies
+  std::size_t files = 0;
+};
+
+// Inverse-variance mean of the files of `route` (and of unknown route);
+// a plain mean with the standard error of the spread when any file lacks
+// an error.
+CombinedExponent combine_measured(const std::vector<MeasuredSpectrum>& files, const std::string& route);
+
+}  // namespace granflow::avalanche
