@@ -4,7 +4,9 @@
 // where noise is the median of |U(i+1) - U(i)| over the whole series (the
 // typical step-to-step change, which loading and fluctuations set and a few
 // large drops do not move). A run shorter than the threshold is noise and is
-// dropped whole. Each event: strain/step/time at the run's first sample,
+// dropped whole. For uncorrelated noise on U a decreasing run of noise
+// falls by up to the noise's range (~6.5 x the median |dU| over a few
+// hundred samples), hence the default relative factor 8. Each event: strain/step/time at the run's first sample,
 // size U(first) - U(last), stress drop sigma(first) - sigma(last),
 // duration and strain span between the two samples.
 #pragma once
@@ -17,7 +19,7 @@ namespace granflow::avalanche {
 
 struct DropThreshold {
   double absolute = 0.0;  // [k_s (2R_S)^2]
-  double relative = 3.0;  // in units of the median |dU| between samples
+  double relative = 8.0;  // in units of the median |dU| between samples
 };
 
 struct EnergySeries {
