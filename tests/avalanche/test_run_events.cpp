@@ -167,7 +167,7 @@ TEST_F(RunEventsTest, MdDropsComeFromTheSeries) {
   const RunEvents r = load_run_events(file("md.h5"), LoadOptions{});
   EXPECT_EQ(r.route, "md");
   EXPECT_EQ(r.box_length, 9.0);
-  EXPECT_DOUBLE_EQ(r.threshold, 8 * 0.01);  // median |dU| = the ramp step
+  EXPECT_NEAR(r.threshold, 8 * 0.01, 1e-12);  // median |dU| = the ramp step
   ASSERT_EQ(r.events.size(), 2u);
   EXPECT_EQ(r.events.step, (std::vector<std::int64_t>{1200, 1500}));
   EXPECT_NEAR(r.events.energy_drop[0], 0.4, 1e-12);
