@@ -76,12 +76,12 @@ double quantile(std::vector<double> values, double q) {
 
 BootstrapResult bootstrap_collapse(const std::vector<SizeRuns>& sizes, const std::vector<double>& edges,
                                    const FitSettings& settings, int replicates, std::uint64_t seed,
-                                   double confidence) {
+                                   double confidence, std::optional<Start> start) {
   if (!(confidence > 0 && confidence < 1)) throw std::invalid_argument("confidence must be in (0, 1)");
   BootstrapResult r;
   std::mt19937_64 rng(seed);
   for (int b = 0; b < replicates; ++b) {
-    const auto fit = fit_collapse(fit_curves(resample(sizes, rng), edges, settings), settings.bounds);
+    const auto fit = fit_collapse(fit_curves(resample(sizes, rng), edges, settings), settings.bounds, start);
     if (!fit) {
       ++r.failures;
       continue;

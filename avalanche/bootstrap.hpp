@@ -3,6 +3,7 @@
 // The percentile interval of the refits is the confidence interval.
 #pragma once
 #include <cstdint>
+#include <optional>
 #include <random>
 #include <vector>
 
@@ -39,10 +40,12 @@ struct BootstrapResult {
 // One resampled copy of the data.
 std::vector<SizeRuns> resample(const std::vector<SizeRuns>& sizes, std::mt19937_64& rng);
 
-// `replicates` refits on resampled data; the interval holds `confidence` of them.
+// `replicates` refits on resampled data, each started from `start` (the fit
+// of the full data; without it, from a grid); the interval holds
+// `confidence` of them.
 BootstrapResult bootstrap_collapse(const std::vector<SizeRuns>& sizes, const std::vector<double>& edges,
                                    const FitSettings& settings, int replicates, std::uint64_t seed,
-                                   double confidence);
+                                   double confidence, std::optional<Start> start = std::nullopt);
 
 // Linear-interpolated quantile q in [0, 1] of unsorted values.
 double quantile(std::vector<double> values, double q);

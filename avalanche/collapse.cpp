@@ -27,27 +27,63 @@ std::vector<LogCurve> scaled(const std::vector<SizeCurve>& curves, double tau, d
   return out;
 }
 
-// Weighted straight line through (x, y, 1/dy^2) evaluated at x0: value and variance.
-struct LineValue {
-  double value, variance;
+// Median spacing of ln S within the curves: the kernel width. It does not
+// depend on (tau, d_f), which only shift whole curves.
+double kernel_width(const std::vector<LogCurve>& curves) {
+  std::vector<double> gaps;
+  for (const auto& c : curves)
+    for (std::size_t i = 1; i < c.x.size(); ++i) gaps.push_back(c.x[i] - c.x[i - 1]);
+  if (gaps.empty()) return 1.0;
+  std::nth_element(gaps.begin(), gaps.begin() + static_cast<std::ptrdiff_t>(gaps.size() / 2), gaps.end());
+  return gaps[gaps.size() / 2];
+}
+
+// The master curve at x0 from the other sizes' points: a local linear fit
+// with weights K(x - x0) / dy^2 (Gaussian kernel K). Returns the value, its
+// variance (the smoother's weights applied to the points' errors) and how
+// much kernel mass lies left and right of x0, which says whether x0 is
+// inside the other curves (interpolation) rather than beyond them.
+struct LocalFit {
+  double value = 0, variance = 0, left = 0, right = 0;
+  bool ok = false;
 };
-std::optional<LineValue> local_line(const std::vector<double>& x, const std::vector<double>& y,
-                                    const std::vector<double>& dy, double x0) {
-  double sw = 0, swx = 0, swxx = 0, swy = 0, swxy = 0;
-  for (std::size_t k = 0; k < x.size(); ++k) {
-    const double w = 1.0 / (dy[k] * dy[k]);
-    const double u = x[k] - x0;
-    sw += w;
-    swx += w * u;
-    swxx += w * u * u;
-    swy += w * y[k];
-    swxy += w * u * y[k];
+LocalFit local_fit(const std::vector<LogCurve>& curves, std::size_t skip, double x0, double h) {
+  LocalFit f;
+  double s0 = 0, s1 = 0, s2 = 0;
+  struct Near {
+    double u, y, dy, w;
+  };
+  thread_local std::vector<Near> near;
+  near.clear();
+  for (std::size_t o = 0; o < curves.size(); ++o) {
+    if (o == skip) continue;
+    const auto& xs = curves[o].x;
+    // Beyond 4h the kernel is below 4e-4: leaving those out moves nothing.
+    auto it = std::lower_bound(xs.begin(), xs.end(), x0 - 4 * h);
+    for (auto k = static_cast<std::size_t>(it - xs.begin()); k < xs.size() && xs[k] <= x0 + 4 * h; ++k) {
+      const double u = xs[k] - x0;
+      const double kern = std::exp(-0.5 * u * u / (h * h));
+      // A point near x0 counts to both sides (a ramp over |u| < h/2), so
+      // the side masses do not jump when a point passes x0.
+      const double left_share = std::clamp(0.5 - u / h, 0.0, 1.0);
+      f.left += kern * left_share;
+      f.right += kern * (1 - left_share);
+      const double w = kern / (curves[o].dy[k] * curves[o].dy[k]);
+      near.push_back({u, curves[o].y[k], curves[o].dy[k], w});
+      s0 += w;
+      s1 += w * u;
+      s2 += w * u * u;
+    }
   }
-  if (sw <= 0) return std::nullopt;
-  const double det = sw * swxx - swx * swx;
-  // All neighbours at one X (or nearly): a weighted mean is the best line.
-  if (!(det > 1e-12 * sw * swxx) || swxx == 0) return LineValue{swy / sw, 1.0 / sw};
-  return LineValue{(swxx * swy - swx * swxy) / det, swxx / det};
+  const double det = s0 * s2 - s1 * s1;
+  if (near.size() < 2 || !(det > 1e-12 * s0 * s2)) return f;
+  for (const Near& n : near) {
+    const double l = n.w * (s2 - s1 * n.u) / det;  // the smoother's weight of this point
+    f.value += l * n.y;
+    f.variance += l * l * n.dy * n.dy;
+  }
+  f.ok = true;
+  return f;
 }
 
 }  // namespace
@@ -55,53 +91,48 @@ std::optional<LineValue> local_line(const std::vector<double>& x, const std::vec
 double collapse_quality(const std::vector<SizeCurve>& curves, double tau, double d_f,
                         std::size_t* points_used) {
   const std::vector<LogCurve> logc = scaled(curves, tau, d_f);
+  const double h = kernel_width(logc);
+  // A point counts fully once the others have about one point within h on
+  // each side; its weight grows smoothly from zero, so the quality is a
+  // continuous function of (tau, d_f) rather than jumping as points enter.
+  constexpr double kFullMass = 0.6;
   std::size_t total = 0, used = 0;
-  double sum = 0;
-  std::vector<double> nx, ny, ndy;
+  double sum = 0, weight = 0;
   for (std::size_t c = 0; c < logc.size(); ++c) {
     total += logc[c].x.size();
     for (std::size_t i = 0; i < logc[c].x.size(); ++i) {
-      const double x0 = logc[c].x[i];
-      nx.clear();
-      ny.clear();
-      ndy.clear();
-      for (std::size_t o = 0; o < logc.size(); ++o) {
-        if (o == c || logc[o].x.size() < 2) continue;
-        const auto& xs = logc[o].x;
-        if (x0 < xs.front() || x0 > xs.back()) continue;
-        auto hi = std::upper_bound(xs.begin(), xs.end(), x0);
-        std::size_t j = static_cast<std::size_t>(hi - xs.begin());
-        if (j == xs.size()) j = xs.size() - 1;  // x0 == last point
-        for (std::size_t k : {j - 1, j}) {
-          nx.push_back(xs[k]);
-          ny.push_back(logc[o].y[k]);
-          ndy.push_back(logc[o].dy[k]);
-        }
-      }
-      if (nx.empty()) continue;
-      const auto line = local_line(nx, ny, ndy, x0);
-      if (!line) continue;
-      const double r = logc[c].y[i] - line->value;
-      sum += r * r / (logc[c].dy[i] * logc[c].dy[i] + line->variance);
+      const LocalFit f = local_fit(logc, c, logc[c].x[i], h);
+      if (!f.ok) continue;
+      const double omega = std::min(1.0, f.left / kFullMass) * std::min(1.0, f.right / kFullMass);
+      if (omega <= 0) continue;
+      const double r = logc[c].y[i] - f.value;
+      sum += omega * r * r / (logc[c].dy[i] * logc[c].dy[i] + f.variance);
+      weight += omega;
       ++used;
     }
   }
   if (points_used) *points_used = used;
   // Too little overlap says nothing about a collapse: refuse it.
-  const std::size_t min_points = std::max<std::size_t>(4, total / 4);
-  if (used < min_points) return std::numeric_limits<double>::infinity();
-  return sum / static_cast<double>(used);
+  const double min_weight = std::max(4.0, static_cast<double>(total) / 4);
+  if (weight < min_weight) return std::numeric_limits<double>::infinity();
+  return sum / weight;
 }
 
 std::optional<CollapseFit> fit_collapse(const std::vector<SizeCurve>& curves,
-                                        const CollapseBounds& b) {
+                                        const CollapseBounds& b, std::optional<Start> start) {
   std::size_t sizes = 0;
   for (const auto& c : curves) sizes += c.density.size.size() >= 2 ? 1 : 0;
   if (sizes < 2) return std::nullopt;
   CollapseFit best;
   best.quality = std::numeric_limits<double>::infinity();
   constexpr int kGrid = 13;
-  for (int i = 0; i < kGrid; ++i)
+  if (start) {
+    best.tau = std::clamp(start->tau, b.tau_min, b.tau_max);
+    best.d_f = std::clamp(start->d_f, b.d_f_min, b.d_f_max);
+    best.quality = collapse_quality(curves, best.tau, best.d_f);
+    best.evaluations = 1;
+  }
+  for (int i = 0; i < (start ? 0 : kGrid); ++i)
     for (int j = 0; j < kGrid; ++j) {
       const double tau = b.tau_min + (b.tau_max - b.tau_min) * i / (kGrid - 1);
       const double d_f = b.d_f_min + (b.d_f_max - b.d_f_min) * j / (kGrid - 1);

@@ -1,10 +1,13 @@
 // Finite-size-scaling collapse of avalanche-size densities,
 //   P_L(S) = L^(-d_f tau) F(S / L^d_f)   (i.e. P ~ S^-tau f(S/L^d_f)),
 // judged in log-log coordinates X = ln S - d_f ln L, Y = ln P + d_f tau ln L
-// by a Houdayer-Hartmann quality: for each point, the two points of every
-// other size that bracket its X define a weighted local straight line; the
-// quality is the mean of (Y - Y_line)^2 / (dY^2 + dY_line^2) over points that
-// have such neighbours (about 1 for a collapse within the errors). tau is
+// by a quality in the Houdayer-Hartmann style: for each point, the points of
+// the other sizes nearby (Gaussian kernel of the bin spacing) give a local
+// straight line weighted by their errors; the quality is the mean of
+// (Y - Y_line)^2 / (dY^2 + dY_line^2) over points that lie inside the other
+// sizes' range (about 1 for a collapse within the errors). The kernel, not
+// HH's bracketing pair, keeps the quality smooth: with the pair, d_f values
+// that align the log bins of geometric size series are spuriously good. tau is
 // identified by the amplitude of the normalised densities, so the form holds
 // for tau > 1 with the smallest sizes well below L^d_f.
 #pragma once
@@ -35,10 +38,14 @@ struct CollapseFit {
   std::size_t points_used = 0, evaluations = 0;
 };
 
-// Minimises the quality: a coarse grid over the bounds, then NLopt's
-// Nelder-Mead from the best grid point. Empty when fewer than two sizes or
-// no parameters give an overlap.
+// Minimises the quality: a coarse grid over the bounds (or, given `start`,
+// that point instead), then NLopt's Nelder-Mead. Empty when fewer than two
+// sizes or no parameters give an overlap.
+struct Start {
+  double tau, d_f;
+};
 std::optional<CollapseFit> fit_collapse(const std::vector<SizeCurve>& curves,
-                                        const CollapseBounds& bounds);
+                                        const CollapseBounds& bounds,
+                                        std::optional<Start> start = std::nullopt);
 
 }  // namespace granflow::avalanche

@@ -58,7 +58,7 @@ RouteResult analyse_route(std::vector<RunEvents> runs, const FssaOptions& option
   std::size_t total_events = 0;
   for (const RunEvents& r : runs) total_events += r.events.size();
   if (total_events == 0)
-    throw ConfigError(fmt::format("no {} events in any run ({}); lower the drop threshold or check the runs",
+    throw ConfigError(fmt::format("no {} events in the steady state of any run ({}); check --steady-strain and, for MD, the drop thresholds",
                                   result.route, file_list(runs)));
   result.runs = std::move(runs);
   const int d = result.dimension;
@@ -111,7 +111,7 @@ RouteResult analyse_route(std::vector<RunEvents> runs, const FssaOptions& option
   RouteFit fit;
   fit.best = *best;
   fit.bootstrap = bootstrap_collapse(with_events, result.edges, options.fit, options.bootstrap, options.seed,
-                                     options.confidence);
+                                     options.confidence, Start{best->tau, best->d_f});
   result.fit = fit;
   result.predicted_spectrum_exponent = d - 1 - best->d_f;
   return result;

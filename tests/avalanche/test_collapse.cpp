@@ -22,7 +22,7 @@ TEST(Collapse, FitRecoversTruthWithinInterval) {
   const auto edges = common_edges(data, settings.bins_per_decade);
   const auto fit = fit_collapse(fit_curves(data, edges, settings), settings.bounds);
   ASSERT_TRUE(fit);
-  const auto boot = bootstrap_collapse(data, edges, settings, 100, 11, 0.95);
+  const auto boot = bootstrap_collapse(data, edges, settings, 100, 11, 0.95, Start{fit->tau, fit->d_f});
   std::printf("tau %.4f [%.4f, %.4f]  d_f %.4f [%.4f, %.4f]  quality %.3f  used %zu evals %zu fail %d\n",
               fit->tau, boot.tau_low, boot.tau_high, fit->d_f, boot.d_f_low, boot.d_f_high, fit->quality,
               fit->points_used, fit->evaluations, boot.failures);
@@ -52,7 +52,9 @@ TEST(Collapse, IntervalsCoverTruthAtNominalRate) {
   for (int draw = 0; draw < kDraws; ++draw) {
     const auto data = testing::draw_catalogues(kSizes, 4, 600, truth, 1000 + draw);
     const auto edges = common_edges(data, settings.bins_per_decade);
-    const auto boot = bootstrap_collapse(data, edges, settings, 40, 5000 + draw, 0.95);
+    const auto fit = fit_collapse(fit_curves(data, edges, settings), settings.bounds);
+    ASSERT_TRUE(fit) << "draw " << draw;
+    const auto boot = bootstrap_collapse(data, edges, settings, 40, 5000 + draw, 0.95, Start{fit->tau, fit->d_f});
     ASSERT_EQ(boot.failures, 0) << "draw " << draw;
     tau_covered += boot.tau_low <= truth.tau && truth.tau <= boot.tau_high;
     d_f_covered += boot.d_f_low <= truth.d_f && truth.d_f <= boot.d_f_high;
