@@ -4,7 +4,7 @@
 set -euo pipefail
 packages=(g++ cmake make pkg-config
   libhdf5-dev hdf5-tools libcli11-dev libtomlplusplus-dev libfmt-dev nlohmann-json3-dev
-  libgtest-dev libbenchmark-dev libnlopt-dev libeigen3-dev
+  libgtest-dev libbenchmark-dev libnlopt-dev
   python3 python3-numpy python3-h5py python3-matplotlib)
 missing=()
 for p in "${packages[@]}"; do
