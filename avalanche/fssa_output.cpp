@@ -91,6 +91,18 @@ void write_collapsed(hid_t group, const SizeGroup& g, const RouteResult& r, cons
   (void)r;
 }
 
+// The seed's collapse (SCIENCE.md section 6): Delta E / L^d_f at the seed's
+// d_f (1.5 in 3D, 1.2 in 2D), fit or no fit, so the figure can always be drawn.
+void write_seed_collapse(hid_t group, const SizeGroup& g, int d) {
+  const double seed_d_f = d == 3 ? 1.5 : 1.2;
+  const h5::Group c = h5::create_group(group, "collapsed_seed");
+  h5::write_attribute(c, "d_f", seed_d_f);
+  std::vector<double> x;
+  for (double e : g.energy.value) x.push_back(e / std::pow(g.box_length_dm, seed_d_f));
+  column(c, "x", x, fmt::format("{} / d_m^{}", energy_unit(), seed_d_f), "Delta E / L^d_f at the seed's d_f");
+  column(c, "ccdf", g.energy.probability, "1", "P(>= Delta E)");
+}
+
 void write_size(hid_t route_group, std::size_t k, const SizeGroup& g, const RouteResult& r, const FitNumbers& f) {
   const h5::Group group = h5::create_group(route_group, fmt::format("L_{}", k));
   h5::write_attribute(group, "box_length", g.box_length_dm);
@@ -121,6 +133,7 @@ void write_size(hid_t route_group, std::size_t k, const SizeGroup& g, const Rout
   std::vector<std::int64_t> counts(g.density.count.begin(), g.density.count.end());
   int_column(dd, "count", counts, "events", "events in the bin");
   if (r.fit) write_collapsed(group, g, r, f);
+  write_seed_collapse(group, g, r.dimension);
 }
 
 void write_route(hid_t file, const RouteResult& r, const std::vector<MeasuredSpectrum>& measured) {

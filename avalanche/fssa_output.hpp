@@ -21,6 +21,7 @@
 //     density_energy_drop/     energy_drop, density, error, count
 //     collapsed/               (with a fit) x, ccdf, ccdf_scaled, density_x,
 //                              density_scaled, density_scaled_error
+//     collapsed_seed/          x = Delta E / L^d_f at the seed's d_f (attr), ccdf
 // Missing numbers (no fit, no measured exponent) are NaN. Every dataset has
 // a `unit` attribute.
 #pragma once

@@ -71,12 +71,17 @@ assert r.attrs["fit_status"] == "ok"
 for k in range(3):
     g = r["L_%d" % k]
     for d in ["catalogue/energy_drop", "ccdf_energy_drop/probability", "ccdf_stress_drop/stress_drop",
-              "density_energy_drop/density", "collapsed/x", "collapsed/ccdf_scaled", "collapsed/density_scaled"]:
+              "density_energy_drop/density", "collapsed/x", "collapsed/ccdf_scaled", "collapsed/density_scaled",
+              "collapsed_seed/x"]:
         assert d in g, (k, d)
     p = g["ccdf_energy_drop/probability"][()]
     assert p[0] == 1.0 and np.all(np.diff(p) < 0), "CCDF starts at 1 and falls"
     e = g["ccdf_energy_drop/energy_drop"][()]
     assert np.allclose(np.sort(g["catalogue/energy_drop"][()] / 1.44)[0], e[0]), "CCDF in k_s d_m^2"
+    L = g.attrs["box_length"]
+    assert np.allclose(g["collapsed_seed/x"][()], e / L ** 1.5), "seed collapse at d_f = 1.5"
+    d_f = r.attrs["d_f"]
+    assert np.allclose(g["collapsed/x"][()], e / L ** d_f), "collapse at the fitted d_f"
 def units(name, obj):
     if isinstance(obj, h5py.Dataset) and "unit" not in obj.attrs:
         raise SystemExit("no unit on " + name)
