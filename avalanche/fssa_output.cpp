@@ -63,7 +63,7 @@ std::size_t event_count(const RouteResult& r) {
   return n;
 }
 
-void write_collapsed(hid_t group, const SizeGroup& g, const RouteResult& r, const FitNumbers& f) {
+void write_collapsed(hid_t group, const SizeGroup& g, const FitNumbers& f) {
   const h5::Group c = h5::create_group(group, "collapsed");
   h5::write_attribute(c, "tau", f.tau);
   h5::write_attribute(c, "d_f", f.d_f);
@@ -88,7 +88,6 @@ void write_collapsed(hid_t group, const SizeGroup& g, const RouteResult& r, cons
   column(c, "density_x", dx, x_unit, "Delta E / L^d_f at the density bins");
   column(c, "density_scaled", dy, y_unit, "L^(d_f tau) P(Delta E), the collapsed density");
   column(c, "density_scaled_error", de, y_unit, "Poisson error of density_scaled");
-  (void)r;
 }
 
 // The seed's collapse (SCIENCE.md section 6): Delta E / L^d_f at the seed's
@@ -132,7 +131,7 @@ void write_size(hid_t route_group, std::size_t k, const SizeGroup& g, const Rout
   column(dd, "error", g.density.error, "1 / (" + energy_unit() + ")", "sqrt(count) / (events * bin width)");
   std::vector<std::int64_t> counts(g.density.count.begin(), g.density.count.end());
   int_column(dd, "count", counts, "events", "events in the bin");
-  if (r.fit) write_collapsed(group, g, r, f);
+  if (r.fit) write_collapsed(group, g, f);
   write_seed_collapse(group, g, r.dimension);
 }
 
