@@ -57,7 +57,9 @@ void expect_same(const EventCatalogue& a, const EventCatalogue& b) {
   ASSERT_EQ(a.duration.size(), b.duration.size());
   for (std::size_t i = 0; i < a.duration.size(); ++i) {
     EXPECT_EQ(std::isnan(a.duration[i]), std::isnan(b.duration[i]));
-    if (!std::isnan(a.duration[i])) EXPECT_EQ(a.duration[i], b.duration[i]);
+    if (!std::isnan(a.duration[i])) {
+      EXPECT_EQ(a.duration[i], b.duration[i]);
+    }
   }
 }
 
