@@ -74,6 +74,8 @@ add_subdirectory(minimisation)
 
 add_subdirectory(src/analysis)
 
+add_subdirectory(avalanche)
+
 granflow_library(granflow_md dynamics)
 target_link_libraries(granflow_md PUBLIC granflow_run granflow_minimisation)
 
@@ -81,7 +83,7 @@ granflow_library(granflow_aqs minimisation/aqs)
 target_link_libraries(granflow_aqs PUBLIC granflow_run granflow_minimisation)
 
 granflow_library(granflow_cli src/cli)
-target_link_libraries(granflow_cli PUBLIC granflow_md granflow_aqs granflow_analysis CLI11::CLI11)
+target_link_libraries(granflow_cli PUBLIC granflow_md granflow_aqs granflow_analysis granflow_avalanche CLI11::CLI11)
 
 # Everything, for the tests and the benchmarks.
 add_library(granflow_core INTERFACE)

@@ -132,7 +132,7 @@ bad output-is-directory 'adir' md "${BASE[@]}" -o inputs/adir --overwrite
 # ---- command line ---------------------------------------------------------------------
 bad unknown-option 'bogus' md --bogus
 bad unknown-option-export 'bogus' export inputs/existing.h5 -o x.xyz --bogus
-bad unknown-mode 'aqs' aqs -o out.h5
+bad unknown-mode 'bogus' bogus -o out.h5
 bad no-mode 'mode|subcommand|command' 
 bad option-missing-value 'threads' md -o out.h5 --threads
 bad threads-not-int 'threads' md -o out.h5 --threads many

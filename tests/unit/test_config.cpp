@@ -32,6 +32,19 @@ void expect_same(const Config& a, const Config& b) {
   EXPECT_EQ(a.packing.relax_max_steps, b.packing.relax_max_steps);
   EXPECT_EQ(a.output.sample_every, b.output.sample_every);
   EXPECT_EQ(a.output.rattler_every, b.output.rattler_every);
+  EXPECT_EQ(a.packing.relax, b.packing.relax);
+  EXPECT_EQ(a.aqs.strain_step, b.aqs.strain_step);
+  EXPECT_EQ(a.aqs.strain, b.aqs.strain);
+  EXPECT_EQ(a.aqs.minimiser, b.aqs.minimiser);
+  EXPECT_EQ(a.aqs.force_tolerance, b.aqs.force_tolerance);
+  EXPECT_EQ(a.aqs.tolerance_kind, b.aqs.tolerance_kind);
+  EXPECT_EQ(a.aqs.max_iterations, b.aqs.max_iterations);
+  EXPECT_EQ(a.aqs.refine, b.aqs.refine);
+  EXPECT_EQ(a.aqs.min_strain_step, b.aqs.min_strain_step);
+  EXPECT_EQ(a.aqs.event_threshold, b.aqs.event_threshold);
+  EXPECT_EQ(a.aqs.moved_threshold, b.aqs.moved_threshold);
+  EXPECT_EQ(a.aqs.field_min_drop, b.aqs.field_min_drop);
+  EXPECT_EQ(a.aqs.snapshot_every, b.aqs.snapshot_every);
   EXPECT_EQ(a.system.initial_strain, b.system.initial_strain);
   EXPECT_EQ(a.output.snapshot_every, b.output.snapshot_every);
   EXPECT_EQ(a.output.checkpoint_every, b.output.checkpoint_every);
@@ -42,7 +55,10 @@ const std::vector<std::string> kAllKeys = {
     "system.dimension", "system.particles", "system.volume_fraction", "system.size_ratio",
     "system.seed", "system.initial", "system.initial_strain", "contact.stiffness", "contact.restitution", "shear.rate",
     "shear.strain", "shear.scheme", "md.dt", "md.skin", "md.steps",
-    "packing.relax_kinetic_energy", "packing.relax_max_steps", "output.sample_every",
+    "packing.relax", "packing.relax_kinetic_energy", "packing.relax_max_steps",
+    "aqs.strain_step", "aqs.strain", "aqs.minimiser", "aqs.force_tolerance", "aqs.tolerance_kind",
+    "aqs.max_iterations", "aqs.refine", "aqs.min_strain_step", "aqs.event_threshold", "aqs.moved_threshold",
+    "aqs.field_min_drop", "aqs.snapshot_every", "output.sample_every",
     "output.rattler_every", "output.snapshot_every", "output.checkpoint_every", "output.steady_strain"};
 
 // Every field differs from its default; floats chosen to need all 17 digits.
@@ -65,6 +81,19 @@ Config non_default() {
   c.md.steps = 123456789012;
   c.packing.relax_kinetic_energy = 2.5e-16;
   c.packing.relax_max_steps = 7;
+  c.packing.relax = "minimise";
+  c.aqs.strain_step = 3e-5;
+  c.aqs.strain = 0.25;
+  c.aqs.minimiser = "lbfgs";
+  c.aqs.force_tolerance = 1e-9;
+  c.aqs.tolerance_kind = "relative";
+  c.aqs.max_iterations = 5000;
+  c.aqs.refine = true;
+  c.aqs.min_strain_step = 1e-8;
+  c.aqs.event_threshold = 1e-9;
+  c.aqs.moved_threshold = 0.05;
+  c.aqs.field_min_drop = 1e-4;
+  c.aqs.snapshot_every = 7;
   c.output.sample_every = 1;
   c.output.rattler_every = 50;
   c.output.snapshot_every = 0.05;
