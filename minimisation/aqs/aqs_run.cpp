@@ -172,7 +172,8 @@ struct Runner {
     }();
     const std::vector<Vec<D>> du = sys.nonaffine_displacement(from, before.strain);
     const EventMeasures m = measure_event(du, sys.positions_by_tag(), sys.box(), ctx.config.aqs.moved_threshold);
-    const std::int64_t index = totals.events++;
+    const std::int64_t index = writer.table_rows("events");  // continues across a resume
+    ++totals.events;
     totals.energy_drop += energy_drop;
     TableRow row;
     row.counts = {{"step", step + 1}, {"event", index}, {"moved_particles", m.moved_particles}};

@@ -559,6 +559,11 @@ std::vector<std::pair<std::string, std::int64_t>> RunFileWriter::table_rows() co
   return {table_rows_.begin(), table_rows_.end()};
 }
 
+std::int64_t RunFileWriter::table_rows(const std::string& table) const {
+  const auto it = table_rows_.find(table);
+  return it == table_rows_.end() ? 0 : it->second;
+}
+
 void RunFileWriter::write_pending_samples() {
   if (pending_.empty()) return;
   const auto first = static_cast<hsize_t>(samples_on_disk_);

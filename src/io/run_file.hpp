@@ -77,6 +77,7 @@ class RunFileWriter {
     return samples_on_disk_ + static_cast<std::int64_t>(pending_.size());
   }
   std::vector<std::pair<std::string, std::int64_t>> table_rows() const;
+  std::int64_t table_rows(const std::string& table) const;
 
  private:
   RunFileWriter(h5::File file, std::string name, int dimension, std::int64_t particles,

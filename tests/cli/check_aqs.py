@@ -1,0 +1,97 @@
+#!/usr/bin/python3
+"""Checks of AQS run files for tests/cli/test_aqs.sh.
+
+  layout RUN D           the aqs layout: displacement frames without velocity or time,
+                         the per-step and event tables, event energies from the per-step U
+  same A B               the per-step table, events and last frame identical bit for bit
+  bracket COARSE FINE M  every event of the refined run FINE lies within one step of at most M
+                         and its first event inside the step of COARSE's first event
+"""
+import sys
+
+import h5py
+import numpy as np
+
+P = "/particles/all"
+failures = []
+
+
+def need(cond, what):
+    if not cond:
+        failures.append(what)
+    return cond
+
+
+def layout(path, d):
+    d = int(d)
+    f = h5py.File(path, "r")
+    need(text(f["/granflow/provenance"].attrs["mode"]) == "aqs", "mode is not aqs")
+    need(f"{P}/displacement/value" in f, "no displacement frames")
+    need(f"{P}/velocity" not in f, "aqs frames hold velocities")
+    need(f"{P}/position/time" not in f, "aqs frames have a time")
+    disp = f[f"{P}/displacement/value"]
+    n = f[f"{P}/species"].shape[0]
+    need(disp.shape[1:] == (n, d), f"displacement shape {disp.shape}")
+    need(np.all(disp[0] == 0), "the first frame's displacement is not zero")
+    aqs = f["/granflow/aqs"]
+    for col in ("strain", "potential_energy", "pressure_tensor", "pressure", "shear_stress", "coordination",
+                "iterations", "force_evaluations", "residual", "step"):
+        need(col in aqs, f"/granflow/aqs lacks {col}")
+    need(aqs["pressure_tensor"].shape[1:] == (d, d), "pressure_tensor shape")
+    need(np.all(np.diff(aqs["strain"][()]) > 0), "strain not increasing")
+    need(np.all(aqs["residual"][()] <= 1e-11), f"residual above the tolerance: {aqs['residual'][()].max()}")
+    need(np.all(aqs["force_evaluations"][()] >= 1), "a minimisation without evaluations")
+    need(f["/observables/strain/value"][-1] == aqs["strain"][-1], "the last frame is not at the last step")
+    if "/granflow/events" not in f:
+        need(False, "no events table (the test run should have events)")
+        return
+    ev = f["/granflow/events"]
+    drops = ev["energy_drop"][()]
+    need(np.all(drops > 0), "an event without an energy drop")
+    strain, u, sigma = aqs["strain"][()], aqs["potential_energy"][()], aqs["shear_stress"][()]
+    for k in range(len(drops)):
+        after = np.flatnonzero(strain == ev["strain"][k])
+        before = np.flatnonzero(strain == ev["strain_before"][k])
+        if not need(len(after) == 1, f"event {k}: strain {ev['strain'][k]} not a step of the table"):
+            continue
+        u0 = u[before[0]] if len(before) else None
+        if u0 is not None:
+            need(u0 - u[after[0]] == drops[k], f"event {k}: energy_drop {drops[k]} != U before - U after")
+            need(sigma[before[0]] - sigma[after[0]] == ev["stress_drop"][k], f"event {k}: stress_drop sign or value")
+    need(np.all(ev["participation_ratio"][()] > 0) and np.all(ev["participation_ratio"][()] <= 1), "PR outside (0, 1]")
+    need(np.all(ev["moved_particles"][()] >= 0), "negative moved_particles")
+    fields = f["/granflow/event_fields/displacement"]
+    need(fields.shape == (len(drops), n, d), f"event fields shape {fields.shape}")
+
+
+def text(v):
+    return v.decode() if isinstance(v, bytes) else str(v)
+
+
+def same(a, b):
+    fa, fb = h5py.File(a, "r"), h5py.File(b, "r")
+    for group in ("/granflow/aqs", "/granflow/events"):
+        for name in fa[group]:
+            x, y = fa[f"{group}/{name}"][()], fb[f"{group}/{name}"][()]
+            need(x.shape == y.shape and np.array_equal(x, y), f"{group}/{name} differs")
+    for name in ("position", "displacement"):
+        x, y = fa[f"{P}/{name}/value"][-1], fb[f"{P}/{name}/value"][-1]
+        need(np.array_equal(x, y), f"last frame {name} differs (max {np.abs(x - y).max():.3g})")
+
+
+def bracket(coarse, fine, min_step):
+    c, f = h5py.File(coarse, "r"), h5py.File(fine, "r")
+    fe = f["/granflow/events"]
+    width = fe["strain"][()] - fe["strain_before"][()]
+    need(np.all(width <= float(min_step) * (1 + 1e-9)), f"a refined event spans {width.max():.3g} > {min_step}")
+    ce = c["/granflow/events"]
+    lo, hi = ce["strain_before"][0], ce["strain"][0]
+    first = fe["strain"][0]
+    need(lo < first <= hi, f"first refined event at {first} outside the coarse step ({lo}, {hi}]")
+
+
+if __name__ == "__main__":
+    {"layout": layout, "same": same, "bracket": bracket}[sys.argv[1]](*sys.argv[2:])
+    for f in failures:
+        print("FAIL(check_aqs):", f)
+    sys.exit(1 if failures else 0)

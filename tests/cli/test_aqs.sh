@@ -1,0 +1,66 @@
+#!/usr/bin/env bash
+# granflow aqs end to end, 2D and 3D: the run-file layout (displacement
+# frames, per-step and event tables, event energies and stress drops equal to
+# the per-step differences), identical results for 1 and 2 threads, a
+# SIGINT-interrupted run resumed to the same bits, event refinement inside
+# the coarse step, the summary keys, and every bad input of the issue.
+. "$(dirname "$0")/lib.sh" "$@"
+AQS="/usr/bin/python3 $CLI_DIR/check_aqs.py"
+SMALL_AQS=(--set system.particles=128 --set aqs.strain=0.02 --set aqs.strain_step=2e-4 --set aqs.snapshot_every=20 --quiet)
+
+for d in 3 2; do
+  phi=$([ "$d" = 3 ] && echo 0.66 || echo 0.86)
+  S=("${SMALL_AQS[@]}" --set system.dimension=$d --set system.volume_fraction=$phi)
+  expect_ok "aqs$d" aqs "${S[@]}" -o run$d.h5 --threads 2 --summary-json run$d.json
+  check "$d D: aqs layout" $AQS layout run$d.h5 $d
+  check "$d D: summary keys" /usr/bin/python3 -c '
+import json, sys
+j = json.load(open(sys.argv[1]))
+keys = ["aqs_steps", "events", "mean_iterations_per_step", "mean_force_evaluations_per_step", "seconds_per_step",
+        "mean_shear_stress", "mean_energy_drop"]
+sys.exit(any(k not in j for k in keys) or j["aqs_steps"] != 100 or j["events"] < 1)' run$d.json
+  expect_ok "aqs$d-1thread" aqs "${S[@]}" -o one$d.h5 --threads 1
+  check "$d D: 1 and 2 threads give the same bits" $AQS same run$d.h5 one$d.h5
+done
+
+# Refinement: the first refined event lies inside the coarse run's first event step.
+S=("${SMALL_AQS[@]}" --set system.dimension=2 --set system.volume_fraction=0.86)
+expect_ok refine aqs "${S[@]}" --set aqs.refine=true --set aqs.min_strain_step=1e-5 -o refined.h5 --threads 2
+check "refined events within min_strain_step and inside the coarse step" $AQS bracket run2.h5 refined.h5 1e-5
+
+# Resume: interrupt by SIGINT after the first checkpoint, resume, compare.
+LONG=("${SMALL_AQS[@]}" --set aqs.strain=0.06 --set output.checkpoint_every=0.2)
+expect_ok long-ref aqs "${LONG[@]}" -o ref.h5 --threads 2
+"$GRANFLOW" aqs "${LONG[@]}" -o cut.h5 --threads 2 >"$WORK/logs/cut.out" 2>"$WORK/logs/cut.err" &
+pid=$!
+BG_PIDS="$pid"
+wait_for_file cut.checkpoint.h5 "$pid" 120
+kill -INT "$pid" 2>/dev/null
+wait "$pid"
+rc=$?
+if [ "$rc" -eq 0 ]; then
+  note "the run finished before the signal; the resume check compares a finished run"
+else
+  check "SIGINT: exit code 130 (got $rc)" test "$rc" -eq 130
+fi
+expect_ok resume aqs "${LONG[@]}" -o cut.h5 --threads 2 --resume
+check "resumed run equals the uninterrupted one bit for bit" $AQS same ref.h5 cut.h5
+
+# Bad input: one line naming the key, nothing written.
+bad() { expect_clean_error "$@"; }
+O=(-o bad.h5 --set system.particles=128 --quiet)
+bad step-zero 'aqs\.strain_step' aqs "${O[@]}" --set aqs.strain_step=0
+bad step-nan 'aqs\.strain_step' aqs "${O[@]}" --set aqs.strain_step=nan
+bad step-big 'aqs\.strain_step' aqs "${O[@]}" --set aqs.strain_step=0.02
+bad tolerance-unreachable 'aqs\.force_tolerance.*precision' aqs "${O[@]}" --set aqs.force_tolerance=1e-20
+bad minimiser 'aqs\.minimiser' aqs "${O[@]}" --set 'aqs.minimiser="newton"'
+bad refine-steps 'aqs\.min_strain_step' aqs "${O[@]}" --set aqs.refine=true --set aqs.min_strain_step=1e-3
+bad refine-type 'aqs\.refine' aqs "${O[@]}" --set aqs.refine=1
+bad output-exists 'run3\.h5' aqs --set system.particles=128 --quiet -o run3.h5
+
+# A minimisation over its budget: exit 5, names the step, the residual and the key; the state is checkpointed.
+run_gf budget aqs "${SMALL_AQS[@]}" --set aqs.max_iterations=3 -o budget.h5 --threads 2
+check "budget: exit code 5 (got $RC)" test "$RC" -eq 5
+check "budget: the message names the residual and aqs.max_iterations" grep -q "max|F_i|.*aqs.max_iterations" "$ERR"
+no_crash_in "$ERR" budget
+finish
