@@ -43,7 +43,7 @@ class EngineObjective final : public minimisation::Objective {
     for (std::size_t t = 0; t < p_.size(); ++t)
       for (int a = 0; a < D; ++a) p_.position[index_[t]][a] = x[t * D + a] - image_[t][a];
     if (needs_rebuild()) rebuild(x);
-    sums_ = energy_and_forces(p_, box_, list_, law_);
+    sums_ = energy_and_forces(p_, box_, list_, HarmonicEnergyOnly{law_});
     for (std::size_t t = 0; t < p_.size(); ++t)
       for (int a = 0; a < D; ++a) force[t * D + a] = p_.force[index_[t]][a];
     return sums_.energy;
@@ -58,7 +58,7 @@ class EngineObjective final : public minimisation::Objective {
     return sums_.contacts > 0 ? sums_.elastic_force / double(sums_.contacts) : 0.0;
   }
 
-  // Sums (energy, virial, contacts) of the last evaluation.
+  // Energy, contacts and contact-force sum of the last evaluation (no virials).
   const ContactSums<D>& sums() const { return sums_; }
 
  private:

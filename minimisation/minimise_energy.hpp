@@ -1,5 +1,6 @@
 // Minimises the engine's harmonic energy in place: the particles, box and
-// pair list end at the minimum (with its forces), ready to be sheared or
+// pair list end at the minimum (with its forces and, on request, its sums
+// with the virials), ready to be sheared or
 // integrated. Both drivers use it: AQS after every strain step, and the
 // energy-minimum start of a random packing (md with packing.relax =
 // "minimise", aqs always).
@@ -19,7 +20,8 @@ minimisation::MinimiserResult minimise_energy(Particles<D>& p, Box<D>& box, Pair
   EngineObjective<D> objective(p, box, list, law, strain);
   std::vector<double> x = objective.positions();
   const auto r = minimiser.minimise(objective, x, settings);
-  if (sums) *sums = objective.sums();
+  // The minimum's full sums (virials too): one more evaluation at the same positions.
+  if (sums) *sums = energy_and_forces(p, box, list, law);
   return r;
 }
 

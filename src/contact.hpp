@@ -39,6 +39,7 @@ inline double where_touching(double zeta, double x) { return zeta > 0 ? x : 0.0;
 // Frictionless linear spring-dashpot: f_ij = (k zeta - eta v_n) n_ij.
 struct SpringDashpot {
   static constexpr bool uses_velocity = true;
+  static constexpr bool virials = true;  // the pair sums include the virials
   double stiffness = 1.0;  // k_s
   double damping = 0.0;    // eta
 
@@ -81,6 +82,7 @@ struct SpringDashpot {
 // force, what the minimisers see (SCIENCE.md section 3, AQS).
 struct Harmonic {
   static constexpr bool uses_velocity = false;
+  static constexpr bool virials = true;
   double stiffness = 1.0;
 
   template <class T>
@@ -91,6 +93,13 @@ struct Harmonic {
   T damping_over_r(const PairGeometry<T>&, T) const { return T(0.0); }
   template <class T>
   T energy(T zeta) const { return T(0.5 * stiffness) * zeta * zeta; }
+};
+
+// The harmonic law whose pair sums hold the energy, the contacts and the
+// contact-force sum only: what a minimiser needs at every evaluation (the
+// virials are wanted once, at the minimum).
+struct HarmonicEnergyOnly : Harmonic {
+  static constexpr bool virials = false;
 };
 
 }  // namespace granflow

@@ -151,8 +151,9 @@ void compute_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const
 // The harmonic energy U = sum k zeta^2 / 2 and the forces -grad U of the
 // positions alone (velocities ignored), with the virial: what a minimiser
 // evaluates. No allocation; thread-count invariant like compute_forces.
-template <int D>
-ContactSums<D> energy_and_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const Harmonic& law) {
+template <int D, class Law = Harmonic>
+ContactSums<D> energy_and_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const Law& law) {
+  static_assert(!Law::uses_velocity, "energy_and_forces is for the velocity-free law");
   ContactSums<D> sums;
   compute_forces(p, box, list, law, 0.0, NoFollowUp{}, false, &sums);
   return sums;

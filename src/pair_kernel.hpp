@@ -48,10 +48,12 @@ template <class Law, class T>
 [[gnu::always_inline]] inline void accumulate_contact(SumLanes<T>& s, const Law& law, const PairGeometry<T>& g, T vn) {
   const T el = where_touching(g.zeta, law.elastic_over_r(g));
   const T dm = where_touching(g.zeta, law.damping_over_r(g, vn));
-  const std::array<T, kSymmetric> rr{g.dx * g.dx, g.dy * g.dy, g.dz * g.dz, g.dx * g.dy, g.dx * g.dz, g.dy * g.dz};
-  for (int k = 0; k < kSymmetric; ++k) {
-    s.elastic[k] += rr[k] * el;
-    if constexpr (Law::uses_velocity) s.damping[k] += rr[k] * dm;
+  if constexpr (Law::virials) {
+    const std::array<T, kSymmetric> rr{g.dx * g.dx, g.dy * g.dy, g.dz * g.dz, g.dx * g.dy, g.dx * g.dz, g.dy * g.dz};
+    for (int k = 0; k < kSymmetric; ++k) {
+      s.elastic[k] += rr[k] * el;
+      if constexpr (Law::uses_velocity) s.damping[k] += rr[k] * dm;
+    }
   }
   s.energy += where_touching(g.zeta, law.energy(g.zeta));
   s.elastic_force += el * g.r;

@@ -33,6 +33,8 @@ AqsSetup derive_aqs_setup(const Config& c, double max_radius) {
   s.settings.convergence.tolerance = a.force_tolerance;
   s.settings.convergence.kind =
       a.tolerance_kind == "relative" ? minimisation::ToleranceKind::relative : minimisation::ToleranceKind::absolute;
+  s.settings.convergence.measure =
+      a.force_norm == "two" ? minimisation::ForceMeasure::two_norm : minimisation::ForceMeasure::max_particle;
   s.settings.max_iterations = a.max_iterations;
   s.settings.max_force_evaluations = std::max<std::int64_t>(a.max_iterations, 10 * a.max_iterations);
   s.steps = std::int64_t(std::ceil(a.strain / a.strain_step - 1e-9));

@@ -194,6 +194,13 @@ const std::vector<Key>& registry() {
        .valid = [](const Value& v) { return as_string(v) == "absolute" || as_string(v) == "relative"; },
        .get = [](const Config& c) -> Value { return c.aqs.tolerance_kind; },
        .set = [](Config& c, const Value& v) { c.aqs.tolerance_kind = as_string(v); }},
+      {.name = "aqs.force_norm", .type = Type::string,
+       .doc = "the norm force_tolerance bounds: \"max\" = max_i |F_i| (every particle balanced) or \"two\" = "
+              "|F|_2 of the whole force vector (LAMMPS's ftol)",
+       .allowed = "\"max\" or \"two\"",
+       .valid = [](const Value& v) { return as_string(v) == "max" || as_string(v) == "two"; },
+       .get = [](const Config& c) -> Value { return c.aqs.force_norm; },
+       .set = [](Config& c, const Value& v) { c.aqs.force_norm = as_string(v); }},
       {.name = "aqs.max_iterations", .type = Type::integer,
        .doc = "iteration budget of one minimisation (a step that needs more stops the run)",
        .allowed = "an integer >= 1",

@@ -54,6 +54,7 @@ struct AqsConfig {
   std::string minimiser = "fire";   // "fire" | "lbfgs" | "gradient-flow"
   double force_tolerance = 1e-11;   // converged when max_i |F_i| <= this (absolute) or this * mean contact force (relative)
   std::string tolerance_kind = "absolute";  // "absolute" | "relative"
+  std::string force_norm = "max";           // "max" (max_i |F_i|) | "two" (|F|_2 of the whole vector, LAMMPS's ftol)
   std::int64_t max_iterations = 1000000;    // iteration budget of one minimisation
   bool refine = false;              // bisect a step holding an event down to min_strain_step
   double min_strain_step = 1e-7;

@@ -38,6 +38,7 @@ void expect_same(const Config& a, const Config& b) {
   EXPECT_EQ(a.aqs.minimiser, b.aqs.minimiser);
   EXPECT_EQ(a.aqs.force_tolerance, b.aqs.force_tolerance);
   EXPECT_EQ(a.aqs.tolerance_kind, b.aqs.tolerance_kind);
+  EXPECT_EQ(a.aqs.force_norm, b.aqs.force_norm);
   EXPECT_EQ(a.aqs.max_iterations, b.aqs.max_iterations);
   EXPECT_EQ(a.aqs.refine, b.aqs.refine);
   EXPECT_EQ(a.aqs.min_strain_step, b.aqs.min_strain_step);
@@ -56,7 +57,7 @@ const std::vector<std::string> kAllKeys = {
     "system.seed", "system.initial", "system.initial_strain", "contact.stiffness", "contact.restitution", "shear.rate",
     "shear.strain", "shear.scheme", "md.dt", "md.skin", "md.steps",
     "packing.relax", "packing.relax_kinetic_energy", "packing.relax_max_steps",
-    "aqs.strain_step", "aqs.strain", "aqs.minimiser", "aqs.force_tolerance", "aqs.tolerance_kind",
+    "aqs.strain_step", "aqs.strain", "aqs.minimiser", "aqs.force_tolerance", "aqs.tolerance_kind", "aqs.force_norm",
     "aqs.max_iterations", "aqs.refine", "aqs.min_strain_step", "aqs.event_threshold", "aqs.moved_threshold",
     "aqs.field_min_drop", "aqs.snapshot_every", "output.sample_every",
     "output.rattler_every", "output.snapshot_every", "output.checkpoint_every", "output.steady_strain"};
@@ -87,6 +88,7 @@ Config non_default() {
   c.aqs.minimiser = "lbfgs";
   c.aqs.force_tolerance = 1e-9;
   c.aqs.tolerance_kind = "relative";
+  c.aqs.force_norm = "two";
   c.aqs.max_iterations = 5000;
   c.aqs.refine = true;
   c.aqs.min_strain_step = 1e-8;

@@ -1,0 +1,56 @@
+#!/usr/bin/env bash
+# AQS seconds and force evaluations per step, granflow against LAMMPS, from
+# the same jammed state (LAMMPS's in.aqs.lmp makes it and writes it; granflow
+# reads that data file), phi = 0.66, dgamma = 1e-4, both held to the 2-norm
+# of the whole force vector <= 1e-10 (LAMMPS's ftol), interleaved.
+#
+# usage: bench/run_aqs_vs_lammps.sh [GRANFLOW_BINARY] > table.md
+# env:   LAMMPS_DECKS (default ../shared/peers/lammps), SIZES (default "1024 4096"),
+#        STEPS (AQS steps per run, default 20), CORES (default "1 2")
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+gf=${1:-$root/build/granflow}
+decks=${LAMMPS_DECKS:-$root/../shared/peers/lammps}
+steps=${STEPS:-20}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cp -r "$decks"/. "$work"/
+mkdir -p "$work/aqs"
+
+lammps() {  # N STYLE NP -> "seconds_per_step evaluations_per_step"
+  local tag=N$1_$2_np$3 cmd=(lmp -in in.aqs.lmp -var N "$1" -var minstyle "$2" -var nstep "$steps" -var tag "N$1_$2_np$3"
+    -log "aqs/log_N$1_$2_np$3.lammps" -screen none)
+  if [ "$3" = 1 ]; then (cd "$work" && "${cmd[@]}" >/dev/null)
+  else (cd "$work" && mpirun -np "$3" --allow-run-as-root --oversubscribe "${cmd[@]}" >/dev/null); fi
+  (cd "$work" && python3 - "$tag" <<'PY'
+import re, sys
+tag = sys.argv[1]
+txt = open(f"aqs/log_{tag}.lammps").read()
+ev = [int(b) for a, b in re.findall(r"Iterations, force evaluations = (\d+) (\d+)", txt)][1:]
+w = [float(x) for x in open(f"aqs/walltime_{tag}.txt").read().split()]
+print("%.4g %.0f" % ((w[1] - w[0]) / len(ev), sum(ev) / len(ev)))
+PY
+  )
+}
+
+granflow() {  # N MINIMISER THREADS -> "seconds_per_step evaluations_per_step"
+  local out="$work/gf_$1_$2_$3"
+  OMP_WAIT_POLICY=passive "$gf" aqs --quiet --overwrite -o "$out.h5" --summary-json "$out.json" --threads "$3" \
+    --set "system.initial=\"$work/aqs/jammed_N$1_fire_np1.data\"" --set aqs.strain=$(python3 -c "print($steps * 1e-4)") \
+    --set aqs.strain_step=1e-4 --set aqs.force_norm='"two"' --set aqs.force_tolerance=1e-10 --set md.skin=0.2 \
+    --set aqs.minimiser="\"$2\"" --set aqs.snapshot_every=0 >/dev/null
+  python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print('%.4g %.0f' % (j['seconds_per_step'], j['mean_force_evaluations_per_step']))" "$out.json"
+}
+
+echo "| N | cores | LAMMPS fire s/step (evals) | LAMMPS cg s/step (evals) | granflow fire s/step (evals) | granflow lbfgs s/step (evals) | fire vs fire | fastest vs fastest |"
+echo "|---|---|---|---|---|---|---|---|"
+for n in ${SIZES:-1024 4096}; do
+  for c in ${CORES:-1 2}; do
+    lf=$(lammps "$n" fire "$c"); lc=$(lammps "$n" cg "$c")
+    [ -f "$work/aqs/jammed_N${n}_fire_np1.data" ] || cp "$work/aqs/jammed_N${n}_fire_np$c.data" "$work/aqs/jammed_N${n}_fire_np1.data"
+    gfire=$(granflow "$n" fire "$c"); glb=$(granflow "$n" lbfgs "$c")
+    set -- $lf; lfs=$1; lfe=$2; set -- $lc; lcs=$1; lce=$2; set -- $gfire; gfs=$1; gfe=$2; set -- $glb; gls=$1; gle=$2
+    best_l=$(python3 -c "print(min($lfs, $lcs))"); best_g=$(python3 -c "print(min($gfs, $gls))")
+    echo "| $n | $c | $lfs ($lfe) | $lcs ($lce) | $gfs ($gfe) | $gls ($gle) | $(python3 -c "print('%.2f' % ($lfs / $gfs))") | $(python3 -c "print('%.2f' % ($best_l / $best_g))") |"
+  done
+done
