@@ -22,14 +22,13 @@
 #include "run/state_records.hpp"
 #include "run/steady_state.hpp"
 #include "run/stop_signal.hpp"
+#include "run/wall_clock.hpp"
 
 namespace granflow {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
-
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
+using Clock = WallClock;
 
 struct Context {
   const DriverOptions& options;

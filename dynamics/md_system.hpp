@@ -138,12 +138,6 @@ class MdSystem {
   void reset_clock() { step_ = 0; time_ = 0; }
 
  private:
-  static double max_radius(const Particles<D>& p) {
-    double r = 0;
-    for (double x : p.radius) r = std::max(r, x);
-    return r;
-  }
-
   Particles<D> p_;
   Box<D> box_;
   MdParameters par_;

@@ -1,6 +1,7 @@
 // Per-property particle arrays in the engine's internal order (re-sorted at
 // pair-list builds for locality); tag[i] is particle i's stable identity.
 #pragma once
+#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -56,6 +57,13 @@ struct Particles {
     v.swap(out);
   }
 };
+
+template <int D>
+double max_radius(const Particles<D>& p) {
+  double r = 0;
+  for (double x : p.radius) r = std::max(r, x);
+  return r;
+}
 
 // Index of the first particle with a non-finite position, velocity or
 // force, if any.

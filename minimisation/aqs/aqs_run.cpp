@@ -22,17 +22,16 @@
 #include "run/state_checks.hpp"
 #include "run/state_records.hpp"
 #include "run/stop_signal.hpp"
+#include "run/wall_clock.hpp"
 #include "statistics.hpp"
 
 namespace granflow {
 namespace {
 
 namespace fs = std::filesystem;
-using Clock = std::chrono::steady_clock;
+using Clock = WallClock;
 using minimisation::MinimiserResult;
 using minimisation::Status;
-
-double seconds_since(Clock::time_point t) { return std::chrono::duration<double>(Clock::now() - t).count(); }
 
 struct Context {
   const DriverOptions& options;

@@ -101,12 +101,6 @@ class AqsSystem {
   double strain() const { return strain_; }
 
  private:
-  static double max_radius(const Particles<D>& p) {
-    double r = 0;
-    for (double x : p.radius) r = std::max(r, x);
-    return r;
-  }
-
   Particles<D> p_;
   Box<D> box_;
   Harmonic law_;
