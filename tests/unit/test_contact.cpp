@@ -61,13 +61,6 @@ Particles<D> pair_state(double ri, double rj, double dist, const Vec<D>& n, cons
   return p;
 }
 
-template <int D>
-double max_radius(const Particles<D>& p) {
-  double r = 0;
-  for (double x : p.radius) r = std::max(r, x);
-  return r;
-}
-
 template <typename T>
 class ContactTest : public ::testing::Test {};
 template <int D>
