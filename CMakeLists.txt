@@ -4,6 +4,7 @@ project(granflow VERSION 0.1.0 LANGUAGES C CXX)
 option(GRANFLOW_TESTS "Build the test suite" ON)
 option(GRANFLOW_BENCH "Build the benchmarks" OFF)
 option(GRANFLOW_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
+option(GRANFLOW_WERROR "Turn compiler warnings into errors (the test command sets it)" OFF)
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -34,13 +35,21 @@ endif()
 # OpenMP only; config, io, the shared driver plumbing (run), each driver,
 # and the CLI build on it in that order. cmake/check_layering.cmake refuses,
 # at every build, an include that crosses the layering the wrong way.
-add_library(granflow_engine INTERFACE)
-target_include_directories(granflow_engine INTERFACE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
-target_link_libraries(granflow_engine INTERFACE OpenMP::OpenMP_CXX)
+# granflow_engine_portable is the engine without a CPU target, for the
+# kernel tests that pick their own -march (tests/CMakeLists.txt).
+add_library(granflow_engine_portable INTERFACE)
+target_include_directories(granflow_engine_portable INTERFACE ${CMAKE_SOURCE_DIR}/src ${CMAKE_SOURCE_DIR})
+target_link_libraries(granflow_engine_portable INTERFACE OpenMP::OpenMP_CXX)
 # -fno-math-errno lets sqrt vectorise; it changes no result.
 # -ffp-contract=off: no implicit fused multiply-adds, so one expression gives
 # the same bits at every call site (wrap and cell assignment must agree).
-target_compile_options(granflow_engine INTERFACE -Wall -Wextra -fno-math-errno -ffp-contract=off)
+set(GRANFLOW_WARNINGS -Wall -Wextra)
+if(GRANFLOW_WERROR)
+  list(APPEND GRANFLOW_WARNINGS -Werror)
+endif()
+target_compile_options(granflow_engine_portable INTERFACE ${GRANFLOW_WARNINGS} -fno-math-errno -ffp-contract=off)
+add_library(granflow_engine INTERFACE)
+target_link_libraries(granflow_engine INTERFACE granflow_engine_portable)
 if(GRANFLOW_NATIVE)
   target_compile_options(granflow_engine INTERFACE -march=native)
 endif()

@@ -13,7 +13,10 @@ build: setup
 run: build
 	./$(BUILD)/granflow md --overwrite -o $(BUILD)/default_run.h5 --summary-json $(BUILD)/default_run.json
 
-test: build
+# The tests build with -Werror, so a new warning fails the test command.
+test: setup
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DGRANFLOW_TESTS=ON -DGRANFLOW_WERROR=ON
+	cmake --build $(BUILD) -j $(JOBS)
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
 
 bench: setup

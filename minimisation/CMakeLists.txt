@@ -12,7 +12,7 @@ target_link_libraries(granflow_minimisation
           SUNDIALS::sunlinsolspgmr_shared)
 # The same arithmetic rules as the core: no implicit fused multiply-adds, so
 # one expression gives the same bits wherever it is compiled.
-target_compile_options(granflow_minimisation PUBLIC -Wall -Wextra -fno-math-errno -ffp-contract=off)
+target_compile_options(granflow_minimisation PUBLIC ${GRANFLOW_WARNINGS} -fno-math-errno -ffp-contract=off)
 if(GRANFLOW_NATIVE)
   target_compile_options(granflow_minimisation PUBLIC -march=native)
 endif()

@@ -1,14 +1,26 @@
-// Eight double lanes (AVX-512) with the operators the contact laws use, so
-// the SIMD pair kernel evaluates the very same law templates as the scalar one.
+// SIMD lane types with the operators the contact laws use, so the block
+// pair kernel evaluates the very same law templates as the scalar loop:
+// V8 (AVX-512, 8 doubles) and V4 (AVX2, 4 doubles), each defined when the
+// target has it. Every operation is one IEEE-exact instruction (no fused
+// multiply-add), so a lane gives the bits of the scalar expression.
+//
+// Besides the operators each type has the same small set of helpers the
+// kernel is written against: load (aligned), first_lanes (blend by lane
+// count), store_first (store the first n lanes), lane_sum (fixed order).
 #pragma once
-#if defined(__AVX512F__)
+#if defined(__AVX512F__) || defined(__AVX2__)
 #include <immintrin.h>
+#endif
 
 namespace granflow::simd {
 
+#if defined(__AVX512F__)
 struct V8 {
+  static constexpr int kLanes = 8;
   __m512d v;
-  V8() = default;
+  // Zero, not indeterminate: GCC 12 cannot follow arrays of registers
+  // through the inlined intrinsics and warns -Wmaybe-uninitialized otherwise.
+  V8() : v(_mm512_setzero_pd()) {}
   explicit V8(__m512d x) : v(x) {}
   explicit V8(double x) : v(_mm512_set1_pd(x)) {}
 };
@@ -18,14 +30,73 @@ inline V8 operator-(V8 a, V8 b) { return V8(_mm512_sub_pd(a.v, b.v)); }
 inline V8 operator*(V8 a, V8 b) { return V8(_mm512_mul_pd(a.v, b.v)); }
 inline V8 operator/(V8 a, V8 b) { return V8(_mm512_div_pd(a.v, b.v)); }
 inline V8& operator+=(V8& a, V8 b) { return a = a + b; }
-inline V8 sqrt(V8 a) { return V8(_mm512_sqrt_pd(a.v)); }
+// Zero-masked with all lanes: the unmasked form trips GCC bug 105593 (see
+// record_lanes.hpp); same instruction.
+inline V8 sqrt(V8 a) { return V8(_mm512_maskz_sqrt_pd(__mmask8(0xFF), a.v)); }
 
-inline __mmask8 touching(V8 zeta) { return _mm512_cmp_pd_mask(zeta.v, _mm512_setzero_pd(), _CMP_GT_OQ); }
+inline V8 load(const double* p, V8) { return V8(_mm512_load_pd(p)); }
+inline __mmask8 lane_mask(int n, V8) { return __mmask8((1u << n) - 1u); }
+// Lanes [0, n) of a, the others of b.
+inline V8 first_lanes(int n, V8 a, V8 b) { return V8(_mm512_mask_mov_pd(b.v, lane_mask(n, b), a.v)); }
+inline void store_first(double* p, int n, V8 x) { _mm512_mask_storeu_pd(p, lane_mask(n, x), x.v); }
+inline double lane_sum(V8 x) {
+  alignas(64) double lane[8];
+  _mm512_store_pd(lane, x.v);
+  double t = 0;
+  for (double v : lane) t += v;  // fixed lane order
+  return t;
+}
+// x where zeta > 0, else 0: the lane form of contact.hpp's where_touching.
+inline V8 where_positive(V8 zeta, V8 x) {
+  return V8(_mm512_maskz_mov_pd(_mm512_cmp_pd_mask(zeta.v, _mm512_setzero_pd(), _CMP_GT_OQ), x.v));
+}
+#endif
+
+#if defined(__AVX2__)
+struct V4 {
+  static constexpr int kLanes = 4;
+  __m256d v;
+  V4() : v(_mm256_setzero_pd()) {}  // zero for the same reason as V8
+  explicit V4(__m256d x) : v(x) {}
+  explicit V4(double x) : v(_mm256_set1_pd(x)) {}
+};
+
+inline V4 operator+(V4 a, V4 b) { return V4(_mm256_add_pd(a.v, b.v)); }
+inline V4 operator-(V4 a, V4 b) { return V4(_mm256_sub_pd(a.v, b.v)); }
+inline V4 operator*(V4 a, V4 b) { return V4(_mm256_mul_pd(a.v, b.v)); }
+inline V4 operator/(V4 a, V4 b) { return V4(_mm256_div_pd(a.v, b.v)); }
+inline V4& operator+=(V4& a, V4 b) { return a = a + b; }
+inline V4 sqrt(V4 a) { return V4(_mm256_sqrt_pd(a.v)); }
+
+inline V4 load(const double* p, V4) { return V4(_mm256_load_pd(p)); }
+// All bits set in lanes [0, n), as AVX2's maskstore and blendv want it.
+inline __m256i lane_mask(int n, V4) {
+  return _mm256_cmpgt_epi64(_mm256_set1_epi64x(n), _mm256_setr_epi64x(0, 1, 2, 3));
+}
+inline V4 first_lanes(int n, V4 a, V4 b) {
+  return V4(_mm256_blendv_pd(b.v, a.v, _mm256_castsi256_pd(lane_mask(n, a))));
+}
+inline void store_first(double* p, int n, V4 x) { _mm256_maskstore_pd(p, lane_mask(n, x), x.v); }
+inline double lane_sum(V4 x) {
+  alignas(32) double lane[4];
+  _mm256_store_pd(lane, x.v);
+  double t = 0;
+  for (double v : lane) t += v;  // fixed lane order
+  return t;
+}
+inline V4 where_positive(V4 zeta, V4 x) {
+  return V4(_mm256_and_pd(_mm256_cmp_pd(zeta.v, _mm256_setzero_pd(), _CMP_GT_OQ), x.v));
+}
+#endif
 
 }  // namespace granflow::simd
 
 namespace granflow {
-// x where the pair touches (zeta > 0), else 0: the SIMD form of contact.hpp's.
-inline simd::V8 where_touching(simd::V8 zeta, simd::V8 x) { return simd::V8(_mm512_maskz_mov_pd(simd::touching(zeta), x.v)); }
-}  // namespace granflow
+// The laws call where_touching unqualified; these overloads are its lane forms.
+#if defined(__AVX512F__)
+inline simd::V8 where_touching(simd::V8 zeta, simd::V8 x) { return simd::where_positive(zeta, x); }
 #endif
+#if defined(__AVX2__)
+inline simd::V4 where_touching(simd::V4 zeta, simd::V4 x) { return simd::where_positive(zeta, x); }
+#endif
+}  // namespace granflow

@@ -203,7 +203,10 @@ std::size_t parse_pair(const fs::path& file, std::string_view text, std::size_t 
     ++i;
   const std::string key = lower(text.substr(key_start, i - key_start));
   if (i == text.size() || text[i] != '=') {
-    out[key] = "T";  // a bare key is a flag in extended XYZ
+    // A bare key is a flag in extended XYZ. Moved in rather than assigned
+    // from the literal: GCC 12 warns -Wrestrict falsely inside
+    // basic_string::assign(const char*) here (GCC bug 105329).
+    out.insert_or_assign(key, std::string("T"));
     return i;
   }
   ++i;

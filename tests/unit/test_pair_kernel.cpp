@@ -1,8 +1,12 @@
-// The vectorised pair kernel against the scalar reference loop.
+// The vectorised pair kernel against the scalar reference loop. This file
+// is built once per CPU target (tests/CMakeLists.txt: native, x86-64-v3,
+// x86-64), each with GRANFLOW_EXPECT_KERNEL naming the path it must get.
 #include <gtest/gtest.h>
 
 #include <algorithm>
 #include <cmath>
+#include <cstring>
+#include <string>
 
 #include "forces.hpp"
 #include "packing.hpp"
@@ -13,9 +17,8 @@ namespace {
 
 template <int D>
 void compare_kernels(double phi, double offset_fraction) {
-#if !defined(__AVX512F__)
-  GTEST_SKIP() << "this build has no AVX-512 kernel: the scalar loop is the only one";
-#endif
+  if (std::string(kKernelPath) == "scalar")
+    GTEST_SKIP() << "this build has no SIMD kernel: pair_forces is the scalar loop itself, nothing to compare";
   const std::int64_t n = 600;
   Box<D> box{box_length_for<D>(n, 1.4, phi), 0.0};
   box.offset = offset_fraction * box.L;
@@ -54,12 +57,11 @@ void compare_kernels(double phi, double offset_fraction) {
   }
   int contacts = 0;
   for (std::int64_t q = 0; q < npairs; ++q) {
-    // Same expression in both; only the compiler's fused multiply-adds in
-    // the scalar loop may differ, by a few ulps of the force.
-    const double scale = 1e-13 * std::max(1.0, std::abs(gx[q]) + std::abs(gy[q]) + std::abs(gz[q]));
-    EXPECT_NEAR(fx[q], gx[q], scale) << "pair " << q;
-    EXPECT_NEAR(fy[q], gy[q], scale) << "pair " << q;
-    EXPECT_NEAR(fz[q], gz[q], scale) << "pair " << q;
+    // The same IEEE operations lane by lane (no fused multiply-adds:
+    // -ffp-contract=off, and the lane types have none), so the same bits.
+    EXPECT_EQ(fx[q], gx[q]) << "pair " << q;
+    EXPECT_EQ(fy[q], gy[q]) << "pair " << q;
+    EXPECT_EQ(fz[q], gz[q]) << "pair " << q;
     contacts += gx[q] != 0 || gy[q] != 0;
   }
   EXPECT_GT(contacts, npairs / 4) << "the state must have many contacts for the test to mean something";
@@ -69,3 +71,13 @@ void compare_kernels(double phi, double offset_fraction) {
 
 TEST(PairKernel, VectorisedMatchesScalar3D) { compare_kernels<3>(0.64, 0.37); }
 TEST(PairKernel, VectorisedMatchesScalar2D) { compare_kernels<2>(0.84, -0.45); }
+
+// The build picked the path its target was meant to get (flags that reach
+// the compiler in another order would silently test something else).
+TEST(PairKernel, BuildUsesExpectedPath) {
+#if defined(GRANFLOW_EXPECT_KERNEL)
+  EXPECT_STREQ(kKernelPath, GRANFLOW_EXPECT_KERNEL);
+#else
+  GTEST_SKIP() << "no expected kernel path given for this build; it uses " << kKernelPath;
+#endif
+}
