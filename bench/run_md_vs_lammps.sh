@@ -3,25 +3,47 @@
 # same states, same cores, one run at a time. Writes a Markdown table.
 #
 # usage: bench/run_md_vs_lammps.sh [GRANFLOW_BINARY] > table.md
-# env:   LAMMPS_DECKS (default ../shared/peers/lammps), REPS (default 3),
-#        STEPS_8192 (default 5000), STEPS_65536 (default 1000)
+# env:   DIM (3, or 2 for disks with the decks of bench/lammps_2d), REPS (3),
+#        SIZES ("8192 65536"), PHIS ("0.64 0.66" in 3D, "0.84" in 2D),
+#        STEPS_8192 (5000), STEPS_65536 (1000), LAMMPS_DECKS (../shared/peers/lammps),
+#        STATES (a folder kept between runs for the 2D states, which LAMMPS
+#        makes on first use: bench/lammps_2d/in.make_state_2d.lmp, ~1 min at N = 8192)
 # Needs: lmp and mpirun (apt-get install lammps openmpi-bin).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 gf=${1:-$root/build/granflow}
 decks=${LAMMPS_DECKS:-$root/../shared/peers/lammps}
 reps=${REPS:-3}
+dim=${DIM:-3}
+sizes=${SIZES:-8192 65536}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cp -r "$decks"/. "$work"/
 mkdir -p "$work/bench"
-python3 "$root/bench/replicate_data.py" "$work/states/state_N8192_phi0.64.data" "$work/states/state_N65536_phi0.64.data" 2
-python3 "$root/bench/replicate_data.py" "$work/states/state_N8192_phi0.66.data" "$work/states/state_N65536_phi0.66.data" 2
+if [ "$dim" = 3 ]; then
+  phis=${PHIS:-0.64 0.66}
+  deck=in.md_bench.lmp; prefix=state
+  for phi in $phis; do
+    python3 "$root/bench/replicate_data.py" "$work/states/state_N8192_phi$phi.data" "$work/states/state_N65536_phi$phi.data" 2
+  done
+else
+  phis=${PHIS:-0.84}
+  deck=in.md_bench_2d.lmp; prefix=state2d
+  cp "$root"/bench/lammps_2d/*.lmp "$work"/
+  states=${STATES:-$root/build/bench_states_2d}
+  mkdir -p "$states"
+  for phi in $phis; do
+    s8=$states/state2d_N8192_phi$phi.data
+    [ -f "$s8" ] || (cd "$work" && lmp -in in.make_state_2d.lmp -var N 8192 -var phi "$phi" -var out "$s8" -log none -screen none >/dev/null)
+    cp "$s8" "$work/states/"
+    python3 "$root/bench/replicate_data.py" "$s8" "$work/states/state2d_N65536_phi$phi.data" 2 2
+  done
+fi
 
 # LAMMPS: timesteps/s of the timed run (its "Performance" line) times N.
 lammps_rate() {  # N PHI NP STEPS
   local log="$work/bench/lmp_$1_$2_$3.log"
-  local cmd=(lmp -in in.md_bench.lmp -var data "states/state_N$1_phi$2.data" -var skin 0.2 -var nsteps "$4"
+  local cmd=(lmp -in "$deck" -var data "states/${prefix}_N$1_phi$2.data" -var skin 0.2 -var nsteps "$4"
              -var nwarm 200 -log "$log" -screen none)
   if [ "$3" = 1 ]; then (cd "$work" && "${cmd[@]}" >/dev/null)
   else (cd "$work" && mpirun -np "$3" --allow-run-as-root --oversubscribe "${cmd[@]}" >/dev/null); fi
@@ -32,7 +54,7 @@ lammps_rate() {  # N PHI NP STEPS
 granflow_rate() {  # N PHI THREADS STEPS
   local out="$work/gf_$1_$2_$3"
   /usr/bin/time -f "%M" -o "$out.rss" "$gf" md --quiet --overwrite -o "$out.h5" --summary-json "$out.json" \
-      --threads "$3" --set "system.initial=\"$work/states/state_N$1_phi$2.data\"" --set md.steps="$4" \
+      --threads "$3" --set system.dimension="$dim" --set "system.initial=\"$work/states/${prefix}_N$1_phi$2.data\"" --set md.steps="$4" \
       --set md.skin=0.2 --set shear.rate=2.5e-5 --set output.sample_every=1000 >/dev/null
   python3 -c "import json,sys; print('%.4g' % json.load(open(sys.argv[1]))['atom_steps_per_second'])" "$out.json"
 }
@@ -41,9 +63,9 @@ median() { tr ' ' '\n' | sort -g | awk '{a[NR]=$1} END{print a[int((NR+1)/2)]}';
 
 echo "| N | phi | cores | LAMMPS atom-steps/s | granflow atom-steps/s | ratio | granflow peak RSS (bytes/particle) |"
 echo "|---|---|---|---|---|---|---|"
-for n in 8192 65536; do
+for n in $sizes; do
   steps=$([ "$n" = 8192 ] && echo "${STEPS_8192:-5000}" || echo "${STEPS_65536:-1000}")
-  for phi in 0.64 0.66; do
+  for phi in $phis; do
     for cores in 1 2; do
       l=""; g=""
       for _ in $(seq "$reps"); do  # interleaved, so drifts of the machine hit both

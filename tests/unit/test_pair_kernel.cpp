@@ -81,3 +81,50 @@ TEST(PairKernel, BuildUsesExpectedPath) {
   GTEST_SKIP() << "no expected kernel path given for this build; it uses " << kKernelPath;
 #endif
 }
+
+namespace {
+
+// compute_forces with this build's path against a direct sum over all
+// pairs (minimum image, the law in double): meaningful for every path,
+// including the scalar one, which has no other kernel to be compared with.
+template <int D>
+void compare_with_all_pairs(double phi, double offset_fraction) {
+  const std::int64_t n = 400;
+  Box<D> box{box_length_for<D>(n, 1.4, phi), 0.0};
+  box.offset = offset_fraction * box.L;
+  Particles<D> p = random_mixture<D>(n, 1.4, box, 3);
+  std::mt19937_64 gen(9);
+  for (auto& v : p.velocity)
+    for (int a = 0; a < D; ++a) v[a] = unit_uniform(gen) - 0.5;
+  PairList<D> list(0.3, 1.4);
+  list.rebuild(p, box, 0.0);
+  const SpringDashpot law = SpringDashpot::from_restitution(1.0, 0.7);
+  compute_forces(p, box, list, law, 0.0);  // gammadot = 0: the relative velocity is v_i - v_j
+  int touching = 0;
+  for (std::int64_t i = 0; i < n; ++i) {
+    double f[3] = {0, 0, 0};
+    for (std::int64_t j = 0; j < n; ++j) {
+      if (j == i) continue;
+      Vec<D> dr;
+      for (int a = 0; a < D; ++a) dr[a] = p.position[i][a] - p.position[j][a];
+      dr = box.minimum_image(dr);
+      const PairGeometry<double> g = pair_geometry(dr[0], dr[1], D == 3 ? dr[D - 1] : 0.0, p.radius[i] + p.radius[j]);
+      if (g.zeta <= 0) continue;
+      ++touching;
+      double dv[3] = {0, 0, 0};
+      for (int a = 0; a < D; ++a) dv[a == D - 1 && D == 3 ? 2 : a] = p.velocity[i][a] - p.velocity[j][a];
+      const double fr = law.force_over_r(g, normal_velocity(g, dv[0], dv[1], dv[2], 0.0));
+      f[0] += g.dx * fr; f[1] += g.dy * fr; f[2] += g.dz * fr;
+    }
+    for (int a = 0; a < D; ++a) {
+      const double want = f[a == D - 1 && D == 3 ? 2 : a];
+      EXPECT_NEAR(p.force[i][a], want, 1e-12 * (1.0 + std::abs(want))) << "particle " << i << " axis " << a;
+    }
+  }
+  EXPECT_GT(touching, n) << "the state must have many contacts for the test to mean something";
+}
+
+}  // namespace
+
+TEST(PairKernel, ForcesMatchAllPairs3D) { compare_with_all_pairs<3>(0.64, 0.41); }
+TEST(PairKernel, ForcesMatchAllPairs2D) { compare_with_all_pairs<2>(0.84, -0.3); }
