@@ -32,7 +32,9 @@ void expect_single_peak(double offset, const std::array<int, D>& n0, int expecte
     const double n = double(s.size());
     EXPECT_NEAR(peak, 2 * 0.5 * n / s.box.volume() * n * n / 4, 1e-8 * peak) << (fast ? "fast" : "direct");
     for (int m = 0; m < kShells; ++m)
-      if (m != expected_shell - 1) EXPECT_LT(sums.e_sum[m], 1e-12 * peak) << "shell " << m + 1 << (fast ? " fast" : " direct");
+      if (m != expected_shell - 1) {  // braces: EXPECT_* is an if/else macro (-Wdangling-else)
+        EXPECT_LT(sums.e_sum[m], 1e-12 * peak) << "shell " << m + 1 << (fast ? " fast" : " direct");
+      }
   }
 }
 

@@ -432,7 +432,11 @@ TEST_F(RunFileTest, NonHdf5AndMissingFilesGiveIoErrorNamingTheFile) {
     for (const std::string& message :
          {io_error_of([&] { RunFileReader r(p); }), io_error_of([&] { read_checkpoint(p); }),
           io_error_of([&] { RunFileWriter::reopen(p, kept(0, 0), ResumeRecord{}); })}) {
-      EXPECT_NE(message.find("'" + p.string() + "'"), std::string::npos) << message;
+      // Appended, not "'" + p.string(): GCC 12 warns -Wrestrict falsely
+      // inside operator+(const char*, string&&) (GCC bug 105651).
+      std::string quoted(1, '\'');
+      quoted.append(p.string()).append(1, '\'');
+      EXPECT_NE(message.find(quoted), std::string::npos) << message;
       EXPECT_EQ(message.find('\n'), std::string::npos) << message;
     }
   }
