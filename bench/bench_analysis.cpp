@@ -7,6 +7,8 @@
 
 #include <chrono>
 #include <random>
+#include <set>
+#include <string>
 
 #include "analysis/clusters.hpp"
 #include "analysis/coarse_grain.hpp"
@@ -24,7 +26,11 @@ double seconds(F&& f) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-int main() {
+// Arguments: the parts to time (spectrum, direct, pair, vorticity, clusters); all by default.
+int main(int argc, char** argv) {
+  std::set<std::string> parts{"spectrum", "direct", "pair", "vorticity", "clusters"};
+  if (argc > 1) parts = std::set<std::string>(argv + 1, argv + argc);
+  const auto want = [&](const char* p) { return parts.count(p) > 0; };
   const std::size_t n = 65536;
   const double v = 0.5 * (4.0 / 3 * M_PI) * (0.125 + 0.343);  // mean particle volume
   const double L = std::cbrt(n * v / 0.66);
@@ -45,15 +51,20 @@ int main() {
   const auto k_all = shell_wavevectors(s.box, shell_count(2 * M_PI / kMeanDiameter, L));
   const auto k_fit = shell_wavevectors(s.box, shell_count(2 * M_PI / (3 * kMeanDiameter), L));
   std::vector<double> p;
-  const double t_fast = seconds([&] { p = mode_power_fast(s, k_all, 1e-10); });
-  const double t_direct_fit = seconds([&] { p = mode_power_direct(s, k_fit); });
+  const double nan = std::nan("");
+  double t_fast = nan, t_direct_fit = nan, t_pair = nan, t_cg = nan, t_cl = nan;
+  const double tolerance = AnalysisOptions{}.nufft_tolerance;
+  if (want("spectrum")) t_fast = seconds([&] { p = mode_power_fast(s, k_all, tolerance); });
+  if (want("direct")) t_direct_fit = seconds([&] { p = mode_power_direct(s, k_fit); });
   const double t_direct_all = t_direct_fit * double(k_all.n.size()) / double(k_fit.n.size());
-  const double t_pair = seconds([&] { pair_sums(s, L / 2, 0.05); });
+  if (want("pair")) t_pair = seconds([&] { pair_sums(s, L / 2, 0.05); });
   CoarseFields<3> cg;
-  const double t_cg = seconds([&] { cg = coarse_grain(s, kMeanDiameter, 3 * kMeanDiameter); });
-  const double t_cl = seconds([&] { vortex_clusters(s, cg.omega, M_PI / 6); });
+  if (want("vorticity") || want("clusters"))
+    t_cg = seconds([&] { cg = coarse_grain(s, kMeanDiameter, 3 * kMeanDiameter); });
+  if (want("clusters")) t_cl = seconds([&] { vortex_clusters(s, cg.omega, M_PI / 6); });
   fmt::print("| part | seconds |\n|---|---|\n");
-  fmt::print("| spectrum, fast path (NUFFT, {} wavevectors to 2 pi/d_m) | {:.3f} |\n", k_all.n.size(), t_fast);
+  fmt::print("| spectrum, fast path (NUFFT, tolerance {:g}, {} wavevectors to 2 pi/d_m) | {:.3f} |\n", tolerance,
+             k_all.n.size(), t_fast);
   fmt::print("| spectrum, direct sum on the {} fit-range wavevectors | {:.3f} |\n", k_fit.n.size(), t_direct_fit);
   fmt::print("| spectrum, direct sum to 2 pi/d_m (extrapolated per wavevector) | {:.1f} |\n", t_direct_all);
   fmt::print("| fast-path speed-up over the direct sum (to 2 pi/d_m) | {:.0f}x |\n", t_direct_all / t_fast);

@@ -1,11 +1,12 @@
 #include "analysis/correlation.hpp"
 
-#include <omp.h>
-
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <limits>
 
 #include "analysis/cell_grid.hpp"
+#include "analysis/pair_histogram.hpp"
 
 namespace granflow::analysis {
 
@@ -28,58 +29,66 @@ PairSums pair_sums(const Snapshot<D>& s, double r_max, double dr) {
   const int bins = int(std::ceil(r_max / dr - 1e-9));
   // Small cells (a sixth of the reach): fewer wasted distance checks.
   const CellGrid<D> grid(s.box, s.position, r_max, 6);
-  // Positions and fields in cell order, as flat arrays the inner loop streams.
-  const auto& order = grid.order();
-  const std::size_t n = s.size();
-  std::vector<double> x(n * D), u(n * D);
-  for (std::size_t q = 0; q < n; ++q)
-    for (int a = 0; a < D; ++a) {
-      x[a * n + q] = s.position[order[q]][a];
-      u[a * n + q] = s.field[order[q]][a];
-    }
-  const double r2max = r_max * r_max, inv_dr = 1 / dr;
-  const int threads = omp_get_max_threads();
-  std::vector<PairSums> part(threads);
-#pragma omp parallel num_threads(threads)
-  {
-    PairSums& p = part[omp_get_thread_num()];
-    p.dot_sum.assign(bins, 0.0);
-    p.dot2_sum.assign(bins, 0.0);
-    p.count.assign(bins, 0);
-    const auto visit = [&](std::uint32_t q, std::uint32_t q_begin, std::uint32_t q_end, const Vec<D>& shift) {
-      double ri[D], ui[D];
+  const int cells = grid.cell_count();
+  // Positions and fields in cell order as flat arrays, each cell padded to
+  // whole lanes with far-away points (never within reach, zero field).
+  std::vector<std::uint32_t> first(cells + 1, 0);
+  for (int c = 0; c < cells; ++c)
+    first[c + 1] = first[c] + (grid.end(c) - grid.begin(c) + kLanes - 1) / kLanes * kLanes;
+  const std::size_t padded = first[cells];
+  std::array<std::vector<double>, D> x, u;
+  for (int a = 0; a < D; ++a) {
+    x[a].assign(padded, 1e30);
+    u[a].assign(padded, 0.0);
+  }
+  for (int c = 0; c < cells; ++c)
+    for (std::uint32_t q = grid.begin(c); q < grid.end(c); ++q)
       for (int a = 0; a < D; ++a) {
-        ri[a] = x[a * n + q] - shift[a];
-        ui[a] = u[a * n + q];
+        x[a][first[c] + q - grid.begin(c)] = s.position[grid.order()[q]][a];
+        u[a][first[c] + q - grid.begin(c)] = s.field[grid.order()[q]][a];
       }
-      for (std::uint32_t t = q_begin; t < q_end; ++t) {
-        double r2 = 0, dot = 0;
-        for (int a = 0; a < D; ++a) {
-          const double d = ri[a] - x[a * n + t];
-          r2 += d * d;
-          dot += ui[a] * u[a * n + t];
+  const double* xp[D];
+  const double* up[D];
+  for (int a = 0; a < D; ++a) {
+    xp[a] = x[a].data();
+    up[a] = u[a].data();
+  }
+  // A fixed partition of the cells into chunks, each with its own
+  // histogram, summed in chunk order: the same bits for any thread count.
+  const int chunks = std::min(cells, 64);
+  std::vector<PairHistogram<D>> part(chunks, PairHistogram<D>(bins, r_max, dr));
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int k = 0; k < chunks; ++k) {
+    PairHistogram<D>& h = part[k];
+    h.clear();
+    for (int c = int(std::int64_t(cells) * k / chunks); c < int(std::int64_t(cells) * (k + 1) / chunks); ++c) {
+      const auto pairs_with = [&](int b, const Vec<D>& shift, bool same_cell) {
+        for (std::uint32_t q = first[c]; q < first[c] + (grid.end(c) - grid.begin(c)); ++q) {
+          double ri[D], ui[D];
+          for (int a = 0; a < D; ++a) {
+            ri[a] = x[a][q] - shift[a];
+            ui[a] = u[a][q];
+          }
+          h.add(ri, ui, xp, up, first[b], first[b + 1], same_cell ? std::int64_t(q) : -1);
         }
-        if (r2 >= r2max) continue;
-        const int b = std::min(bins - 1, int(std::sqrt(r2) * inv_dr));
-        p.dot_sum[b] += dot;
-        p.dot2_sum[b] += dot * dot;
-        ++p.count[b];
-      }
-    };
-#pragma omp for schedule(static)  // fixed partition: the same sums on every call
-    for (int c = 0; c < grid.cell_count(); ++c) {
-      const Vec<D> zero{};
-      for (std::uint32_t q = grid.begin(c); q < grid.end(c); ++q) visit(q, q + 1, grid.end(c), zero);
-      grid.for_each_stencil_cell(c, true, [&](int b, const Vec<D>& shift) {
-        for (std::uint32_t q = grid.begin(c); q < grid.end(c); ++q) visit(q, grid.begin(b), grid.end(b), shift);
-      });
+      };
+      pairs_with(c, Vec<D>{}, true);  // j > i inside the cell
+      grid.for_each_stencil_cell(c, true, [&](int b, const Vec<D>& shift) { pairs_with(b, shift, false); });
     }
   }
   PairSums total;
-  for (const PairSums& p : part) total.add(p);
+  total.dot_sum.assign(bins, 0.0);
+  total.dot2_sum.assign(bins, 0.0);
+  total.count.assign(bins, 0);
+  for (const PairHistogram<D>& h : part)
+    for (int b = 0; b < bins; ++b) {
+      total.dot_sum[b] += h[b].dot;
+      total.dot2_sum[b] += h[b].dot2;
+      total.count[b] += std::int64_t(h[b].count);
+    }
   total.u2_sum = 0;
   for (const auto& v : s.field) total.u2_sum += norm2(v);
-  total.particles = std::int64_t(n);
+  total.particles = std::int64_t(s.size());
   return total;
 }
 
