@@ -58,16 +58,17 @@ void gauss_legendre(int q, std::vector<double>& x, std::vector<double>& w) {
 
 }  // namespace
 
+// In place: the real grid's last axis is padded to 2 (M/2 + 1) doubles,
+// the complex result overwrites it.
 template <int D>
 struct Nufft1<D>::Plan {
-  double* real = nullptr;
   fftw_complex* spectrum = nullptr;
+  double* real = nullptr;  // = spectrum
   fftw_plan plan = nullptr;
-  std::size_t real_size = 0, complex_size = 0;
+  std::size_t real_size = 0, complex_size = 0, row = 0;  // row: padded last-axis length
   ~Plan() {
     std::lock_guard lock(fftw_lock());
     if (plan) fftw_destroy_plan(plan);
-    fftw_free(real);
     fftw_free(spectrum);
   }
 };
@@ -93,14 +94,15 @@ Nufft1<D>::Nufft1(const std::array<int, D>& nmax, double tolerance) : nmax_(nmax
     }
   }
   plan_ = std::make_unique<Plan>();
-  plan_->real_size = 1;
-  for (int m = 0; m < D; ++m) plan_->real_size *= std::size_t(grid_[m]);
-  plan_->complex_size = plan_->real_size / grid_[D - 1] * (grid_[D - 1] / 2 + 1);
+  plan_->row = 2 * std::size_t(grid_[D - 1] / 2 + 1);
+  plan_->real_size = plan_->row;
+  for (int m = 0; m < D - 1; ++m) plan_->real_size *= std::size_t(grid_[m]);
+  plan_->complex_size = plan_->real_size / 2;
   std::lock_guard lock(fftw_lock());
   init_fftw_threads();
-  plan_->real = fftw_alloc_real(plan_->real_size);
   plan_->spectrum = fftw_alloc_complex(plan_->complex_size);
-  if (!plan_->real || !plan_->spectrum) throw std::bad_alloc();
+  if (!plan_->spectrum) throw std::bad_alloc();
+  plan_->real = reinterpret_cast<double*>(plan_->spectrum);
   fftw_plan_with_nthreads(omp_get_max_threads());
   plan_->plan = fftw_plan_dft_r2c(D, grid_.data(), plan_->real, plan_->spectrum, FFTW_ESTIMATE);
   if (!plan_->plan) throw std::runtime_error("FFTW: cannot plan the transform");
@@ -110,9 +112,7 @@ template <int D>
 Nufft1<D>::~Nufft1() = default;
 
 template <int D>
-void Nufft1<D>::spread(const std::vector<Vec<D>>& s, const double* c, std::size_t stride) {
-  double* grid = plan_->real;
-  std::fill(grid, grid + plan_->real_size, 0.0);
+void Nufft1<D>::set_points(const std::vector<Vec<D>>& s) {
   const int w = w_;
   const double half = 0.5 * w, beta = beta_;
   // Slabs along axis 0 at least w wide: a point starting in slab b writes
@@ -123,58 +123,69 @@ void Nufft1<D>::spread(const std::vector<Vec<D>>& s, const double* c, std::size_
   slabs -= slabs % 2;
   if (slabs < 2) slabs = 1;
   const std::size_t n = s.size();
-  std::vector<int> start0(n), slab_start(slabs + 1, 0);
-  std::vector<std::uint32_t> members(n);
+  std::vector<int> slab(n);
+  slab_start_.assign(slabs + 1, 0);
   for (std::size_t j = 0; j < n; ++j) {
     const int g0 = int(std::ceil(s[j][0] * m0 - half));
-    start0[j] = ((g0 % m0) + m0) % m0;
-    ++slab_start[std::min(slabs - 1, int(std::int64_t(start0[j]) * slabs / m0)) + 1];
+    const int start0 = ((g0 % m0) + m0) % m0;
+    slab[j] = std::min(slabs - 1, int(std::int64_t(start0) * slabs / m0));
+    ++slab_start_[slab[j] + 1];
   }
-  for (int b = 0; b < slabs; ++b) slab_start[b + 1] += slab_start[b];
-  {
-    std::vector<int> next(slab_start.begin(), slab_start.end() - 1);
-    for (std::size_t j = 0; j < n; ++j)
-      members[next[std::min(slabs - 1, int(std::int64_t(start0[j]) * slabs / m0))]++] = std::uint32_t(j);
-  }
-  const auto weights = [&](double x, int g0, double* out) {
-    for (int a = 0; a < w; ++a) {
-      const double z = (g0 + a - x) / half;
-      const double t = 1 - z * z;
-      out[a] = t > 0 ? std::exp(beta * (std::sqrt(t) - 1)) : 0.0;
+  for (int b = 0; b < slabs; ++b) slab_start_[b + 1] += slab_start_[b];
+  members_.resize(n);
+  std::vector<int> next(slab_start_.begin(), slab_start_.end() - 1);
+  for (std::size_t j = 0; j < n; ++j) members_[next[slab[j]]++] = std::uint32_t(j);
+  first_.resize(n);
+  weight_.resize(n * D * w);
+#pragma omp parallel for schedule(static)
+  for (std::size_t q = 0; q < n; ++q)
+    for (int m = 0; m < D; ++m) {
+      const double x = s[members_[q]][m] * grid_[m];
+      const int g0 = int(std::ceil(x - half));
+      first_[q][m] = g0;
+      double* out = &weight_[(q * D + m) * w];
+      for (int a = 0; a < w; ++a) {
+        const double z = (g0 + a - x) / half;
+        const double t = 1 - z * z;
+        out[a] = t > 0 ? std::exp(beta * (std::sqrt(t) - 1)) : 0.0;
+      }
     }
-  };
-  const std::size_t stride0 = plan_->real_size / m0;
+}
+
+template <int D>
+void Nufft1<D>::spread(const double* c, std::size_t stride) {
+  double* grid = plan_->real;
+  const int w = w_, m0 = grid_[0], slabs = int(slab_start_.size()) - 1;
+  const std::size_t stride0 = plan_->real_size / m0, row = plan_->row;
+#pragma omp parallel for schedule(static)
+  for (int i0 = 0; i0 < m0; ++i0) std::fill_n(grid + std::size_t(i0) * stride0, stride0, 0.0);
   for (int parity = 0; parity < std::min(slabs, 2); ++parity) {
 #pragma omp parallel for schedule(dynamic, 1)
     for (int b = parity; b < slabs; b += 2) {
-      std::array<std::array<double, 16>, D> wt;
-      std::array<int, D> g0;
-      for (std::uint32_t q = slab_start[b]; q < std::uint32_t(slab_start[b + 1]); ++q) {
-        const std::uint32_t j = members[q];
-        for (int m = 0; m < D; ++m) {
-          const double x = s[j][m] * grid_[m];
-          g0[m] = int(std::ceil(x - half));
-          weights(x, g0[m], wt[m].data());
-        }
-        const double cj = c[j * stride];
+      for (std::uint32_t q = slab_start_[b]; q < std::uint32_t(slab_start_[b + 1]); ++q) {
+        const std::array<int, D>& g0 = first_[q];
+        const double* wt0 = &weight_[q * D * w];
+        const double* wt1 = wt0 + w;
+        const double cj = c[members_[q] * stride];
         for (int a = 0; a < w; ++a) {
           const int i0 = ((g0[0] + a) % m0 + m0) % m0;
-          const double v0 = cj * wt[0][a];
+          const double v0 = cj * wt0[a];
           double* slab = grid + std::size_t(i0) * stride0;
           if constexpr (D == 2) {
             const int m1 = grid_[1];
-            for (int b1 = 0; b1 < w; ++b1) slab[((g0[1] + b1) % m1 + m1) % m1] += v0 * wt[1][b1];
+            for (int b1 = 0; b1 < w; ++b1) slab[((g0[1] + b1) % m1 + m1) % m1] += v0 * wt1[b1];
           } else {
+            const double* wt2 = wt1 + w;
             const int m1 = grid_[1], m2 = grid_[2];
             const bool contiguous = g0[2] >= 0 && g0[2] + w <= m2;
             for (int b1 = 0; b1 < w; ++b1) {
-              const double v1 = v0 * wt[1][b1];
-              double* row = slab + std::size_t(((g0[1] + b1) % m1 + m1) % m1) * m2;
+              const double v1 = v0 * wt1[b1];
+              double* r = slab + std::size_t(((g0[1] + b1) % m1 + m1) % m1) * row;
               if (contiguous) {
-                double* r = row + g0[2];
-                for (int b2 = 0; b2 < w; ++b2) r[b2] += v1 * wt[2][b2];
+                r += g0[2];
+                for (int b2 = 0; b2 < w; ++b2) r[b2] += v1 * wt2[b2];
               } else {
-                for (int b2 = 0; b2 < w; ++b2) row[((g0[2] + b2) % m2 + m2) % m2] += v1 * wt[2][b2];
+                for (int b2 = 0; b2 < w; ++b2) r[((g0[2] + b2) % m2 + m2) % m2] += v1 * wt2[b2];
               }
             }
           }
@@ -185,8 +196,9 @@ void Nufft1<D>::spread(const std::vector<Vec<D>>& s, const double* c, std::size_
 }
 
 template <int D>
-void Nufft1<D>::transform(const std::vector<Vec<D>>& s, const double* c, std::size_t stride) {
-  spread(s, c, stride);
+void Nufft1<D>::transform(const double* c, std::size_t stride) {
+  if (members_.empty() && slab_start_.empty()) throw std::logic_error("Nufft1: set_points before transform");
+  spread(c, stride);
   fftw_execute(plan_->plan);
 }
 

@@ -5,10 +5,13 @@
 // exponential-of-semicircle kernel phi(z) = exp(beta (sqrt(1 - z^2) - 1)),
 // transformed by FFTW (real to complex, threaded) and divided by the
 // kernel's Fourier transform (deconvolution). The kernel width w follows
-// from the tolerance: relative l2 error about 10^-(w-1).
+// from the tolerance: relative l2 error about 10^-(w-1). The points are set
+// once (their slab partition and kernel weights are kept), then any number
+// of strength sets are transformed at them, in place on one grid.
 #pragma once
 #include <array>
 #include <complex>
+#include <cstdint>
 #include <memory>
 #include <vector>
 
@@ -24,8 +27,10 @@ class Nufft1 {
   Nufft1(const Nufft1&) = delete;
   Nufft1& operator=(const Nufft1&) = delete;
 
-  // Transforms strengths c_j = c[j * stride] at points s (fractional).
-  void transform(const std::vector<Vec<D>>& s, const double* c, std::size_t stride);
+  // Points s_j in fractional coordinates, for the transforms that follow.
+  void set_points(const std::vector<Vec<D>>& s);
+  // Transforms strengths c_j = c[j * stride] at the points set.
+  void transform(const double* c, std::size_t stride);
   // F(n) of the last transform; needs |n_m| <= nmax_m.
   std::complex<double> value(const std::array<int, D>& n) const;
 
@@ -33,8 +38,13 @@ class Nufft1 {
   const std::array<int, D>& grid() const { return grid_; }
 
  private:
-  void spread(const std::vector<Vec<D>>& s, const double* c, std::size_t stride);
+  void spread(const double* c, std::size_t stride);
   struct Plan;
+  // Per point (in slab order): its index, first grid index per axis, weights.
+  std::vector<std::uint32_t> members_;
+  std::vector<std::array<int, D>> first_;
+  std::vector<double> weight_;  // [point][axis][w]
+  std::vector<int> slab_start_;
   std::array<int, D> nmax_{}, grid_{};
   int w_ = 0;
   double beta_ = 0;

@@ -26,7 +26,7 @@ struct AnalysisOptions {
   double k_max = 2 * M_PI / kMeanDiameter;      // largest shell centre
   double fit_k_min = kDefault;                  // default 2 pi / L
   double fit_k_max = 2 * M_PI / (3 * kMeanDiameter);
-  double nufft_tolerance = 1e-10;
+  double nufft_tolerance = 1e-8;                // worst wavevector within ~1.5e-7 of the direct sum (test_nufft_margin)
   bool direct_spectrum = false;                 // the reference sum instead of the NUFFT
   // correlation
   double r_max = kDefault;                      // default L / 2
