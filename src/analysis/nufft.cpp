@@ -1,5 +1,7 @@
 #include "analysis/nufft.hpp"
 
+#include "analysis/huge_buffer.hpp"
+
 #include <fftw3.h>
 #include <omp.h>
 
@@ -62,14 +64,14 @@ void gauss_legendre(int q, std::vector<double>& x, std::vector<double>& w) {
 // the complex result overwrites it.
 template <int D>
 struct Nufft1<D>::Plan {
-  fftw_complex* spectrum = nullptr;
-  double* real = nullptr;  // = spectrum
+  HugeBuffer buffer;
+  fftw_complex* spectrum = nullptr;  // = buffer
+  double* real = nullptr;            // = buffer
   fftw_plan plan = nullptr;
   std::size_t real_size = 0, complex_size = 0, row = 0;  // row: padded last-axis length
   ~Plan() {
     std::lock_guard lock(fftw_lock());
     if (plan) fftw_destroy_plan(plan);
-    fftw_free(spectrum);
   }
 };
 
@@ -100,9 +102,9 @@ Nufft1<D>::Nufft1(const std::array<int, D>& nmax, double tolerance) : nmax_(nmax
   plan_->complex_size = plan_->real_size / 2;
   std::lock_guard lock(fftw_lock());
   init_fftw_threads();
-  plan_->spectrum = fftw_alloc_complex(plan_->complex_size);
-  if (!plan_->spectrum) throw std::bad_alloc();
-  plan_->real = reinterpret_cast<double*>(plan_->spectrum);
+  plan_->buffer = HugeBuffer(plan_->real_size);
+  plan_->real = plan_->buffer.data();
+  plan_->spectrum = reinterpret_cast<fftw_complex*>(plan_->real);
   fftw_plan_with_nthreads(omp_get_max_threads());
   plan_->plan = fftw_plan_dft_r2c(D, grid_.data(), plan_->real, plan_->spectrum, FFTW_ESTIMATE);
   if (!plan_->plan) throw std::runtime_error("FFTW: cannot plan the transform");
@@ -135,15 +137,27 @@ void Nufft1<D>::set_points(const std::vector<Vec<D>>& s) {
   members_.resize(n);
   std::vector<int> next(slab_start_.begin(), slab_start_.end() - 1);
   for (std::size_t j = 0; j < n; ++j) members_[next[slab[j]]++] = std::uint32_t(j);
+  // Within a slab, in order of the first grid row they write (axes 1, 2):
+  // consecutive points then update overlapping rows, which stay in cache.
+  std::vector<std::int64_t> key(n);
+  for (std::size_t j = 0; j < n; ++j) {
+    std::int64_t k = 0;
+    for (int m = 1; m < D; ++m) k = k * (grid_[m] + w + 1) + int(std::ceil(s[j][m] * grid_[m] - half)) + w;
+    key[j] = k;
+  }
+#pragma omp parallel for schedule(dynamic, 1)
+  for (int b = 0; b < slabs; ++b)
+    std::sort(members_.begin() + slab_start_[b], members_.begin() + slab_start_[b + 1],
+              [&](std::uint32_t i, std::uint32_t j) { return key[i] != key[j] ? key[i] < key[j] : i < j; });
   first_.resize(n);
-  weight_.resize(n * D * w);
+  weight_ = HugeBuffer(n * D * w);
 #pragma omp parallel for schedule(static)
   for (std::size_t q = 0; q < n; ++q)
     for (int m = 0; m < D; ++m) {
       const double x = s[members_[q]][m] * grid_[m];
       const int g0 = int(std::ceil(x - half));
       first_[q][m] = g0;
-      double* out = &weight_[(q * D + m) * w];
+      double* out = weight_.data() + (q * D + m) * w;
       for (int a = 0; a < w; ++a) {
         const double z = (g0 + a - x) / half;
         const double t = 1 - z * z;
@@ -164,7 +178,7 @@ void Nufft1<D>::spread(const double* c, std::size_t stride) {
     for (int b = parity; b < slabs; b += 2) {
       for (std::uint32_t q = slab_start_[b]; q < std::uint32_t(slab_start_[b + 1]); ++q) {
         const std::array<int, D>& g0 = first_[q];
-        const double* wt0 = &weight_[q * D * w];
+        const double* wt0 = weight_.data() + q * D * w;
         const double* wt1 = wt0 + w;
         const double cj = c[members_[q] * stride];
         for (int a = 0; a < w; ++a) {

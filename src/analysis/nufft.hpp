@@ -15,6 +15,7 @@
 #include <memory>
 #include <vector>
 
+#include "analysis/huge_buffer.hpp"
 #include "vec.hpp"
 
 namespace granflow::analysis {
@@ -43,7 +44,7 @@ class Nufft1 {
   // Per point (in slab order): its index, first grid index per axis, weights.
   std::vector<std::uint32_t> members_;
   std::vector<std::array<int, D>> first_;
-  std::vector<double> weight_;  // [point][axis][w]
+  HugeBuffer weight_;  // [point][axis][w]
   std::vector<int> slab_start_;
   std::array<int, D> nmax_{}, grid_{};
   int w_ = 0;
