@@ -1,7 +1,11 @@
 // Times each part of the analysis on one random N = 65536 3D snapshot
 // (phi = 0.66 box, Gaussian field): spectrum fast path and direct sum (the
 // direct sum on the fit shells, its cost per wavevector extrapolated to all
-// shells), C_pair to L/2, coarse-grained vorticity, clusters.
+// shells), C_pair to L/2, coarse-grained vorticity, clusters; and ("run")
+// the whole analysis (class Analysis, default options) of 20 such
+// snapshots, against the MD time that makes 20 frames at the measured MD
+// throughput of this machine (RESULTS.md: 2.813e7 atom-steps/s, N = 65536,
+// phi = 0.66, 2 threads), expressed as MD steps per frame.
 #include <fmt/format.h>
 #include <omp.h>
 
@@ -14,6 +18,7 @@
 #include "analysis/coarse_grain.hpp"
 #include "analysis/correlation.hpp"
 #include "analysis/options.hpp"
+#include "analysis/pipeline.hpp"
 #include "analysis/spectrum.hpp"
 
 using namespace granflow;
@@ -26,9 +31,9 @@ double seconds(F&& f) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
 }
 
-// Arguments: the parts to time (spectrum, direct, pair, vorticity, clusters); all by default.
+// Arguments: the parts to time (spectrum, direct, pair, vorticity, clusters, run); all by default.
 int main(int argc, char** argv) {
-  std::set<std::string> parts{"spectrum", "direct", "pair", "vorticity", "clusters"};
+  std::set<std::string> parts{"spectrum", "direct", "pair", "vorticity", "clusters", "run"};
   if (argc > 1) parts = std::set<std::string>(argv + 1, argv + argc);
   const auto want = [&](const char* p) { return parts.count(p) > 0; };
   const std::size_t n = 65536;
@@ -71,4 +76,36 @@ int main(int argc, char** argv) {
   fmt::print("| C_pair to L/2 | {:.3f} |\n", t_pair);
   fmt::print("| coarse-grained vorticity (cut 3 d_m) | {:.3f} |\n", t_cg);
   fmt::print("| clusters (contacts, union-find, psi) | {:.3f} |\n", t_cl);
+  if (!want("run")) return 0;
+  // A run of 20 frames: the same box at 20 strains (offsets), fresh
+  // positions and fields per frame.
+  const int frames = 20;
+  Analysis analysis(AnalysisOptions{}, 3, L, std::int64_t(n));
+  double t_run = 0;
+  for (int f = 0; f < frames; ++f) {
+    Snapshot<3> frame = s;
+    frame.box.offset = std::fmod(0.05 * f, 1.0) * L;
+    frame.position.clear();
+    for (std::size_t i = 0; i < n; ++i) {
+      Vec<3> r;
+      for (int m = 0; m < 3; ++m) r += frame.box.lattice_vector(m) * u(rng);
+      frame.position.push_back(frame.box.wrap(r));
+      frame.field[i] = Vec<3>{{g(rng), g(rng), g(rng)}};
+    }
+    SnapshotRecord record;
+    record.frame = f;
+    record.strain = 0.05 * f;
+    record.offset = frame.box.offset;
+    t_run += seconds([&] { analysis.add(frame, record); });
+  }
+  t_run += seconds([&] { analysis.results(); });
+  const Timings& tm = analysis.timings();
+  const double md_rate = 2.813e7;                        // atom-steps/s, RESULTS.md (N = 65536, phi = 0.66, 2 threads)
+  const double steps = t_run / frames * md_rate / double(n);  // MD steps that cost one frame's analysis
+  fmt::print("| whole analysis of {} frames (all parts, pooled results) | {:.2f} |\n", frames, t_run);
+  fmt::print("| per frame: spectrum {:.3f}, correlation {:.3f}, vorticity {:.3f}, clusters {:.3f}, pdf {:.3f} | {:.3f} |\n",
+             tm.spectrum / frames, tm.correlation / frames, tm.vorticity / frames, tm.clusters / frames,
+             tm.pdf / frames, t_run / frames);
+  fmt::print("| MD steps of N = {} at {:.3g} atom-steps/s that cost as much as one frame's analysis | {:.0f} |\n", n,
+             md_rate, steps);
 }

@@ -35,6 +35,7 @@ class CellGrid {
   }
 
   int cell_count() const { return int(start_.size()) - 1; }
+  const Image<D>& cells_per_axis() const { return nc_; }
   int cell_of(std::size_t i) const { return cell_[i]; }
   // Particles of cell c, as a range into order().
   std::uint32_t begin(int c) const { return start_[c]; }

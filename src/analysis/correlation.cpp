@@ -41,12 +41,24 @@ PairSums pair_sums(const Snapshot<D>& s, double r_max, double dr) {
     x[a].assign(padded, 1e30);
     u[a].assign(padded, 0.0);
   }
-  for (int c = 0; c < cells; ++c)
-    for (std::uint32_t q = grid.begin(c); q < grid.end(c); ++q)
+  // Within a cell, grouped by octant (2^D sub-cells): a lane block is then
+  // compact in space, so more blocks lie wholly out of reach and are skipped.
+  std::vector<std::uint32_t> within;
+  for (int c = 0; c < cells; ++c) {
+    within.assign(grid.order().begin() + grid.begin(c), grid.order().begin() + grid.end(c));
+    const auto octant = [&](std::uint32_t i) {
+      const Vec<D> f = s.box.fractional(s.position[i]);
+      int k = 0;
+      for (int m = 0; m < D; ++m) k |= (int(std::floor(f[m] * 2 * grid.cells_per_axis()[m])) & 1) << m;
+      return k;
+    };
+    std::stable_sort(within.begin(), within.end(), [&](std::uint32_t i, std::uint32_t j) { return octant(i) < octant(j); });
+    for (std::size_t k = 0; k < within.size(); ++k)
       for (int a = 0; a < D; ++a) {
-        x[a][first[c] + q - grid.begin(c)] = s.position[grid.order()[q]][a];
-        u[a][first[c] + q - grid.begin(c)] = s.field[grid.order()[q]][a];
+        x[a][first[c] + k] = s.position[within[k]][a];
+        u[a][first[c] + k] = s.field[within[k]][a];
       }
+  }
   const double* xp[D];
   const double* up[D];
   for (int a = 0; a < D; ++a) {
