@@ -5,7 +5,8 @@
 // lattice direction, so every periodic image within `reach` is visited once
 // (also when the stencil is wider than the grid, or the reach exceeds half a
 // face distance). Stencil cells that cannot hold a point within reach
-// (centre distance minus the cell diagonal) are left out.
+// (centre distance minus the cell diagonal, or minus the cell pair's extent
+// along the line of centres) are left out.
 #pragma once
 #include <algorithm>
 #include <cmath>
@@ -116,7 +117,12 @@ class CellGrid {
     while (true) {
       Vec<D> dc;
       for (int m = 0; m < D; ++m) dc += box_.lattice_vector(m) * (double(o[m]) / nc_[m]);
-      if (std::sqrt(norm2(dc)) - diagonal < reach_) {
+      // Two points of the cells are dc + sum_m t_m a_m / nc_m apart (|t_m| <= 1):
+      // projected on dc, at least |dc| - sum_m |a_m . e_dc| / nc_m.
+      const double centre = std::sqrt(norm2(dc));
+      double along = 0;
+      for (int m = 0; m < D; ++m) along += std::abs(dot(box_.lattice_vector(m), dc)) / (centre * nc_[m]);
+      if (centre - diagonal < reach_ && (centre == 0 || centre - along < reach_)) {
         full_.push_back(o);
         bool positive = false;  // lexicographically after 0 (last axis most significant)
         for (int m = D - 1; m >= 0; --m)
