@@ -181,25 +181,26 @@ void Nufft1<D>::spread(const double* c, std::size_t stride) {
         const double* wt0 = weight_.data() + q * D * w;
         const double* wt1 = wt0 + w;
         const double cj = c[members_[q] * stride];
+        // Wrapped grid indices without division: g0 + a lies in [-w, M + w).
+        const auto wrap = [](int i, int m) { return i < 0 ? i + m : (i >= m ? i - m : i); };
         for (int a = 0; a < w; ++a) {
-          const int i0 = ((g0[0] + a) % m0 + m0) % m0;
           const double v0 = cj * wt0[a];
-          double* slab = grid + std::size_t(i0) * stride0;
+          double* slab = grid + std::size_t(wrap(g0[0] + a, m0)) * stride0;
           if constexpr (D == 2) {
             const int m1 = grid_[1];
-            for (int b1 = 0; b1 < w; ++b1) slab[((g0[1] + b1) % m1 + m1) % m1] += v0 * wt1[b1];
+            for (int b1 = 0; b1 < w; ++b1) slab[wrap(g0[1] + b1, m1)] += v0 * wt1[b1];
           } else {
             const double* wt2 = wt1 + w;
             const int m1 = grid_[1], m2 = grid_[2];
             const bool contiguous = g0[2] >= 0 && g0[2] + w <= m2;
             for (int b1 = 0; b1 < w; ++b1) {
               const double v1 = v0 * wt1[b1];
-              double* r = slab + std::size_t(((g0[1] + b1) % m1 + m1) % m1) * row;
+              double* r = slab + std::size_t(wrap(g0[1] + b1, m1)) * row;
               if (contiguous) {
                 r += g0[2];
                 for (int b2 = 0; b2 < w; ++b2) r[b2] += v1 * wt2[b2];
               } else {
-                for (int b2 = 0; b2 < w; ++b2) r[((g0[2] + b2) % m2 + m2) % m2] += v1 * wt2[b2];
+                for (int b2 = 0; b2 < w; ++b2) r[wrap(g0[2] + b2, m2)] += v1 * wt2[b2];
               }
             }
           }
