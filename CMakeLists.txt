@@ -84,6 +84,9 @@ target_link_libraries(granflow_aqs PUBLIC granflow_run granflow_minimisation)
 
 granflow_library(granflow_cli src/cli)
 target_link_libraries(granflow_cli PUBLIC granflow_md granflow_aqs granflow_analysis granflow_avalanche CLI11::CLI11)
+# `granflow report` runs this script (GRANFLOW_REPORT_SCRIPT overrides it at run time).
+target_compile_definitions(granflow_cli PRIVATE
+  GRANFLOW_REPORT_SCRIPT_DEFAULT="${CMAKE_SOURCE_DIR}/scripts/report/report.py")
 
 # Everything, for the tests and the benchmarks.
 add_library(granflow_core INTERFACE)

@@ -1,0 +1,267 @@
+"""Reads granflow outputs (md/aqs run files, analyze and fssa outputs) into
+plain records the figure code uses. Values stay in code units here; the
+figure and table code converts them (units.py)."""
+import json
+import math
+import os
+import tomllib
+from dataclasses import dataclass, field
+
+import h5py
+import numpy as np
+
+import units
+
+
+class InputError(Exception):
+    """A bad input; the message names the file."""
+
+
+def _text(v):
+    if isinstance(v, bytes):
+        return v.decode()
+    if isinstance(v, np.ndarray) and v.shape == ():
+        return _text(v[()])
+    return str(v)
+
+
+def _string_list(v):
+    if isinstance(v, (str, bytes)):
+        return [_text(v)]
+    return [_text(x) for x in v]
+
+
+def _attr(g, name, default=math.nan):
+    if name not in g.attrs:
+        return default
+    v = g.attrs[name]
+    if isinstance(v, (bytes, str)):
+        return _text(v)
+    if isinstance(v, np.ndarray) and v.size == 1:
+        return v.reshape(-1)[0].item()
+    if isinstance(v, np.generic):
+        return v.item()
+    return v
+
+
+def _config_of(f, path):
+    if "granflow/provenance/config" not in f:
+        raise InputError(f"'{path}' has no /granflow/provenance/config (not a granflow run file?)")
+    try:
+        return tomllib.loads(_text(f["granflow/provenance/config"][()]))
+    except tomllib.TOMLDecodeError as e:
+        raise InputError(f"'{path}': the stored config is not valid TOML ({e})")
+
+
+def _get(cfg, dotted, default=None):
+    cur = cfg
+    for part in dotted.split("."):
+        if not isinstance(cur, dict) or part not in cur:
+            return default
+        cur = cur[part]
+    return cur
+
+
+def block_mean(x, blocks=10):
+    """Mean and its standard error from `blocks` block averages (NaN error below 2 blocks)."""
+    x = np.asarray(x, dtype=float)
+    if x.size == 0:
+        return math.nan, math.nan
+    nb = min(blocks, x.size)
+    if nb < 2:
+        return float(x.mean()), math.nan
+    means = np.array([b.mean() for b in np.array_split(x, nb)])
+    return float(x.mean()), float(means.std(ddof=1) / math.sqrt(nb))
+
+
+@dataclass
+class Run:
+    path: str
+    route: str                 # "md" or "aqs"
+    dimension: int
+    particles: int
+    volume_fraction: float
+    rate: float                # gammadot t0 (md); nan for aqs
+    steady_strain: float
+    box_length: float          # code lengths
+    strain: np.ndarray         # the series (md) or per-step table (aqs)
+    shear_stress: np.ndarray   # code units
+    pressure: np.ndarray
+    potential_energy: np.ndarray
+    events: int                # aqs: rows of /granflow/events; md: -1 (detected by fssa)
+    finished: bool
+
+    def steady(self):
+        return self.strain > self.steady_strain
+
+    def label(self):
+        r = f", rate {self.rate:g}" if self.route == "md" else ""
+        return f"{self.route} N={self.particles} phi={self.volume_fraction:.3f}{r}"
+
+
+def _column(f, group, name, path):
+    key = f"granflow/{group}/{name}"
+    if key not in f:
+        return None
+    v = np.asarray(f[key][()], dtype=float)
+    return v
+
+
+def read_run(path, route):
+    with h5py.File(path, "r") as f:
+        cfg = _config_of(f, path)
+        d = int(_get(cfg, "system.dimension", 0))
+        if d not in (2, 3):
+            raise InputError(f"'{path}': system.dimension {d} is not 2 or 3")
+        table = "series" if route == "md" else "aqs"
+        strain = _column(f, table, "strain", path)
+        stress = _column(f, table, "shear_stress", path)
+        if strain is None or stress is None:
+            raise InputError(f"'{path}' has no /granflow/{table}/strain and shear_stress")
+        n = min(len(strain), len(stress))
+        pressure = _column(f, table, "pressure", path)
+        energy = _column(f, table, "potential_energy", path)
+        events = -1
+        if route == "aqs":
+            e = _column(f, "events", "energy_drop", path)
+            events = 0 if e is None else int(len(e))
+        box = float(_attr(f["granflow"], "box_length"))
+        n_particles = int(_get(cfg, "system.particles", 0))
+        phi = _get(cfg, "system.volume_fraction", math.nan)
+        target = _get(cfg, "shear.strain", math.nan)
+        finished = bool(n) and (not isinstance(target, (int, float)) or strain[n - 1] >= target - 1e-9)
+
+        def cut(v):
+            return np.full(n, math.nan) if v is None else v[:n]
+        return Run(path=path, route=route, dimension=d, particles=n_particles, volume_fraction=float(phi),
+                   rate=float(_get(cfg, "shear.rate", math.nan)) if route == "md" else math.nan,
+                   steady_strain=float(_get(cfg, "output.steady_strain", 1.0)), box_length=box,
+                   strain=strain[:n], shear_stress=stress[:n], pressure=cut(pressure),
+                   potential_energy=cut(energy), events=events, finished=finished)
+
+
+@dataclass
+class Analysis:
+    path: str
+    route: str                 # input mode(s) of the analysed runs: "md", "aqs" or "md+aqs"
+    dimension: int
+    particles: int
+    box_length: float
+    volume_fraction: float
+    snapshots: int
+    inputs: list
+    groups: dict = field(default_factory=dict)   # part -> {name: array} and "attrs"
+    options: dict = field(default_factory=dict)
+
+    def label(self):
+        return f"{self.route} N={self.particles} phi={self.volume_fraction:.3f}"
+
+
+def _read_group(g):
+    out = {"attrs": {k: _attr(g, k) for k in g.attrs}}
+    for k, v in g.items():
+        if isinstance(v, h5py.Dataset):
+            out[k] = v[()]
+        else:
+            out[k] = _read_group(v)
+    return out
+
+
+def read_analysis(path):
+    with h5py.File(path, "r") as f:
+        a = f["analysis"]
+        d = int(_attr(a, "dimension", 0))
+        if d not in (2, 3):
+            raise InputError(f"'{path}': /analysis dimension {d} is not 2 or 3")
+        prov = f["granflow/provenance"] if "granflow/provenance" in f else None
+        modes = _string_list(prov.attrs["input_modes"]) if prov is not None and "input_modes" in prov.attrs else []
+        inputs = _string_list(prov.attrs["inputs"]) if prov is not None and "inputs" in prov.attrs else []
+        options = {}
+        if prov is not None and "options" in prov:
+            try:
+                options = json.loads(_text(prov["options"][()]))
+            except json.JSONDecodeError:
+                options = {}
+        n = int(_attr(a, "particles", 0))
+        box = float(_attr(a, "box_length"))
+        phi = _phi_from_inputs(inputs, path)
+        if math.isnan(phi):
+            phi = units.volume_fraction(n, box, d)
+        groups = {k: _read_group(v) for k, v in a.items() if isinstance(v, h5py.Group)}
+        route = "+".join(sorted(set(modes))) if modes else "unknown"
+        return Analysis(path=path, route=route, dimension=d, particles=n, box_length=box, volume_fraction=phi,
+                        snapshots=int(_attr(a, "snapshots", 0)), inputs=inputs, groups=groups, options=options)
+
+
+def _phi_from_inputs(inputs, analysis_path):
+    """phi from the first analysed run file's config when it can still be read, else NaN."""
+    for p in inputs:
+        cand = p if os.path.isabs(p) else os.path.join(os.path.dirname(analysis_path), p)
+        for c in (p, cand):
+            if os.path.isfile(c):
+                try:
+                    with h5py.File(c, "r") as f:
+                        return float(_get(_config_of(f, c), "system.volume_fraction", math.nan))
+                except (OSError, InputError):
+                    continue
+    return math.nan
+
+
+@dataclass
+class Fssa:
+    path: str
+    dimension: int
+    attrs: dict
+    routes: dict               # route -> {"attrs": ..., "sizes": [ {attrs, ccdf...} ]}
+
+
+def read_fssa(path):
+    with h5py.File(path, "r") as f:
+        top = f["fssa"]
+        d = int(_attr(top, "dimension", 0))
+        if d not in (2, 3):
+            raise InputError(f"'{path}': /fssa dimension {d} is not 2 or 3")
+        routes = {}
+        for name in _string_list(top.attrs["routes"]) if "routes" in top.attrs else []:
+            if name not in top:
+                continue
+            g = top[name]
+            sizes = []
+            k = 0
+            while f"L_{k}" in g:
+                s = g[f"L_{k}"]
+                entry = {"attrs": {a: _attr(s, a) for a in s.attrs}}
+                for sub in ("ccdf_energy_drop", "ccdf_stress_drop", "collapsed", "collapsed_seed",
+                            "density_energy_drop"):
+                    if sub in s:
+                        entry[sub] = {c: s[sub][c][()] for c in s[sub]}
+                        entry[sub]["units"] = {c: _attr(s[sub][c], "unit", "") for c in s[sub]}
+                        entry[sub]["attrs"] = {a: _attr(s[sub], a) for a in s[sub].attrs}
+                sizes.append(entry)
+                k += 1
+            routes[name] = {"attrs": {a: _attr(g, a) for a in g.attrs}, "sizes": sizes}
+        return Fssa(path=path, dimension=d, attrs={a: _attr(top, a) for a in top.attrs}, routes=routes)
+
+
+def read_inputs(pairs):
+    """pairs: [(kind, path)] with kind md, aqs, analysis or fssa. Returns (runs, analyses, fssas)."""
+    runs, analyses, fssas = [], [], []
+    for kind, path in pairs:
+        try:
+            if kind in ("md", "aqs"):
+                runs.append(read_run(path, kind))
+            elif kind == "analysis":
+                analyses.append(read_analysis(path))
+            elif kind == "fssa":
+                fssas.append(read_fssa(path))
+            else:
+                raise InputError(f"'{path}': unknown kind '{kind}'")
+        except (OSError, KeyError) as e:
+            raise InputError(f"cannot read '{path}' as a {kind} file: {e}")
+    dims = {}
+    for item in runs + analyses + fssas:
+        dims.setdefault(item.dimension, []).append(item.path)
+    if len(dims) > 1:
+        parts = "; ".join(f"{d}D: {', '.join(p[:3])}{' ...' if len(p) > 3 else ''}" for d, p in sorted(dims.items()))
+        raise InputError(f"mixed dimensions ({parts}); a report covers one dimension")
+    return runs, analyses, fssas
