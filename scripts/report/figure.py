@@ -46,6 +46,12 @@ def new(panels=1, width=6.4, height=4.4):
     return fig, list(axes[0])
 
 
+def grid(rows, cols, width=5.0, height=4.2):
+    """A rows x cols figure; returns the figure and the axes as a list of rows."""
+    fig, axes = plt.subplots(rows, cols, figsize=(width * cols, height * rows), squeeze=False)
+    return fig, [list(r) for r in axes]
+
+
 def save(fig, outdir, name, title, caption):
     """Writes NAME.png into outdir (through a temporary file) and closes the figure."""
     fig.tight_layout()

@@ -25,7 +25,7 @@ def _colours(n):
     return [cmap(0.85 * i / max(1, n - 1)) for i in range(n)]
 
 
-def pdfs(analyses, outdir, which):
+def pdfs(analyses, which, outdir):
     name, field, sym = ("pdf_du", "du", "du") if which == "du" else ("pdf_omega", "omega", "omega")
     title = "Velocity PDFs (nonaffine du)" if which == "du" else "Vorticity PDFs (coarse-grained omega)"
     have = [a for a in _with(analyses, "pdf") if field in a.groups["pdf"]]

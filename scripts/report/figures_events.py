@@ -19,6 +19,33 @@ def _routes(fssas):
     return [(f, name, r) for f in fssas for name, r in f.routes.items() if r["sizes"]]
 
 
+def _panels(items):
+    """One row per fssa file, one column per route: [(axis, fssa, route name, route)] and the figure."""
+    files = []
+    for f, _, _ in items:
+        if f not in files:
+            files.append(f)
+    cols = max(sum(1 for g, _, _ in items if g is f) for f in files)
+    fig, axes = fg.grid(len(files), cols)
+    out, used = [], set()
+    for f in files:
+        row = axes[files.index(f)]
+        mine = [(n, r) for g, n, r in items if g is f]
+        for c, (n, r) in enumerate(mine):
+            out.append((row[c], f, n, r))
+            used.add((files.index(f), c))
+    for i, row in enumerate(axes):
+        for c, ax in enumerate(row):
+            if (i, c) not in used:
+                ax.set_visible(False)
+    return fig, out
+
+
+def _panel_title(f, route):
+    import os
+    return f"{route} ({os.path.basename(f.path)})"
+
+
 def _size_label(s):
     at = s["attrs"]
     return f"L = {at.get('box_length', math.nan):.3g} d_m ({at.get('events', '?')} events)"
@@ -30,8 +57,8 @@ def raw_ccdfs(fssas, outdir):
     if not items:
         reason = "needs a granflow fssa output" if not fssas else "the fssa output holds no size with events"
         return fg.missing(name, title, reason)
-    fig, axes = fg.new(len(items), width=5.0, height=4.2)
-    for ax, (f, route, r) in zip(axes, items):
+    fig, panels = _panels(items)
+    for ax, f, route, r in panels:
         for s, c in zip(r["sizes"], _colours(len(r["sizes"]))):
             cc = s.get("ccdf_energy_drop")
             if not cc or len(cc.get("energy_drop", [])) == 0:
@@ -41,7 +68,7 @@ def raw_ccdfs(fssas, outdir):
                     "k_s d_m^2")
         ax.set_xlabel(f"Delta E [{unit}]")
         ax.set_ylabel("P(> Delta E) [1]")
-        ax.set_title(f"{route}")
+        ax.set_title(_panel_title(f, route), fontsize=9)
         ax.legend(fontsize=7)
     return fg.save(fig, outdir, name, title,
                    "Complementary cumulative distribution of the energy drops of the steady state, one line per "
@@ -57,9 +84,10 @@ def collapsed_ccdfs(fssas, outdir):
     sizes = {len(r["sizes"]) for _, _, r in items}
     if max(sizes) < 2:
         return fg.missing(name, title, "a collapse needs two or more box sizes; the fssa input has one size only")
-    fig, axes = fg.new(len(items), width=5.0, height=4.2)
-    for ax, (f, route, r) in zip(axes, items):
+    fig, panels = _panels(items)
+    for ax, f, route, r in panels:
         at = r["attrs"]
+        xunit = ""
         fitted = math.isfinite(at.get("d_f", math.nan))
         for s, c in zip(r["sizes"], _colours(len(r["sizes"]))):
             if fitted and "collapsed" in s and len(s["collapsed"].get("x", [])):
@@ -71,12 +99,12 @@ def collapsed_ccdfs(fssas, outdir):
                 ax.loglog(g["x"], g["ccdf"], "-", color=c, label=_size_label(s))
                 xunit = g["units"].get("x", "")
         if fitted:
-            ax.set_title(f"{route}: d_f = {at['d_f']:.3g} [{at.get('d_f_ci_low', math.nan):.3g}, "
+            ax.set_title(f"{_panel_title(f, route)}: d_f = {at['d_f']:.3g} [{at.get('d_f_ci_low', math.nan):.3g}, "
                          f"{at.get('d_f_ci_high', math.nan):.3g}]", fontsize=9)
             ax.set_xlabel(f"Delta E / L^d_f [{xunit}]")
         else:
             seed = next((s["collapsed_seed"]["attrs"].get("d_f") for s in r["sizes"] if "collapsed_seed" in s), math.nan)
-            ax.set_title(f"{route}: no fit ({at.get('fit_status', '?')}); seed's d_f = {seed}", fontsize=9)
+            ax.set_title(f"{_panel_title(f, route)}: no fit, at the seed's d_f = {seed}", fontsize=9)
             ax.set_xlabel(f"Delta E / L^d_f [{xunit}]")
         ax.set_ylabel("P(> Delta E) [1]")
         ax.legend(fontsize=7)

@@ -128,7 +128,7 @@ def read_run(path, route):
         box = float(_attr(f["granflow"], "box_length"))
         n_particles = int(_get(cfg, "system.particles", 0))
         phi = _get(cfg, "system.volume_fraction", math.nan)
-        target = _get(cfg, "shear.strain", math.nan)
+        target = _get(cfg, "shear.strain" if route == "md" else "aqs.strain", math.nan)
         finished = bool(n) and (not isinstance(target, (int, float)) or strain[n - 1] >= target - 1e-9)
 
         def cut(v):

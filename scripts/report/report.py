@@ -11,6 +11,8 @@ import os
 import sys
 import traceback
 
+sys.dont_write_bytecode = True  # nothing written into the source tree
+
 PREFIX = "granflow report"
 
 
