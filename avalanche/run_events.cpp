@@ -50,9 +50,12 @@ RunEvents load_run_events(const std::filesystem::path& path, const LoadOptions& 
     if (!(run.box_length > 0))
       throw IoError(fmt::format("'{}': box_length {} is not positive", name, run.box_length));
     if (run.route == "aqs") {
-      if (!h5::exists(file, "/granflow/events"))
-        throw IoError(fmt::format("'{}' is an AQS run file without /granflow/events", name));
-      run.events = steady_events(read_catalogue(file, "/granflow/events"), options.steady_strain);
+      // The AQS writer creates /granflow/events with its first event: a run
+      // file with its per-step table and no events table has no events.
+      if (h5::exists(file, "/granflow/events"))
+        run.events = steady_events(read_catalogue(file, "/granflow/events"), options.steady_strain);
+      else if (!h5::exists(file, "/granflow/aqs"))
+        throw IoError(fmt::format("'{}' is an AQS run file without /granflow/events and /granflow/aqs", name));
       return run;
     }
     if (run.route != "md")

@@ -11,7 +11,10 @@ Keys (anything else is an error):
   routes           list of md, aqs
   rates            md shear rates gammadot t0; the first is the one of the
                    avalanche statistics (fssa), all of them make the flow curves
-  strain           total strain of every run (shear.strain)
+  strain           total strain of the md runs (shear.strain)
+  aqs_strain       total strain of the aqs runs (aqs.strain; default: strain)
+  steady_strain    start of the steady state (output.steady_strain of the runs,
+                   --from-strain of analyze, --steady-strain of fssa; default 1.0)
   threads          threads per job (default 1)
   set              {key: value} granflow --set keys for both routes
   md_set, aqs_set  {key: value} --set keys for one route only
@@ -23,7 +26,7 @@ import os
 import shutil
 
 REQUIRED = ("dimension", "volume_fractions", "sizes", "seeds", "routes", "strain")
-OPTIONAL = ("name", "granflow", "rates", "threads", "set", "md_set", "aqs_set", "analyze_args", "fssa_args")
+OPTIONAL = ("name", "granflow", "rates", "aqs_strain", "steady_strain", "threads", "set", "md_set", "aqs_set", "analyze_args", "fssa_args")
 
 
 class StudyError(Exception):
@@ -39,6 +42,12 @@ def _numbers(cfg, key, kind, positive=True):
             raise StudyError(f"study key '{key}': {x!r} is not a positive {kind.__name__ if kind is int else 'number'}")
     if len(set(v)) != len(v):
         raise StudyError(f"study key '{key}' repeats a value: {v}")
+    return v
+
+
+def _positive(cfg, key, v):
+    if isinstance(v, bool) or not isinstance(v, numbers.Real) or not v > 0:
+        raise StudyError(f"study key '{key}' must be a positive number, got {v!r}")
     return v
 
 
@@ -92,16 +101,24 @@ def load(cfg, configfiles):
         s["rates"] = _numbers(cfg, "rates", numbers.Real)
     else:
         s["rates"] = []
-    strain = cfg["strain"]
-    if isinstance(strain, bool) or not isinstance(strain, numbers.Real) or not strain > 0:
-        raise StudyError(f"study key 'strain' must be a positive number, got {strain!r}")
-    s["strain"] = strain
+    s["strain"] = _positive(cfg, "strain", cfg["strain"])
+    s["aqs_strain"] = _positive(cfg, "aqs_strain", cfg.get("aqs_strain", s["strain"]))
+    s["steady_strain"] = cfg.get("steady_strain", 1.0)
+    if isinstance(s["steady_strain"], bool) or not isinstance(s["steady_strain"], numbers.Real) \
+            or s["steady_strain"] < 0:
+        raise StudyError(f"study key 'steady_strain' must be a number >= 0, got {s['steady_strain']!r}")
+    for key in ("strain", "aqs_strain"):
+        if key == "strain" and "md" not in routes or key == "aqs_strain" and "aqs" not in routes:
+            continue
+        if not s[key] > s["steady_strain"]:
+            raise StudyError(f"study key '{key}' ({s[key]}) must exceed steady_strain ({s['steady_strain']}): "
+                             "the runs would have no steady state")
+    s["analyze_args"] = ["--from-strain", repr(s["steady_strain"])] + _args(cfg, "analyze_args")
+    s["fssa_args"] = ["--steady-strain", repr(s["steady_strain"])] + _args(cfg, "fssa_args")
     s["threads"] = cfg.get("threads", 1)
     if isinstance(s["threads"], bool) or not isinstance(s["threads"], int) or s["threads"] < 1:
         raise StudyError(f"study key 'threads' must be a positive integer, got {s['threads']!r}")
     s["set"] = {"md": _sets(cfg, "set") + _sets(cfg, "md_set"), "aqs": _sets(cfg, "set") + _sets(cfg, "aqs_set")}
-    s["analyze_args"] = _args(cfg, "analyze_args")
-    s["fssa_args"] = _args(cfg, "fssa_args")
     stem = os.path.splitext(os.path.basename(configfiles[-1]))[0] if configfiles else "study"
     s["name"] = str(cfg.get("name", stem))
     exe = str(cfg.get("granflow", "granflow"))
@@ -119,15 +136,17 @@ def runs(s):
         for n in s["sizes"]:
             for seed in s["seeds"]:
                 base = [f"system.dimension={s['dimension']}", f"system.volume_fraction={phi!r}",
-                        f"system.particles={n}", f"system.seed={seed}", f"shear.strain={s['strain']!r}"]
+                        f"system.particles={n}", f"system.seed={seed}",
+                        f"output.steady_strain={s['steady_strain']!r}"]
                 if "md" in s["routes"]:
                     for rate in s["rates"]:
                         name = f"md_phi{phi}_N{n}_rate{rate}_s{seed}"
                         out[name] = dict(mode="md", phi=phi, N=n, seed=seed, rate=rate,
-                                         sets=base + [f"shear.rate={rate!r}"] + s["set"]["md"])
+                                         sets=base + [f"shear.strain={s['strain']!r}", f"shear.rate={rate!r}"]
+                                         + s["set"]["md"])
                 if "aqs" in s["routes"]:
                     name = f"aqs_phi{phi}_N{n}_s{seed}"
-                    out[name] = dict(mode="aqs", phi=phi, N=n, seed=seed, rate=None, sets=base + s["set"]["aqs"])
+                    out[name] = dict(mode="aqs", phi=phi, N=n, seed=seed, rate=None, sets=base + [f"aqs.strain={s['aqs_strain']!r}"] + s["set"]["aqs"])
     return out
 
 

@@ -1,6 +1,7 @@
 // granflow fssa: avalanche statistics and finite-size scaling of many runs.
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <filesystem>
 #include <fstream>
 #include <memory>
@@ -77,8 +78,22 @@ int run_fssa(const FssaCliOptions& o) {
     if (r.events.size() == 0)
       notes.push_back(fmt::format("'{}' has no {} events in the steady state (strain > {})", r.path.string(),
                                   r.route, o.load.steady_strain));
-  for (auto& route_runs : av::split_by_route(std::move(runs)))
+  auto by_route = av::split_by_route(std::move(runs));
+  auto events_of = [](const std::vector<av::RunEvents>& rr) {
+    std::size_t n = 0;
+    for (const auto& r : rr) n += r.events.size();
+    return n;
+  };
+  const bool some_events = std::any_of(by_route.begin(), by_route.end(), [&](const auto& rr) { return events_of(rr) > 0; });
+  for (auto& route_runs : by_route) {
+    // A route without any event is left out when another route has events
+    // (e.g. AQS below jamming); with no events at all analyse_route says so.
+    if (some_events && events_of(route_runs) == 0) {
+      notes.push_back(fmt::format("{}: no events in any run; the route is left out", route_runs.front().route));
+      continue;
+    }
     report.routes.push_back(av::analyse_route(std::move(route_runs), o.fssa));
+  }
   for (const auto& r : report.routes)
     if (!r.fit) notes.push_back(fmt::format("{}: {}; the CCDFs are still written", r.route, r.fit_message));
 
