@@ -129,7 +129,9 @@ def read_run(path, route):
         n_particles = int(_get(cfg, "system.particles", 0))
         phi = _get(cfg, "system.volume_fraction", math.nan)
         target = _get(cfg, "shear.strain" if route == "md" else "aqs.strain", math.nan)
-        finished = bool(n) and (not isinstance(target, (int, float)) or strain[n - 1] >= target - 1e-9)
+        steps = _get(cfg, "md.steps", 0) if route == "md" else 0
+        # md.steps, when set, replaces shear.strain: no target strain to compare with.
+        finished = bool(n) and (bool(steps) or not isinstance(target, (int, float)) or strain[n - 1] >= target - 1e-9)
 
         def cut(v):
             return np.full(n, math.nan) if v is None else v[:n]
