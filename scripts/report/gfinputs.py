@@ -130,8 +130,11 @@ def read_run(path, route):
         phi = _get(cfg, "system.volume_fraction", math.nan)
         target = _get(cfg, "shear.strain" if route == "md" else "aqs.strain", math.nan)
         steps = _get(cfg, "md.steps", 0) if route == "md" else 0
-        # md.steps, when set, replaces shear.strain: no target strain to compare with.
-        finished = bool(n) and (bool(steps) or not isinstance(target, (int, float)) or strain[n - 1] >= target - 1e-9)
+        # The last frame is always written at the end of a run; md.steps, when
+        # set, replaces shear.strain, so there is no target strain to compare with.
+        frames = f["observables/strain/value"][()] if "observables/strain/value" in f else np.array([])
+        finished = bool(steps) or not isinstance(target, (int, float)) or \
+            (len(frames) > 0 and frames[-1] >= target * (1 - 1e-6))
 
         def cut(v):
             return np.full(n, math.nan) if v is None else v[:n]

@@ -55,6 +55,7 @@ if expect_ok full report "${ALL[@]}" -o rep; then
   check "full: all 15 figures are drawn PNGs referenced by the page" $CHECK_REPORT rep --figures $FIGS \
     --text 'xi_S from C_pair' --text 'beta, E(k) ~ k^beta' --text 'tau (md)' --text 'd_f (aqs)' \
     --text 'steady shear stress' --text 'k_s/d_m' --text '<td>d_m</td>' --text "$IN/fssa.h5" --text "$IN/ana_062.h5"
+  check "full: no finished run is called unfinished" bash -c "! grep -q 'is unfinished' rep/index.html"
   check "full: axis labels name units (PNG text is not searchable; the page names them)" grep -q 'd_m = 1.2' rep/index.html
   # The steady-state stress in the table is the md series mean over strain > 0.5, times d_m = 1.2 (k_s/d_m).
   check "full: steady stress converted to k_s/d_m" $PY - rep/index.html $IN/md_256_066.h5 <<'PYEOF'
