@@ -2,7 +2,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: setup build run test bench clean
+.PHONY: setup build run test test-cluster bench clean
 setup:
 	./scripts/setup.sh
 
@@ -15,6 +15,11 @@ run: build
 
 test: build
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# A one-node Slurm cluster started by the script (needs root, slurmctld,
+# slurmd, slurm-client, munge): the small study through sbatch. Not in `test`.
+test-cluster: build
+	./scripts/test_cluster.sh $(BUILD)/granflow
 
 bench: setup
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DGRANFLOW_BENCH=ON
