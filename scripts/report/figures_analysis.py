@@ -108,13 +108,13 @@ def _against_phi(analyses, outdir, name, title, value_fn, ylabel, caption):
         have = ", ".join(f"{x:.3f}" for x in phis) or "none with a finite value"
         return fg.missing(name, title, f"needs analyses at two or more volume fractions; have phi = {have}")
     fig, (ax,) = fg.new()
-    groups = sorted({(p[0].route, p[0].particles) for p in pts})
-    for (route, n), c in zip(groups, _colours(len(groups))):
-        sel = sorted([p for p in pts if (p[0].route, p[0].particles) == (route, n)], key=lambda p: p[0].volume_fraction)
+    groups = sorted({p[0].series() for p in pts})
+    for label, c in zip(groups, _colours(len(groups))):
+        sel = sorted([p for p in pts if p[0].series() == label], key=lambda p: p[0].volume_fraction)
         x = [p[0].volume_fraction for p in sel]
         y = [p[1] for p in sel]
         e = [p[2] if math.isfinite(p[2]) else 0 for p in sel]
-        ax.errorbar(x, y, yerr=e, fmt="o-", ms=4, capsize=3, color=c, label=f"{route} N={n}")
+        ax.errorbar(x, y, yerr=e, fmt="o-", ms=4, capsize=3, color=c, label=label)
     ax.set_xlabel("phi [1]")
     ax.set_ylabel(ylabel)
     ax.legend(fontsize=8)

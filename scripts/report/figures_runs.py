@@ -22,61 +22,80 @@ def steady_stress(run):
     return units.stress(m, run.dimension), units.stress(e, run.dimension)
 
 
+class Point:
+    """The steady-state shear stress of the md runs of one (phi, N, rate), seeds pooled."""
+
+    def __init__(self, runs):
+        r0 = runs[0]
+        self.volume_fraction, self.particles, self.rate, self.dimension = \
+            r0.volume_fraction, r0.particles, r0.rate, r0.dimension
+        means, errs = zip(*(steady_stress(r) for r in runs))
+        self.seeds = len(runs)
+        self.mean = float(np.mean(means))
+        if self.seeds >= 2:   # the scatter between seeds
+            self.error = float(np.std(means, ddof=1) / math.sqrt(self.seeds))
+        else:                 # one run: its block-average error
+            self.error = errs[0]
+
+
 def _md_steady(runs):
-    out = []
+    groups = {}
     for r in runs:
         if r.route == "md" and r.steady().any():
-            m, e = steady_stress(r)
-            out.append((r, m, e))
-    return out
+            groups.setdefault((round(r.volume_fraction, 6), r.particles, r.rate), []).append(r)
+    return [Point(g) for _, g in sorted(groups.items())]
+
+
+def _err(p):
+    return p.error if math.isfinite(p.error) else 0
+
+
+CAPTION_POOL = ("Mean shear stress over strain > output.steady_strain (each run's stored config); the seeds of one "
+                "point are averaged, the error bar is the standard error between seeds (one seed: of 10 block "
+                "averages).")
 
 
 def flow_rate(runs, outdir):
     name, title = "flow_rate", "Flow curve: steady shear stress against shear rate"
-    pts = [p for p in _md_steady(runs) if p[0].rate > 0]
-    rates = sorted({p[0].rate for p in pts})
+    pts = [p for p in _md_steady(runs) if p.rate > 0]
+    rates = sorted({p.rate for p in pts})
     if len(rates) < 2:
         return fg.missing(name, title, "needs md runs with a steady state (strain > output.steady_strain) at two or "
                           f"more shear rates; have {len(rates)} rate(s)")
-    d = pts[0][0].dimension
+    d = pts[0].dimension
     fig, (ax,) = fg.new()
-    groups = sorted({(round(p[0].volume_fraction, 6), p[0].particles) for p in pts})
+    groups = sorted({(round(p.volume_fraction, 6), p.particles) for p in pts})
     for (phi, n), c in zip(groups, _colours(len(groups))):
-        sel = sorted([p for p in pts if (round(p[0].volume_fraction, 6), p[0].particles) == (phi, n)],
-                     key=lambda p: p[0].rate)
-        ax.errorbar([p[0].rate for p in sel], [p[1] for p in sel], yerr=[p[2] if math.isfinite(p[2]) else 0
-                    for p in sel], fmt="o-", capsize=3, color=c, label=f"phi = {phi:.3f}, N = {n}")
+        sel = sorted([p for p in pts if (round(p.volume_fraction, 6), p.particles) == (phi, n)], key=lambda p: p.rate)
+        ax.errorbar([p.rate for p in sel], [p.mean for p in sel], yerr=[_err(p) for p in sel], fmt="o-", capsize=3,
+                    color=c, label=f"phi = {phi:.3f}, N = {n} ({sel[0].seeds} seeds)")
     ax.set_xscale("log")
     ax.set_yscale("log")
     ax.set_xlabel("shear rate gammadot t0 [1]")
     ax.set_ylabel(f"shear stress [{units.stress_unit(d)}]")
     ax.legend(fontsize=8)
-    return fg.save(fig, outdir, name, title,
-                   "Mean shear stress of each md run over strain > output.steady_strain (its stored config), with "
-                   "the standard error of 10 block averages.")
+    return fg.save(fig, outdir, name, title, CAPTION_POOL)
 
 
 def flow_phi(runs, outdir):
     name, title = "flow_phi", "Steady shear stress against volume fraction"
     pts = _md_steady(runs)
-    phis = sorted({round(p[0].volume_fraction, 6) for p in pts})
+    phis = sorted({round(p.volume_fraction, 6) for p in pts})
     if len(phis) < 2:
         return fg.missing(name, title, "needs md runs with a steady state at two or more volume fractions; have "
                           f"{len(phis)}")
-    d = pts[0][0].dimension
+    d = pts[0].dimension
     fig, (ax,) = fg.new()
-    groups = sorted({(p[0].rate, p[0].particles) for p in pts})
+    groups = sorted({(p.rate, p.particles) for p in pts})
     for (rate, n), c in zip(groups, _colours(len(groups))):
-        sel = sorted([p for p in pts if (p[0].rate, p[0].particles) == (rate, n)], key=lambda p: p[0].volume_fraction)
-        ax.errorbar([p[0].volume_fraction for p in sel], [p[1] for p in sel],
-                    yerr=[p[2] if math.isfinite(p[2]) else 0 for p in sel], fmt="o-", capsize=3, color=c,
-                    label=f"gammadot t0 = {rate:g}, N = {n}")
+        sel = sorted([p for p in pts if (p.rate, p.particles) == (rate, n)], key=lambda p: p.volume_fraction)
+        ax.errorbar([p.volume_fraction for p in sel], [p.mean for p in sel], yerr=[_err(p) for p in sel], fmt="o-",
+                    capsize=3, color=c, label=f"gammadot t0 = {rate:g}, N = {n}")
     ax.set_yscale("log")
     ax.set_xlabel("phi [1]")
     ax.set_ylabel(f"shear stress [{units.stress_unit(d)}]")
     ax.legend(fontsize=8)
-    return fg.save(fig, outdir, name, title,
-                   "Mean steady-state shear stress of the md runs against phi, one line per rate and size.")
+    return fg.save(fig, outdir, name, title, CAPTION_POOL + " One line per rate and size.")
 
 
 def stress_strain(runs, outdir):
@@ -86,6 +105,13 @@ def stress_strain(runs, outdir):
     if not md or not aqs:
         return fg.missing(name, title, f"needs md and aqs run files; have {len(md)} md and {len(aqs)} aqs")
     d = runs[0].dimension
+    # The largest phi and N that both routes have (else the largest of each).
+    both = {(round(r.volume_fraction, 6), r.particles) for r in md} & {(round(r.volume_fraction, 6), r.particles)
+                                                                       for r in aqs}
+    if both:
+        key = max(both)
+        md = [r for r in md if (round(r.volume_fraction, 6), r.particles) == key]
+        aqs = [r for r in aqs if (round(r.volume_fraction, 6), r.particles) == key]
     fig, (ax,) = fg.new(width=7.5)
     shown = md[:4] + aqs[:4]
     for r, c in zip(shown, _colours(len(shown), "tab10")):

@@ -153,13 +153,20 @@ class Analysis:
     particles: int
     box_length: float
     volume_fraction: float
+    rate: float                # md rate of the analysed runs when their files can be read, else NaN
     snapshots: int
     inputs: list
     groups: dict = field(default_factory=dict)   # part -> {name: array} and "attrs"
     options: dict = field(default_factory=dict)
 
     def label(self):
-        return f"{self.route} N={self.particles} phi={self.volume_fraction:.3f}"
+        r = f", rate {self.rate:g}" if math.isfinite(self.rate) else ""
+        return f"{self.route} N={self.particles} phi={self.volume_fraction:.3f}{r}"
+
+    def series(self):
+        """What the points of one line against phi share: route, N and (md) rate."""
+        r = f", rate {self.rate:g}" if math.isfinite(self.rate) else ""
+        return f"{self.route} N={self.particles}{r}"
 
 
 def _read_group(g):
@@ -189,27 +196,30 @@ def read_analysis(path):
                 options = {}
         n = int(_attr(a, "particles", 0))
         box = float(_attr(a, "box_length"))
-        phi = _phi_from_inputs(inputs, path)
+        phi, rate = _inputs_config(inputs, path)
         if math.isnan(phi):
             phi = units.volume_fraction(n, box, d)
         groups = {k: _read_group(v) for k, v in a.items() if isinstance(v, h5py.Group)}
         route = "+".join(sorted(set(modes))) if modes else "unknown"
-        return Analysis(path=path, route=route, dimension=d, particles=n, box_length=box, volume_fraction=phi,
+        return Analysis(path=path, route=route, dimension=d, particles=n, box_length=box, volume_fraction=phi, rate=rate,
                         snapshots=int(_attr(a, "snapshots", 0)), inputs=inputs, groups=groups, options=options)
 
 
-def _phi_from_inputs(inputs, analysis_path):
-    """phi from the first analysed run file's config when it can still be read, else NaN."""
+def _inputs_config(inputs, analysis_path):
+    """(phi, md rate) from the first analysed run file's config when it can still be read, else NaN."""
     for p in inputs:
         cand = p if os.path.isabs(p) else os.path.join(os.path.dirname(analysis_path), p)
         for c in (p, cand):
             if os.path.isfile(c):
                 try:
                     with h5py.File(c, "r") as f:
-                        return float(_get(_config_of(f, c), "system.volume_fraction", math.nan))
-                except (OSError, InputError):
+                        cfg = _config_of(f, c)
+                        mode = _text(f["granflow/provenance"].attrs.get("mode", ""))
+                        rate = float(_get(cfg, "shear.rate", math.nan)) if mode == "md" else math.nan
+                        return float(_get(cfg, "system.volume_fraction", math.nan)), rate
+                except (OSError, InputError, KeyError):
                     continue
-    return math.nan
+    return math.nan, math.nan
 
 
 @dataclass
