@@ -58,6 +58,14 @@ struct Particles {
   }
 };
 
+// Positions in tag order.
+template <int D>
+std::vector<Vec<D>> positions_by_tag(const Particles<D>& p) {
+  std::vector<Vec<D>> r(p.size());
+  for (std::size_t i = 0; i < p.size(); ++i) r[p.tag[i]] = p.position[i];
+  return r;
+}
+
 template <int D>
 double max_radius(const Particles<D>& p) {
   double r = 0;

@@ -21,6 +21,7 @@
 #include "run/run_outputs.hpp"
 #include "run/state_checks.hpp"
 #include "run/state_records.hpp"
+#include "run/steady_state.hpp"
 #include "run/stop_signal.hpp"
 #include "run/wall_clock.hpp"
 #include "statistics.hpp"
@@ -44,10 +45,10 @@ struct Context {
   std::unique_ptr<minimisation::Minimiser> minimiser;
 };
 
+// What the summary takes from the loop; the rest it reads from the run file's tables.
 struct Totals {
-  std::int64_t particles = 0, steps = 0, minimisations = 0, iterations = 0, evaluations = 0, events = 0;
-  double seconds = 0, energy_drop = 0;
-  std::vector<double> shear_stress;  // per full step past output.steady_strain
+  std::int64_t particles = 0, steps = 0;
+  double seconds = 0;
   int exit_code = 0;
 };
 
@@ -108,11 +109,6 @@ TableRow step_row(const AqsSystem<D>& s, std::int64_t step, const StateObservabl
 }
 
 template <int D>
-std::vector<double> flat(const std::vector<Vec<D>>& v) {
-  return flatten(v);
-}
-
-template <int D>
 struct Runner {
   const Context& ctx;
   AqsSystem<D> sys;
@@ -124,7 +120,7 @@ struct Runner {
 
   Frame frame(bool with_rattlers) const {
     Frame f = frame_of(sys.particles(), sys.box(), step, std::numeric_limits<double>::quiet_NaN(), sys.strain());
-    f.displacement = flat<D>(sys.nonaffine_displacement(frame_position, frame_strain));
+    f.displacement = flatten(sys.nonaffine_displacement(frame_position, frame_strain));
     f.observables = sys.observe(with_rattlers);
     return f;
   }
@@ -156,24 +152,13 @@ struct Runner {
   // One minimisation after an affine step dgamma from the current state.
   MinimiserResult try_step(double dgamma) {
     sys.apply_strain(dgamma);
-    const MinimiserResult r = sys.minimise(*ctx.minimiser, ctx.setup.settings);
-    ++totals.minimisations;
-    totals.iterations += r.iterations;
-    totals.evaluations += r.force_evaluations;
-    return r;
+    return sys.minimise(*ctx.minimiser, ctx.setup.settings);
   }
 
   void record_event(const typename AqsSystem<D>::Saved& before, double energy_drop, double stress_drop) {
-    const std::vector<Vec<D>> from = [&] {
-      std::vector<Vec<D>> r(before.particles.size());
-      for (std::size_t i = 0; i < r.size(); ++i) r[before.particles.tag[i]] = before.particles.position[i];
-      return r;
-    }();
-    const std::vector<Vec<D>> du = sys.nonaffine_displacement(from, before.strain);
+    const std::vector<Vec<D>> du = sys.nonaffine_displacement(positions_by_tag(before.particles), before.strain);
     const EventMeasures m = measure_event(du, sys.positions_by_tag(), sys.box(), ctx.config.aqs.moved_threshold);
     const std::int64_t index = writer.table_rows("events");  // continues across a resume
-    ++totals.events;
-    totals.energy_drop += energy_drop;
     TableRow row;
     row.counts = {{"step", step + 1}, {"event", index}, {"moved_particles", m.moved_particles}};
     row.values = {{"strain", {sys.strain()}, {}, "1"},
@@ -186,7 +171,7 @@ struct Runner {
     if (energy_drop >= ctx.config.aqs.field_min_drop) {
       TableRow field;
       field.counts = {{"event", index}};
-      field.values = {{"displacement", flat<D>(du), {hsize_t(du.size()), hsize_t(D)}, "length (code units), tag order"}};
+      field.values = {{"displacement", flatten(du), {hsize_t(du.size()), hsize_t(D)}, "length (code units), tag order"}};
       writer.append_table_row("event_fields", field);
     }
   }
@@ -196,10 +181,11 @@ struct Runner {
     const auto& a = ctx.config.aqs;
     const double target = sys.strain() + a.strain_step;
     double h = a.strain_step;
+    // Before each sub-step: the state after the last accepted one (a revert restores it).
+    StateObservables o0 = sys.observe(false);
     while (sys.strain() < target - 1e-3 * a.min_strain_step) {
       const double dgamma = std::min(h, target - sys.strain());
       const auto before = sys.save();
-      const StateObservables o0 = sys.observe(false);
       const MinimiserResult r = try_step(dgamma);
       if (r.status != Status::converged) {
         sys.revert(before);
@@ -217,10 +203,9 @@ struct Runner {
       }
       writer.append_table_row("aqs", step_row(sys, step + 1, o1, r));
       if (event) record_event(before, drop, o0.shear_stress - o1.shear_stress);
+      o0 = o1;
     }
     ++step;
-    const StateObservables o = sys.observe(false);
-    if (sys.strain() > ctx.config.output.steady_strain) totals.shear_stress.push_back(o.shear_stress);
   }
 
   void run() {
@@ -321,8 +306,7 @@ void summarise(const Context& ctx, const Totals& t) {
   j["seconds_per_step"] = value(per_step);
   j["wall_seconds"] = t.seconds;
   j["threads"] = omp_get_max_threads();
-  j["mean_shear_stress"] = value(es.mean);
-  j["mean_shear_stress_stderr"] = value(es.stderr_);
+  put_estimate(j, "shear_stress", es);
   j["mean_energy_drop"] = value(mean(drops));
   j["minimiser"] = ctx.config.aqs.minimiser;
   j["run_file"] = ctx.options.output.string();

@@ -72,11 +72,7 @@ class AqsSystem {
   }
 
   // Positions in tag order as continuous coordinates of the current lattice.
-  std::vector<Vec<D>> positions_by_tag() const {
-    std::vector<Vec<D>> r(p_.size());
-    for (std::size_t i = 0; i < p_.size(); ++i) r[p_.tag[i]] = p_.position[i];
-    return r;
-  }
+  std::vector<Vec<D>> positions_by_tag() const { return granflow::positions_by_tag(p_); }
 
   // Nonaffine displacement since a state at strain `from_strain` with
   // positions `from` (tag order): r - (r0 + (gamma - gamma0) y0 e_x), as the
