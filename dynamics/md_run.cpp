@@ -11,7 +11,6 @@
 #include "dynamics/md_setup.hpp"
 #include "dynamics/md_state.hpp"
 #include "dynamics/md_system.hpp"
-#include "io/initial_state.hpp"
 #include "io/run_file.hpp"
 #include "minimisation/minimise_energy.hpp"
 #include "packing.hpp"
@@ -243,8 +242,7 @@ int run_md(const DriverOptions& options) {
   ctx.resume_from = prepare_outputs(options, ctx.config);
   const auto& sc = ctx.config.system;
   if (!ctx.resume_from) {
-    if (sc.initial != "random") ctx.initial = read_initial_state(sc.initial, sc.dimension);
-    check_initial_state(ctx.config, ctx.initial ? &*ctx.initial : nullptr);
+    ctx.initial = load_initial_state(ctx.config);
     if (ctx.initial)
       log_line(options, fmt::format("initial state '{}': N = {}, L = {:.6g}, offset = {:.6g}, strain = {:.6g}{}",
                                     sc.initial, ctx.initial->radius.size(), ctx.initial->box_length,

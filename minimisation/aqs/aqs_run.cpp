@@ -9,7 +9,6 @@
 
 #include "config/config.hpp"
 #include "errors.hpp"
-#include "io/initial_state.hpp"
 #include "io/run_file.hpp"
 #include "minimisation/aqs/aqs_events.hpp"
 #include "minimisation/aqs/aqs_setup.hpp"
@@ -323,8 +322,7 @@ int run_aqs(const DriverOptions& options) {
   ctx.config_toml = to_toml(ctx.config, false);
   ctx.resume_from = prepare_outputs(options, ctx.config);
   if (!ctx.resume_from) {
-    if (sc.initial != "random") ctx.initial = read_initial_state(sc.initial, sc.dimension);
-    check_initial_state(ctx.config, ctx.initial ? &*ctx.initial : nullptr);
+    ctx.initial = load_initial_state(ctx.config);
   }
   double max_radius = kSmallRadius * sc.size_ratio;
   if (ctx.initial)

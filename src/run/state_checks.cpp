@@ -21,6 +21,7 @@ void check_box_size(const Config& c, double box_length, double large_radius) {
 
 }  // namespace granflow
 
+#include "io/initial_state.hpp"
 #include "packing.hpp"
 
 namespace granflow {
@@ -40,6 +41,13 @@ void check_initial_state(const Config& c, const InitialState* from_file) {
   const double l = sc.dimension == 3 ? box_length_for<3>(sc.particles, sc.size_ratio, sc.volume_fraction)
                                      : box_length_for<2>(sc.particles, sc.size_ratio, sc.volume_fraction);
   check_box_size(c, l, kSmallRadius * sc.size_ratio);
+}
+
+std::optional<InitialState> load_initial_state(const Config& c) {
+  std::optional<InitialState> s;
+  if (c.system.initial != "random") s = read_initial_state(c.system.initial, c.system.dimension);
+  check_initial_state(c, s ? &*s : nullptr);
+  return s;
 }
 
 }  // namespace granflow

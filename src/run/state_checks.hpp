@@ -14,6 +14,8 @@ void check_box_size(const Config& config, double box_length, double large_radius
 
 }  // namespace granflow
 
+#include <optional>
+
 #include "io/records.hpp"
 
 namespace granflow {
@@ -21,5 +23,9 @@ namespace granflow {
 // A random start's density (below max_volume_fraction) and the box of the
 // start (random, or `from_file`) against the pair-list stencil.
 void check_initial_state(const Config& config, const InitialState* from_file);
+
+// The start of a fresh run: the file of system.initial (nullopt for
+// "random"), after the checks above.
+std::optional<InitialState> load_initial_state(const Config& config);
 
 }  // namespace granflow
