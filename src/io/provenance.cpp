@@ -11,6 +11,8 @@
 #include <nlohmann/json.hpp>
 #include <toml++/toml.h>
 
+#include "pair_kernel.hpp"
+
 namespace granflow {
 
 std::string code_version() { return std::string(GRANFLOW_VERSION) + " (" + GRANFLOW_GIT + ")"; }
@@ -24,6 +26,7 @@ std::vector<std::pair<std::string, std::string>> provenance(const std::string& c
   return {
       {"code_version", code_version()},
       {"compiler", GRANFLOW_COMPILER},
+      {"pair_kernel", kKernelPath},  // the SIMD path of this build: runs are bitwise equal per path
       {"hdf5", fmt::format("{}.{}.{}", maj, min, rel)},
       {"tomlplusplus", fmt::format("{}.{}.{}", TOML_LIB_MAJOR, TOML_LIB_MINOR, TOML_LIB_PATCH)},
       {"cli11", CLI11_VERSION},

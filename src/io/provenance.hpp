@@ -8,7 +8,7 @@ namespace granflow {
 
 std::string code_version();
 
-// name -> value pairs: code version, compiler, dependency versions, host,
+// name -> value pairs: code version, compiler, pair-kernel path, dependency versions, host,
 // time, thread count and the command line.
 std::vector<std::pair<std::string, std::string>> provenance(const std::string& command_line, int threads);
 
