@@ -2,7 +2,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: setup build run test test-cluster bench clean
+.PHONY: setup build run test test-cluster reference-data bench clean
 setup:
 	./scripts/setup.sh
 
@@ -23,6 +23,11 @@ test: setup
 # slurmd, slurm-client, munge): the small study through sbatch. Not in `test`.
 test-cluster: build
 	./scripts/test_cluster.sh $(BUILD)/granflow
+
+# Remakes the regression reference set (tests/data/reference) with this
+# build: only for an intended change of physics (tests/data/README.md).
+reference-data: build
+	./scripts/regenerate_reference.sh $(BUILD)/granflow
 
 bench: setup
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DGRANFLOW_BENCH=ON

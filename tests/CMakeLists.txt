@@ -18,6 +18,13 @@ foreach(script ${CLI_TESTS})
   add_test(NAME cli_${name} COMMAND bash ${script} $<TARGET_FILE:granflow> ${CMAKE_CURRENT_SOURCE_DIR}/data)
   set_tests_properties(cli_${name} PROPERTIES TIMEOUT 600 ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 endforeach()
+# The regression reference set (tests/data/reference, tests/data/README.md):
+# fixed-seed runs redone and compared; the comparator's own test beside it.
+add_test(NAME regression_reference COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/check.py
+  $<TARGET_FILE:granflow> ${CMAKE_CURRENT_SOURCE_DIR}/data/reference)
+add_test(NAME regression_compare COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/regression/test_compare.py
+  ${CMAKE_CURRENT_SOURCE_DIR}/data/reference)
+set_tests_properties(regression_reference regression_compare PROPERTIES TIMEOUT 300 ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
 add_subdirectory(minimisation)
 add_subdirectory(analysis)
 add_subdirectory(avalanche)
