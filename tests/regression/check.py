@@ -4,7 +4,7 @@ in a temporary directory and compares them with the stored reference set.
 Prints every quantity checked; for one that moved, the stored value, the new
 value and the absolute and relative change. Exits 1 if anything moved.
 
-  check.py GRANFLOW [REFERENCE_DIR] [--keep DIR]
+  check.py GRANFLOW [REFERENCE_DIR] [--keep DIR]   (DIR: new or empty)
 """
 import argparse
 import os
@@ -60,6 +60,9 @@ def main():
     granflow = os.path.abspath(a.granflow)
     try:
         if a.keep:
+            if os.path.isdir(a.keep) and os.listdir(a.keep):
+                print(f"regression: --keep directory '{a.keep}' is not empty (granflow refuses existing outputs)")
+                return 1
             return check(granflow, a.reference_dir, a.keep)
         with tempfile.TemporaryDirectory(prefix="granflow_regression_") as tmp:
             return check(granflow, a.reference_dir, tmp)

@@ -55,12 +55,18 @@ def _fmt(x):
     return f"{x:.17g}" if isinstance(x, float) else str(x)
 
 
+def _short(values, first=6):
+    shown = ", ".join(f"{v:.6g}" if isinstance(v, float) else str(v) for v in values[:first])
+    return "[" + shown + (", ..." if len(values) > first else "") + "]"
+
+
 def compare_column(report, what, stored, new, rtol=RELATIVE_TOLERANCE):
     """A list of numbers (or one number): integers exactly, floats to rtol."""
     scalar = not isinstance(stored, list)
     s_list, n_list = ([stored], [new]) if scalar else (stored, new)
     if not isinstance(n_list, list) or len(s_list) != len(n_list):
-        report.moved_(what, f"stored {len(s_list)} values, new {len(n_list) if isinstance(n_list, list) else new}")
+        got = f"{len(n_list)} values {_short(n_list)}" if isinstance(n_list, list) else repr(new)
+        report.moved_(what, f"stored {len(s_list)} values {_short(s_list)}, new {got}")
         return
     if not s_list:
         report.ok(what, "empty")

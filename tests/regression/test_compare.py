@@ -90,7 +90,9 @@ def main():
     def event_lost(new):
         for col in new["aqs_3d"]["events"].values():
             col.pop()
-    expect("an event fewer", event_lost, len(store.read_case(REF, "aqs_3d")["events"]), ["values, new"])
+    stored_events = store.read_case(REF, "aqs_3d")["events"]
+    expect("an event fewer", event_lost, len(stored_events),
+           [f"MOVED  aqs_3d.events.energy_drop: stored {len(stored_events['step'])} values ["])
 
     def fssa_tau(new):
         new["fssa_md"]["summary"]["tau"] *= 1 + 100 * tol
