@@ -22,7 +22,7 @@ def _md(name, seed, *extra):
 
 
 # The twelve runs fssa groups into two sizes: a series of every step for
-# MD energy-drop detection (about 8 events per run past strain 1), no frames
+# MD energy-drop detection (about 7 events per run past strain 1), no frames
 # but the last.
 FSSA_SIZES_SEEDS = [(n, s) for n in (256, 512) for s in range(1, 7)]
 FSSA_RUNS = [f"fssa_md_n{n}_s{s}" for n, s in FSSA_SIZES_SEEDS]
@@ -36,6 +36,9 @@ CASES = {
     "md_2d": ("md", _md("md_2d", 1, "--set", "system.dimension=2", "--set", "system.volume_fraction=0.84",
                         "--set", "system.particles=256", "--set", "md.steps=1000",
                         "--set", "output.sample_every=10")),
+    # Seed 3: its four events survive a one-ulp change of the start; FIRE's
+    # inertial path through a system-spanning event need not (seed 7's at
+    # step 116 lands in another minimum: tests/data/README.md).
     "aqs_3d": ("aqs", ["aqs", "--set", "system.particles=128", "--set", "system.seed=3",
                        "--set", "aqs.strain=0.03", "--set", "aqs.strain_step=2e-4", "--set", "aqs.snapshot_every=50",
                        "--threads", "1", "--quiet", "-o", "aqs_3d.h5"]),
