@@ -9,6 +9,24 @@
 
 namespace granflow::avalanche {
 
+namespace {
+
+// An analyze output names its inputs' drivers in provenance `input_modes`;
+// its own `mode` is "analyze", which is no route. Inputs of both routes
+// pooled into one spectrum belong to neither.
+std::string route_of_inputs(const h5::File& file) {
+  if (!h5::exists(file, "/granflow/provenance")) return {};
+  const h5::Group provenance = h5::open_group(file, "/granflow/provenance");
+  if (!h5::has_attribute(provenance, "input_modes")) return {};
+  const std::vector<std::string> modes = h5::read_string_array_attribute(provenance, "input_modes");
+  if (modes.empty()) return {};
+  for (const auto& mode : modes)
+    if (mode != modes.front()) return "mixed";
+  return modes.front();
+}
+
+}  // namespace
+
 MeasuredSpectrum read_measured_spectrum(const std::filesystem::path& path) {
   MeasuredSpectrum m;
   m.path = path;
@@ -21,11 +39,7 @@ MeasuredSpectrum read_measured_spectrum(const std::filesystem::path& path) {
   m.exponent = h5::read_attribute<double>(spectrum, "exponent");
   m.stderr_ = h5::has_attribute(spectrum, "exponent_stderr") ? h5::read_attribute<double>(spectrum, "exponent_stderr")
                                                              : std::numeric_limits<double>::quiet_NaN();
-  for (const char* group : {"/granflow/provenance", "/analysis"})
-    if (m.route.empty() && h5::exists(file, group)) {
-      const h5::Group g = h5::open_group(file, group);
-      if (h5::has_attribute(g, "mode")) m.route = h5::read_attribute<std::string>(g, "mode");
-    }
+  m.route = route_of_inputs(file);
   return m;
 }
 

@@ -1,8 +1,9 @@
 // The measured E(k) exponent that `granflow analyze` writes: attributes
 // `exponent` and `exponent_stderr` of /analysis/spectrum in its output file.
-// The route of an analysis file is the `mode` attribute of
-// /granflow/provenance or of /analysis when present, else unknown (then it
-// is compared with every route).
+// The route of an analysis file is the common driver of its inputs
+// (provenance `input_modes`): "md", "aqs", "mixed" when they differ (then
+// it applies to no route), or unknown when not recorded (then it is
+// compared with every route).
 #pragma once
 #include <filesystem>
 #include <string>
@@ -12,7 +13,7 @@ namespace granflow::avalanche {
 
 struct MeasuredSpectrum {
   std::filesystem::path path;
-  std::string route;  // "md", "aqs" or "" (unknown)
+  std::string route;  // "md", "aqs", "mixed" or "" (unknown)
   double exponent = 0;
   double stderr_ = 0;  // NaN when the file has none
 };

@@ -379,6 +379,26 @@ T read_attribute(hid_t loc, const std::string& name) {
   }
 }
 
+// A fixed-length string array attribute, as write_attribute stores one.
+inline std::vector<std::string> read_string_array_attribute(hid_t loc, const std::string& name) {
+  Attribute attr(H5Aopen(loc, name.c_str(), H5P_DEFAULT));
+  if (!attr) fail(loc, fmt::format("{} has no attribute '{}'", object_name(loc), name));
+  const Datatype type(H5Aget_type(attr));
+  if (H5Tget_class(type) != H5T_STRING || H5Tis_variable_str(type) > 0)
+    fail(loc, fmt::format("attribute '{}' of {} is not a fixed-length string array", name, object_name(loc)));
+  const Dataspace space(H5Aget_space(attr));
+  const auto count = static_cast<std::size_t>(H5Sget_simple_extent_npoints(space));
+  const std::size_t width = H5Tget_size(type);
+  std::string packed(width * count, '\0');
+  check(H5Aread(attr, type, packed.data()), loc, fmt::format("cannot read attribute '{}'", name));
+  std::vector<std::string> values;
+  for (std::size_t i = 0; i < count; ++i) {
+    std::string v = packed.substr(i * width, width);
+    values.push_back(v.substr(0, v.find('\0')));
+  }
+  return values;
+}
+
 // Attribute names in creation order when the object tracks it, else by name.
 inline std::vector<std::string> attribute_names(hid_t loc) {
   std::vector<std::string> names;

@@ -97,6 +97,19 @@ using text_io::fail;
 
 char species_label(int species) { return species == 0 ? 'S' : 'L'; }
 
+// The frame's per-particle vector beside the positions: md frames carry
+// velocities, aqs frames the nonaffine displacement since the previous frame.
+struct VectorColumn {
+  const std::vector<double>* values;  // null: positions only
+  const char* name;                   // the Properties name
+};
+
+VectorColumn per_particle_vector(const Frame& frame) {
+  if (!frame.velocity.empty()) return {&frame.velocity, "velo"};
+  if (!frame.displacement.empty()) return {&frame.displacement, "displacement"};
+  return {nullptr, "velocity"};
+}
+
 void check_writable(const RunHeader& header, const Frame& frame) {
   const int d = header.dimension;
   if (d != 2 && d != 3)
@@ -106,10 +119,12 @@ void check_writable(const RunHeader& header, const Frame& frame) {
     throw IoError(fmt::format("write_xyz: header has {} radii but {} species, expected equal",
                               n, header.species.size()));
   const std::size_t values = n * static_cast<std::size_t>(d);
-  if (frame.position.size() != values || frame.velocity.size() != values)
-    throw IoError(fmt::format("write_xyz: frame has {} position and {} velocity values, {} "
+  const auto vector_column = per_particle_vector(frame);
+  if (frame.position.size() != values || (vector_column.values && vector_column.values->size() != values))
+    throw IoError(fmt::format("write_xyz: frame has {} position and {} {} values, {} "
                               "particles in {}D need {} each",
-                              frame.position.size(), frame.velocity.size(), n, d, values));
+                              frame.position.size(), vector_column.values ? vector_column.values->size() : 0,
+                              vector_column.name, n, d, values));
   for (std::size_t i = 0; i < n; ++i)
     if (header.species[i] != 0 && header.species[i] != 1)
       throw IoError(fmt::format("write_xyz: particle {} has species {}, expected 0 or 1", i,
@@ -135,19 +150,21 @@ void write_xyz(std::ostream& out, const RunHeader& header, const Frame& frame) {
   const double offset = frame.lees_edwards_offset;
   // OVITO treats a non-periodic third cell vector of any length as 2D.
   const double a3z = d == 3 ? length : 1.0;
+  const VectorColumn column = per_particle_vector(frame);
   fmt::memory_buffer buf;
   auto it = std::back_inserter(buf);
   fmt::format_to(it, "{}\n", n);
   fmt::format_to(it,
                  "Lattice=\"{} 0 0 {} {} 0 0 0 {}\" "
-                 "Properties=species:S:1:pos:R:3:velo:R:3:radius:R:1 pbc=\"{}\" "
+                 "Properties=species:S:1:pos:R:3{}:radius:R:1 pbc=\"{}\" "
                  "Time={} Step={} Strain={} LeesEdwardsOffset={}\n",
-                 length, offset, length, a3z, d == 3 ? "T T T" : "T T F", frame.time,
-                 frame.step, frame.strain, offset);
+                 length, offset, length, a3z,
+                 column.values ? fmt::format(":{}:R:3", column.name) : std::string(),
+                 d == 3 ? "T T T" : "T T F", frame.time, frame.step, frame.strain, offset);
   for (std::size_t i = 0; i < n; ++i) {
     buf.push_back(species_label(header.species[i]));
     append_row(buf, frame.position, i, d);
-    append_row(buf, frame.velocity, i, d);
+    if (column.values) append_row(buf, *column.values, i, d);
     fmt::format_to(it, " {}\n", header.radius[i]);
   }
   out.write(buf.data(), static_cast<std::streamsize>(buf.size()));

@@ -16,7 +16,8 @@ namespace granflow {
 
 // Writes one frame: line 1 = N, line 2 = Lattice/Properties/pbc/Time/Step/
 // Strain/LeesEdwardsOffset, then "species x y z vx vy vz radius" per particle
-// in tag order (species "S" or "L"). 2D is written as z = 0 with a3 = (0,0,1)
+// in tag order (species "S" or "L"); an aqs frame has its nonaffine
+// displacement ("displacement:R:3") in place of the velocity. 2D is written as z = 0 with a3 = (0,0,1)
 // and pbc="T T F". Doubles use the shortest round-trip form. Throws IoError
 // if header and frame disagree in size or the stream fails.
 void write_xyz(std::ostream& out, const RunHeader& header, const Frame& frame);

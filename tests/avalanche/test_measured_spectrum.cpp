@@ -45,7 +45,14 @@ TEST(MeasuredSpectrum, ReadsTheAnalyzeAttribute) {
     const h5::Group g = h5::create_group(f, "/analysis/spectrum");
     h5::write_attribute(g, "exponent", 0.47);
     h5::write_attribute(g, "exponent_stderr", 0.02);
-    h5::write_attribute(h5::open_group(f, "/analysis"), "mode", std::string("aqs"));
+    // As analyze writes it: its own mode is no route, its inputs' is.
+    const h5::Group prov = h5::create_group(f, "/granflow/provenance");
+    h5::write_attribute(prov, "mode", std::string("analyze"));
+    h5::write_attribute(prov, "input_modes", std::vector<std::string>{"aqs", "aqs"});
+    h5::File mixed = h5::create_file(dir / "mixed.h5", false);
+    h5::write_attribute(h5::create_group(mixed, "/analysis/spectrum"), "exponent", 0.4);
+    h5::write_attribute(h5::create_group(mixed, "/granflow/provenance"), "input_modes",
+                        std::vector<std::string>{"md", "aqs"});
     h5::File e = h5::create_file(dir / "noexp.h5", false);
     h5::create_group(e, "/analysis/spectrum");
   }
@@ -53,6 +60,7 @@ TEST(MeasuredSpectrum, ReadsTheAnalyzeAttribute) {
   EXPECT_EQ(m.exponent, 0.47);
   EXPECT_EQ(m.stderr_, 0.02);
   EXPECT_EQ(m.route, "aqs");
+  EXPECT_EQ(read_measured_spectrum(dir / "mixed.h5").route, "mixed");
   try {
     read_measured_spectrum(dir / "noexp.h5");
     FAIL() << "no exception";

@@ -293,7 +293,10 @@ def xyz(args):
         return
     need(lines[0].strip() == str(n), f"{path}: line 1 is '{lines[0]}', expected {n}")
     kv = parse_comment(lines[1])
-    need(kv.get("Properties") == "species:S:1:pos:R:3:velo:R:3:radius:R:1",
+    # md frames carry velocities, aqs frames the nonaffine displacement.
+    vector = "velocity" if f"{P}/velocity" in f else "displacement"
+    column = "velo" if vector == "velocity" else "displacement"
+    need(kv.get("Properties") == f"species:S:1:pos:R:3:{column}:R:3:radius:R:1",
          f"{path}: Properties={kv.get('Properties')}")
     L = float(f["/granflow"].attrs["box_length"])
     off = float(f["/observables/lees_edwards_offset/value"][k])
@@ -312,14 +315,14 @@ def xyz(args):
     species = f[f"{P}/species"][()]
     radius = f[f"{P}/radius"][()]
     p = pos[k]
-    v = f[f"{P}/velocity/value"][k]
+    v = f[f"{P}/{vector}/value"][k]
     lab = np.array([r[0] for r in rows])
     xp = np.array([[float(x) for x in r[1:4]] for r in rows])
     xv = np.array([[float(x) for x in r[4:7]] for r in rows])
     xr = np.array([float(r[7]) for r in rows])
     need(np.array_equal(lab, np.where(species == 0, "S", "L")), f"{path}: species labels differ from the run file")
     need(np.array_equal(xp[:, :dim], p), f"{path}: positions differ from frame {k} (max {np.abs(xp[:, :dim] - p).max():.3g})")
-    need(np.array_equal(xv[:, :dim], v), f"{path}: velocities differ from frame {k}")
+    need(np.array_equal(xv[:, :dim], v), f"{path}: {vector} differs from frame {k}")
     if dim == 2:
         need(np.all(xp[:, 2] == 0) and np.all(xv[:, 2] == 0), f"{path}: 2D file has z != 0")
     need(np.array_equal(xr, radius), f"{path}: radii differ from the run file")

@@ -135,8 +135,13 @@ def write_analysis(args):
         g.attrs["exponent"] = args.exponent
         if args.stderr is not None:
             g.attrs["exponent_stderr"] = args.stderr
+        # As `granflow analyze` writes it: its own mode, and its inputs' drivers
+        # (a fixed-length string array, comma-separated here) as the route.
+        prov = f.create_group("granflow/provenance")
+        prov.attrs.create("mode", "analyze", dtype=VLEN)
         if args.mode:
-            f.create_group("granflow/provenance").attrs.create("mode", args.mode, dtype=VLEN)
+            modes = args.mode.split(",")
+            prov.attrs.create("input_modes", np.array(modes, dtype="S%d" % max(map(len, modes))))
 
 
 def truth(args):
@@ -162,7 +167,7 @@ def main():
     p.add_argument("--events", type=int, default=1000)
     p.add_argument("--exponent", type=float, default=0.5)
     p.add_argument("--stderr", type=float, default=None)
-    p.add_argument("--mode", default="")
+    p.add_argument("--mode", default="", help="the inputs' drivers, comma-separated")
     args = p.parse_args()
     {"md": write_md, "aqs": write_aqs, "analysis": write_analysis, "truth": truth}[args.kind](args)
 

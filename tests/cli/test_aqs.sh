@@ -3,7 +3,8 @@
 # frames, per-step and event tables, event energies and stress drops equal to
 # the per-step differences), identical results for 1 and 2 threads, a
 # SIGINT-interrupted run resumed to the same bits, event refinement inside
-# the coarse step, the summary keys, and every bad input of the issue.
+# the coarse step, the summary keys, export of a frame, and every bad input
+# of the issue.
 . "$(dirname "$0")/lib.sh" "$@"
 AQS="/usr/bin/python3 $CLI_DIR/check_aqs.py"
 SMALL_AQS=(--set system.particles=128 --set aqs.strain=0.02 --set aqs.strain_step=2e-4 --set aqs.snapshot_every=20 --quiet)
@@ -21,6 +22,10 @@ keys = ["aqs_steps", "events", "mean_iterations_per_step", "mean_force_evaluatio
 sys.exit(any(k not in j for k in keys) or j["aqs_steps"] != 100 or j["events"] < 1)' run$d.json
   expect_ok "aqs$d-1thread" aqs "${S[@]}" -o one$d.h5 --threads 1
   check "$d D: 1 and 2 threads give the same bits" $AQS same run$d.h5 one$d.h5
+  # The last frame as extended XYZ, the displacement in place of the velocity.
+  if expect_ok "aqs$d-export" export run$d.h5 -o last$d.xyz; then
+    check "$d D: exported aqs frame matches the run file" $CHECK xyz last$d.xyz run$d.h5 -1 --dim $d
+  fi
 done
 
 # Refinement: the first refined event lies inside the coarse run's first event step.
