@@ -94,9 +94,10 @@ PairSums pair_sums(const Snapshot<D>& s, double r_max, double dr) {
   total.count.assign(bins, 0);
   for (const PairHistogram<D>& h : part)
     for (int b = 0; b < bins; ++b) {
-      total.dot_sum[b] += h[b].dot;
-      total.dot2_sum[b] += h[b].dot2;
-      total.count[b] += std::int64_t(h[b].count);
+      const PairBin hb = h[b];
+      total.dot_sum[b] += hb.dot;
+      total.dot2_sum[b] += hb.dot2;
+      total.count[b] += std::int64_t(hb.count);
     }
   total.u2_sum = 0;
   for (const auto& v : s.field) total.u2_sum += norm2(v);

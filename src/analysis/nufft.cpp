@@ -3,12 +3,16 @@
 #include "analysis/huge_buffer.hpp"
 
 #include <fftw3.h>
+#ifdef __AVX512F__
+#include <immintrin.h>
+#endif
 #include <omp.h>
 
 #include <algorithm>
 #include <cmath>
 #include <mutex>
 #include <stdexcept>
+#include <type_traits>
 
 namespace granflow::analysis {
 
@@ -60,8 +64,10 @@ void gauss_legendre(int q, std::vector<double>& x, std::vector<double>& w) {
 
 }  // namespace
 
-// In place: the real grid's last axis is padded to 2 (M/2 + 1) doubles,
-// the complex result overwrites it.
+// In place: the real grid's rows (last axis) are padded to a whole number
+// of 64-byte lines, at least 2 (M/2 + 1) doubles for the complex result
+// that overwrites them and long enough for the spreading (which writes
+// whole aligned vectors into a ghost region past M, folded back after).
 template <int D>
 struct Nufft1<D>::Plan {
   HugeBuffer buffer;
@@ -76,11 +82,15 @@ struct Nufft1<D>::Plan {
 };
 
 template <int D>
-Nufft1<D>::Nufft1(const std::array<int, D>& nmax, double tolerance) : nmax_(nmax) {
+Nufft1<D>::Nufft1(const std::array<int, D>& nmax, double tolerance, int sets) : nmax_(nmax), sets_(sets) {
   if (!(tolerance > 0 && tolerance < 1)) throw std::invalid_argument("Nufft1: tolerance must be in (0, 1)");
-  w_ = std::clamp(int(std::ceil(-std::log10(tolerance))) + 1, 2, 16);
-  beta_ = 2.30 * w_;  // for oversampling 2 (Barnett, Magland & af Klinteberg 2019)
-  for (int m = 0; m < D; ++m) grid_[m] = smooth_size(std::max(2 * (2 * nmax[m] + 1), 2 * w_));
+  if (sets < 1 || sets > 3) throw std::invalid_argument("Nufft1: 1 to 3 strength sets");
+  // Width and beta for upsampling sigma (Barnett, Magland & af Klinteberg 2019, FINUFFT's choice).
+  const double sigma = kUpsampling;
+  w_ = std::clamp(int(std::ceil(-std::log(tolerance) / (M_PI * std::sqrt(1 - 1 / sigma)))), 2, 16);
+  beta_ = 0.97 * M_PI * (1 - 0.5 / sigma) * w_;
+  for (int m = 0; m < D; ++m)
+    grid_[m] = smooth_size(std::max(int(std::ceil(sigma * (2 * nmax[m] + 1))), 2 * w_));
   // Phi(n) = int_{-1}^{1} phi(z) cos(pi n w z / M) dz by Gauss-Legendre;
   // phi(+-1) = e^-beta is below the tolerance, so the kink there is harmless.
   std::vector<double> zq, wq;
@@ -96,34 +106,44 @@ Nufft1<D>::Nufft1(const std::array<int, D>& nmax, double tolerance) : nmax_(nmax
     }
   }
   plan_ = std::make_unique<Plan>();
-  plan_->row = 2 * std::size_t(grid_[D - 1] / 2 + 1);
+  const int ml = grid_[D - 1];
+  const auto up8 = [](int n) { return (n + 7) / 8 * 8; };
+  plan_->row = std::size_t(std::max(up8(2 * (ml / 2 + 1)), (ml - 1) / 8 * 8 + up8(w_ + 7)));
   plan_->real_size = plan_->row;
   for (int m = 0; m < D - 1; ++m) plan_->real_size *= std::size_t(grid_[m]);
   plan_->complex_size = plan_->real_size / 2;
+  std::array<int, D> real_embed = grid_, complex_embed = grid_;
+  real_embed[D - 1] = int(plan_->row);
+  complex_embed[D - 1] = int(plan_->row / 2);
   std::lock_guard lock(fftw_lock());
   init_fftw_threads();
-  plan_->buffer = HugeBuffer(plan_->real_size);
+  plan_->buffer = HugeBuffer(plan_->real_size * sets);
   plan_->real = plan_->buffer.data();
   plan_->spectrum = reinterpret_cast<fftw_complex*>(plan_->real);
   fftw_plan_with_nthreads(omp_get_max_threads());
-  plan_->plan = fftw_plan_dft_r2c(D, grid_.data(), plan_->real, plan_->spectrum, FFTW_ESTIMATE);
+  plan_->plan = fftw_plan_many_dft_r2c(D, grid_.data(), sets, plan_->real, real_embed.data(), 1, int(plan_->real_size),
+                                       plan_->spectrum, complex_embed.data(), 1, int(plan_->complex_size), FFTW_ESTIMATE);
   if (!plan_->plan) throw std::runtime_error("FFTW: cannot plan the transform");
 }
 
 template <int D>
 Nufft1<D>::~Nufft1() = default;
 
+// Slabs along axis 0 at least w/2 wide, their number a multiple of 3: a
+// point starting in slab b writes only slabs b, b+1, b+2 (cyclically), so
+// the slabs of one colour b mod 3 run in parallel, the colours in turn.
+// The slabs do not depend on the thread count: same sums, same bits.
+namespace {
+int slab_count(int m0, int w) {
+  const int slabs = m0 / ((w + 1) / 2);
+  return slabs >= 3 ? slabs - slabs % 3 : 1;
+}
+}  // namespace
+
 template <int D>
 void Nufft1<D>::set_points(const std::vector<Vec<D>>& s) {
-  const int w = w_;
-  const double half = 0.5 * w, beta = beta_;
-  // Slabs along axis 0 at least w wide: a point starting in slab b writes
-  // only slabs b and b+1, so even slabs (then odd ones) run in parallel.
-  // The slab count does not depend on the thread count: same sums, same bits.
-  const int m0 = grid_[0];
-  int slabs = m0 / w;
-  slabs -= slabs % 2;
-  if (slabs < 2) slabs = 1;
+  const double half = 0.5 * w_;
+  const int m0 = grid_[0], slabs = slab_count(m0, w_);
   const std::size_t n = s.size();
   std::vector<int> slab(n);
   slab_start_.assign(slabs + 1, 0);
@@ -142,94 +162,131 @@ void Nufft1<D>::set_points(const std::vector<Vec<D>>& s) {
   std::vector<std::int64_t> key(n);
   for (std::size_t j = 0; j < n; ++j) {
     std::int64_t k = 0;
-    for (int m = 1; m < D; ++m) k = k * (grid_[m] + w + 1) + int(std::ceil(s[j][m] * grid_[m] - half)) + w;
+    for (int m = 1; m < D; ++m) k = k * (grid_[m] + w_ + 1) + int(std::ceil(s[j][m] * grid_[m] - half)) + w_;
     key[j] = k;
   }
 #pragma omp parallel for schedule(dynamic, 1)
   for (int b = 0; b < slabs; ++b)
     std::sort(members_.begin() + slab_start_[b], members_.begin() + slab_start_[b + 1],
               [&](std::uint32_t i, std::uint32_t j) { return key[i] != key[j] ? key[i] < key[j] : i < j; });
-  first_.resize(n);
-  weight_ = HugeBuffer(n * D * w);
-#pragma omp parallel for schedule(static)
+  scaled_.resize(n);
   for (std::size_t q = 0; q < n; ++q)
-    for (int m = 0; m < D; ++m) {
-      const double x = s[members_[q]][m] * grid_[m];
-      const int g0 = int(std::ceil(x - half));
-      first_[q][m] = g0;
-      double* out = weight_.data() + (q * D + m) * w;
-      for (int a = 0; a < w; ++a) {
-        const double z = (g0 + a - x) / half;
-        const double t = 1 - z * z;
-        out[a] = t > 0 ? std::exp(beta * (std::sqrt(t) - 1)) : 0.0;
-      }
-    }
+    for (int m = 0; m < D; ++m) scaled_[q][m] = s[members_[q]][m] * grid_[m];
 }
 
 template <int D>
+template <int W, int S>
 void Nufft1<D>::spread(const double* c, std::size_t stride) {
   double* grid = plan_->real;
-  const int w = w_, m0 = grid_[0], slabs = int(slab_start_.size()) - 1;
-  const std::size_t stride0 = plan_->real_size / m0, row = plan_->row;
+  const int m0 = grid_[0], ml = grid_[D - 1], slabs = int(slab_start_.size()) - 1;
+  const std::size_t set_size = plan_->real_size, stride0 = set_size / m0, row = plan_->row;
+  const double half = 0.5 * W, beta = beta_;
+  const std::size_t rows = S * set_size / row;
 #pragma omp parallel for schedule(static)
-  for (int i0 = 0; i0 < m0; ++i0) std::fill_n(grid + std::size_t(i0) * stride0, stride0, 0.0);
-  for (int parity = 0; parity < std::min(slabs, 2); ++parity) {
+  for (int i = 0; i < S * m0; ++i) std::fill_n(grid + std::size_t(i) * stride0, stride0, 0.0);
+  const int colours = slabs >= 3 ? 3 : 1;
+  for (int colour = 0; colour < colours; ++colour) {
 #pragma omp parallel for schedule(dynamic, 1)
-    for (int b = parity; b < slabs; b += 2) {
+    for (int b = colour; b < slabs; b += colours) {
       for (std::uint32_t q = slab_start_[b]; q < std::uint32_t(slab_start_[b + 1]); ++q) {
-        const std::array<int, D>& g0 = first_[q];
-        const double* wt0 = weight_.data() + q * D * w;
-        const double* wt1 = wt0 + w;
-        const double cj = c[members_[q] * stride];
+        const Vec<D>& x = scaled_[q];
+        int g0[D];
+        double wt[D][W];
+        for (int m = 0; m < D; ++m) {
+          g0[m] = int(std::ceil(x[m] - half));
+          for (int a = 0; a < W; ++a) {
+            const double z = (g0[m] + a - x[m]) / half;
+            const double t = 1 - z * z;
+            wt[m][a] = t > 0 ? std::exp(beta * (std::sqrt(t) - 1)) : 0.0;
+          }
+        }
+        // Along the last axis the point writes [g, g + W) with g in [0, M)
+        // (the ghost region past M takes the wrap), as kVectors whole
+        // aligned vectors from the line of g: the weights times each set's
+        // strength, shifted to g's place in the line, zeros around. Aligned
+        // whole-vector updates let the next point's loads of the same lines
+        // be forwarded from the stores.
+        constexpr int kVec = 8, kVectors = (W + kVec - 1 + kVec - 1) / kVec;
+        const int g = g0[D - 1] < 0 ? g0[D - 1] + ml : g0[D - 1];
+        const int shift = g % kVec;
+        const std::size_t line = std::size_t(g - shift);
+        alignas(64) double last[S][kVectors * kVec] = {};
+        for (int k = 0; k < S; ++k) {
+          const double ck = c[members_[q] * stride + k];
+          for (int a = 0; a < W; ++a) last[k][shift + a] = ck * wt[D - 1][a];
+        }
         // Wrapped grid indices without division: g0 + a lies in [-w, M + w).
         const auto wrap = [](int i, int m) { return i < 0 ? i + m : (i >= m ? i - m : i); };
-        for (int a = 0; a < w; ++a) {
-          const double v0 = cj * wt0[a];
-          double* slab = grid + std::size_t(wrap(g0[0] + a, m0)) * stride0;
+        // Adds v * last[k] to the row at offset `at` of every set.
+        const auto add_row = [&](std::size_t at, double v) {
+          for (int k = 0; k < S; ++k) {
+            double* r = grid + k * set_size + at + line;
+#ifdef __AVX512F__
+            const __m512d vv = _mm512_set1_pd(v);
+            for (int a = 0; a < kVectors * kVec; a += kVec)
+              _mm512_store_pd(r + a, _mm512_fmadd_pd(vv, _mm512_load_pd(&last[k][a]), _mm512_load_pd(r + a)));
+#else
+            for (int a = 0; a < kVectors * kVec; ++a) r[a] += v * last[k][a];
+#endif
+          }
+        };
+        for (int a = 0; a < W; ++a) {
+          const std::size_t at0 = std::size_t(wrap(g0[0] + a, m0)) * stride0;
           if constexpr (D == 2) {
-            const int m1 = grid_[1];
-            for (int b1 = 0; b1 < w; ++b1) slab[wrap(g0[1] + b1, m1)] += v0 * wt1[b1];
+            add_row(at0, wt[0][a]);
           } else {
-            const double* wt2 = wt1 + w;
-            const int m1 = grid_[1], m2 = grid_[2];
-            const bool contiguous = g0[2] >= 0 && g0[2] + w <= m2;
-            for (int b1 = 0; b1 < w; ++b1) {
-              const double v1 = v0 * wt1[b1];
-              double* r = slab + std::size_t(wrap(g0[1] + b1, m1)) * row;
-              if (contiguous) {
-                r += g0[2];
-                for (int b2 = 0; b2 < w; ++b2) r[b2] += v1 * wt2[b2];
-              } else {
-                for (int b2 = 0; b2 < w; ++b2) r[wrap(g0[2] + b2, m2)] += v1 * wt2[b2];
-              }
-            }
+            const int m1 = grid_[1];
+            for (int b1 = 0; b1 < W; ++b1) add_row(at0 + std::size_t(wrap(g0[1] + b1, m1)) * row, wt[0][a] * wt[1][b1]);
           }
         }
       }
     }
   }
+  // Fold the ghost region back onto the row's start (the padding past it is
+  // scratch until the transform writes the result there).
+#pragma omp parallel for schedule(static)
+  for (std::size_t i = 0; i < rows; ++i) {
+    double* r = grid + i * row;
+    for (int a = 0; a < W; ++a) r[a] += r[ml + a];
+  }
 }
+
+namespace {
+// Calls f(integral_constant<int, W>, integral_constant<int, S>) for the
+// runtime width w in [2, 16] and set count s in [1, 3].
+template <int W, class F>
+void with_width(int w, int s, F&& f) {
+  if constexpr (W <= 16) {
+    if (w != W) return with_width<W + 1>(w, s, f);
+    if (s == 1) f(std::integral_constant<int, W>{}, std::integral_constant<int, 1>{});
+    else if (s == 2) f(std::integral_constant<int, W>{}, std::integral_constant<int, 2>{});
+    else f(std::integral_constant<int, W>{}, std::integral_constant<int, 3>{});
+  }
+}
+}  // namespace
 
 template <int D>
 void Nufft1<D>::transform(const double* c, std::size_t stride) {
-  if (members_.empty() && slab_start_.empty()) throw std::logic_error("Nufft1: set_points before transform");
-  spread(c, stride);
+  if (scaled_.empty() && slab_start_.empty()) throw std::logic_error("Nufft1: set_points before transform");
+  with_width<2>(w_, sets_, [&](auto w, auto s) { spread<decltype(w)::value, decltype(s)::value>(c, stride); });
   fftw_execute(plan_->plan);
 }
 
 template <int D>
-std::complex<double> Nufft1<D>::value(const std::array<int, D>& n_in) const {
+std::complex<double> Nufft1<D>::value(int k, const std::array<int, D>& n_in) const {
   std::array<int, D> n = n_in;
   const bool conjugate = n[D - 1] < 0;  // real input: F(-n) = conj F(n)
   if (conjugate)
     for (int& v : n) v = -v;
-  std::size_t index = 0;
+  std::size_t index = std::size_t(k) * plan_->complex_size;
+  std::size_t offset = 0;
   double corr = 1;
   for (int m = 0; m < D; ++m) {
-    const int i = m == D - 1 ? n[m] : ((n[m] % grid_[m]) + grid_[m]) % grid_[m];
-    index = m == D - 1 ? index * (grid_[m] / 2 + 1) + i : index * grid_[m] + i;
+    const int i = n[m] < 0 && m < D - 1 ? n[m] + grid_[m] : n[m];  // |n_m| <= nmax_m < M_m
+    offset = m == D - 1 ? offset * (plan_->row / 2) + i : offset * grid_[m] + i;
     corr *= correction_[m][n[m] + nmax_[m]];
   }
+  index += offset;
   const std::complex<double> v(plan_->spectrum[index][0], plan_->spectrum[index][1]);
   return (conjugate ? std::conj(v) : v) * corr;
 }

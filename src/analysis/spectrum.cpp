@@ -76,18 +76,18 @@ std::vector<double> mode_power_direct(const Snapshot<D>& s, const ShellWavevecto
 
 template <int D>
 std::vector<double> mode_power_fast(const Snapshot<D>& s, const ShellWavevectors<D>& k, double tolerance) {
-  Nufft1<D> nufft(k.nmax, tolerance);
+  Nufft1<D> nufft(k.nmax, tolerance, D);  // the D components in one transform
   std::vector<Vec<D>> frac(s.size());
   for (std::size_t i = 0; i < s.size(); ++i) frac[i] = s.box.fractional(s.position[i]);
   nufft.set_points(frac);
+  std::vector<double> component(s.size() * D);
+  for (std::size_t i = 0; i < s.size(); ++i)
+    for (int a = 0; a < D; ++a) component[i * D + a] = s.field[i][a];
+  nufft.transform(component.data(), D);
   std::vector<double> power(k.n.size(), 0.0);
-  std::vector<double> component(s.size());
-  for (int a = 0; a < D; ++a) {
-    for (std::size_t i = 0; i < s.size(); ++i) component[i] = s.field[i][a];
-    nufft.transform(component.data(), 1);
 #pragma omp parallel for schedule(static)
-    for (std::size_t q = 0; q < k.n.size(); ++q) power[q] += std::norm(nufft.value(k.n[q]));
-  }
+  for (std::size_t q = 0; q < k.n.size(); ++q)
+    for (int a = 0; a < D; ++a) power[q] += std::norm(nufft.value(a, k.n[q]));
   return power;
 }
 
