@@ -9,7 +9,9 @@
 #include <fmt/format.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <chrono>
+#include <cstdlib>
 #include <random>
 #include <set>
 #include <string>
@@ -29,6 +31,16 @@ double seconds(F&& f) {
   const auto t0 = std::chrono::steady_clock::now();
   f();
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
+}
+
+// Median over `reps` runs of f (BENCH_REPS, default 1): on a shared
+// machine one run is at the mercy of the load.
+template <class F>
+double median_seconds(int reps, F&& f) {
+  std::vector<double> t;
+  for (int r = 0; r < reps; ++r) t.push_back(seconds(f));
+  std::sort(t.begin(), t.end());
+  return reps % 2 ? t[reps / 2] : 0.5 * (t[reps / 2 - 1] + t[reps / 2]);
 }
 
 // Arguments: the parts to time (spectrum, direct, pair, vorticity, clusters, run); all by default.
@@ -59,14 +71,17 @@ int main(int argc, char** argv) {
   const double nan = std::nan("");
   double t_fast = nan, t_direct_fit = nan, t_pair = nan, t_cg = nan, t_cl = nan;
   const double tolerance = AnalysisOptions{}.nufft_tolerance;
-  if (want("spectrum")) t_fast = seconds([&] { p = mode_power_fast(s, k_all, tolerance); });
-  if (want("direct")) t_direct_fit = seconds([&] { p = mode_power_direct(s, k_fit); });
+  const char* reps_env = std::getenv("BENCH_REPS");
+  const int reps = std::max(1, reps_env ? std::atoi(reps_env) : 1);
+  if (reps > 1) fmt::print("median of {} runs per part\n", reps);
+  if (want("spectrum")) t_fast = median_seconds(reps, [&] { p = mode_power_fast(s, k_all, tolerance); });
+  if (want("direct")) t_direct_fit = median_seconds(reps, [&] { p = mode_power_direct(s, k_fit); });
   const double t_direct_all = t_direct_fit * double(k_all.n.size()) / double(k_fit.n.size());
-  if (want("pair")) t_pair = seconds([&] { pair_sums(s, L / 2, 0.05); });
+  if (want("pair")) t_pair = median_seconds(reps, [&] { pair_sums(s, L / 2, 0.05); });
   CoarseFields<3> cg;
   if (want("vorticity") || want("clusters"))
-    t_cg = seconds([&] { cg = coarse_grain(s, kMeanDiameter, 3 * kMeanDiameter); });
-  if (want("clusters")) t_cl = seconds([&] { vortex_clusters(s, cg.omega, M_PI / 6); });
+    t_cg = median_seconds(reps, [&] { cg = coarse_grain(s, kMeanDiameter, 3 * kMeanDiameter); });
+  if (want("clusters")) t_cl = median_seconds(reps, [&] { vortex_clusters(s, cg.omega, M_PI / 6); });
   fmt::print("| part | seconds |\n|---|---|\n");
   fmt::print("| spectrum, fast path (NUFFT, tolerance {:g}, {} wavevectors to 2 pi/d_m) | {:.3f} |\n", tolerance,
              k_all.n.size(), t_fast);

@@ -10,4 +10,4 @@ add_library(granflow_analysis STATIC ${ANALYSIS_SOURCES})
 add_dependencies(granflow_analysis granflow_layering)
 target_link_libraries(granflow_analysis PUBLIC granflow_io
   PRIVATE ${FFTW3_THREADS_LIBRARY} PkgConfig::FFTW3 PkgConfig::NLOPT Eigen3::Eigen)
-set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/fits.cpp ${CMAKE_CURRENT_SOURCE_DIR}/correlation.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)  # GCC 12 false positives in AVX-512 intrinsics (Eigen, the pair kernel)
+set_source_files_properties(${CMAKE_CURRENT_SOURCE_DIR}/fits.cpp ${CMAKE_CURRENT_SOURCE_DIR}/correlation.cpp ${CMAKE_CURRENT_SOURCE_DIR}/coarse_grain.cpp PROPERTIES COMPILE_OPTIONS -Wno-maybe-uninitialized)  # GCC 12 false positives in AVX-512 intrinsics (Eigen, the pair kernel, the coarse-graining reductions)
