@@ -8,7 +8,9 @@
 // fixed during a minimisation), so evaluate() accepts any x. The rebuild
 // test is the list's own displacement test.
 #pragma once
+#include <algorithm>
 #include <cmath>
+#include <limits>
 #include <optional>
 #include <span>
 #include <vector>
@@ -49,6 +51,55 @@ class EngineObjective final : public minimisation::Objective {
     return sums_.energy;
   }
 
+  // In place (FIRE): the engine's position, velocity and force arrays, in
+  // its order; the pair list's rebuilds re-sort all three alike. The
+  // particles' velocities are kept aside and given back by store_arrays().
+  bool has_arrays() const override { return true; }
+
+  void load_arrays(std::span<const double> x) override {
+    for (std::size_t t = 0; t < p_.size(); ++t)
+      for (int a = 0; a < D; ++a) p_.position[index_[t]][a] = x[t * D + a] - image_[t][a];
+    saved_velocity_.resize(p_.size());
+    for (std::size_t t = 0; t < p_.size(); ++t) {
+      saved_velocity_[t] = p_.velocity[index_[t]];
+      p_.velocity[index_[t]] = Vec<D>{};
+    }
+    moved_since_test_ = std::numeric_limits<double>::infinity();  // x may be anywhere: test at the first call
+  }
+
+  Arrays arrays() override { return {flat(p_.position), flat(p_.velocity), flat(p_.force)}; }
+
+  double evaluate_arrays(double moved, bool with_energy) override {
+    moved_since_test_ += moved;
+    if (might_need_rebuild()) {
+      const double d2 = max_displacement2();
+      if (std::isfinite(d2) && list_.needs_rebuild_given(d2, strain_)) {
+        rebuild_in_place();
+        moved_since_test_ = 0;
+      } else {
+        moved_since_test_ = std::sqrt(d2);  // NaN with a non-finite position: tested again next time
+      }
+    }
+    if (with_energy) {
+      sums_ = energy_and_forces(p_, box_, list_, HarmonicEnergyOnly{law_});
+      return sums_.energy;
+    }
+    compute_forces(p_, box_, list_, law_, 0.0);  // no pair sums: the kernel's lightest form
+    return std::numeric_limits<double>::quiet_NaN();
+  }
+
+  double energy_of_arrays() override {
+    sums_ = contact_sums(p_, box_, list_, HarmonicEnergyOnly{law_}, 0.0);
+    return sums_.energy;
+  }
+
+  void store_arrays(std::span<double> x) override {
+    for (std::size_t t = 0; t < p_.size(); ++t) {
+      for (int a = 0; a < D; ++a) x[t * D + a] = p_.position[index_[t]][a] + image_[t][a];
+      p_.velocity[index_[t]] = saved_velocity_[t];
+    }
+  }
+
   // An inertial step of FIRE moves no particle by more than a quarter of
   // the skin, so no contact is crossed between two rebuild tests.
   double max_step_hint() const override { return 0.25 * list_.skin(); }
@@ -70,6 +121,37 @@ class EngineObjective final : public minimisation::Objective {
     return !non_finite && list_.needs_rebuild(p_, strain_);
   }
 
+  static std::span<double> flat(std::vector<Vec<D>>& v) { return {v.empty() ? nullptr : &v[0][0], v.size() * D}; }
+
+  // The list's displacement test needs no pass over the particles while the
+  // moves since the last exact test, added up, cannot have used the skin:
+  // the test is monotone in the largest displacement, and this sum bounds it.
+  bool might_need_rebuild() const {
+    return !(moved_since_test_ < std::numeric_limits<double>::infinity()) ||
+           list_.needs_rebuild_given(moved_since_test_ * moved_since_test_, strain_);
+  }
+
+  // max_i |d_i|^2 (the list's nonaffine displacement); NaN if a position is not finite.
+  double max_displacement2() const {
+    double m = 0;
+    bool finite = true;
+    for (std::size_t i = 0; i < p_.size(); ++i) {
+      for (int a = 0; a < D; ++a) finite = finite && std::isfinite(p_.position[i][a]);
+      m = std::max(m, list_.nonaffine_displacement2(std::int64_t(i), p_.position[i], strain_));
+    }
+    return finite ? m : std::numeric_limits<double>::quiet_NaN();
+  }
+
+  // A rebuild wraps and re-sorts the particles: image_ follows the wrap.
+  void rebuild_in_place() {
+    std::vector<Vec<D>>& before = scratch_position_;
+    before.resize(p_.size());
+    for (std::size_t t = 0; t < p_.size(); ++t) before[t] = p_.position[index_[t]] + image_[t];
+    list_.rebuild(p_, box_, strain_);
+    index_ = p_.index_of_tag();
+    for (std::size_t t = 0; t < p_.size(); ++t) image_[t] = before[t] - p_.position[index_[t]];
+  }
+
   void rebuild(std::span<const double> x) {
     list_.rebuild(p_, box_, strain_);  // wraps and re-sorts
     index_ = p_.index_of_tag();
@@ -85,6 +167,9 @@ class EngineObjective final : public minimisation::Objective {
   std::vector<std::uint32_t> index_;  // tag -> engine index
   std::vector<Vec<D>> image_;         // x_t - engine position of t
   ContactSums<D> sums_;
+  std::vector<Vec<D>> saved_velocity_;   // tag order, while the velocity array is lent
+  std::vector<Vec<D>> scratch_position_;  // continuous positions in tag order, at in-place rebuilds
+  double moved_since_test_ = std::numeric_limits<double>::infinity();  // bound on the displacement since the last exact test
 };
 
 }  // namespace granflow

@@ -25,11 +25,19 @@ class Evaluator {
       : objective_(objective), settings_(settings) {}
 
   Point evaluate(std::span<const double> x, std::span<double> force) {
+    const double energy = objective_.evaluate(x, force);
+    return judge(energy, force_norms(force, objective_.dimension()));
+  }
+
+  // The same for an evaluation the minimiser made itself (in place, with
+  // the norms taken in its own pass over the force). energy_computed false:
+  // the energy is filled in later, finiteness rests on the force.
+  Point judge(double energy, const ForceNorms& norms, bool energy_computed = true) {
     ++evaluations_;
     Point p;
-    p.energy = objective_.evaluate(x, force);
-    p.norms = force_norms(force, objective_.dimension());
-    p.finite = std::isfinite(p.energy) && p.norms.finite;
+    p.energy = energy;
+    p.norms = norms;
+    p.finite = (!energy_computed || std::isfinite(p.energy)) && p.norms.finite;
     p.converged = p.finite && settings_.convergence.converged(p.norms, objective_.force_scale());
     return p;
   }

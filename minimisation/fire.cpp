@@ -2,6 +2,7 @@
 
 #include <algorithm>
 #include <cmath>
+#include <limits>
 
 #include "evaluator.hpp"
 #include "reduce.hpp"
@@ -10,37 +11,167 @@ namespace granflow::minimisation {
 
 namespace {
 
-double dot(std::span<const double> a, std::span<const double> b) {
-  return blocked_sums<1>(a.size(), [&](std::size_t begin, std::size_t end) {
-    return std::array<double, 1>{lane_sum(begin, end, [&](std::size_t i) { return a[i] * b[i]; })};
-  })[0];
+// What a step needs of the state just evaluated, from one pass over it.
+struct StepSums {
+  double f2 = 0, fmax2 = 0, fv = 0, v2 = 0;  // |F|^2, max_i |F_i|^2, F.v, |v|^2
+};
+
+// One block of step_sums. Plain restrict pointers and a compile-time d
+// (0: d at run time) so the compiler keeps the scalars in registers.
+template <int kD>
+std::array<double, 4> step_sums_block(const double* __restrict f, const double* __restrict v, std::size_t begin,
+                                      std::size_t end, int d_run) {
+  const int d = kD > 0 ? kD : d_run;
+  double f2 = 0, fmax2 = 0, fv = 0, v2 = 0;
+  for (std::size_t i = begin; i < end; i += std::size_t(d)) {
+    double p2 = 0;
+    for (int k = 0; k < d; ++k) {
+      p2 += f[i + k] * f[i + k];
+      fv += f[i + k] * v[i + k];
+      v2 += v[i + k] * v[i + k];
+    }
+    f2 += p2;
+    fmax2 = std::max(fmax2, p2);
+  }
+  return {f2, fmax2, fv, v2};
 }
 
-}  // namespace
+StepSums step_sums(const Objective::Arrays& a, int d) {
+  const double* f = a.f.data();
+  const double* v = a.v.data();
+  const auto r = blocked_reduce<4>(
+      a.f.size(),
+      [&](std::size_t begin, std::size_t end) {
+        return d == 3   ? step_sums_block<3>(f, v, begin, end, d)
+               : d == 2 ? step_sums_block<2>(f, v, begin, end, d)
+                        : step_sums_block<0>(f, v, begin, end, d);
+      },
+      [](std::array<double, 4>& t, const std::array<double, 4>& q) {
+        t[0] += q[0];
+        t[1] = std::max(t[1], q[1]);
+        t[2] += q[2];
+        t[3] += q[3];
+      });
+  return {r[0], r[1], r[2], r[3]};
+}
 
-MinimiserResult Fire::minimise(Objective& objective, std::span<double> x, const MinimiserSettings& settings) {
-  detail::check_arguments(objective, x, settings);
+// The coefficients of one FIRE step's update pass.
+struct StepCoefficients {
+  double dt, keep, towards_f, kept_v, back;
+};
+
+// One block of the update pass: w = keep (kept_v v + dt f) + towards_f f,
+// x += dt w - back v, v = w. Returns max_i |w_i|^2 and max_i |v_i|^2 (old v).
+template <int kD>
+std::array<double, 2> update_block(double* __restrict x, double* __restrict v, const double* __restrict f,
+                                   StepCoefficients c, std::size_t begin, std::size_t end, int d_run) {
+  const int d = kD > 0 ? kD : d_run;
+  double w2max = 0, back2max = 0;
+  for (std::size_t i = begin; i < end; i += std::size_t(d)) {
+    double w2 = 0, b2 = 0;
+    for (int k = 0; k < d; ++k) {
+      const double vo = v[i + k], fo = f[i + k];
+      const double w = c.keep * (c.kept_v * vo + c.dt * fo) + c.towards_f * fo;
+      x[i + k] += c.dt * w - c.back * vo;
+      v[i + k] = w;
+      w2 += w * w;
+      b2 += vo * vo;
+    }
+    w2max = std::max(w2max, w2);
+    back2max = std::max(back2max, b2);
+  }
+  return {w2max, back2max};
+}
+
+std::array<double, 2> update(const Objective::Arrays& a, const StepCoefficients& c, int d) {
+  double* x = a.x.data();
+  double* v = a.v.data();
+  const double* f = a.f.data();
+  return blocked_reduce<2>(
+      a.x.size(),
+      [&](std::size_t begin, std::size_t end) {
+        return d == 3   ? update_block<3>(x, v, f, c, begin, end, d)
+               : d == 2 ? update_block<2>(x, v, f, c, begin, end, d)
+                        : update_block<0>(x, v, f, c, begin, end, d);
+      },
+      [](std::array<double, 2>& t, const std::array<double, 2>& q) {
+        t[0] = std::max(t[0], q[0]);
+        t[1] = std::max(t[1], q[1]);
+      });
+}
+
+ForceNorms norms_of(const StepSums& s) {
+  ForceNorms n;
+  n.finite = std::isfinite(s.f2);  // NaN and inf propagate into the sum of squares
+  n.two_norm = std::sqrt(s.f2);
+  n.max_particle = std::sqrt(s.fmax2);
+  return n;
+}
+
+// The minimiser's own x with FIRE's v and f (any objective).
+class OwnArrays {
+ public:
+  OwnArrays(Objective& o, std::span<double> x, std::vector<double>& f, std::vector<double>& v) : o_(o), x_(x) {
+    f.assign(x.size(), 0.0);
+    v.assign(x.size(), 0.0);
+    a_ = {x, v, f};
+  }
+  Objective::Arrays arrays() const { return a_; }
+  double evaluate(double) { return o_.evaluate(x_, a_.f); }
+  bool energy_computed() const { return true; }
+  double energy() const { return std::numeric_limits<double>::quiet_NaN(); }  // never asked
+  void finish() {}
+
+ private:
+  Objective& o_;
+  std::span<double> x_;
+  Objective::Arrays a_;
+};
+
+// The objective's arrays, stepped in place; the energy only where asked.
+class LentArrays {
+ public:
+  LentArrays(Objective& o, std::span<double> x, bool with_energy) : o_(o), x_(x), with_energy_(with_energy) {
+    o_.load_arrays(x);
+  }
+  Objective::Arrays arrays() { return o_.arrays(); }
+  double evaluate(double moved) { return o_.evaluate_arrays(moved, with_energy_); }
+  bool energy_computed() const { return with_energy_; }
+  double energy() { return o_.energy_of_arrays(); }
+  void finish() { o_.store_arrays(x_); }
+
+ private:
+  Objective& o_;
+  std::span<double> x_;
+  bool with_energy_;
+};
+
+template <class State>
+MinimiserResult run_fire(Objective& objective, State& state, const MinimiserSettings& settings) {
   const FireSettings& p = settings.fire;
   const int d = objective.dimension();
-  const std::size_t n = x.size();
-  force_.assign(n, 0.0);
-  velocity_.assign(n, 0.0);
-  std::span<double> f(force_), v(velocity_);
   const double max_step = std::min(p.max_step, objective.max_step_hint());
-
   Evaluator eval(objective, settings);
-  Evaluator::Point point = eval.evaluate(x, f);
-  if (!point.finite) return eval.result(Status::non_finite, 0, point);
-  if (point.converged) return eval.result(Status::converged, 0, point);
+
+  double energy = state.evaluate(std::numeric_limits<double>::infinity());
+  Objective::Arrays a = state.arrays();
+  StepSums s = step_sums(a, d);
+  Evaluator::Point point = eval.judge(energy, norms_of(s), state.energy_computed());
+  auto finish = [&](Status status, std::int64_t iterations) {
+    if (!state.energy_computed() && point.finite) point.energy = state.energy();
+    state.finish();
+    return eval.result(status, iterations, point);
+  };
+  if (!point.finite) return finish(Status::non_finite, 0);
+  if (point.converged) return finish(Status::converged, 0);
 
   double dt = p.dt_start, alpha = p.alpha_start;
   int downhill = 0, uphill = 0;  // consecutive steps with P > 0 and with P <= 0
   for (std::int64_t step = 1;; ++step) {
-    if (step > settings.max_iterations || eval.budget_exhausted())
-      return eval.result(Status::max_iterations, step - 1, point);
+    if (step > settings.max_iterations || eval.budget_exhausted()) return finish(Status::max_iterations, step - 1);
 
     // Power P = F . v decides between speeding up and restarting.
-    const bool downhill_step = dot(f, v) > 0;
+    const bool downhill_step = s.fv > 0;
     if (downhill_step) {
       uphill = 0;
       if (++downhill > p.n_delay) {
@@ -49,7 +180,7 @@ MinimiserResult Fire::minimise(Objective& objective, std::span<double> x, const 
       }
     } else {
       downhill = 0;
-      if (++uphill > p.max_uphill) return eval.result(Status::stalled, step - 1, point);
+      if (++uphill > p.max_uphill) return finish(Status::stalled, step - 1);
       // Early uphill steps (from v = 0 at the start) must not shrink dt.
       if (!(p.initial_delay && step < p.n_delay)) {
         if (dt * p.f_dec >= p.dt_min) dt *= p.f_dec;
@@ -57,63 +188,52 @@ MinimiserResult Fire::minimise(Objective& objective, std::span<double> x, const 
       }
     }
 
-    // Semi-implicit Euler: velocity from the current force, then mixing
-    // towards the force direction with the updated |v|, then position.
-    // Passes are fused so that a step reads the arrays few times.
-    const double f2 = point.norms.two_norm * point.norms.two_norm;
-    double v2;
-    if (downhill_step) {
-      v2 = blocked_sums<1>(n, [&](std::size_t begin, std::size_t end) {
-             return std::array<double, 1>{lane_sum(begin, end, [&](std::size_t i) {
-               v[i] += dt * f[i];
-               return v[i] * v[i];
-             })};
-           })[0];
-    } else {
-      // Half step back (the last move overshot the valley floor), then
-      // restart from rest: the kick gives v = dt F.
-      for_each_index(n, [&](std::size_t i) {
-        x[i] -= 0.5 * dt * v[i];
-        v[i] = dt * f[i];
-      });
-      v2 = dt * dt * f2;
-    }
-    const double keep = 1.0 - alpha, towards_f = f2 > 0 ? alpha * std::sqrt(v2 / f2) : 0.0;
-    const double vmax2 = blocked_reduce<1>(
-        n,
-        [&](std::size_t begin, std::size_t end) {
-          double m = 0;
-          for (std::size_t i = begin; i < end; i += std::size_t(d)) {
-            double p2 = 0;
-            for (int a = 0; a < d; ++a) {
-              double& w = v[i + a];
-              w = keep * w + towards_f * f[i + a];
-              p2 += w * w;
-            }
-            m = std::max(m, p2);
-          }
-          return std::array<double, 1>{m};
-        },
-        [](std::array<double, 1>& t, const std::array<double, 1>& q) { t[0] = std::max(t[0], q[0]); })[0];
+    // Semi-implicit Euler in one pass: the kick v' = v + dt F (uphill: the
+    // half step back x -= dt v / 2, then v' = dt F from rest), the mixing
+    // v = (1 - alpha) v' + alpha |v'| F / |F|, the drift x += dt v. |v'|^2
+    // follows from the sums of the last pass, so no pass is spent on it.
+    const double v2_kicked =
+        downhill_step ? std::max(0.0, s.v2 + 2.0 * dt * s.fv + dt * dt * s.f2) : dt * dt * s.f2;
+    const double keep = 1.0 - alpha, towards_f = s.f2 > 0 ? alpha * std::sqrt(v2_kicked / s.f2) : 0.0;
+    const double back = downhill_step ? 0.0 : 0.5 * dt, kept_v = downhill_step ? 1.0 : 0.0;
+    const auto m = update(a, {dt, keep, towards_f, kept_v, back}, d);
     // Cap the largest particle displacement by slowing all particles down:
     // x then moves by exactly dt v, and the cap can only remove kinetic
     // energy. (Shortening the step instead, with v kept, lets v grow while x
-    // lags behind, and the run escapes along the soft directions.)
-    const double vmax = std::sqrt(vmax2);
-    if (dt * vmax > max_step) {
-      const double slow = max_step / (dt * vmax);
-      for_each_index(n, [&](std::size_t i) {
-        v[i] *= slow;
-        x[i] += dt * v[i];
+    // lags behind, and the run escapes along the soft directions.) Rare
+    // once a run has settled, so it is a second pass taking back the excess.
+    const double vmax = std::sqrt(m[0]);
+    double drift = dt * vmax;
+    if (drift > max_step) {
+      const double slow = max_step / drift, excess = dt * (1.0 - slow);
+      for_each_index(a.x.size(), [&](std::size_t i) {
+        a.x[i] -= excess * a.v[i];
+        a.v[i] *= slow;
       });
-    } else {
-      for_each_index(n, [&](std::size_t i) { x[i] += dt * v[i]; });
+      drift = max_step;
     }
+    const double moved = drift + back * std::sqrt(m[1]);  // per particle |dt v - back v_old| <= this
 
-    point = eval.evaluate(x, f);
-    if (!point.finite) return eval.result(Status::non_finite, step, point);
-    if (point.converged) return eval.result(Status::converged, step, point);
+    energy = state.evaluate(moved);
+    a = state.arrays();
+    s = step_sums(a, d);
+    point = eval.judge(energy, norms_of(s), state.energy_computed());
+    if (!point.finite) return finish(Status::non_finite, step);
+    if (point.converged) return finish(Status::converged, step);
   }
+}
+
+}  // namespace
+
+MinimiserResult Fire::minimise(Objective& objective, std::span<double> x, const MinimiserSettings& settings) {
+  detail::check_arguments(objective, x, settings);
+  if (objective.has_arrays()) {
+    // The energy is needed at every evaluation only for the relative test's force scale.
+    LentArrays state(objective, x, settings.convergence.kind == ToleranceKind::relative);
+    return run_fire(objective, state, settings);
+  }
+  OwnArrays state(objective, x, force_, velocity_);
+  return run_fire(objective, state, settings);
 }
 
 }  // namespace granflow::minimisation

@@ -21,6 +21,7 @@
 #include <limits>
 #include <optional>
 #include <span>
+#include <stdexcept>
 
 namespace granflow::minimisation {
 
@@ -48,6 +49,36 @@ class Objective {
   // contacts (0 with no contacts). nullopt: the objective has no such scale
   // and only the absolute test applies to it.
   virtual std::optional<double> force_scale() const { return std::nullopt; }
+
+  // In-place stepping, optional (FIRE uses it). An objective that keeps the
+  // coordinates in arrays of its own (the engine's particles) lends them, with
+  // a velocity array that travels with them, so a minimiser steps them where
+  // they are instead of copying x in and the force out at every evaluation.
+  // The arrays have the layout of x but their own particle order, and
+  // evaluate_arrays() may re-sort them (x, v and f alike) and shift x by
+  // lattice vectors: take arrays() afresh after each call. Sequence:
+  // load_arrays(x), then evaluate_arrays() and steps, then store_arrays(x).
+  struct Arrays {
+    std::span<double> x, v, f;
+  };
+  virtual bool has_arrays() const { return false; }
+  // x (the minimiser's layout) into the arrays; v = 0.
+  virtual void load_arrays(std::span<const double>) { no_arrays(); }
+  virtual Arrays arrays() { no_arrays(); return {}; }
+  // The force at the arrays' x into their f. moved bounds the distance any
+  // particle moved since the previous call (infinity: unknown), so the
+  // objective may skip tests that only matter after large moves. With
+  // with_energy false the returned U may be NaN and force_scale() need not
+  // follow (then ask energy_of_arrays() at the end).
+  virtual double evaluate_arrays(double /*moved*/, bool /*with_energy*/) { no_arrays(); return 0; }
+  // U at the arrays' x, the forces untouched (no force evaluation).
+  virtual double energy_of_arrays() { no_arrays(); return 0; }
+  // The arrays' x back into x (the minimiser's layout); the lent velocity
+  // array gets back what it held before load_arrays().
+  virtual void store_arrays(std::span<double>) { no_arrays(); }
+
+ private:
+  [[noreturn]] static void no_arrays() { throw std::logic_error("Objective: this objective lends no arrays"); }
 };
 
 }  // namespace granflow::minimisation
