@@ -151,7 +151,7 @@ struct Runner {
   // One minimisation after an affine step dgamma from the current state.
   MinimiserResult try_step(double dgamma) {
     sys.apply_strain(dgamma);
-    return sys.minimise(*ctx.minimiser, ctx.setup.settings);
+    return sys.minimise(*ctx.minimiser, ctx.setup.step_settings);
   }
 
   void record_event(const typename AqsSystem<D>::Saved& before, double energy_drop, double stress_drop) {

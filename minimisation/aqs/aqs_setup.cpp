@@ -37,6 +37,17 @@ AqsSetup derive_aqs_setup(const Config& c, double max_radius) {
       a.force_norm == "two" ? minimisation::ForceMeasure::two_norm : minimisation::ForceMeasure::max_particle;
   s.settings.max_iterations = a.max_iterations;
   s.settings.max_force_evaluations = std::max<std::int64_t>(a.max_iterations, 10 * a.max_iterations);
+  // A strain step's minimisation starts one small affine step from a
+  // minimum; there FIRE 2.0 pays with a larger dt_max and weaker initial
+  // mixing than its random-start defaults: 15-16% fewer force evaluations
+  // per step on 3D packings at phi 0.66, N = 1024 and 4096
+  // (bench/run_aqs_vs_lammps.sh state, 10-20 steps; alpha_start 0.05-0.25,
+  // f_alpha 0.99-0.995, n_delay 5-20 and dt_max 0.2-1.5 scanned). dt_max 0.6
+  // already oscillated (14x the evaluations): 0.5 is at the edge, so the
+  // random start (larger forces, stiffer transients) keeps the defaults.
+  s.step_settings = s.settings;
+  s.step_settings.fire.dt_max = 0.5;
+  s.step_settings.fire.alpha_start = 0.1;
   s.steps = std::int64_t(std::ceil(a.strain / a.strain_step - 1e-9));
   if (s.steps <= 0) throw ConfigError(fmt::format("aqs.strain = {}: gives no AQS step; must be > 0", a.strain));
   return s;

@@ -12,7 +12,8 @@ namespace granflow {
 
 struct AqsSetup {
   Harmonic law;
-  minimisation::MinimiserSettings settings;
+  minimisation::MinimiserSettings settings;       // the initial minimum (FIRE's random-start defaults)
+  minimisation::MinimiserSettings step_settings;  // each strain step: the same test, FIRE tuned for near-minimum starts
   std::int64_t steps = 0;  // full strain steps of the run
 };
 
