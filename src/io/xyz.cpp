@@ -102,12 +102,13 @@ char species_label(int species) { return species == 0 ? 'S' : 'L'; }
 struct VectorColumn {
   const std::vector<double>* values;  // null: positions only
   const char* name;                   // the Properties name
+  const char* what;                   // for messages
 };
 
 VectorColumn per_particle_vector(const Frame& frame) {
-  if (!frame.velocity.empty()) return {&frame.velocity, "velo"};
-  if (!frame.displacement.empty()) return {&frame.displacement, "displacement"};
-  return {nullptr, "velocity"};
+  if (!frame.velocity.empty()) return {&frame.velocity, "velo", "velocity"};
+  if (!frame.displacement.empty()) return {&frame.displacement, "displacement", "displacement"};
+  return {nullptr, "", "velocity"};
 }
 
 void check_writable(const RunHeader& header, const Frame& frame) {
@@ -124,7 +125,7 @@ void check_writable(const RunHeader& header, const Frame& frame) {
     throw IoError(fmt::format("write_xyz: frame has {} position and {} {} values, {} "
                               "particles in {}D need {} each",
                               frame.position.size(), vector_column.values ? vector_column.values->size() : 0,
-                              vector_column.name, n, d, values));
+                              vector_column.what, n, d, values));
   for (std::size_t i = 0; i < n; ++i)
     if (header.species[i] != 0 && header.species[i] != 1)
       throw IoError(fmt::format("write_xyz: particle {} has species {}, expected 0 or 1", i,
