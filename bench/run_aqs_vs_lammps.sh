@@ -6,12 +6,17 @@
 #
 # usage: bench/run_aqs_vs_lammps.sh [GRANFLOW_BINARY] > table.md
 # env:   LAMMPS_DECKS (default ../shared/peers/lammps), SIZES (default "1024 4096"),
-#        STEPS (AQS steps per run, default 20), CORES (default "1 2")
+#        STEPS (AQS steps per run, default 20), CORES (default "1 2"),
+#        WAIT (OMP_WAIT_POLICY of granflow: active (default) or passive)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 gf=${1:-$root/build/granflow}
 decks=${LAMMPS_DECKS:-$root/../shared/peers/lammps}
 steps=${STEPS:-20}
+# OpenMP's wait policy for granflow: "active" (threads spin at barriers, as
+# on a dedicated node) or "passive" (they sleep: fair on a shared machine,
+# but each sleeping barrier costs ~35 us on a VM).
+wait=${WAIT:-active}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cp -r "$decks"/. "$work"/
@@ -35,7 +40,7 @@ PY
 
 granflow() {  # N MINIMISER THREADS -> "seconds_per_step evaluations_per_step"
   local out="$work/gf_$1_$2_$3"
-  OMP_WAIT_POLICY=passive "$gf" aqs --quiet --overwrite -o "$out.h5" --summary-json "$out.json" --threads "$3" \
+  OMP_WAIT_POLICY=$wait "$gf" aqs --quiet --overwrite -o "$out.h5" --summary-json "$out.json" --threads "$3" \
     --set "system.initial=\"$work/aqs/jammed_N$1_fire_np1.data\"" --set aqs.strain=$(python3 -c "print($steps * 1e-4)") \
     --set aqs.strain_step=1e-4 --set aqs.force_norm='"two"' --set aqs.force_tolerance=1e-10 --set md.skin=0.2 \
     --set aqs.minimiser="\"$2\"" --set aqs.snapshot_every=0 >/dev/null

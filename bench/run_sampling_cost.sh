@@ -5,7 +5,8 @@
 #
 # usage: bench/run_sampling_cost.sh [GRANFLOW_BINARY] > table.md
 # env:   LAMMPS_DECKS (states; default ../shared/peers/lammps), REPS (default 3),
-#        STEPS_8192 (default 20000), STEPS_65536 (default 4000)
+#        STEPS_8192 (default 20000), STEPS_65536 (default 4000),
+#        SIZES (default "8192 65536"), THREADS (default "1 2")
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 gf=${1:-$root/build/granflow}
@@ -28,9 +29,9 @@ median() { tr ' ' '\n' | sort -g | awk '{a[NR]=$1} END{print a[int((NR+1)/2)]}';
 
 echo "| N | threads | atom-steps/s, sample_every = 10 | atom-steps/s, sample_every = 1000 | ratio |"
 echo "|---|---|---|---|---|"
-for n in 8192 65536; do
+for n in ${SIZES:-8192 65536}; do
   steps=$([ "$n" = 8192 ] && echo "${STEPS_8192:-20000}" || echo "${STEPS_65536:-4000}")
-  for threads in 1 2; do
+  for threads in ${THREADS:-1 2}; do
     dense=""; sparse=""
     for _ in $(seq "$reps"); do
       dense="$dense $(rate $n $threads $steps 10)"
