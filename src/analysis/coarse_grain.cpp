@@ -22,6 +22,20 @@ std::array<double, kOmegaComponents<D>> cross(const Vec<D>& a, const Vec<D>& b) 
 
 }  // namespace
 
+namespace {
+
+// The per-particle outputs, sized for n particles.
+template <int D>
+CoarseFields<D> sized_fields(std::size_t n) {
+  CoarseFields<D> f;
+  f.rho.resize(n);
+  f.du.resize(n);
+  f.omega.resize(n * kOmegaComponents<D>);
+  return f;
+}
+
+}  // namespace
+
 #ifdef __AVX512F__
 // Eight lanes at once: positions and fields in cell order as flat arrays,
 // each cell padded to whole vectors with far-away points (never within the
@@ -32,10 +46,7 @@ template <int D>
 CoarseFields<D> coarse_grain(const Snapshot<D>& s, double width, double cut) {
   constexpr int W = kOmegaComponents<D>, kVec = 8;
   const std::size_t n = s.size();
-  CoarseFields<D> f;
-  f.rho.resize(n);
-  f.du.resize(n);
-  f.omega.resize(n * W);
+  CoarseFields<D> f = sized_fields<D>(n);
   const CellGrid<D> grid(s.box, s.position, cut, 2);
   const int cells = grid.cell_count();
   std::vector<std::uint32_t> first(cells + 1, 0);
@@ -118,10 +129,7 @@ template <int D>
 CoarseFields<D> coarse_grain(const Snapshot<D>& s, double width, double cut) {
   constexpr int W = kOmegaComponents<D>;
   const std::size_t n = s.size();
-  CoarseFields<D> f;
-  f.rho.resize(n);
-  f.du.resize(n);
-  f.omega.resize(n * W);
+  CoarseFields<D> f = sized_fields<D>(n);
   // Cells of half the cut: fewer wasted distance checks. Positions and
   // fields copied in cell order and particles taken in that order, so a
   // cell's neighbours are contiguous and stay cached for the next particle.
