@@ -1,5 +1,6 @@
 # The minimisers: they see an abstract Objective and know no files, so the
-# library links no HDF5, config or CLI code (not even granflow_core).
+# library links no HDF5, config or CLI code (not even granflow_core); of
+# the engine it uses the thread team.
 find_package(NLopt CONFIG REQUIRED)
 find_package(SUNDIALS CONFIG REQUIRED)
 
@@ -7,7 +8,7 @@ add_library(granflow_minimisation STATIC
   fire.cpp lbfgs.cpp gradient_flow.cpp minimiser.cpp settings.cpp)
 target_include_directories(granflow_minimisation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(granflow_minimisation
-  PUBLIC OpenMP::OpenMP_CXX
+  PUBLIC granflow_engine_portable  # team.hpp; OpenMP
   PRIVATE NLopt::nlopt SUNDIALS::cvode_shared SUNDIALS::nvecserial_shared
           SUNDIALS::sunlinsolspgmr_shared)
 # The same arithmetic rules as the core: no implicit fused multiply-adds, so

@@ -69,23 +69,35 @@ class EngineObjective final : public minimisation::Objective {
 
   Arrays arrays() override { return {flat(p_.position), flat(p_.velocity), flat(p_.force)}; }
 
-  double evaluate_arrays(double moved, bool with_energy) override {
-    moved_since_test_ += moved;
-    if (might_need_rebuild()) {
-      const double d2 = max_displacement2();
-      if (std::isfinite(d2) && list_.needs_rebuild_given(d2, strain_)) {
-        rebuild_in_place();
-        moved_since_test_ = 0;
-      } else {
-        moved_since_test_ = std::sqrt(d2);  // NaN with a non-finite position: tested again next time
+  // The rebuild test and a rebuild are the leader's (rare: the summed moves
+  // skip the test until they could have used the skin); the force passes
+  // are the team's.
+  double evaluate_arrays(const Team& team, double moved, bool with_energy) override {
+    team.barrier();  // every thread's moves are done
+    if (team.leader()) {
+      moved_since_test_ += moved;
+      if (might_need_rebuild()) {
+        const double d2 = max_displacement2();
+        if (std::isfinite(d2) && list_.needs_rebuild_given(d2, strain_)) {
+          rebuild_in_place();
+          moved_since_test_ = 0;
+        } else {
+          moved_since_test_ = std::sqrt(d2);  // NaN with a non-finite position: tested again next time
+        }
       }
     }
-    if (with_energy) {
-      sums_ = energy_and_forces(p_, box_, list_, HarmonicEnergyOnly{law_});
-      return sums_.energy;
+    team.barrier();
+    if (!with_energy) {
+      // No pair sums: the kernel's lightest form.
+      forces_in_team(team, p_, box_, list_, law_, 0.0, NoFollowUp{}, false, false);
+      team.barrier();
+      return std::numeric_limits<double>::quiet_NaN();
     }
-    compute_forces(p_, box_, list_, law_, 0.0);  // no pair sums: the kernel's lightest form
-    return std::numeric_limits<double>::quiet_NaN();
+    forces_in_team(team, p_, box_, list_, HarmonicEnergyOnly{law_}, 0.0, NoFollowUp{}, false, true);
+    team.barrier();
+    if (team.leader()) sums_ = block_sums_total<D>(list_.force_scratch());
+    team.barrier();
+    return sums_.energy;
   }
 
   double energy_of_arrays() override {

@@ -3,6 +3,8 @@
 #include <algorithm>
 #include <cmath>
 #include <limits>
+#include <optional>
+#include <vector>
 
 #include "evaluator.hpp"
 #include "reduce.hpp"
@@ -36,11 +38,19 @@ std::array<double, 4> step_sums_block(const double* __restrict f, const double* 
   return {f2, fmax2, fv, v2};
 }
 
-StepSums step_sums(const Objective::Arrays& a, int d) {
+// Work arrays of the team's reductions, sized before the team starts; one
+// each, so a pass's fold never races the next pass's writes.
+struct ReduceBuffers {
+  explicit ReduceBuffers(std::size_t n) : sums(block_count(n)), update(block_count(n)) {}
+  std::vector<std::array<double, 4>> sums;
+  std::vector<std::array<double, 2>> update;
+};
+
+StepSums step_sums(const Team& team, ReduceBuffers& buffers, const Objective::Arrays& a, int d) {
   const double* f = a.f.data();
   const double* v = a.v.data();
   const auto r = blocked_reduce<4>(
-      a.f.size(),
+      team, buffers.sums, a.f.size(),
       [&](std::size_t begin, std::size_t end) {
         return d == 3   ? step_sums_block<3>(f, v, begin, end, d)
                : d == 2 ? step_sums_block<2>(f, v, begin, end, d)
@@ -83,12 +93,13 @@ std::array<double, 2> update_block(double* __restrict x, double* __restrict v, c
   return {w2max, back2max};
 }
 
-std::array<double, 2> update(const Objective::Arrays& a, const StepCoefficients& c, int d) {
+std::array<double, 2> update(const Team& team, ReduceBuffers& buffers, const Objective::Arrays& a,
+                             const StepCoefficients& c, int d) {
   double* x = a.x.data();
   double* v = a.v.data();
   const double* f = a.f.data();
   return blocked_reduce<2>(
-      a.x.size(),
+      team, buffers.update, a.x.size(),
       [&](std::size_t begin, std::size_t end) {
         return d == 3   ? update_block<3>(x, v, f, c, begin, end, d)
                : d == 2 ? update_block<2>(x, v, f, c, begin, end, d)
@@ -108,7 +119,8 @@ ForceNorms norms_of(const StepSums& s) {
   return n;
 }
 
-// The minimiser's own x with FIRE's v and f (any objective).
+// The minimiser's own x with FIRE's v and f (any objective), on one thread:
+// the objective's evaluate() parallelises itself.
 class OwnArrays {
  public:
   OwnArrays(Objective& o, std::span<double> x, std::vector<double>& f, std::vector<double>& v) : o_(o), x_(x) {
@@ -116,8 +128,12 @@ class OwnArrays {
     v.assign(x.size(), 0.0);
     a_ = {x, v, f};
   }
+  template <class Body>
+  void run(Body&& body) {
+    body(Team::alone());
+  }
   Objective::Arrays arrays() const { return a_; }
-  double evaluate(double) { return o_.evaluate(x_, a_.f); }
+  double evaluate(const Team&, double) { return o_.evaluate(x_, a_.f); }
   bool energy_computed() const { return true; }
   double energy() const { return std::numeric_limits<double>::quiet_NaN(); }  // never asked
   void finish() {}
@@ -128,14 +144,20 @@ class OwnArrays {
   Objective::Arrays a_;
 };
 
-// The objective's arrays, stepped in place; the energy only where asked.
+// The objective's arrays, stepped in place by a team of threads that runs
+// the whole minimisation (one parallel region, spinning barriers between
+// passes); the energy only where asked.
 class LentArrays {
  public:
   LentArrays(Objective& o, std::span<double> x, bool with_energy) : o_(o), x_(x), with_energy_(with_energy) {
     o_.load_arrays(x);
   }
+  template <class Body>
+  void run(Body&& body) {
+    run_team(body);
+  }
   Objective::Arrays arrays() { return o_.arrays(); }
-  double evaluate(double moved) { return o_.evaluate_arrays(moved, with_energy_); }
+  double evaluate(const Team& team, double moved) { return o_.evaluate_arrays(team, moved, with_energy_); }
   bool energy_computed() const { return with_energy_; }
   double energy() { return o_.energy_of_arrays(); }
   void finish() { o_.store_arrays(x_); }
@@ -146,22 +168,28 @@ class LentArrays {
   bool with_energy_;
 };
 
+// How one thread's run of the FIRE loop ended (the same on every thread).
+struct Outcome {
+  Status status = Status::converged;
+  std::int64_t iterations = 0;
+  Evaluator::Point point;
+};
+
+// The FIRE loop as run by one thread of `team`: every thread takes the
+// same decisions from the same folded sums, and works on its share of the
+// arrays. eval is this thread's own bookkeeping.
 template <class State>
-MinimiserResult run_fire(Objective& objective, State& state, const MinimiserSettings& settings) {
+Outcome fire_loop(const Team& team, Objective& objective, State& state, const MinimiserSettings& settings,
+                  Evaluator& eval, ReduceBuffers& buffers) {
   const FireSettings& p = settings.fire;
   const int d = objective.dimension();
   const double max_step = std::min(p.max_step, objective.max_step_hint());
-  Evaluator eval(objective, settings);
 
-  double energy = state.evaluate(std::numeric_limits<double>::infinity());
+  double energy = state.evaluate(team, std::numeric_limits<double>::infinity());
   Objective::Arrays a = state.arrays();
-  StepSums s = step_sums(a, d);
+  StepSums s = step_sums(team, buffers, a, d);
   Evaluator::Point point = eval.judge(energy, norms_of(s), state.energy_computed());
-  auto finish = [&](Status status, std::int64_t iterations) {
-    if (!state.energy_computed() && point.finite) point.energy = state.energy();
-    state.finish();
-    return eval.result(status, iterations, point);
-  };
+  auto finish = [&](Status status, std::int64_t iterations) { return Outcome{status, iterations, point}; };
   if (!point.finite) return finish(Status::non_finite, 0);
   if (point.converged) return finish(Status::converged, 0);
 
@@ -196,7 +224,7 @@ MinimiserResult run_fire(Objective& objective, State& state, const MinimiserSett
         downhill_step ? std::max(0.0, s.v2 + 2.0 * dt * s.fv + dt * dt * s.f2) : dt * dt * s.f2;
     const double keep = 1.0 - alpha, towards_f = s.f2 > 0 ? alpha * std::sqrt(v2_kicked / s.f2) : 0.0;
     const double back = downhill_step ? 0.0 : 0.5 * dt, kept_v = downhill_step ? 1.0 : 0.0;
-    const auto m = update(a, {dt, keep, towards_f, kept_v, back}, d);
+    const auto m = update(team, buffers, a, {dt, keep, towards_f, kept_v, back}, d);
     // Cap the largest particle displacement by slowing all particles down:
     // x then moves by exactly dt v, and the cap can only remove kinetic
     // energy. (Shortening the step instead, with v kept, lets v grow while x
@@ -206,7 +234,7 @@ MinimiserResult run_fire(Objective& objective, State& state, const MinimiserSett
     double drift = dt * vmax;
     if (drift > max_step) {
       const double slow = max_step / drift, excess = dt * (1.0 - slow);
-      for_each_index(a.x.size(), [&](std::size_t i) {
+      for_each_index(team, a.x.size(), [&](std::size_t i) {
         a.x[i] -= excess * a.v[i];
         a.v[i] *= slow;
       });
@@ -214,13 +242,31 @@ MinimiserResult run_fire(Objective& objective, State& state, const MinimiserSett
     }
     const double moved = drift + back * std::sqrt(m[1]);  // per particle |dt v - back v_old| <= this
 
-    energy = state.evaluate(moved);
+    energy = state.evaluate(team, moved);
     a = state.arrays();
-    s = step_sums(a, d);
+    s = step_sums(team, buffers, a, d);
     point = eval.judge(energy, norms_of(s), state.energy_computed());
     if (!point.finite) return finish(Status::non_finite, step);
     if (point.converged) return finish(Status::converged, step);
   }
+}
+
+template <class State>
+MinimiserResult run_fire(Objective& objective, State& state, const MinimiserSettings& settings) {
+  ReduceBuffers buffers(objective.size());
+  Outcome outcome;
+  std::optional<Evaluator> leader;
+  state.run([&](const Team& team) {
+    Evaluator eval(objective, settings);
+    const Outcome o = fire_loop(team, objective, state, settings, eval, buffers);
+    if (team.leader()) {
+      outcome = o;
+      leader.emplace(eval);
+    }
+  });
+  if (!state.energy_computed() && outcome.point.finite) outcome.point.energy = state.energy();
+  state.finish();
+  return leader->result(outcome.status, outcome.iterations, outcome.point);
 }
 
 }  // namespace

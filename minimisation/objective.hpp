@@ -23,6 +23,8 @@
 #include <span>
 #include <stdexcept>
 
+#include "team.hpp"
+
 namespace granflow::minimisation {
 
 class Objective {
@@ -65,12 +67,17 @@ class Objective {
   // x (the minimiser's layout) into the arrays; v = 0.
   virtual void load_arrays(std::span<const double>) { no_arrays(); }
   virtual Arrays arrays() { no_arrays(); return {}; }
-  // The force at the arrays' x into their f. moved bounds the distance any
-  // particle moved since the previous call (infinity: unknown), so the
-  // objective may skip tests that only matter after large moves. With
-  // with_energy false the returned U may be NaN and force_scale() need not
-  // follow (then ask energy_of_arrays() at the end).
-  virtual double evaluate_arrays(double /*moved*/, bool /*with_energy*/) { no_arrays(); return 0; }
+  // The force at the arrays' x into their f, made by all threads of `team`
+  // together: each calls it (after its own writes to the arrays), and on
+  // return every thread sees all forces and gets the same U. moved bounds
+  // the distance any particle moved since the previous call (infinity:
+  // unknown), so the objective may skip tests that only matter after large
+  // moves. With with_energy false the returned U may be NaN and
+  // force_scale() need not follow (then ask energy_of_arrays() at the end).
+  virtual double evaluate_arrays(const Team& /*team*/, double /*moved*/, bool /*with_energy*/) {
+    no_arrays();
+    return 0;
+  }
   // U at the arrays' x, the forces untouched (no force evaluation).
   virtual double energy_of_arrays() { no_arrays(); return 0; }
   // The arrays' x back into x (the minimiser's layout); the lent velocity

@@ -6,18 +6,23 @@
 #include <algorithm>
 #include <array>
 #include <cstddef>
+#include <cstdint>
 #include <vector>
+
+#include "team.hpp"
 
 namespace granflow::minimisation {
 
 namespace detail {
 
 // Entries per summation block; a multiple of 2 and 3, so with d = 2 or 3 a
-// particle never straddles two blocks.
-constexpr std::size_t kBlock = 3072;
-// Below this many blocks a parallel region costs more than it saves (a
-// block pass takes ~1 us; on 2 cores 4 blocks ran slower in parallel).
-constexpr std::size_t kParallelBlocks = 16;
+// particle never straddles two blocks. Small enough that a team's shares
+// of the blocks are close to its shares of the particles (FIRE's passes
+// then touch the particles whose forces the same thread gathered).
+constexpr std::size_t kBlock = 384;
+// Below this many blocks a parallel region of its own costs more than it
+// saves (at 3072-entry blocks, 4 ran slower in parallel on 2 cores).
+constexpr std::size_t kParallelBlocks = 128;
 
 }  // namespace detail
 
@@ -34,20 +39,39 @@ double lane_sum(std::size_t begin, std::size_t end, Term&& term) {
   return ((acc[0] + acc[1]) + (acc[2] + acc[3])) + ((acc[4] + acc[5]) + (acc[6] + acc[7]));
 }
 
-// K reductions over [0, n): block(begin, end) returns one block's K partial
-// results, combine(total, partial) folds them in block order.
+// Number of summation blocks of an array of n entries.
+inline std::size_t block_count(std::size_t n) { return (n + detail::kBlock - 1) / detail::kBlock; }
+
+// K reductions over [0, n) by the threads of `team`: block(begin, end)
+// returns one block's K partial results into partial[b] (sized
+// block_count(n) by the caller, before the team started), each thread its
+// share of the blocks; after a barrier every thread folds them in block
+// order with combine(total, partial), so all threads hold the same bits.
+// The next write to `partial` must come after another barrier.
 template <std::size_t K, class Block, class Combine>
-std::array<double, K> blocked_reduce(std::size_t n, Block&& block, Combine&& combine) {
-  const std::size_t nblocks = (n + detail::kBlock - 1) / detail::kBlock;
-  std::vector<std::array<double, K>> partial(nblocks);
-  const std::ptrdiff_t nb = std::ptrdiff_t(nblocks);
-#pragma omp parallel for schedule(static) if (nblocks >= detail::kParallelBlocks)
-  for (std::ptrdiff_t b = 0; b < nb; ++b) {
+std::array<double, K> blocked_reduce(const Team& team, std::vector<std::array<double, K>>& partial, std::size_t n,
+                                     Block&& block, Combine&& combine) {
+  const auto [first, last] = team.share(std::int64_t(partial.size()));
+  for (std::int64_t b = first; b < last; ++b) {
     const std::size_t begin = std::size_t(b) * detail::kBlock;
-    partial[b] = block(begin, std::min(n, begin + detail::kBlock));
+    partial[std::size_t(b)] = block(begin, std::min(n, begin + detail::kBlock));
   }
+  team.barrier();
   std::array<double, K> total{};
   for (const auto& p : partial) combine(total, p);
+  return total;
+}
+
+// The same on a team of its own: parallel when there are enough blocks to pay.
+template <std::size_t K, class Block, class Combine>
+std::array<double, K> blocked_reduce(std::size_t n, Block&& block, Combine&& combine) {
+  std::vector<std::array<double, K>> partial(block_count(n));
+  if (partial.size() < detail::kParallelBlocks) return blocked_reduce<K>(Team::alone(), partial, n, block, combine);
+  std::array<double, K> total{};
+  run_team([&](const Team& team) {
+    const auto t = blocked_reduce<K>(team, partial, n, block, combine);
+    if (team.leader()) total = t;
+  });
   return total;
 }
 
@@ -59,12 +83,10 @@ std::array<double, K> blocked_sums(std::size_t n, Block&& block) {
   });
 }
 
-// Element-wise loop over [0, n), parallel when n is large enough to pay.
+// Element-wise loop over [0, n) by the threads of `team`, no barrier.
 template <class Body>
-void for_each_index(std::size_t n, Body&& body) {
-  const std::ptrdiff_t m = std::ptrdiff_t(n);
-#pragma omp parallel for schedule(static) if (n >= detail::kParallelBlocks * detail::kBlock)
-  for (std::ptrdiff_t i = 0; i < m; ++i) body(std::size_t(i));
+void for_each_index(const Team& team, std::size_t n, Body&& body) {
+  for_each_in_share(team, std::int64_t(n), [&](std::int64_t i) { body(std::size_t(i)); });
 }
 
 }  // namespace granflow::minimisation

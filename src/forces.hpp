@@ -20,6 +20,7 @@
 #include "neighbours.hpp"
 #include "pair_kernel.hpp"
 #include "particles.hpp"
+#include "team.hpp"
 
 namespace granflow {
 
@@ -91,61 +92,87 @@ void thread_pairs(const Law& law, const PairKernelInput& in, const PairForces& o
 
 }  // namespace detail
 
+// Pass 2: particle i's force, the sum of its pair forces in list order,
+// own pairs first, then those where it is the partner. Holds the list's
+// arrays (valid until the next rebuild).
+struct ForceGather {
+  const std::uint32_t *start, *rstart, *rpair;
+  const double *fx, *fy, *fz;
+
+  template <int D>
+  ForceGather(const PairList<D>& list, const ForceScratch& scratch)
+      : start(list.start().data()), rstart(list.reverse_start().data()), rpair(list.reverse_pairs().data()),
+        fx(scratch.fx.data()), fy(scratch.fy.data()), fz(scratch.fz.data()) {}
+
+  template <int D>
+  [[gnu::always_inline]] void operator()(std::int64_t i, Vec<D>& force) const {
+    double s[3] = {0, 0, 0};
+    for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) { s[0] += fx[q]; s[1] += fy[q]; s[2] += fz[q]; }
+    for (std::uint32_t q = rstart[i]; q < rstart[i + 1]; ++q) {
+      const std::uint32_t k = rpair[q];
+      s[0] -= fx[k]; s[1] -= fy[k]; s[2] -= fz[k];
+    }
+    for (int a = 0; a < D; ++a) force[a] = s[a];
+  }
+};
+
+// The force evaluation's share of one thread of `team`; every thread of the
+// team calls it. Pass 1 computes every stored pair's force
+// (pair_kernel.hpp), whole blocks a thread, with with_sums the blocks'
+// contact sums; pass 2 sums them per particle (ForceGather). follow_up(i)
+// runs as soon as particle i's force is final. It ends without a barrier:
+// one must follow before anyone reads other threads' forces or the sums.
+template <int D, class Law, class FollowUp>
+void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairList<D>& list, const Law& law,
+                    double gammadot, const FollowUp& follow_up, bool records_packed, bool with_sums) {
+  ForceScratch& scratch = list.force_scratch();
+  PackedParticle* packed = scratch.particles.data();
+  const std::int64_t n = std::int64_t(p.size());
+  if (!records_packed) {
+    for_each_in_share(team, n, [&](std::int64_t i) { pack_particle(p, i, packed[i]); });
+    team.barrier();
+  }
+  const PairKernelInput in{packed, list.entries().data(), list.first_members().data(), 0,
+                           std::int64_t(list.pair_count()), box.L, box.offset, gammadot};
+  const PairForces out{scratch.fx.data(), scratch.fy.data(), scratch.fz.data()};
+  if (with_sums) detail::thread_pairs<D, true>(law, in, out, scratch.block_sums.data(), team.rank(), team.size());
+  else detail::thread_pairs<D, false>(law, in, out, nullptr, team.rank(), team.size());
+  team.barrier();
+  Vec<D>* f = p.force.data();
+  const ForceGather gather(list, scratch);
+  for_each_in_share(team, n, [&](std::int64_t i) {
+    gather(i, f[i]);
+    follow_up(i);
+  });
+}
+
+// The contact sums of the last force pass with sums, block by block in order.
+template <int D>
+ContactSums<D> block_sums_total(const ForceScratch& scratch) {
+  ContactSums<D> sums;
+  for (const PairSums& b : scratch.block_sums) sums.add(b);
+  return sums;
+}
+
 // Forces on every particle from contact law `law` (SpringDashpot or
 // Harmonic) at shear rate gammadot (which enters the dashpot's relative
-// velocity). Pass 1 computes every stored pair's force (pair_kernel.hpp);
-// pass 2 sums them per particle in list order: own pairs, then the pairs
-// where it is the partner. follow_up(i) runs as soon as particle i's force
-// is final (the integrator's half kick). records_packed says the caller
-// already packed the records of the current positions and velocities
-// (checked in debug builds). With `sums`, the contact sums of this
-// evaluation are written there, from the velocities the forces were made of.
+// velocity), by forces_in_team on a team of its own. follow_up(i) runs as
+// soon as particle i's force is final (the integrator's half kick).
+// records_packed says the caller already packed the records of the current
+// positions and velocities (checked in debug builds). With `sums`, the
+// contact sums of this evaluation are written there, from the velocities
+// the forces were made of.
 template <int D, class Law, class FollowUp = NoFollowUp>
 void compute_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const Law& law, double gammadot,
                     FollowUp&& follow_up = {}, bool records_packed = false, ContactSums<D>* sums = nullptr) {
-  const std::int64_t n = std::int64_t(p.size());
-  const std::int64_t npairs = std::int64_t(list.pair_count());
-  ForceScratch& scratch = list.force_scratch();
-  PackedParticle* packed = scratch.particles.data();
 #ifndef NDEBUG
-  if (records_packed && !detail::records_match(p, scratch.particles))
+  if (records_packed && !detail::records_match(p, list.force_scratch().particles))
     throw std::logic_error("compute_forces: the packed records are stale (records_packed was passed wrongly)");
 #endif
-  const PairKernelInput in{packed, list.entries().data(), list.first_members().data(), 0, npairs,
-                           box.L, box.offset, gammadot};
-  const PairForces out{scratch.fx.data(), scratch.fy.data(), scratch.fz.data()};
-  PairSums* block_sums = scratch.block_sums.data();
-#pragma omp parallel
-  {
-    if (!records_packed) {
-#pragma omp for schedule(static)
-      for (std::int64_t i = 0; i < n; ++i) pack_particle(p, i, packed[i]);
-    }
-    const int t = omp_get_thread_num(), nt = omp_get_num_threads();
-    if (sums) detail::thread_pairs<D, true>(law, in, out, block_sums, t, nt);
-    else detail::thread_pairs<D, false>(law, in, out, nullptr, t, nt);
-#pragma omp barrier
-    const std::uint32_t* start = list.start().data();
-    const std::uint32_t* rstart = list.reverse_start().data();
-    const std::uint32_t* rpair = list.reverse_pairs().data();
-    const double* fx = out.fx; const double* fy = out.fy; const double* fz = out.fz;
-    Vec<D>* f = p.force.data();
-#pragma omp for schedule(static)
-    for (std::int64_t i = 0; i < n; ++i) {
-      double s[3] = {0, 0, 0};
-      for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) { s[0] += fx[q]; s[1] += fy[q]; s[2] += fz[q]; }
-      for (std::uint32_t q = rstart[i]; q < rstart[i + 1]; ++q) {
-        const std::uint32_t k = rpair[q];
-        s[0] -= fx[k]; s[1] -= fy[k]; s[2] -= fz[k];
-      }
-      for (int a = 0; a < D; ++a) f[i][a] = s[a];
-      follow_up(i);
-    }
-  }
-  if (sums) {
-    *sums = ContactSums<D>{};
-    for (std::size_t b = 0; b < scratch.block_sums.size(); ++b) sums->add(block_sums[b]);
-  }
+  run_team([&](const Team& team) {
+    forces_in_team(team, p, box, list, law, gammadot, follow_up, records_packed, sums != nullptr);
+  });
+  if (sums) *sums = block_sums_total<D>(list.force_scratch());
 }
 
 // The harmonic energy U = sum k zeta^2 / 2 and the forces -grad U of the
@@ -171,11 +198,10 @@ ContactSums<D> contact_sums(const Particles<D>& p, const Box<D>& box, const Pair
   const PairKernelInput in{scratch.particles.data(), list.entries().data(), list.first_members().data(), 0, npairs,
                            box.L, box.offset, gammadot};
   const PairForces out{scratch.fx.data(), scratch.fy.data(), scratch.fz.data()};
-#pragma omp parallel
-  detail::thread_pairs<D, true>(law, in, out, scratch.block_sums.data(), omp_get_thread_num(), omp_get_num_threads());
-  ContactSums<D> sums;
-  for (const PairSums& b : scratch.block_sums) sums.add(b);
-  return sums;
+  run_team([&](const Team& team) {
+    detail::thread_pairs<D, true>(law, in, out, scratch.block_sums.data(), team.rank(), team.size());
+  });
+  return block_sums_total<D>(scratch);
 }
 
 // in_contact[q] = 1 when stored pair q touches (zeta > 0), from the

@@ -1,0 +1,176 @@
+// A team of threads for loops that synchronise often. On this kind of
+// machine (a VM) every OpenMP barrier costs a system call: libgomp's last
+// arriving thread always wakes the others through the kernel, even in a
+// team of one, and a fork/join costs two. A loop of many short passes
+// (a minimiser step, an MD step at small N) then spends more time in the
+// kernel than in its work. So:
+//   - with one thread allowed, run_team() calls the body directly, with no
+//     OpenMP region at all;
+//   - otherwise it opens one region, and Team::barrier() is a spinning
+//     barrier that sleeps (futex) only after a bounded spin, so an
+//     oversubscribed machine does not burn its cores (OMP_WAIT_POLICY sets
+//     the spin, as it does OpenMP's).
+// Team::share() splits [0, n) into contiguous static ranges; as with
+// schedule(static), what a thread computes never changes a result that is
+// summed in a fixed order.
+#pragma once
+#include <omp.h>
+
+#include <algorithm>
+#include <atomic>
+#include <cstdint>
+#include <cstdlib>
+#include <exception>
+#include <string_view>
+#include <utility>
+
+#if defined(__x86_64__) || defined(__i386__)
+#include <immintrin.h>
+#endif
+
+namespace granflow {
+
+class SpinBarrier {
+ public:
+  explicit SpinBarrier(int size) : size_(size) {}
+
+  // Thrown in the threads waiting at a barrier that another thread broke.
+  struct Broken {};
+
+  void wait() {
+    // broken_ is set before the generation moves on: a thread that read the
+    // moved generation sees it, one that read the old one is woken.
+    const unsigned gen = generation_.load(std::memory_order_seq_cst);
+    if (broken_.load(std::memory_order_seq_cst)) throw Broken{};
+    if (arrived_.fetch_add(1, std::memory_order_acq_rel) + 1 == size_) {
+      arrived_.store(0, std::memory_order_relaxed);
+      generation_.store(gen + 1, std::memory_order_seq_cst);
+      if (sleepers_.load(std::memory_order_seq_cst) > 0) generation_.notify_all();
+    } else {
+      spin_then_sleep(gen);
+    }
+    if (broken_.load(std::memory_order_acquire)) throw Broken{};
+  }
+
+  // A thread that leaves the team by an exception releases the others for
+  // good: their wait() throws Broken.
+  void break_for_all() {
+    broken_.store(true, std::memory_order_seq_cst);
+    generation_.fetch_add(1, std::memory_order_seq_cst);
+    generation_.notify_all();
+  }
+
+ private:
+  // How long a waiting thread spins before it sleeps, after OpenMP's own
+  // setting: OMP_WAIT_POLICY=passive sleeps at once (a shared or
+  // oversubscribed machine), active spins ~1 ms, and unset ~5 us (a pause
+  // is ~20 ns here): longer than a barrier's usual wait, short enough that
+  // an oversubscribed core soon goes to the thread that is late.
+  static int spins() {
+    static const int n = [] {
+      const char* policy = std::getenv("OMP_WAIT_POLICY");
+      const std::string_view p = policy ? policy : "";
+      if (p == "passive" || p == "PASSIVE") return 0;
+      if (p == "active" || p == "ACTIVE") return 1 << 16;
+      return 1 << 8;
+    }();
+    return n;
+  }
+
+  void spin_then_sleep(unsigned gen) {
+    for (int k = 0, n = spins(); k < n; ++k) {
+      if (generation_.load(std::memory_order_acquire) != gen) return;
+      pause();
+    }
+    sleepers_.fetch_add(1, std::memory_order_seq_cst);
+    while (generation_.load(std::memory_order_seq_cst) == gen) generation_.wait(gen, std::memory_order_seq_cst);
+    sleepers_.fetch_sub(1, std::memory_order_relaxed);
+  }
+
+  static void pause() {
+#if defined(__x86_64__) || defined(__i386__)
+    _mm_pause();
+#endif
+  }
+
+  const int size_;
+  alignas(64) std::atomic<int> arrived_{0};
+  alignas(64) std::atomic<unsigned> generation_{0};
+  alignas(64) std::atomic<int> sleepers_{0};
+  std::atomic<bool> broken_{false};
+};
+
+class Team {
+ public:
+  Team(int rank, int size, SpinBarrier* barrier) : rank_(rank), size_(size), barrier_(barrier) {}
+
+  // A team of one: the calling thread alone.
+  static Team alone() { return Team(0, 1, nullptr); }
+
+  int rank() const { return rank_; }
+  int size() const { return size_; }
+  bool leader() const { return rank_ == 0; }
+
+  // This thread's contiguous part [begin, end) of [0, n).
+  std::pair<std::int64_t, std::int64_t> share(std::int64_t n) const {
+    return {n * rank_ / size_, n * (rank_ + 1) / size_};
+  }
+
+  // Every thread of the team waits here for all the others.
+  void barrier() const {
+    if (size_ > 1) barrier_->wait();
+  }
+
+ private:
+  int rank_, size_;
+  SpinBarrier* barrier_;
+};
+
+// body(team) on every thread of a team of up to omp_get_max_threads()
+// threads (one, without an OpenMP region, when only one is allowed or when
+// called inside a parallel region). An exception in any thread ends the
+// team and is rethrown here (the first one, if several threads throw).
+template <class Body>
+void run_team(Body&& body) {
+  const int threads = omp_in_parallel() ? 1 : omp_get_max_threads();
+  if (threads <= 1) {
+    Team team = Team::alone();
+    body(team);
+    return;
+  }
+  // With dynamic adjustment off, the runtime grants what was asked within
+  // the thread limit; otherwise ask it once what it grants.
+  int size = std::min(threads, omp_get_thread_limit());
+  if (omp_get_dynamic()) {
+#pragma omp parallel num_threads(size)
+    {
+#pragma omp single
+      size = omp_get_num_threads();
+    }
+  }
+  SpinBarrier barrier(size);
+  std::exception_ptr failure;
+#pragma omp parallel num_threads(size)
+  {
+    Team team(omp_get_thread_num(), size, &barrier);
+    try {
+      body(team);
+    } catch (const SpinBarrier::Broken&) {
+      // another thread failed first
+    } catch (...) {
+#pragma omp critical(granflow_team_failure)
+      if (!failure) failure = std::current_exception();
+      barrier.break_for_all();
+    }
+  }
+  if (failure) std::rethrow_exception(failure);
+}
+
+// Loop over [0, n) split across the team, each index once.
+template <class Body>
+void for_each_in_share(const Team& team, std::int64_t n, Body&& body) {
+  const auto [begin, end] = team.share(n);
+  for (std::int64_t i = begin; i < end; ++i) body(i);
+}
+
+}  // namespace granflow
