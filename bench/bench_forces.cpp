@@ -51,7 +51,7 @@ void BM_Step(benchmark::State& state) {
 
 }  // namespace
 
-BENCHMARK(BM_Forces)->Arg(8192)->Arg(65536)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_Forces)->Arg(4096)->Arg(8192)->Arg(65536)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PairListBuild)->Arg(8192)->Arg(65536)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step)->Arg(8192)->Arg(65536)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

@@ -3,13 +3,11 @@
 //   sllod:        dr/dt = du + gammadot y e_x,  m d(du)/dt = F - m gammadot du_y e_x
 //   affine-remap: x += dgamma y every step, then m d(du)/dt = F (the seed's scheme)
 #pragma once
-#include <algorithm>
 #include <cmath>
 #include <cstdint>
 #include <optional>
 #include <stdexcept>
 #include <string>
-#include <vector>
 
 #include "box.hpp"
 #include "contact.hpp"
@@ -19,7 +17,6 @@
 #include "observables.hpp"
 #include "particles.hpp"
 #include "shear.hpp"
-#include "team.hpp"
 
 namespace granflow {
 
@@ -62,30 +59,22 @@ class MdSystem {
     const Vec<D>* f = p_.force.data();
     PackedParticle* records = list_.force_scratch().particles.data();
     // Kick, drift, the pair kernel's records and the rebuild test in one pass.
-    drift_checks_.assign(std::size_t(std::max(1, omp_get_max_threads())), DriftCheck{});
-    run_team([&](const Team& team) {
-      DriftCheck c;
-      for_each_in_share(team, n, [&](std::int64_t i) {
-        affine_shift(x[i], dgamma);
-        Vec<D> u = v[i];
-        if (sllod) u[0] -= h * gd * u[1];
-        u += f[i] * (h * inv_m);
-        const double y0 = x[i][1];
-        x[i] += u * dt;
-        if (sllod) x[i][0] += gd * dt * 0.5 * (y0 + x[i][1]);
-        v[i] = u;
-        pack_particle(p_, i, records[i]);
-        const double d2 = list_.nonaffine_displacement2(i, x[i], new_strain);
-        c.max_d2 = std::max(c.max_d2, d2);
-        c.non_finite = c.non_finite || !std::isfinite(d2);  // std::max drops a NaN
-      });
-      drift_checks_[std::size_t(team.rank())] = c;
-    });
     double max_d2 = 0;
     bool non_finite = false;
-    for (const DriftCheck& c : drift_checks_) {
-      max_d2 = std::max(max_d2, c.max_d2);
-      non_finite = non_finite || c.non_finite;
+#pragma omp parallel for schedule(static) reduction(max : max_d2) reduction(|| : non_finite)
+    for (std::int64_t i = 0; i < n; ++i) {
+      affine_shift(x[i], dgamma);
+      Vec<D> u = v[i];
+      if (sllod) u[0] -= h * gd * u[1];
+      u += f[i] * (h * inv_m);
+      const double y0 = x[i][1];
+      x[i] += u * dt;
+      if (sllod) x[i][0] += gd * dt * 0.5 * (y0 + x[i][1]);
+      v[i] = u;
+      pack_particle(p_, i, records[i]);
+      const double d2 = list_.nonaffine_displacement2(i, x[i], new_strain);
+      max_d2 = std::max(max_d2, d2);
+      non_finite = non_finite || !std::isfinite(d2);  // std::max drops a NaN
     }
     strain_ = new_strain;
     box_.offset += gd * dt * box_.L;
@@ -149,11 +138,6 @@ class MdSystem {
   void reset_clock() { step_ = 0; time_ = 0; }
 
  private:
-  struct DriftCheck {
-    double max_d2 = 0;
-    bool non_finite = false;
-  };
-
   Particles<D> p_;
   Box<D> box_;
   MdParameters par_;
@@ -161,7 +145,6 @@ class MdSystem {
   std::int64_t step_ = 0;
   double time_ = 0;
   double strain_ = 0;
-  std::vector<DriftCheck> drift_checks_;  // per thread, of the last drift pass
 };
 
 }  // namespace granflow
