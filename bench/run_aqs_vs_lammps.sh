@@ -7,7 +7,8 @@
 # usage: bench/run_aqs_vs_lammps.sh [GRANFLOW_BINARY] > table.md
 # env:   LAMMPS_DECKS (default ../shared/peers/lammps), SIZES (default "1024 4096"),
 #        STEPS (AQS steps per run, default 20), CORES (default "1 2"),
-#        WAIT (OMP_WAIT_POLICY of granflow: active (default) or passive)
+#        WAIT (OMP_WAIT_POLICY of granflow: active (default) or passive),
+#        REPS (interleaved repetitions of each cell, median taken; default 1)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 gf=${1:-$root/build/granflow}
@@ -49,11 +50,19 @@ granflow() {  # N MINIMISER THREADS -> "seconds_per_step evaluations_per_step"
 
 echo "| N | cores | LAMMPS fire s/step (evals) | LAMMPS cg s/step (evals) | granflow fire s/step (evals) | granflow lbfgs s/step (evals) | fire vs fire | fastest vs fastest |"
 echo "|---|---|---|---|---|---|---|---|"
+# The median of the "seconds evaluations" pairs given (by seconds).
+median_pair() { printf '%s\n' "$@" | sort -g | awk '{a[NR]=$0} END{print a[int((NR+1)/2)]}'; }
+
 for n in ${SIZES:-1024 4096}; do
   for c in ${CORES:-1 2}; do
-    lf=$(lammps "$n" fire "$c"); lc=$(lammps "$n" cg "$c")
-    [ -f "$work/aqs/jammed_N${n}_fire_np1.data" ] || cp "$work/aqs/jammed_N${n}_fire_np$c.data" "$work/aqs/jammed_N${n}_fire_np1.data"
-    gfire=$(granflow "$n" fire "$c"); glb=$(granflow "$n" lbfgs "$c")
+    lfs_all=(); lcs_all=(); gfs_all=(); gls_all=()
+    for _ in $(seq "${REPS:-1}"); do  # interleaved, so drifts of the machine hit all four
+      lfs_all+=("$(lammps "$n" fire "$c")"); lcs_all+=("$(lammps "$n" cg "$c")")
+      [ -f "$work/aqs/jammed_N${n}_fire_np1.data" ] || cp "$work/aqs/jammed_N${n}_fire_np$c.data" "$work/aqs/jammed_N${n}_fire_np1.data"
+      gfs_all+=("$(granflow "$n" fire "$c")"); gls_all+=("$(granflow "$n" lbfgs "$c")")
+    done
+    lf=$(median_pair "${lfs_all[@]}"); lc=$(median_pair "${lcs_all[@]}")
+    gfire=$(median_pair "${gfs_all[@]}"); glb=$(median_pair "${gls_all[@]}")
     set -- $lf; lfs=$1; lfe=$2; set -- $lc; lcs=$1; lce=$2; set -- $gfire; gfs=$1; gfe=$2; set -- $glb; gls=$1; gle=$2
     best_l=$(python3 -c "print(min($lfs, $lcs))"); best_g=$(python3 -c "print(min($gfs, $gls))")
     echo "| $n | $c | $lfs ($lfe) | $lcs ($lce) | $gfs ($gfe) | $gls ($gle) | $(python3 -c "print('%.2f' % ($lfs / $gfs))") | $(python3 -c "print('%.2f' % ($best_l / $best_g))") |"

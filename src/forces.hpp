@@ -11,6 +11,7 @@
 #include <omp.h>
 
 #include <array>
+#include <chrono>
 #include <cstdint>
 #include <stdexcept>
 #include <vector>
@@ -80,14 +81,29 @@ bool records_match(const Particles<D>& p, const std::vector<PackedParticle>& pac
   return true;
 }
 
-// Pass 1 over the pairs of thread t of nt: whole blocks of kSumPairs pairs.
+inline std::int64_t pair_blocks(std::int64_t npairs) { return (npairs + kSumPairs - 1) / kSumPairs; }
+
+// Pass 1 over the pairs of blocks [first, last) of kSumPairs pairs: whole
+// blocks, so the block sums do not depend on who computes them.
+template <int D, bool kSums, class Law>
+void block_pairs(const Law& law, const PairKernelInput& in, const PairForces& out, PairSums* sums,
+                 std::int64_t first, std::int64_t last) {
+  const std::int64_t npairs = in.end;
+  PairKernelInput part = in;
+  part.begin = std::min(npairs, first * kSumPairs);
+  part.end = std::min(npairs, last * kSumPairs);
+  pair_forces<D, kSums>(law, part, out, sums);
+}
+
+// Pass 1 over the pairs of thread t of nt: an even share of the blocks.
 template <int D, bool kSums, class Law>
 void thread_pairs(const Law& law, const PairKernelInput& in, const PairForces& out, PairSums* sums, int t, int nt) {
-  const std::int64_t npairs = in.end, nblocks = (npairs + kSumPairs - 1) / kSumPairs;
-  PairKernelInput part = in;
-  part.begin = std::min(npairs, nblocks * t / nt * kSumPairs);
-  part.end = std::min(npairs, nblocks * (t + 1) / nt * kSumPairs);
-  pair_forces<D, kSums>(law, part, out, sums);
+  const std::int64_t nblocks = pair_blocks(in.end);
+  block_pairs<D, kSums>(law, in, out, sums, nblocks * t / nt, nblocks * (t + 1) / nt);
+}
+
+inline double seconds_since(std::chrono::steady_clock::time_point start) {
+  return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 }  // namespace detail
@@ -135,15 +151,22 @@ void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairLi
   const PairKernelInput in{packed, list.entries().data(), list.first_members().data(), 0,
                            std::int64_t(list.pair_count()), box.L, box.offset, gammadot};
   const PairForces out{scratch.fx.data(), scratch.fy.data(), scratch.fz.data()};
-  if (with_sums) detail::thread_pairs<D, true>(law, in, out, scratch.block_sums.data(), team.rank(), team.size());
-  else detail::thread_pairs<D, false>(law, in, out, nullptr, team.rank(), team.size());
+  // Both passes split by the threads' measured speeds (balance.hpp).
+  const auto pairs_start = std::chrono::steady_clock::now();
+  const auto blocks = scratch.pair_shares.begin_pass(team, detail::pair_blocks(in.end));
+  if (with_sums) detail::block_pairs<D, true>(law, in, out, scratch.block_sums.data(), blocks.begin, blocks.end);
+  else detail::block_pairs<D, false>(law, in, out, nullptr, blocks.begin, blocks.end);
+  scratch.pair_shares.end_pass(team, blocks, detail::seconds_since(pairs_start));
   team.barrier();
   Vec<D>* f = p.force.data();
   const ForceGather gather(list, scratch);
-  for_each_in_share(team, n, [&](std::int64_t i) {
+  const auto gather_start = std::chrono::steady_clock::now();
+  const auto mine = scratch.gather_shares.begin_pass(team, n);
+  for (std::int64_t i = mine.begin; i < mine.end; ++i) {
     gather(i, f[i]);
     follow_up(i);
-  });
+  }
+  scratch.gather_shares.end_pass(team, mine, detail::seconds_since(gather_start));
 }
 
 // The contact sums of the last force pass with sums, block by block in order.

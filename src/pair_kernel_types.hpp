@@ -4,6 +4,8 @@
 #include <cstdint>
 #include <vector>
 
+#include "balance.hpp"
+
 namespace granflow {
 
 // One particle's position, radius and velocity in one cache line.
@@ -28,6 +30,7 @@ struct PairSums {
 
 struct ForceScratch {
   std::vector<PackedParticle> particles;
+  BalancedShares pair_shares, gather_shares;  // the threads' splits of the pair pass and the gather
   std::vector<double> fx, fy, fz;    // per stored pair: force on the first member
   std::vector<PairSums> block_sums;  // per block of kSumPairs stored pairs
 

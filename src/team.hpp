@@ -102,12 +102,15 @@ class SpinBarrier {
 
 class Team {
  public:
-  Team(int rank, int size, SpinBarrier* barrier) : rank_(rank), size_(size), barrier_(barrier) {}
+  Team(int rank, int size, SpinBarrier* barrier, std::uint64_t id = 0)
+      : rank_(rank), size_(size), barrier_(barrier), id_(id) {}
 
   // A team of one: the calling thread alone.
   static Team alone() { return Team(0, 1, nullptr); }
 
   int rank() const { return rank_; }
+  // Different for every team run_team() starts (0 for a team of one).
+  std::uint64_t id() const { return id_; }
   int size() const { return size_; }
   bool leader() const { return rank_ == 0; }
 
@@ -124,6 +127,7 @@ class Team {
  private:
   int rank_, size_;
   SpinBarrier* barrier_;
+  std::uint64_t id_;
 };
 
 // body(team) on every thread of a team of up to omp_get_max_threads()
@@ -149,10 +153,12 @@ void run_team(Body&& body) {
     }
   }
   SpinBarrier barrier(size);
+  static std::atomic<std::uint64_t> teams{0};
+  const std::uint64_t id = ++teams;
   std::exception_ptr failure;
 #pragma omp parallel num_threads(size)
   {
-    Team team(omp_get_thread_num(), size, &barrier);
+    Team team(omp_get_thread_num(), size, &barrier, id);
     try {
       body(team);
     } catch (const SpinBarrier::Broken&) {

@@ -9,6 +9,7 @@
 #include <stdexcept>
 #include <vector>
 
+#include "balance.hpp"
 #include "team.hpp"
 
 namespace granflow {
@@ -94,6 +95,41 @@ TEST(Team, ATeamInsideATeamRunsAlone) {
   std::atomic<int> inner_sizes{0};
   run_team([&](const Team&) { run_team([&](const Team& inner) { inner_sizes += inner.size(); }); });
   EXPECT_EQ(inner_sizes.load(), 2);
+}
+
+// Balanced shares: every pass covers [0, n) once, whatever the times
+// reported, and the split moves work towards the thread reported faster.
+TEST(BalancedShares, CoverEveryIndexOnceAndFollowTheSpeeds) {
+  for (int threads : {2, 3}) {
+    Threads t(threads);
+    BalancedShares shares;
+    for (int team_run = 0; team_run < 3; ++team_run) {  // the state carries over between teams
+      std::atomic<int> wrong{0};
+      std::vector<std::int64_t> last_share(static_cast<std::size_t>(threads));
+      std::vector<std::atomic<int>> hits(10007);
+      run_team([&](const Team& team) {
+        const std::int64_t n = 10007;
+        for (int pass = 0; pass < 40; ++pass) {
+          if (team.leader())
+            for (auto& h : hits) h = 0;
+          team.barrier();
+          const auto s = shares.begin_pass(team, n);
+          for (std::int64_t i = s.begin; i < s.end; ++i) ++hits[std::size_t(i)];
+          // Thread 0 reports itself twice as slow per item as the others.
+          const double per_item = team.rank() == 0 ? 2e-9 : 1e-9;
+          shares.end_pass(team, s, per_item * double(s.end - s.begin) + 1e-12);
+          if (pass == 39) last_share[std::size_t(team.rank())] = s.end - s.begin;
+          team.barrier();
+          if (team.leader())
+            for (const auto& h : hits) wrong += h != 1;
+        }
+      });
+      EXPECT_EQ(wrong.load(), 0) << threads << " threads, team run " << team_run;
+      // Converged: thread 0 does about half the items of each other thread.
+      const double expected = 10007.0 / (2.0 * threads - 1.0);
+      EXPECT_NEAR(double(last_share[0]), expected, 0.05 * expected) << threads << " threads";
+    }
+  }
 }
 
 }  // namespace
