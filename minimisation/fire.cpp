@@ -72,23 +72,39 @@ struct StepCoefficients {
 
 // One block of the update pass: w = keep (kept_v v + dt f) + towards_f f,
 // x += dt w - back v, v = w. Returns max_i |w_i|^2 and max_i |v_i|^2 (old v).
+// In chunks: first the entry-wise update with the squares set aside (a
+// loop the compiler vectorises), then each particle's sums of squares in
+// the same order as entry by entry, so the bits are those of one loop.
 template <int kD>
 std::array<double, 2> update_block(double* __restrict x, double* __restrict v, const double* __restrict f,
                                    StepCoefficients c, std::size_t begin, std::size_t end, int d_run) {
   const int d = kD > 0 ? kD : d_run;
+  constexpr std::size_t kChunk = 96;  // entries; a multiple of 2 and 3
   double w2max = 0, back2max = 0;
-  for (std::size_t i = begin; i < end; i += std::size_t(d)) {
-    double w2 = 0, b2 = 0;
-    for (int k = 0; k < d; ++k) {
-      const double vo = v[i + k], fo = f[i + k];
+  double w2[kChunk], b2[kChunk];
+  const std::size_t chunk = kChunk / std::size_t(d) * std::size_t(d);  // whole particles
+  for (std::size_t c0 = begin; c0 < end; c0 += chunk) {
+    const std::size_t m = std::min(chunk, end - c0);
+    double* __restrict xc = x + c0;
+    double* __restrict vc = v + c0;
+    const double* __restrict fc = f + c0;
+    for (std::size_t j = 0; j < m; ++j) {
+      const double vo = vc[j], fo = fc[j];
       const double w = c.keep * (c.kept_v * vo + c.dt * fo) + c.towards_f * fo;
-      x[i + k] += c.dt * w - c.back * vo;
-      v[i + k] = w;
-      w2 += w * w;
-      b2 += vo * vo;
+      xc[j] += c.dt * w - c.back * vo;
+      vc[j] = w;
+      w2[j] = w * w;
+      b2[j] = vo * vo;
     }
-    w2max = std::max(w2max, w2);
-    back2max = std::max(back2max, b2);
+    for (std::size_t j = 0; j < m; j += std::size_t(d)) {
+      double pw = 0, pb = 0;
+      for (int k = 0; k < d; ++k) {
+        pw += w2[j + std::size_t(k)];
+        pb += b2[j + std::size_t(k)];
+      }
+      w2max = std::max(w2max, pw);
+      back2max = std::max(back2max, pb);
+    }
   }
   return {w2max, back2max};
 }
