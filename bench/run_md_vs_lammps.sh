@@ -7,7 +7,8 @@
 #        SIZES ("8192 65536"), PHIS ("0.64 0.66" in 3D, "0.84" in 2D),
 #        STEPS_8192 (5000), STEPS_65536 (1000), LAMMPS_DECKS (../shared/peers/lammps),
 #        STATES (a folder kept between runs for the 2D states, which LAMMPS
-#        makes on first use: bench/lammps_2d/in.make_state_2d.lmp, ~1 min at N = 8192)
+#        makes on first use: bench/lammps_2d/in.make_state_2d.lmp, ~1 min at N = 8192,
+#        and N = 16384, whose 2 x 2 replica is the N = 65536 state)
 # Needs: lmp and mpirun (apt-get install lammps openmpi-bin).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -32,11 +33,15 @@ else
   cp "$root"/bench/lammps_2d/*.lmp "$work"/
   states=${STATES:-$root/build/bench_states_2d}
   mkdir -p "$states"
+  # N = 65536 is the 2 x 2 replica of a 16384-disk state (a replica of the
+  # 8192 one would have 32768 or 131072 disks).
   for phi in $phis; do
-    s8=$states/state2d_N8192_phi$phi.data
-    [ -f "$s8" ] || (cd "$work" && lmp -in in.make_state_2d.lmp -var N 8192 -var phi "$phi" -var out "$s8" -log none -screen none >/dev/null)
-    cp "$s8" "$work/states/"
-    python3 "$root/bench/replicate_data.py" "$s8" "$work/states/state2d_N65536_phi$phi.data" 2 2
+    for m in 8192 16384; do
+      sm=$states/state2d_N${m}_phi$phi.data
+      [ -f "$sm" ] || (cd "$work" && lmp -in in.make_state_2d.lmp -var N $m -var phi "$phi" -var out "$sm" -log none -screen none >/dev/null)
+    done
+    cp "$states/state2d_N8192_phi$phi.data" "$work/states/"
+    python3 "$root/bench/replicate_data.py" "$states/state2d_N16384_phi$phi.data" "$work/states/state2d_N65536_phi$phi.data" 2 2
   done
 fi
 
@@ -47,7 +52,10 @@ lammps_rate() {  # N PHI NP STEPS
              -var nwarm 200 -log "$log" -screen none)
   if [ "$3" = 1 ]; then (cd "$work" && "${cmd[@]}" >/dev/null)
   else (cd "$work" && mpirun -np "$3" --allow-run-as-root --oversubscribe "${cmd[@]}" >/dev/null); fi
-  awk -v n="$1" '/TIMED RUN BEGINS/{f=1} f && /^Performance/{for(i=1;i<=NF;i++) if($(i+1) ~ /timesteps\/s/) {printf "%.4g", $i*n; exit}}' "$log"
+  # The atom count from LAMMPS's own loop line, checked against N.
+  awk -v n="$1" '/TIMED RUN BEGINS/{f=1} f && /^Loop time/{atoms=$(NF-1)}
+    f && /^Performance/{if (atoms != n) {print "LAMMPS ran " atoms " atoms, not " n > "/dev/stderr"; exit 1}
+      for(i=1;i<=NF;i++) if($(i+1) ~ /timesteps\/s/) {printf "%.4g", $i*n; exit}}' "$log"
 }
 
 # granflow: atom_steps_per_second of the shear run (set-up excluded), and peak RSS.
