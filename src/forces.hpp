@@ -135,7 +135,8 @@ struct ForceGather {
 // The force evaluation's share of one thread of `team`; every thread of the
 // team calls it. Pass 1 computes every stored pair's force
 // (pair_kernel.hpp), whole blocks a thread, with with_sums the blocks'
-// contact sums; pass 2 sums them per particle (ForceGather). follow_up(i)
+// contact sums; pass 2 sums them per particle (ForceGather). Both split the
+// work by the threads' measured speeds (balance.hpp). follow_up(i)
 // runs as soon as particle i's force is final. It ends without a barrier:
 // one must follow before anyone reads other threads' forces or the sums.
 template <int D, class Law, class FollowUp>
@@ -151,7 +152,6 @@ void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairLi
   const PairKernelInput in{packed, list.entries().data(), list.first_members().data(), 0,
                            std::int64_t(list.pair_count()), box.L, box.offset, gammadot};
   const PairForces out{scratch.fx.data(), scratch.fy.data(), scratch.fz.data()};
-  // Both passes split by the threads' measured speeds (balance.hpp).
   const auto pairs_start = std::chrono::steady_clock::now();
   const auto blocks = scratch.pair_shares.begin_pass(team, detail::pair_blocks(in.end));
   if (with_sums) detail::block_pairs<D, true>(law, in, out, scratch.block_sums.data(), blocks.begin, blocks.end);

@@ -1,9 +1,8 @@
 // A team of threads for loops that synchronise often. On this kind of
 // machine (a VM) every OpenMP barrier costs a system call: libgomp's last
 // arriving thread always wakes the others through the kernel, even in a
-// team of one, and a fork/join costs two. A loop of many short passes
-// (a minimiser step, an MD step at small N) then spends more time in the
-// kernel than in its work. So:
+// team of one (~1.2 us here). A loop of many short passes (a minimiser
+// step: ~40 us at N = 1024) then spends much of its time in the kernel. So:
 //   - with one thread allowed, run_team() calls the body directly, with no
 //     OpenMP region at all;
 //   - otherwise it opens one region, and Team::barrier() is a spinning
