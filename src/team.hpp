@@ -129,6 +129,15 @@ class Team {
   std::uint64_t id_;
 };
 
+namespace detail {
+// One counter for the whole program (a static inside run_team would be one
+// per body type, and two teams could share an id).
+inline std::uint64_t next_team_id() {
+  static std::atomic<std::uint64_t> teams{0};
+  return ++teams;
+}
+}  // namespace detail
+
 // body(team) on every thread of a team of up to omp_get_max_threads()
 // threads (one, without an OpenMP region, when only one is allowed or when
 // called inside a parallel region). An exception in any thread ends the
@@ -152,8 +161,7 @@ void run_team(Body&& body) {
     }
   }
   SpinBarrier barrier(size);
-  static std::atomic<std::uint64_t> teams{0};
-  const std::uint64_t id = ++teams;
+  const std::uint64_t id = detail::next_team_id();
   std::exception_ptr failure;
 #pragma omp parallel num_threads(size)
   {

@@ -132,5 +132,35 @@ TEST(BalancedShares, CoverEveryIndexOnceAndFollowTheSpeeds) {
   }
 }
 
+// Teams of different sizes started from different code (different body
+// types) must still each restart the alternation, or a thread that missed
+// a team reads the other buffer and the shares overlap or leave gaps.
+TEST(BalancedShares, TeamsOfOtherSizesFromOtherCodeStillAgree) {
+  BalancedShares shares;
+  constexpr std::int64_t n = 999;
+  std::vector<std::atomic<int>> hits(n);
+  const auto one_pass = [&](const Team& team) {
+    const auto s = shares.begin_pass(team, n);
+    for (std::int64_t i = s.begin; i < s.end; ++i) ++hits[std::size_t(i)];
+    shares.end_pass(team, s, (team.rank() + 1) * 1e-9 * double(s.end - s.begin) + 1e-12);  // unequal speeds
+  };
+  {
+    Threads t(3);
+    run_team([&](const Team& team) { one_pass(team); });
+  }
+  {
+    Threads t(2);
+    run_team([&](const Team& team) { one_pass(team); });
+  }
+  for (auto& h : hits) h = 0;
+  {
+    Threads t(3);
+    run_team([&](const Team& team) { one_pass(team); });
+  }
+  int wrong = 0;
+  for (const auto& h : hits) wrong += h != 1;
+  EXPECT_EQ(wrong, 0);
+}
+
 }  // namespace
 }  // namespace granflow
