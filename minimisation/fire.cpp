@@ -250,7 +250,7 @@ Outcome fire_loop(const Team& team, Objective& objective, State& state, const Mi
     double drift = dt * vmax;
     if (drift > max_step) {
       const double slow = max_step / drift, excess = dt * (1.0 - slow);
-      for_each_index(team, a.x.size(), [&](std::size_t i) {
+      for_each_in_share(team, std::int64_t(a.x.size()), [&](std::int64_t i) {
         a.x[i] -= excess * a.v[i];
         a.v[i] *= slow;
       });

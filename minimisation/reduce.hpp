@@ -83,10 +83,4 @@ std::array<double, K> blocked_sums(std::size_t n, Block&& block) {
   });
 }
 
-// Element-wise loop over [0, n) by the threads of `team`, no barrier.
-template <class Body>
-void for_each_index(const Team& team, std::size_t n, Body&& body) {
-  for_each_in_share(team, std::int64_t(n), [&](std::int64_t i) { body(std::size_t(i)); });
-}
-
 }  // namespace granflow::minimisation
