@@ -34,6 +34,18 @@ void BM_Forces(benchmark::State& state) {
   state.counters["pairs_per_particle"] = double(list.pair_count()) / double(state.range(0));
 }
 
+// The minimisers' evaluation: harmonic forces of the positions alone.
+void BM_HarmonicForces(benchmark::State& state) {
+  auto s = sheared_state(state.range(0));
+  auto p = s.particles();
+  auto box = s.box();
+  auto list = s.pair_list();
+  const Harmonic law{s.parameters().law.stiffness};
+  for (auto _ : state) compute_forces(p, box, list, law, 0.0);
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+  state.counters["pairs_per_particle"] = double(list.pair_count()) / double(state.range(0));
+}
+
 void BM_PairListBuild(benchmark::State& state) {
   auto s = sheared_state(state.range(0));
   auto p = s.particles();
@@ -52,6 +64,7 @@ void BM_Step(benchmark::State& state) {
 }  // namespace
 
 BENCHMARK(BM_Forces)->Arg(4096)->Arg(8192)->Arg(65536)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_HarmonicForces)->Arg(4096)->Arg(65536)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PairListBuild)->Arg(8192)->Arg(65536)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step)->Arg(8192)->Arg(65536)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

@@ -142,26 +142,35 @@ template <int D, bool kSums, class Law, class V>
 [[gnu::always_inline]] inline void pair_forces_block(const Law& law, const PairKernelInput& in, const PairForces& out,
                                                      std::int64_t q0, int lanes, SumLanes<V>& acc) {
   constexpr int W = V::kLanes;
+  const std::uint32_t* e = in.entry + q0;
+  const std::uint32_t* first = in.first + q0;
+  alignas(64) std::uint32_t e_tail[W], first_tail[W];
+  if (lanes < W) {  // idle lanes repeat a valid pair
+    for (int k = 0; k < W; ++k) {
+      e_tail[k] = e[k < lanes ? k : 0];
+      first_tail[k] = first[k < lanes ? k : 0];
+    }
+    e = e_tail;
+    first = first_tail;
+  }
   const PackedParticle* ri[W];
   const PackedParticle* rj[W];
-  alignas(64) double n0[W], n1[W], n2[W];
   for (int k = 0; k < W; ++k) {
-    const std::int64_t q = q0 + (k < lanes ? k : 0);  // idle lanes repeat a valid pair
-    const std::uint32_t e = in.entry[q];
-    const int code = PairEntry::code(e);
-    ri[k] = &in.particles[in.first[q]];
-    rj[k] = &in.particles[PairEntry::index(e)];
-    n0[k] = PairEntry::image(code, 0);
-    n1[k] = PairEntry::image(code, 1);
-    n2[k] = PairEntry::image(code, 2);
+    ri[k] = &in.particles[first[k]];
+    rj[k] = &in.particles[PairEntry::index(e[k])];
   }
+  // The image n_a of each lane: its 2-bit field holds n_a + 1.
+  const V one(1.0);
+  const V n0 = two_bit_field<PairEntry::kCodeShift>(e, one) - one;
+  const V n1 = two_bit_field<PairEntry::kCodeShift + 2>(e, one) - one;
+  const V n2 = two_bit_field<PairEntry::kCodeShift + 4>(e, one) - one;
   V ci[7], cj[7];
   transpose_records(ri, ci);
   transpose_records(rj, cj);
-  const V L(in.L), off(in.offset), tag;
-  const V dx = (ci[0] - cj[0]) - (load(n0, tag) * L + load(n1, tag) * off);
-  const V dy = (ci[1] - cj[1]) - load(n1, tag) * L;
-  const V dz = D == 3 ? (ci[2] - cj[2]) - load(n2, tag) * L : V(0.0);
+  const V L(in.L), off(in.offset);
+  const V dx = (ci[0] - cj[0]) - (n0 * L + n1 * off);
+  const V dy = (ci[1] - cj[1]) - n1 * L;
+  const V dz = D == 3 ? (ci[2] - cj[2]) - n2 * L : V(0.0);
   // Idle lanes get no overlap, so they add nothing to the sums.
   const V contact_distance = first_lanes(lanes, ci[3] + cj[3], V(-1.0));
   const PairGeometry<V> g = pair_geometry(dx, dy, dz, contact_distance);

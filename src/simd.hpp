@@ -6,8 +6,10 @@
 //
 // Besides the operators each type has the same small set of helpers the
 // kernel is written against: load (aligned), first_lanes (blend by lane
-// count), store_first (store the first n lanes), lane_sum (fixed order).
+// count), store_first (store the first n lanes), lane_sum (fixed order),
+// two_bit_field (decode a field of packed words).
 #pragma once
+#include <cstdint>
 #if defined(__AVX512F__) || defined(__AVX2__)
 #include <immintrin.h>
 #endif
@@ -46,6 +48,14 @@ inline double lane_sum(V8 x) {
   for (double v : lane) t += v;  // fixed lane order
   return t;
 }
+// Lane k: the 2-bit field at bit kShift of p[k], as a double (one vector
+// decode of 8 packed words instead of 8 scalar ones).
+template <int kShift>
+inline V8 two_bit_field(const std::uint32_t* p, V8) {
+  const __m256i w = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
+  // Zero-masked with all lanes, as sqrt (GCC bug 105593).
+  return V8(_mm512_maskz_cvtepi32_pd(__mmask8(0xFF), _mm256_and_si256(_mm256_srli_epi32(w, kShift), _mm256_set1_epi32(3))));
+}
 // x where zeta > 0, else 0: the lane form of contact.hpp's where_touching.
 inline V8 where_positive(V8 zeta, V8 x) {
   return V8(_mm512_maskz_mov_pd(_mm512_cmp_pd_mask(zeta.v, _mm512_setzero_pd(), _CMP_GT_OQ), x.v));
@@ -83,6 +93,11 @@ inline double lane_sum(V4 x) {
   double t = 0;
   for (double v : lane) t += v;  // fixed lane order
   return t;
+}
+template <int kShift>
+inline V4 two_bit_field(const std::uint32_t* p, V4) {
+  const __m128i w = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
+  return V4(_mm256_cvtepi32_pd(_mm_and_si128(_mm_srli_epi32(w, kShift), _mm_set1_epi32(3))));
 }
 inline V4 where_positive(V4 zeta, V4 x) {
   return V4(_mm256_and_pd(_mm256_cmp_pd(zeta.v, _mm256_setzero_pd(), _CMP_GT_OQ), x.v));

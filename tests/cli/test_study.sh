@@ -54,7 +54,7 @@ sizes: [512]
 seeds: [1]
 routes: [md]
 rates: [1.0e-5]
-strain: 0.4
+strain: 1.0  # long enough (~4 s) that the SIGTERM below lands before the run ends
 steady_strain: 0.1
 set: {packing.relax_kinetic_energy: 1.0e-4}
 md_set: {output.snapshot_every: 0.1}
@@ -73,7 +73,7 @@ else
   pid=$!
   BG_PIDS="$pid"
   wait_for_file "$RUN.h5" "$pid" 60
-  sleep 2
+  sleep 1
   kill -TERM "$pid" 2>/dev/null
   wait "$pid"
   rc=$?
