@@ -113,22 +113,32 @@ inline double seconds_since(std::chrono::steady_clock::time_point start) {
 // arrays (valid until the next rebuild).
 struct ForceGather {
   const std::uint32_t *start, *rstart, *rpair;
-  const double *fx, *fy, *fz;
+  const double* f;  // ForceScratch::pair_force
 
   template <int D>
   ForceGather(const PairList<D>& list, const ForceScratch& scratch)
       : start(list.start().data()), rstart(list.reverse_start().data()), rpair(list.reverse_pairs().data()),
-        fx(scratch.fx.data()), fy(scratch.fy.data()), fz(scratch.fz.data()) {}
+        f(scratch.pair_force.data()) {}
 
   template <int D>
   [[gnu::always_inline]] void operator()(std::int64_t i, Vec<D>& force) const {
-    double s[3] = {0, 0, 0};
-    for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) { s[0] += fx[q]; s[1] += fy[q]; s[2] += fz[q]; }
-    for (std::uint32_t q = rstart[i]; q < rstart[i + 1]; ++q) {
-      const std::uint32_t k = rpair[q];
-      s[0] -= fx[k]; s[1] -= fy[k]; s[2] -= fz[k];
-    }
-    for (int a = 0; a < D; ++a) force[a] = s[a];
+#if defined(__AVX2__)
+    // Each pair's x y z in lanes 0..2 of one load (lane 3, the next pair's
+    // x or the padding, is ignored): per component the same additions in the
+    // same order as the scalar loop below.
+    __m256d s = _mm256_setzero_pd();
+    for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) s = _mm256_add_pd(s, _mm256_loadu_pd(f + 3 * q));
+    for (std::uint32_t q = rstart[i]; q < rstart[i + 1]; ++q) s = _mm256_sub_pd(s, _mm256_loadu_pd(f + 3 * rpair[q]));
+    alignas(32) double sum[4];
+    _mm256_store_pd(sum, s);
+#else
+    double sum[3] = {0, 0, 0};
+    for (std::uint32_t q = start[i]; q < start[i + 1]; ++q)
+      for (int a = 0; a < 3; ++a) sum[a] += f[3 * q + a];
+    for (std::uint32_t q = rstart[i]; q < rstart[i + 1]; ++q)
+      for (int a = 0; a < 3; ++a) sum[a] -= f[3 * rpair[q] + a];
+#endif
+    for (int a = 0; a < D; ++a) force[a] = sum[a];
   }
 };
 
@@ -151,7 +161,7 @@ void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairLi
   }
   const PairKernelInput in{packed, list.entries().data(), list.first_members().data(), 0,
                            std::int64_t(list.pair_count()), box.L, box.offset, gammadot};
-  const PairForces out{scratch.fx.data(), scratch.fy.data(), scratch.fz.data()};
+  const PairForces out{scratch.pair_force.data()};
   const auto pairs_start = std::chrono::steady_clock::now();
   const auto blocks = scratch.pair_shares.begin_pass(team, detail::pair_blocks(in.end));
   if (with_sums) detail::block_pairs<D, true>(law, in, out, scratch.block_sums.data(), blocks.begin, blocks.end);
@@ -220,7 +230,7 @@ ContactSums<D> contact_sums(const Particles<D>& p, const Box<D>& box, const Pair
   for (std::size_t i = 0; i < p.size(); ++i) pack_particle(p, std::int64_t(i), scratch.particles[i]);
   const PairKernelInput in{scratch.particles.data(), list.entries().data(), list.first_members().data(), 0, npairs,
                            box.L, box.offset, gammadot};
-  const PairForces out{scratch.fx.data(), scratch.fy.data(), scratch.fz.data()};
+  const PairForces out{scratch.pair_force.data()};
   run_team([&](const Team& team) {
     detail::thread_pairs<D, true>(law, in, out, scratch.block_sums.data(), team.rank(), team.size());
   });

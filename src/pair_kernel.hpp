@@ -1,5 +1,5 @@
 // The innermost loop: the contact force of every stored pair, written to
-// per-pair arrays (fx, fy, fz), and on request the pair sums of a sampled
+// a per-pair array (x y z of each pair in turn), and on request the pair sums of a sampled
 // step (energy, spring and dashpot virials, contacts) in the same pass.
 // Each particle's position, radius and velocity are packed into one 64-byte
 // record, so a SIMD build loads one cache line per particle and transposes
@@ -33,10 +33,9 @@ struct PairKernelInput {
   double gammadot;
 };
 
+// Force on the first member of pair q at f[3q .. 3q + 2] (ForceScratch).
 struct PairForces {
-  double* fx;
-  double* fy;
-  double* fz;
+  double* f;
 };
 
 template <class T>
@@ -100,9 +99,9 @@ inline void pair_forces_scalar(const Law& law, const PairKernelInput& in, const 
       const PairGeometry<double> g = stored_pair<D>(in, q, a, b);
       const double vn = Law::uses_velocity ? normal_velocity(g, a->vx - b->vx, a->vy - b->vy, a->vz - b->vz, in.gammadot) : 0.0;
       const double fmag = where_touching(g.zeta, law.force_over_r(g, vn));
-      out.fx[q] = g.dx * fmag;
-      out.fy[q] = g.dy * fmag;
-      out.fz[q] = g.dz * fmag;
+      out.f[3 * q] = g.dx * fmag;
+      out.f[3 * q + 1] = g.dy * fmag;
+      out.f[3 * q + 2] = g.dz * fmag;
       if constexpr (kSums) accumulate_contact(acc, law, g, vn);
     }
     if constexpr (kSums) sums[b0 / kSumPairs] = reduce_lanes(acc);
@@ -177,9 +176,7 @@ template <int D, bool kSums, class Law, class V>
   V vn(0.0);
   if constexpr (Law::uses_velocity) vn = normal_velocity(g, ci[4] - cj[4], ci[5] - cj[5], ci[6] - cj[6], V(in.gammadot));
   const V fmag = where_touching(g.zeta, law.force_over_r(g, vn));
-  store_first(out.fx + q0, lanes, dx * fmag);
-  store_first(out.fy + q0, lanes, dy * fmag);
-  store_first(out.fz + q0, lanes, dz * fmag);
+  store_interleaved3(out.f + 3 * q0, lanes, dx * fmag, dy * fmag, dz * fmag);
   if constexpr (kSums) accumulate_contact(acc, law, g, vn);
 }
 

@@ -31,14 +31,15 @@ struct PairSums {
 struct ForceScratch {
   std::vector<PackedParticle> particles;
   BalancedShares pair_shares, gather_shares;  // the threads' splits of the pair pass and the gather
-  std::vector<double> fx, fy, fz;    // per stored pair: force on the first member
+  // Per stored pair q, the force on its first member at [3q, 3q + 3):
+  // interleaved, so the gather's read of a pair is one load from one cache
+  // line, not three. One padding value lets it load 4 doubles at the last pair.
+  std::vector<double> pair_force;
   std::vector<PairSums> block_sums;  // per block of kSumPairs stored pairs
 
   void resize(std::size_t n, std::size_t pairs) {
     particles.resize(n);
-    fx.resize(pairs);
-    fy.resize(pairs);
-    fz.resize(pairs);
+    pair_force.resize(3 * pairs + 1, 0.0);
     block_sums.resize((pairs + kSumPairs - 1) / kSumPairs);
   }
 };

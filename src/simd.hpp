@@ -6,8 +6,8 @@
 //
 // Besides the operators each type has the same small set of helpers the
 // kernel is written against: load (aligned), first_lanes (blend by lane
-// count), store_first (store the first n lanes), lane_sum (fixed order),
-// two_bit_field (decode a field of packed words).
+// count), store_first (store the first n lanes), store_interleaved3,
+// lane_sum (fixed order), two_bit_field (decode a field of packed words).
 #pragma once
 #include <cstdint>
 #if defined(__AVX512F__) || defined(__AVX2__)
@@ -56,6 +56,22 @@ inline V8 two_bit_field(const std::uint32_t* p, V8) {
   // Zero-masked with all lanes, as sqrt (GCC bug 105593).
   return V8(_mm512_maskz_cvtepi32_pd(__mmask8(0xFF), _mm256_and_si256(_mm256_srli_epi32(w, kShift), _mm256_set1_epi32(3))));
 }
+// Lanes [0, n) of x, y, z stored interleaved: p[3k + 0..2] = x_k, y_k, z_k.
+inline void store_interleaved3(double* p, int n, V8 x, V8 y, V8 z) {
+  // Each output vector takes x and y lanes by one two-source permute, then
+  // its z lanes by a second (indices 8..15 name the second source).
+  const auto permute = [](__m512d a, __m512i idx, __m512d b) { return _mm512_permutex2var_pd(a, idx, b); };
+  const __m512d xy0 = permute(x.v, _mm512_setr_epi64(0, 8, 0, 1, 9, 0, 2, 10), y.v);
+  const __m512d xy1 = permute(x.v, _mm512_setr_epi64(0, 3, 11, 0, 4, 12, 0, 5), y.v);
+  const __m512d xy2 = permute(x.v, _mm512_setr_epi64(13, 0, 6, 14, 0, 7, 15, 0), y.v);
+  const __m512d out0 = permute(xy0, _mm512_setr_epi64(0, 1, 8, 3, 4, 9, 6, 7), z.v);
+  const __m512d out1 = permute(xy1, _mm512_setr_epi64(10, 1, 2, 11, 4, 5, 12, 7), z.v);
+  const __m512d out2 = permute(xy2, _mm512_setr_epi64(0, 13, 2, 3, 14, 5, 6, 15), z.v);
+  const auto first = [](int k) { return __mmask8(k >= 8 ? 0xFF : k <= 0 ? 0 : (1u << k) - 1u); };
+  _mm512_mask_storeu_pd(p, first(3 * n), out0);
+  _mm512_mask_storeu_pd(p + 8, first(3 * n - 8), out1);
+  _mm512_mask_storeu_pd(p + 16, first(3 * n - 16), out2);
+}
 // x where zeta > 0, else 0: the lane form of contact.hpp's where_touching.
 inline V8 where_positive(V8 zeta, V8 x) {
   return V8(_mm512_maskz_mov_pd(_mm512_cmp_pd_mask(zeta.v, _mm512_setzero_pd(), _CMP_GT_OQ), x.v));
@@ -98,6 +114,14 @@ template <int kShift>
 inline V4 two_bit_field(const std::uint32_t* p, V4) {
   const __m128i w = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
   return V4(_mm256_cvtepi32_pd(_mm_and_si128(_mm_srli_epi32(w, kShift), _mm_set1_epi32(3))));
+}
+inline void store_interleaved3(double* p, int n, V4 x, V4 y, V4 z) {
+  alignas(32) double lane[3][4];
+  _mm256_store_pd(lane[0], x.v);
+  _mm256_store_pd(lane[1], y.v);
+  _mm256_store_pd(lane[2], z.v);
+  for (int k = 0; k < n; ++k)
+    for (int a = 0; a < 3; ++a) p[3 * k + a] = lane[a][k];
 }
 inline V4 where_positive(V4 zeta, V4 x) {
   return V4(_mm256_and_pd(_mm256_cmp_pd(zeta.v, _mm256_setzero_pd(), _CMP_GT_OQ), x.v));

@@ -31,17 +31,17 @@ void compare_kernels(double phi, double offset_fraction) {
   const SpringDashpot law = SpringDashpot::from_restitution(1.0, 0.7);
   compute_forces(p, box, list, law, 0.01);  // fills the packed records and runs the dispatching kernel
   ForceScratch& s = list.force_scratch();
-  const std::vector<double> fx = s.fx, fy = s.fy, fz = s.fz;
+  const std::vector<double> f = s.pair_force;
   const std::int64_t npairs = std::int64_t(list.pair_count());
   ASSERT_GT(npairs, 8 * 20);
   PairKernelInput in{s.particles.data(), list.entries().data(), list.first_members().data(), 0, npairs,
                      box.L, box.offset, 0.01};
-  std::vector<double> gx(npairs), gy(npairs), gz(npairs);
+  std::vector<double> g(3 * npairs);
   std::vector<PairSums> scalar_sums((npairs + kSumPairs - 1) / kSumPairs), simd_sums(scalar_sums.size());
-  pair_forces_scalar<D, true>(law, in, PairForces{gx.data(), gy.data(), gz.data()}, 0, npairs, scalar_sums.data());
+  pair_forces_scalar<D, true>(law, in, PairForces{g.data()}, 0, npairs, scalar_sums.data());
   {
-    std::vector<double> hx(npairs), hy(npairs), hz(npairs);
-    pair_forces<D, true>(law, in, PairForces{hx.data(), hy.data(), hz.data()}, simd_sums.data());
+    std::vector<double> h(3 * npairs);
+    pair_forces<D, true>(law, in, PairForces{h.data()}, simd_sums.data());
   }
   // Block sums: the same terms, added in lanes then across them; a
   // relative 1e-12 bounds that reordering of 512 additions.
@@ -59,10 +59,8 @@ void compare_kernels(double phi, double offset_fraction) {
   for (std::int64_t q = 0; q < npairs; ++q) {
     // The same IEEE operations lane by lane (no fused multiply-adds:
     // -ffp-contract=off, and the lane types have none), so the same bits.
-    EXPECT_EQ(fx[q], gx[q]) << "pair " << q;
-    EXPECT_EQ(fy[q], gy[q]) << "pair " << q;
-    EXPECT_EQ(fz[q], gz[q]) << "pair " << q;
-    contacts += gx[q] != 0 || gy[q] != 0;
+    for (int a = 0; a < 3; ++a) EXPECT_EQ(f[3 * q + a], g[3 * q + a]) << "pair " << q << " component " << a;
+    contacts += g[3 * q] != 0 || g[3 * q + 1] != 0;
   }
   EXPECT_GT(contacts, npairs / 4) << "the state must have many contacts for the test to mean something";
 }
