@@ -57,7 +57,9 @@ class MdSystem {
     Vec<D>* x = p_.position.data();
     Vec<D>* v = p_.velocity.data();
     const Vec<D>* f = p_.force.data();
-    PackedParticle* records = list_.force_scratch().particles.data();
+    std::vector<PackedParticle>& packed = list_.force_scratch().particles;
+    if (packed.size() != p_.size()) packed.resize(p_.size());  // a restored list has none yet
+    PackedParticle* records = packed.data();
     // Kick, drift, the pair kernel's records and the rebuild test in one pass.
     double max_d2 = 0;
     bool non_finite = false;

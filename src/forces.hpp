@@ -63,6 +63,12 @@ inline void pack_particle(const Particles<D>& p, std::int64_t i, PackedParticle&
   r.unused = 0.0;
 }
 
+template <int D>
+inline void pack_position(const Particles<D>& p, std::int64_t i, PackedPosition& r) {
+  r.x = p.position[i][0]; r.y = p.position[i][1]; r.z = D == 3 ? p.position[i][D - 1] : 0.0;
+  r.radius = p.radius[i];
+}
+
 struct NoFollowUp {
   void operator()(std::int64_t) const {}
 };
@@ -71,6 +77,7 @@ namespace detail {
 
 template <int D>
 bool records_match(const Particles<D>& p, const std::vector<PackedParticle>& packed) {
+  if (packed.size() != p.size()) return false;
   for (std::size_t i = 0; i < p.size(); ++i) {
     PackedParticle r;
     pack_particle(p, std::int64_t(i), r);
@@ -153,14 +160,26 @@ template <int D, class Law, class FollowUp>
 void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairList<D>& list, const Law& law,
                     double gammadot, const FollowUp& follow_up, bool records_packed, bool with_sums) {
   ForceScratch& scratch = list.force_scratch();
-  PackedParticle* packed = scratch.particles.data();
   const std::int64_t n = std::int64_t(p.size());
-  if (!records_packed) {
-    for_each_in_share(team, n, [&](std::int64_t i) { pack_particle(p, i, packed[i]); });
+  auto& records = [&]() -> auto& {
+    if constexpr (Law::uses_velocity) return scratch.particles;
+    else return scratch.positions;
+  }();
+  if (records.size() != std::size_t(n)) {  // first use: every thread read the size before anyone changes it
+    team.barrier();
+    if (team.leader()) records.resize(std::size_t(n));
     team.barrier();
   }
-  const PairKernelInput in{packed, list.entries().data(), list.first_members().data(), 0,
-                           std::int64_t(list.pair_count()), box.L, box.offset, gammadot};
+  if (!records_packed) {
+    for_each_in_share(team, n, [&](std::int64_t i) {
+      if constexpr (Law::uses_velocity) pack_particle(p, i, records[i]);
+      else pack_position(p, i, records[i]);
+    });
+    team.barrier();
+  }
+  PairKernelInput in{scratch.particles.data(), list.entries().data(), list.first_members().data(), 0,
+                     std::int64_t(list.pair_count()), box.L, box.offset, gammadot};
+  in.positions = scratch.positions.data();
   const PairForces out{scratch.pair_force.data()};
   const auto pairs_start = std::chrono::steady_clock::now();
   const auto blocks = scratch.pair_shares.begin_pass(team, detail::pair_blocks(in.end));
@@ -226,10 +245,16 @@ ContactSums<D> contact_sums(const Particles<D>& p, const Box<D>& box, const Pair
                             double gammadot) {
   const std::int64_t npairs = std::int64_t(list.pair_count());
   ForceScratch scratch;
+  scratch.particles.resize(p.size());
+  scratch.positions.resize(p.size());
   scratch.resize(p.size(), list.pair_count());
-  for (std::size_t i = 0; i < p.size(); ++i) pack_particle(p, std::int64_t(i), scratch.particles[i]);
-  const PairKernelInput in{scratch.particles.data(), list.entries().data(), list.first_members().data(), 0, npairs,
-                           box.L, box.offset, gammadot};
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    pack_particle(p, std::int64_t(i), scratch.particles[i]);
+    pack_position(p, std::int64_t(i), scratch.positions[i]);
+  }
+  PairKernelInput in{scratch.particles.data(), list.entries().data(), list.first_members().data(), 0, npairs,
+                     box.L, box.offset, gammadot};
+  in.positions = scratch.positions.data();
   const PairForces out{scratch.pair_force.data()};
   run_team([&](const Team& team) {
     detail::thread_pairs<D, true>(law, in, out, scratch.block_sums.data(), team.rank(), team.size());
@@ -251,7 +276,7 @@ void contact_flags(const Particles<D>& p, const Box<D>& box, const PairList<D>& 
 #pragma omp parallel for schedule(static)
   for (std::int64_t q = 0; q < npairs; ++q) {
     const PackedParticle *a, *b;
-    in_contact[q] = stored_pair<D>(in, q, a, b).zeta > 0;
+    in_contact[q] = stored_pair<D>(in, in.particles, q, a, b).zeta > 0;
   }
 }
 

@@ -15,6 +15,7 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
+#include <type_traits>
 
 #include "contact.hpp"
 #include "neighbours.hpp"
@@ -25,13 +26,21 @@
 namespace granflow {
 
 struct PairKernelInput {
-  const PackedParticle* particles;
+  const PackedParticle* particles;  // the records of a law with velocities
   const std::uint32_t* entry;  // packed partner + image code
   const std::uint32_t* first;  // first member of each pair
   std::int64_t begin, end;     // pair range
   double L, offset;            // lattice: shift = (n0 L + n1 offset, n1 L, n2 L)
   double gammadot;
+  const PackedPosition* positions = nullptr;  // the records of a velocity-free law
 };
+
+// The records law `Law` reads.
+template <class Law>
+const auto* records_of(const PairKernelInput& in) {
+  if constexpr (Law::uses_velocity) return in.particles;
+  else return in.positions;
+}
 
 // Force on the first member of pair q at f[3q .. 3q + 2] (ForceScratch).
 struct PairForces {
@@ -71,13 +80,14 @@ inline PairSums reduce_lanes(const SumLanes<double>& s) {
   return out;
 }
 
-// Geometry of stored pair q from the packed records; a, b receive them.
-template <int D>
-[[gnu::always_inline]] inline PairGeometry<double> stored_pair(const PairKernelInput& in, std::int64_t q,
-                                                               const PackedParticle*& a, const PackedParticle*& b) {
+// Geometry of stored pair q from the records (PackedParticle or
+// PackedPosition); a, b receive them.
+template <int D, class Record>
+[[gnu::always_inline]] inline PairGeometry<double> stored_pair(const PairKernelInput& in, const Record* records,
+                                                               std::int64_t q, const Record*& a, const Record*& b) {
   const std::uint32_t e = in.entry[q];
-  a = &in.particles[in.first[q]];
-  b = &in.particles[PairEntry::index(e)];
+  a = &records[in.first[q]];
+  b = &records[PairEntry::index(e)];
   const int code = PairEntry::code(e);
   const double n0 = PairEntry::image(code, 0), n1 = PairEntry::image(code, 1);
   const double dx = a->x - b->x - (n0 * in.L + n1 * in.offset);
@@ -95,9 +105,11 @@ inline void pair_forces_scalar(const Law& law, const PairKernelInput& in, const 
     const std::int64_t b1 = std::min(end, (b0 / kSumPairs + 1) * kSumPairs);
     SumLanes<double> acc;
     for (std::int64_t q = b0; q < b1; ++q) {
-      const PackedParticle *a, *b;
-      const PairGeometry<double> g = stored_pair<D>(in, q, a, b);
-      const double vn = Law::uses_velocity ? normal_velocity(g, a->vx - b->vx, a->vy - b->vy, a->vz - b->vz, in.gammadot) : 0.0;
+      const auto* records = records_of<Law>(in);
+      const std::remove_cvref_t<decltype(*records)>*a, *b;
+      const PairGeometry<double> g = stored_pair<D>(in, records, q, a, b);
+      double vn = 0.0;
+      if constexpr (Law::uses_velocity) vn = normal_velocity(g, a->vx - b->vx, a->vy - b->vy, a->vz - b->vz, in.gammadot);
       const double fmag = where_touching(g.zeta, law.force_over_r(g, vn));
       out.f[3 * q] = g.dx * fmag;
       out.f[3 * q + 1] = g.dy * fmag;
@@ -152,11 +164,13 @@ template <int D, bool kSums, class Law, class V>
     e = e_tail;
     first = first_tail;
   }
-  const PackedParticle* ri[W];
-  const PackedParticle* rj[W];
+  const auto* records = records_of<Law>(in);
+  using Record = std::remove_cvref_t<decltype(*records)>;
+  const Record* ri[W];
+  const Record* rj[W];
   for (int k = 0; k < W; ++k) {
-    ri[k] = &in.particles[first[k]];
-    rj[k] = &in.particles[PairEntry::index(e[k])];
+    ri[k] = &records[first[k]];
+    rj[k] = &records[PairEntry::index(e[k])];
   }
   // The image n_a of each lane: its 2-bit field holds n_a + 1.
   const V one(1.0);

@@ -13,6 +13,12 @@ struct alignas(64) PackedParticle {
   double x, y, z, radius, vx, vy, vz, unused;
 };
 
+// The record of a velocity-free law (the minimisers'): position and radius
+// only, half the bytes to write and read per evaluation.
+struct alignas(32) PackedPosition {
+  double x, y, z, radius;
+};
+
 // Pair sums are made per block of this many consecutive stored pairs.
 constexpr std::int64_t kSumPairs = 512;
 
@@ -29,7 +35,11 @@ struct PairSums {
 };
 
 struct ForceScratch {
+  // The records the laws evaluated on this list read (forces_in_team sizes
+  // each on first use; a list the minimisers alone use never holds the
+  // 64-byte ones).
   std::vector<PackedParticle> particles;
+  std::vector<PackedPosition> positions;
   BalancedShares pair_shares, gather_shares;  // the threads' splits of the pair pass and the gather
   // Per stored pair q, the force on its first member at [3q, 3q + 3):
   // interleaved, so the gather's read of a pair is one load from one cache
@@ -38,7 +48,8 @@ struct ForceScratch {
   std::vector<PairSums> block_sums;  // per block of kSumPairs stored pairs
 
   void resize(std::size_t n, std::size_t pairs) {
-    particles.resize(n);
+    if (!particles.empty()) particles.resize(n);
+    if (!positions.empty()) positions.resize(n);
     pair_force.resize(3 * pairs + 1, 0.0);
     block_sums.resize((pairs + kSumPairs - 1) / kSumPairs);
   }

@@ -15,8 +15,9 @@ using namespace granflow;
 
 namespace {
 
-template <int D>
-void compare_kernels(double phi, double offset_fraction) {
+// Law: SpringDashpot reads the 64-byte records, Harmonic the 32-byte ones.
+template <int D, class Law>
+void compare_kernels(const Law& law, double phi, double offset_fraction) {
   if (std::string(kKernelPath) == "scalar")
     GTEST_SKIP() << "this build has no SIMD kernel: pair_forces is the scalar loop itself, nothing to compare";
   const std::int64_t n = 600;
@@ -28,7 +29,6 @@ void compare_kernels(double phi, double offset_fraction) {
     for (int a = 0; a < D; ++a) v[a] = unit_uniform(gen) - 0.5;
   PairList<D> list(0.3, 1.4);
   list.rebuild(p, box, 0.0);
-  const SpringDashpot law = SpringDashpot::from_restitution(1.0, 0.7);
   compute_forces(p, box, list, law, 0.01);  // fills the packed records and runs the dispatching kernel
   ForceScratch& s = list.force_scratch();
   const std::vector<double> f = s.pair_force;
@@ -36,6 +36,8 @@ void compare_kernels(double phi, double offset_fraction) {
   ASSERT_GT(npairs, 8 * 20);
   PairKernelInput in{s.particles.data(), list.entries().data(), list.first_members().data(), 0, npairs,
                      box.L, box.offset, 0.01};
+  in.positions = s.positions.data();
+  ASSERT_EQ(Law::uses_velocity ? s.particles.size() : s.positions.size(), std::size_t(n)) << "the law's records";
   std::vector<double> g(3 * npairs);
   std::vector<PairSums> scalar_sums((npairs + kSumPairs - 1) / kSumPairs), simd_sums(scalar_sums.size());
   pair_forces_scalar<D, true>(law, in, PairForces{g.data()}, 0, npairs, scalar_sums.data());
@@ -67,8 +69,10 @@ void compare_kernels(double phi, double offset_fraction) {
 
 }  // namespace
 
-TEST(PairKernel, VectorisedMatchesScalar3D) { compare_kernels<3>(0.64, 0.37); }
-TEST(PairKernel, VectorisedMatchesScalar2D) { compare_kernels<2>(0.84, -0.45); }
+TEST(PairKernel, VectorisedMatchesScalar3D) { compare_kernels<3>(SpringDashpot::from_restitution(1.0, 0.7), 0.64, 0.37); }
+TEST(PairKernel, VectorisedMatchesScalar2D) { compare_kernels<2>(SpringDashpot::from_restitution(1.0, 0.7), 0.84, -0.45); }
+TEST(PairKernel, VectorisedMatchesScalarHarmonic3D) { compare_kernels<3>(Harmonic{1.0}, 0.64, 0.37); }
+TEST(PairKernel, VectorisedMatchesScalarHarmonic2D) { compare_kernels<2>(Harmonic{1.0}, 0.84, -0.45); }
 
 // The build picked the path its target was meant to get (flags that reach
 // the compiler in another order would silently test something else).
