@@ -46,17 +46,6 @@ void BM_HarmonicForces(benchmark::State& state) {
   state.counters["pairs_per_particle"] = double(list.pair_count()) / double(state.range(0));
 }
 
-void BM_HarmonicForcesPacked(benchmark::State& state) {
-  auto s = sheared_state(state.range(0));
-  auto p = s.particles();
-  auto box = s.box();
-  auto list = s.pair_list();
-  const Harmonic law{s.parameters().law.stiffness};
-  compute_forces(p, box, list, law, 0.0);
-  for (auto _ : state) compute_forces(p, box, list, law, 0.0, NoFollowUp{}, true);
-  state.SetItemsProcessed(state.iterations() * state.range(0));
-}
-
 void BM_PairListBuild(benchmark::State& state) {
   auto s = sheared_state(state.range(0));
   auto p = s.particles();
@@ -76,7 +65,6 @@ void BM_Step(benchmark::State& state) {
 
 BENCHMARK(BM_Forces)->Arg(4096)->Arg(8192)->Arg(65536)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_HarmonicForces)->Arg(4096)->Arg(65536)->Unit(benchmark::kMicrosecond);
-BENCHMARK(BM_HarmonicForcesPacked)->Arg(4096)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PairListBuild)->Arg(8192)->Arg(65536)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step)->Arg(8192)->Arg(65536)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();

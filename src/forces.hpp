@@ -75,15 +75,25 @@ struct NoFollowUp {
 
 namespace detail {
 
-template <int D>
-bool records_match(const Particles<D>& p, const std::vector<PackedParticle>& packed) {
+// The records law Law reads hold the particles' current state.
+template <class Law, int D>
+bool records_match(const Particles<D>& p, const ForceScratch& scratch) {
+  const auto& packed = [&]() -> const auto& {
+    if constexpr (Law::uses_velocity) return scratch.particles;
+    else return scratch.positions;
+  }();
   if (packed.size() != p.size()) return false;
   for (std::size_t i = 0; i < p.size(); ++i) {
-    PackedParticle r;
-    pack_particle(p, std::int64_t(i), r);
-    const PackedParticle& s = packed[i];
-    if (r.x != s.x || r.y != s.y || r.z != s.z || r.radius != s.radius || r.vx != s.vx || r.vy != s.vy || r.vz != s.vz)
-      return false;
+    const auto& s = packed[i];
+    if (p.radius[i] != s.radius) return false;
+    const double position[3] = {s.x, s.y, s.z};
+    for (int a = 0; a < D; ++a)
+      if (p.position[i][a] != position[a]) return false;
+    if constexpr (Law::uses_velocity) {
+      const double velocity[3] = {s.vx, s.vy, s.vz};
+      for (int a = 0; a < D; ++a)
+        if (p.velocity[i][a] != velocity[a]) return false;
+    }
   }
   return true;
 }
@@ -218,7 +228,7 @@ template <int D, class Law, class FollowUp = NoFollowUp>
 void compute_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const Law& law, double gammadot,
                     FollowUp&& follow_up = {}, bool records_packed = false, ContactSums<D>* sums = nullptr) {
 #ifndef NDEBUG
-  if (records_packed && !detail::records_match(p, list.force_scratch().particles))
+  if (records_packed && !detail::records_match<Law>(p, list.force_scratch()))
     throw std::logic_error("compute_forces: the packed records are stale (records_packed was passed wrongly)");
 #endif
   run_team([&](const Team& team) {

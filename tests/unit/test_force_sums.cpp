@@ -165,5 +165,26 @@ void harmonic_is_minus_gradient() {
 TEST(ForceSums, HarmonicForceIsMinusGradient3D) { harmonic_is_minus_gradient<3>(); }
 TEST(ForceSums, HarmonicForceIsMinusGradient2D) { harmonic_is_minus_gradient<2>(); }
 
+// Each law packs the records it reads (the spring-dashpot the 64-byte ones
+// with velocities, the harmonic law the 32-byte positions), and the debug
+// check of compute_forces' records_packed sees a moved particle in them.
+template <int D>
+void each_law_packs_its_records() {
+  Fixture<D> f(300, D == 3 ? 0.64 : 0.84, 0.2, 9);
+  const ForceScratch& s = f.list.force_scratch();
+  compute_forces(f.p, f.box, f.list, Harmonic{1.0}, 0.0);
+  EXPECT_TRUE(s.particles.empty()) << "the harmonic law needs no 64-byte records";
+  EXPECT_TRUE(detail::records_match<Harmonic>(f.p, s));
+  compute_forces(f.p, f.box, f.list, f.law, f.gammadot);
+  EXPECT_TRUE(detail::records_match<SpringDashpot>(f.p, s));
+  f.p.velocity[17][D - 1] += 1e-9;
+  EXPECT_FALSE(detail::records_match<SpringDashpot>(f.p, s));
+  EXPECT_TRUE(detail::records_match<Harmonic>(f.p, s)) << "positions and radii did not move";
+  f.p.position[17][0] += 1e-9;
+  EXPECT_FALSE(detail::records_match<Harmonic>(f.p, s));
+}
+TEST(ForceSums, EachLawPacksItsRecords3D) { each_law_packs_its_records<3>(); }
+TEST(ForceSums, EachLawPacksItsRecords2D) { each_law_packs_its_records<2>(); }
+
 }  // namespace
 }  // namespace granflow
