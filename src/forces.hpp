@@ -78,10 +78,7 @@ namespace detail {
 // The records law Law reads hold the particles' current state.
 template <class Law, int D>
 bool records_match(const Particles<D>& p, const ForceScratch& scratch) {
-  const auto& packed = [&]() -> const auto& {
-    if constexpr (Law::uses_velocity) return scratch.particles;
-    else return scratch.positions;
-  }();
+  const auto& packed = scratch.records_for<Law>();
   if (packed.size() != p.size()) return false;
   for (std::size_t i = 0; i < p.size(); ++i) {
     const auto& s = packed[i];
@@ -171,10 +168,7 @@ void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairLi
                     double gammadot, const FollowUp& follow_up, bool records_packed, bool with_sums) {
   ForceScratch& scratch = list.force_scratch();
   const std::int64_t n = std::int64_t(p.size());
-  auto& records = [&]() -> auto& {
-    if constexpr (Law::uses_velocity) return scratch.particles;
-    else return scratch.positions;
-  }();
+  auto& records = scratch.records_for<Law>();
   if (records.size() != std::size_t(n)) {  // first use: every thread read the size before anyone changes it
     team.barrier();
     if (team.leader()) records.resize(std::size_t(n));

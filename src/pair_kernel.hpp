@@ -1,8 +1,9 @@
-// The innermost loop: the contact force of every stored pair, written to
-// a per-pair array (x y z of each pair in turn), and on request the pair sums of a sampled
-// step (energy, spring and dashpot virials, contacts) in the same pass.
-// Each particle's position, radius and velocity are packed into one 64-byte
-// record, so a SIMD build loads one cache line per particle and transposes
+// The innermost loop: the contact force of every stored pair, written to a
+// per-pair array (x y z of each pair in turn), and on request the pair sums
+// of a sampled step (energy, spring and dashpot virials, contacts) in the
+// same pass. Each particle's position, radius and velocity are packed into
+// one 64-byte record (position and radius into 32 bytes for a law without
+// velocities), so a SIMD build loads one record per particle and transposes
 // 8 (AVX-512) or 4 (AVX2) of them into lanes instead of gathering. The
 // scalar loop is the reference and the fallback; all evaluate the law of
 // contact.hpp.
@@ -104,8 +105,8 @@ inline void pair_forces_scalar(const Law& law, const PairKernelInput& in, const 
   for (std::int64_t b0 = begin; b0 < end;) {
     const std::int64_t b1 = std::min(end, (b0 / kSumPairs + 1) * kSumPairs);
     SumLanes<double> acc;
+    const auto* records = records_of<Law>(in);
     for (std::int64_t q = b0; q < b1; ++q) {
-      const auto* records = records_of<Law>(in);
       const std::remove_cvref_t<decltype(*records)>*a, *b;
       const PairGeometry<double> g = stored_pair<D>(in, records, q, a, b);
       double vn = 0.0;

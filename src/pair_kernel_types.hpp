@@ -47,6 +47,18 @@ struct ForceScratch {
   std::vector<double> pair_force;
   std::vector<PairSums> block_sums;  // per block of kSumPairs stored pairs
 
+  // The records law Law reads.
+  template <class Law>
+  auto& records_for() {
+    if constexpr (Law::uses_velocity) return particles;
+    else return positions;
+  }
+  template <class Law>
+  const auto& records_for() const {
+    if constexpr (Law::uses_velocity) return particles;
+    else return positions;
+  }
+
   void resize(std::size_t n, std::size_t pairs) {
     if (!particles.empty()) particles.resize(n);
     if (!positions.empty()) positions.resize(n);
