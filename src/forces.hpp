@@ -63,8 +63,9 @@ inline void pack_particle(const Particles<D>& p, std::int64_t i, PackedParticle&
   r.unused = 0.0;
 }
 
+// The 32-byte record of a law without velocities.
 template <int D>
-inline void pack_position(const Particles<D>& p, std::int64_t i, PackedPosition& r) {
+inline void pack_particle(const Particles<D>& p, std::int64_t i, PackedPosition& r) {
   r.x = p.position[i][0]; r.y = p.position[i][1]; r.z = D == 3 ? p.position[i][D - 1] : 0.0;
   r.radius = p.radius[i];
 }
@@ -175,10 +176,7 @@ void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairLi
     team.barrier();
   }
   if (!records_packed) {
-    for_each_in_share(team, n, [&](std::int64_t i) {
-      if constexpr (Law::uses_velocity) pack_particle(p, i, records[i]);
-      else pack_position(p, i, records[i]);
-    });
+    for_each_in_share(team, n, [&](std::int64_t i) { pack_particle(p, i, records[i]); });
     team.barrier();
   }
   PairKernelInput in{scratch.particles.data(), list.entries().data(), list.first_members().data(), 0,
@@ -249,13 +247,10 @@ ContactSums<D> contact_sums(const Particles<D>& p, const Box<D>& box, const Pair
                             double gammadot) {
   const std::int64_t npairs = std::int64_t(list.pair_count());
   ForceScratch scratch;
-  scratch.particles.resize(p.size());
-  scratch.positions.resize(p.size());
+  auto& records = scratch.records_for<Law>();
+  records.resize(p.size());
   scratch.resize(p.size(), list.pair_count());
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    pack_particle(p, std::int64_t(i), scratch.particles[i]);
-    pack_position(p, std::int64_t(i), scratch.positions[i]);
-  }
+  for (std::size_t i = 0; i < p.size(); ++i) pack_particle(p, std::int64_t(i), records[i]);
   PairKernelInput in{scratch.particles.data(), list.entries().data(), list.first_members().data(), 0, npairs,
                      box.L, box.offset, gammadot};
   in.positions = scratch.positions.data();

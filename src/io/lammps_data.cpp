@@ -34,8 +34,9 @@ std::string_view trim(std::string_view s) {
   return s.substr(first, last - first + 1);
 }
 
-std::vector<Line> split_comments(const std::vector<std::string>& raw) {
+std::vector<Line> split_comments(const std::vector<std::string_view>& raw) {
   std::vector<Line> lines;
+  lines.reserve(raw.size());
   for (std::size_t k = 0; k < raw.size(); ++k) {
     const std::string_view full = raw[k];
     const auto hash = full.find('#');
@@ -426,8 +427,8 @@ InitialState build_state(const fs::path& file, const Box& box, const std::vector
 
 InitialState read_lammps_data(const std::filesystem::path& file, int dimension) {
   text_io::check_dimension(file, dimension);
-  const auto raw = text_io::read_lines(file);
-  const auto lines = split_comments(raw);
+  const text_io::TextLines raw = text_io::read_lines(file);
+  const auto lines = split_comments(raw.lines);
   Header header;
   const std::size_t first_section = parse_header(file, lines, header);
   const auto atom_count = header_count(header, "atoms");

@@ -25,16 +25,34 @@ void check_dimension(const std::filesystem::path& file, int dimension) {
     fail(file, 0, fmt::format("cannot read a {}D state, dimension must be 2 or 3", dimension));
 }
 
-std::vector<std::string> read_lines(const std::filesystem::path& file) {
-  std::ifstream in(file);
+TextLines read_lines(const std::filesystem::path& file) {
+  std::ifstream in(file, std::ios::binary);
   if (!in) fail(file, 0, "cannot open file for reading");
-  std::vector<std::string> lines;
-  for (std::string line; std::getline(in, line);) {
-    if (!line.empty() && line.back() == '\r') line.pop_back();  // files from Windows
-    lines.push_back(std::move(line));
+  TextLines t;
+  constexpr std::size_t kChunk = std::size_t(1) << 20;
+  std::error_code unknown_size;  // not a regular file: the buffer grows as it is read
+  const auto size = std::filesystem::file_size(file, unknown_size);
+  if (!unknown_size) t.text.reserve(std::size_t(size) + kChunk);  // no copy while reading
+  for (std::size_t used = 0;;) {
+    t.text.resize(used + kChunk);
+    in.read(t.text.data() + used, std::streamsize(kChunk));
+    used += std::size_t(in.gcount());
+    if (!in) { t.text.resize(used); break; }
   }
   if (in.bad()) fail(file, 0, "read error");
-  return lines;
+  // Lines as std::getline gives them: a last line without '\n' counts, a
+  // final '\n' starts none.
+  const char* begin = t.text.data();
+  const char* const end = begin + t.text.size();
+  t.lines.reserve(std::size_t(std::count(begin, end, '\n')) + 1);
+  while (begin != end) {
+    const char* stop = std::find(begin, end, '\n');
+    std::string_view line(begin, std::size_t(stop - begin));
+    if (!line.empty() && line.back() == '\r') line.remove_suffix(1);  // files from Windows
+    t.lines.push_back(line);
+    begin = stop == end ? end : stop + 1;
+  }
+  return t;
 }
 
 std::vector<std::string_view> split_whitespace(std::string_view text) {
@@ -202,7 +220,7 @@ struct Box {
   double offset = 0;
 };
 
-std::size_t parse_particle_count(const fs::path& file, const std::vector<std::string>& lines) {
+std::size_t parse_particle_count(const fs::path& file, const std::vector<std::string_view>& lines) {
   if (lines.empty()) fail(file, 0, "file is empty, expected the particle count on line 1");
   const auto tokens = text_io::split_whitespace(lines[0]);
   if (tokens.size() != 1)
@@ -242,7 +260,7 @@ std::size_t parse_pair(const fs::path& file, std::string_view text, std::size_t 
   return i;
 }
 
-KeyValues parse_comment_line(const fs::path& file, const std::vector<std::string>& lines) {
+KeyValues parse_comment_line(const fs::path& file, const std::vector<std::string_view>& lines) {
   if (lines.size() < 2)
     fail(file, 0, "missing line 2, expected Lattice=\"...\" Properties=...");
   const std::string_view text = lines[1];
@@ -425,7 +443,7 @@ void read_particle(const fs::path& file, std::size_t line, std::string_view text
 }
 
 // Exactly n particle lines after line 2, then only blank lines (one frame per file).
-void check_line_count(const fs::path& file, const std::vector<std::string>& lines, std::size_t n) {
+void check_line_count(const fs::path& file, const std::vector<std::string_view>& lines, std::size_t n) {
   const std::size_t available = lines.size() - 2;
   if (available < n)
     fail(file, 0, fmt::format("file ends after {} particle lines, line 1 declares {}", available, n));
@@ -439,7 +457,8 @@ void check_line_count(const fs::path& file, const std::vector<std::string>& line
 
 InitialState read_xyz(const std::filesystem::path& file, int dimension) {
   text_io::check_dimension(file, dimension);
-  const auto lines = text_io::read_lines(file);
+  const text_io::TextLines text = text_io::read_lines(file);
+  const std::vector<std::string_view>& lines = text.lines;
   const std::size_t n = parse_particle_count(file, lines);
   const KeyValues kv = parse_comment_line(file, lines);
   const Columns columns = parse_properties(file, kv, dimension);

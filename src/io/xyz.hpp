@@ -36,8 +36,15 @@ namespace text_io {
 [[noreturn]] void fail(const std::filesystem::path& file, std::size_t line,
                        std::string_view what);
 
-// Whole file as lines, trailing '\r' removed.
-std::vector<std::string> read_lines(const std::filesystem::path& file);
+// A whole text file in one buffer and its lines as views into it (trailing
+// '\r' removed): one allocation for the text, 16 bytes per line, where a
+// string per line cost about 130 (a million-particle data file has two
+// million lines).
+struct TextLines {
+  std::vector<char> text;
+  std::vector<std::string_view> lines;
+};
+TextLines read_lines(const std::filesystem::path& file);
 
 // Readers support only 2D and 3D.
 void check_dimension(const std::filesystem::path& file, int dimension);
