@@ -14,6 +14,7 @@
 #include <chrono>
 #include <cstdint>
 #include <stdexcept>
+#include <type_traits>
 #include <vector>
 
 #include "box.hpp"
@@ -82,16 +83,12 @@ bool records_match(const Particles<D>& p, const ForceScratch& scratch) {
   const auto& packed = scratch.records_for<Law>();
   if (packed.size() != p.size()) return false;
   for (std::size_t i = 0; i < p.size(); ++i) {
+    std::remove_cvref_t<decltype(packed[i])> r;
+    pack_particle(p, std::int64_t(i), r);
     const auto& s = packed[i];
-    if (p.radius[i] != s.radius) return false;
-    const double position[3] = {s.x, s.y, s.z};
-    for (int a = 0; a < D; ++a)
-      if (p.position[i][a] != position[a]) return false;
-    if constexpr (Law::uses_velocity) {
-      const double velocity[3] = {s.vx, s.vy, s.vz};
-      for (int a = 0; a < D; ++a)
-        if (p.velocity[i][a] != velocity[a]) return false;
-    }
+    if (r.x != s.x || r.y != s.y || r.z != s.z || r.radius != s.radius) return false;
+    if constexpr (Law::uses_velocity)
+      if (r.vx != s.vx || r.vy != s.vy || r.vz != s.vz) return false;
   }
   return true;
 }
@@ -179,9 +176,8 @@ void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairLi
     for_each_in_share(team, n, [&](std::int64_t i) { pack_particle(p, i, records[i]); });
     team.barrier();
   }
-  PairKernelInput in{scratch.particles.data(), list.entries().data(), list.first_members().data(), 0,
-                     std::int64_t(list.pair_count()), box.L, box.offset, gammadot};
-  in.positions = scratch.positions.data();
+  const PairKernelInput in{scratch.particles.data(), list.entries().data(), list.first_members().data(), 0,
+                           std::int64_t(list.pair_count()), box.L, box.offset, gammadot, scratch.positions.data()};
   const PairForces out{scratch.pair_force.data()};
   const auto pairs_start = std::chrono::steady_clock::now();
   const auto blocks = scratch.pair_shares.begin_pass(team, detail::pair_blocks(in.end));
@@ -251,9 +247,8 @@ ContactSums<D> contact_sums(const Particles<D>& p, const Box<D>& box, const Pair
   records.resize(p.size());
   scratch.resize(p.size(), list.pair_count());
   for (std::size_t i = 0; i < p.size(); ++i) pack_particle(p, std::int64_t(i), records[i]);
-  PairKernelInput in{scratch.particles.data(), list.entries().data(), list.first_members().data(), 0, npairs,
-                     box.L, box.offset, gammadot};
-  in.positions = scratch.positions.data();
+  const PairKernelInput in{scratch.particles.data(), list.entries().data(), list.first_members().data(), 0, npairs,
+                           box.L, box.offset, gammadot, scratch.positions.data()};
   const PairForces out{scratch.pair_force.data()};
   run_team([&](const Team& team) {
     detail::thread_pairs<D, true>(law, in, out, scratch.block_sums.data(), team.rank(), team.size());

@@ -9,6 +9,7 @@
 // count), store_first (store the first n lanes), store_interleaved3,
 // lane_sum (fixed order), two_bit_field (decode a field of packed words).
 #pragma once
+#include <algorithm>
 #include <cstdint>
 #if defined(__AVX512F__) || defined(__AVX2__)
 #include <immintrin.h>
@@ -67,7 +68,7 @@ inline void store_interleaved3(double* p, int n, V8 x, V8 y, V8 z) {
   const __m512d out0 = permute(xy0, _mm512_setr_epi64(0, 1, 8, 3, 4, 9, 6, 7), z.v);
   const __m512d out1 = permute(xy1, _mm512_setr_epi64(10, 1, 2, 11, 4, 5, 12, 7), z.v);
   const __m512d out2 = permute(xy2, _mm512_setr_epi64(0, 13, 2, 3, 14, 5, 6, 15), z.v);
-  const auto first = [](int k) { return __mmask8(k >= 8 ? 0xFF : k <= 0 ? 0 : (1u << k) - 1u); };
+  const auto first = [x](int k) { return lane_mask(std::clamp(k, 0, 8), x); };
   _mm512_mask_storeu_pd(p, first(3 * n), out0);
   _mm512_mask_storeu_pd(p + 8, first(3 * n - 8), out1);
   _mm512_mask_storeu_pd(p + 16, first(3 * n - 16), out2);

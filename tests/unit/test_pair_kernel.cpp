@@ -34,10 +34,9 @@ void compare_kernels(const Law& law, double phi, double offset_fraction) {
   const std::vector<double> f = s.pair_force;
   const std::int64_t npairs = std::int64_t(list.pair_count());
   ASSERT_GT(npairs, 8 * 20);
-  PairKernelInput in{s.particles.data(), list.entries().data(), list.first_members().data(), 0, npairs,
-                     box.L, box.offset, 0.01};
-  in.positions = s.positions.data();
-  ASSERT_EQ(Law::uses_velocity ? s.particles.size() : s.positions.size(), std::size_t(n)) << "the law's records";
+  const PairKernelInput in{s.particles.data(), list.entries().data(), list.first_members().data(), 0, npairs,
+                           box.L, box.offset, 0.01, s.positions.data()};
+  ASSERT_EQ(s.records_for<Law>().size(), std::size_t(n)) << "the law's records";
   std::vector<double> g(3 * npairs);
   std::vector<PairSums> scalar_sums((npairs + kSumPairs - 1) / kSumPairs), simd_sums(scalar_sums.size());
   pair_forces_scalar<D, true>(law, in, PairForces{g.data()}, 0, npairs, scalar_sums.data());
