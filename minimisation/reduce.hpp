@@ -18,7 +18,7 @@ namespace detail {
 // Entries per summation block; a multiple of 2 and 3, so with d = 2 or 3 a
 // particle never straddles two blocks. Small enough that a team's shares
 // of the blocks are close to its shares of the particles (FIRE's passes
-// then touch the particles whose forces the same thread gathered).
+// then touch the particles whose forces the same thread computed).
 constexpr std::size_t kBlock = 384;
 // Below this many blocks a parallel region of its own costs more than it
 // saves (at 3072-entry blocks, 4 ran slower in parallel on 2 cores).

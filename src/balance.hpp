@@ -1,8 +1,8 @@
 // Contiguous shares of a pass over [0, n) that follow each thread's
 // measured speed. With two threads the particles split into two slabs, and
 // the thread at the slab faces that reads the other's data runs slower
-// (the pair pass of the first slab reads the second's records across both
-// faces; the gather of the second reads the first's pair forces): with
+// (the second slab's force pass also recomputes the pairs reaching into it
+// from the first across both faces): with
 // equal shares the faster thread waits at every barrier. Only who computes
 // which item moves, never the order of a sum, so no result changes.
 //

@@ -2,11 +2,15 @@
 // the contact sums of the same pass (energy, virials, contacts); no
 // integrator inside, so MD and the minimisers share it.
 //
-// Determinism: pair forces are computed once per pair (half list) and the
-// force on i is summed in a fixed order, first over i's own pairs, then over
-// the pairs where i is the partner (read back from a per-pair buffer). The
-// contact sums are added per fixed block of pairs, blocks in order. Neither
-// order depends on the thread count, and asking for the sums changes no force.
+// Determinism: the force on particle i is one sum in stored-pair order,
+// from zero: minus the forces of the pairs (j, i), j < i, then plus those of
+// its own pairs (i, j). A thread owns a contiguous range of particles: it
+// adds its own pairs' forces straight into both members when the partner is
+// its own too, and before that recomputes the pairs reaching into its range
+// from below (whose first member another thread owns), so no thread writes
+// another's forces and no per-pair buffer is kept. The contact sums are
+// added per fixed block of particles, blocks in order. Neither order depends
+// on the thread count, and asking for the sums changes no force.
 #pragma once
 #include <omp.h>
 
@@ -93,25 +97,99 @@ bool records_match(const Particles<D>& p, const ForceScratch& scratch) {
   return true;
 }
 
-inline std::int64_t pair_blocks(std::int64_t npairs) { return (npairs + kSumPairs - 1) / kSumPairs; }
+inline std::int64_t particle_blocks(std::int64_t n) { return (n + kSumParticles - 1) / kSumParticles; }
 
-// Pass 1 over the pairs of blocks [first, last) of kSumPairs pairs: whole
-// blocks, so the block sums do not depend on who computes them.
-template <int D, bool kSums, class Law>
-void block_pairs(const Law& law, const PairKernelInput& in, const PairForces& out, PairSums* sums,
-                 std::int64_t first, std::int64_t last) {
-  const std::int64_t npairs = in.end;
-  PairKernelInput part = in;
-  part.begin = std::min(npairs, first * kSumPairs);
-  part.end = std::min(npairs, last * kSumPairs);
-  pair_forces<D, kSums>(law, part, out, sums);
+// The stored pairs of particle block b: those whose first member is in it.
+template <int D>
+PairKernelInput block_input(PairKernelInput in, const PairList<D>& list, std::int64_t b) {
+  const std::int64_t n = std::int64_t(list.start().size()) - 1;
+  in.begin = list.start()[std::min(n, b * kSumParticles)];
+  in.end = list.start()[std::min(n, (b + 1) * kSumParticles)];
+  return in;
 }
 
-// Pass 1 over the pairs of thread t of nt: an even share of the blocks.
-template <int D, bool kSums, class Law>
-void thread_pairs(const Law& law, const PairKernelInput& in, const PairForces& out, PairSums* sums, int t, int nt) {
-  const std::int64_t nblocks = pair_blocks(in.end);
-  block_pairs<D, kSums>(law, in, out, sums, nblocks * t / nt, nblocks * (t + 1) / nt);
+// A particle's force, or a pair's, as x y and z (z unused in 2D) in two
+// registers, read and written with plain 16- and 8-byte moves (a masked
+// store would not forward to the next load of the same force).
+#if defined(__AVX2__)
+struct Triple {
+  __m128d xy = _mm_setzero_pd(), z = _mm_setzero_pd();
+};
+template <int D>
+[[gnu::always_inline]] inline Triple load_triple(const double* p) {
+  return {_mm_loadu_pd(p), D == 3 ? _mm_load_sd(p + 2) : _mm_setzero_pd()};
+}
+template <int D>
+[[gnu::always_inline]] inline void store_triple(double* p, Triple v) {
+  _mm_storeu_pd(p, v.xy);
+  if constexpr (D == 3) _mm_store_sd(p + 2, v.z);
+}
+[[gnu::always_inline]] inline Triple add(Triple a, Triple b) { return {_mm_add_pd(a.xy, b.xy), _mm_add_sd(a.z, b.z)}; }
+[[gnu::always_inline]] inline Triple sub(Triple a, Triple b) { return {_mm_sub_pd(a.xy, b.xy), _mm_sub_sd(a.z, b.z)}; }
+#else
+struct Triple {
+  double v[3] = {0, 0, 0};
+};
+template <int D>
+inline Triple load_triple(const double* p) { return {{p[0], p[1], D == 3 ? p[2] : 0.0}}; }
+template <int D>
+inline void store_triple(double* p, Triple t) {
+  for (int a = 0; a < D; ++a) p[a] = t.v[a];
+}
+inline Triple add(Triple a, Triple b) { return {{a.v[0] + b.v[0], a.v[1] + b.v[1], a.v[2] + b.v[2]}}; }
+inline Triple sub(Triple a, Triple b) { return {{a.v[0] - b.v[0], a.v[1] - b.v[1], a.v[2] - b.v[2]}}; }
+#endif
+
+// The pass's sink for the pairs of particles [lo, hi): each pair's force
+// added to its first member and subtracted from its partner, unless the
+// partner is above hi (its owner recomputes the pair). A particle's own
+// pairs come in one run: its sum is held in registers through the run
+// (the same additions in the same order as adding into memory pair by
+// pair).
+template <int D>
+struct OwnedForces {
+  static constexpr std::uint32_t kNone = ~std::uint32_t(0);
+  double* f;  // the particles' forces, D doubles each
+  const std::uint32_t* entry;
+  const std::uint32_t* first;
+  std::uint32_t hi;
+  std::uint32_t current = kNone;  // the particle whose run this is
+  Triple sum{};
+
+  [[gnu::always_inline]] void operator()(std::int64_t q, const double* fq) {
+    const Triple v = load_triple<3>(fq);
+    const std::uint32_t i = first[q];
+    if (i != current) {  // its terms as partner are all in: they came from lower particles
+      flush();
+      current = i;
+      sum = load(i);
+    }
+    sum = add(sum, v);
+    const std::uint32_t j = PairEntry::index(entry[q]);
+    if (j < hi) store(j, sub(load(j), v));
+  }
+  void flush() {
+    if (current != kNone) store(current, sum);
+  }
+
+ private:
+  [[gnu::always_inline]] Triple load(std::uint32_t i) const { return load_triple<D>(f + D * std::size_t(i)); }
+  [[gnu::always_inline]] void store(std::uint32_t i, Triple v) const { store_triple<D>(f + D * std::size_t(i), v); }
+};
+
+// The first terms of the forces on particles [lo, hi): minus the forces of
+// the pairs (i, j) with i below lo, in pair order (a particle's pairs as
+// partner are stored by rising pair index, i.e. rising i).
+template <int D, class Law>
+void subtract_pairs_from_below(const Law& law, const PairKernelInput& in, const PairList<D>& list, Vec<D>* f,
+                               std::int64_t lo, std::int64_t hi) {
+  const std::uint32_t* rstart = list.reverse_start().data();
+  const std::uint32_t* rpair = list.reverse_pairs().data();
+  for (std::int64_t j = lo; j < hi; ++j)
+    for (std::uint32_t r = rstart[j]; r < rstart[j + 1] && in.first[rpair[r]] < lo; ++r) {
+      const std::array<double, 3> fq = pair_force<D>(law, in, rpair[r]);
+      for (int a = 0; a < D; ++a) f[j][a] -= fq[a];
+    }
 }
 
 inline double seconds_since(std::chrono::steady_clock::time_point start) {
@@ -120,47 +198,14 @@ inline double seconds_since(std::chrono::steady_clock::time_point start) {
 
 }  // namespace detail
 
-// Pass 2: particle i's force, the sum of its pair forces in list order,
-// own pairs first, then those where it is the partner. Holds the list's
-// arrays (valid until the next rebuild).
-struct ForceGather {
-  const std::uint32_t *start, *rstart, *rpair;
-  const double* f;  // ForceScratch::pair_force
-
-  template <int D>
-  ForceGather(const PairList<D>& list, const ForceScratch& scratch)
-      : start(list.start().data()), rstart(list.reverse_start().data()), rpair(list.reverse_pairs().data()),
-        f(scratch.pair_force.data()) {}
-
-  template <int D>
-  [[gnu::always_inline]] void operator()(std::int64_t i, Vec<D>& force) const {
-#if defined(__AVX2__)
-    // Each pair's x y z in lanes 0..2 of one load (lane 3, the next pair's
-    // x or the padding, is ignored): per component the same additions in the
-    // same order as the scalar loop below.
-    __m256d s = _mm256_setzero_pd();
-    for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) s = _mm256_add_pd(s, _mm256_loadu_pd(f + 3 * q));
-    for (std::uint32_t q = rstart[i]; q < rstart[i + 1]; ++q) s = _mm256_sub_pd(s, _mm256_loadu_pd(f + 3 * rpair[q]));
-    alignas(32) double sum[4];
-    _mm256_store_pd(sum, s);
-#else
-    double sum[3] = {0, 0, 0};
-    for (std::uint32_t q = start[i]; q < start[i + 1]; ++q)
-      for (int a = 0; a < 3; ++a) sum[a] += f[3 * q + a];
-    for (std::uint32_t q = rstart[i]; q < rstart[i + 1]; ++q)
-      for (int a = 0; a < 3; ++a) sum[a] -= f[3 * rpair[q] + a];
-#endif
-    for (int a = 0; a < D; ++a) force[a] = sum[a];
-  }
-};
-
 // The force evaluation's share of one thread of `team`; every thread of the
-// team calls it. Pass 1 computes every stored pair's force
-// (pair_kernel.hpp), whole blocks a thread, with with_sums the blocks'
-// contact sums; pass 2 sums them per particle (ForceGather). Both split the
-// work by the threads' measured speeds (balance.hpp). follow_up(i)
-// runs as soon as particle i's force is final. It ends without a barrier:
-// one must follow before anyone reads other threads' forces or the sums.
+// team calls it. The thread takes whole blocks of particles (a split that
+// follows the threads' measured speeds, balance.hpp), zeroes their forces,
+// subtracts the pairs reaching in from below, then runs the pair kernel
+// (pair_kernel.hpp) over its particles' pairs, with with_sums the blocks'
+// contact sums. follow_up(i) runs on each of its particles once the forces
+// are final. It ends without a barrier: one must follow before anyone reads
+// other threads' forces or the sums.
 template <int D, class Law, class FollowUp>
 void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairList<D>& list, const Law& law,
                     double gammadot, const FollowUp& follow_up, bool records_packed, bool with_sums) {
@@ -178,22 +223,22 @@ void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairLi
   }
   const PairKernelInput in{scratch.particles.data(), list.entries().data(), list.first_members().data(), 0,
                            std::int64_t(list.pair_count()), box.L, box.offset, gammadot, scratch.positions.data()};
-  const PairForces out{scratch.pair_force.data()};
-  const auto pairs_start = std::chrono::steady_clock::now();
-  const auto blocks = scratch.pair_shares.begin_pass(team, detail::pair_blocks(in.end));
-  if (with_sums) detail::block_pairs<D, true>(law, in, out, scratch.block_sums.data(), blocks.begin, blocks.end);
-  else detail::block_pairs<D, false>(law, in, out, nullptr, blocks.begin, blocks.end);
-  scratch.pair_shares.end_pass(team, blocks, detail::seconds_since(pairs_start));
-  team.barrier();
+  const auto start = std::chrono::steady_clock::now();
+  const auto blocks = scratch.shares.begin_pass(team, detail::particle_blocks(n));
+  const std::int64_t lo = std::min(n, blocks.begin * kSumParticles), hi = std::min(n, blocks.end * kSumParticles);
   Vec<D>* f = p.force.data();
-  const ForceGather gather(list, scratch);
-  const auto gather_start = std::chrono::steady_clock::now();
-  const auto mine = scratch.gather_shares.begin_pass(team, n);
-  for (std::int64_t i = mine.begin; i < mine.end; ++i) {
-    gather(i, f[i]);
-    follow_up(i);
+  for (std::int64_t i = lo; i < hi; ++i) f[i] = Vec<D>{};
+  if (lo > 0) detail::subtract_pairs_from_below(law, in, list, f, lo, hi);
+  static_assert(sizeof(Vec<D>) == D * sizeof(double), "forces are D packed doubles per particle");
+  detail::OwnedForces<D> sink{reinterpret_cast<double*>(f), in.entry, in.first, std::uint32_t(hi)};
+  for (std::int64_t b = blocks.begin; b < blocks.end; ++b) {
+    const PairKernelInput part = detail::block_input(in, list, b);
+    if (with_sums) sink = pair_forces<D, true>(law, part, sink, &scratch.block_sums[b]);
+    else sink = pair_forces<D, false>(law, part, sink);
   }
-  scratch.gather_shares.end_pass(team, mine, detail::seconds_since(gather_start));
+  sink.flush();
+  scratch.shares.end_pass(team, blocks, detail::seconds_since(start));
+  for (std::int64_t i = lo; i < hi; ++i) follow_up(i);
 }
 
 // The contact sums of the last force pass with sums, block by block in order.
@@ -241,17 +286,18 @@ ContactSums<D> energy_and_forces(Particles<D>& p, const Box<D>& box, PairList<D>
 template <int D, class Law>
 ContactSums<D> contact_sums(const Particles<D>& p, const Box<D>& box, const PairList<D>& list, const Law& law,
                             double gammadot) {
-  const std::int64_t npairs = std::int64_t(list.pair_count());
   ForceScratch scratch;
   auto& records = scratch.records_for<Law>();
   records.resize(p.size());
-  scratch.resize(p.size(), list.pair_count());
+  scratch.resize(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) pack_particle(p, std::int64_t(i), records[i]);
-  const PairKernelInput in{scratch.particles.data(), list.entries().data(), list.first_members().data(), 0, npairs,
-                           box.L, box.offset, gammadot, scratch.positions.data()};
-  const PairForces out{scratch.pair_force.data()};
+  const PairKernelInput in{scratch.particles.data(), list.entries().data(), list.first_members().data(), 0,
+                           std::int64_t(list.pair_count()), box.L, box.offset, gammadot, scratch.positions.data()};
+  const auto ignore_force = [](std::int64_t, const double*) {};
   run_team([&](const Team& team) {
-    detail::thread_pairs<D, true>(law, in, out, scratch.block_sums.data(), team.rank(), team.size());
+    const auto [first, last] = team.share(detail::particle_blocks(std::int64_t(p.size())));
+    for (std::int64_t b = first; b < last; ++b)
+      pair_forces<D, true>(law, detail::block_input(in, list, b), ignore_force, &scratch.block_sums[b]);
   });
   return block_sums_total<D>(scratch);
 }

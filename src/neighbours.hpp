@@ -161,8 +161,7 @@ class PairList {
   std::size_t memory_bytes() const {
     const auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     return b(cell_of_) + b(cell_start_) + b(cell_members_) + b(start_) + b(entry_) + b(first_) +
-           b(reverse_start_) + b(reverse_pair_) + b(build_position_) + b(scratch_.particles) + b(scratch_.positions) +
-           b(scratch_.pair_force);
+           b(reverse_start_) + b(reverse_pair_) + b(build_position_) + b(scratch_.particles) + b(scratch_.positions);
   }
   std::int64_t builds() const { return builds_; }
   const std::vector<std::uint32_t>& start() const { return start_; }
@@ -321,7 +320,7 @@ class PairList {
       for (std::int64_t i = lo; i < hi; ++i)
         for (std::uint32_t q = start_[i]; q < start_[i + 1]; ++q) first_[q] = std::uint32_t(i);
     }
-    scratch_.resize(n, entry_.size());
+    scratch_.resize(n);
   }
 
   void fill_reverse(std::size_t n) {

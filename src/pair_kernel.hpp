@@ -1,16 +1,18 @@
-// The innermost loop: the contact force of every stored pair, written to a
-// per-pair array (x y z of each pair in turn), and on request the pair sums
-// of a sampled step (energy, spring and dashpot virials, contacts) in the
-// same pass. Each particle's position, radius and velocity are packed into
-// one 64-byte record (position and radius into 32 bytes for a law without
-// velocities), so a SIMD build loads one record per particle and transposes
-// 8 (AVX-512) or 4 (AVX2) of them into lanes instead of gathering. The
-// scalar loop is the reference and the fallback; all evaluate the law of
-// contact.hpp.
+// The innermost loop: the contact force of every stored pair of a range,
+// handed in pair order to a sink (forces.hpp's sums into the particles'
+// forces), and on request the pair sums of a sampled step (energy, spring
+// and dashpot virials, contacts) in the same pass. Each particle's position,
+// radius and velocity are packed into one 64-byte record (position and
+// radius into 32 bytes for a law without velocities), so a SIMD build loads
+// one record per particle and transposes 8 (AVX-512) or 4 (AVX2) of them
+// into lanes instead of gathering. The scalar loop is the reference and the
+// fallback; all evaluate the law of contact.hpp, and every path gives a pair
+// the same force bits.
 //
-// Pair sums are made per block of kSumPairs consecutive stored pairs, and a
-// thread always takes whole blocks: the block sums, and their total added in
-// block order, do not depend on the thread count.
+// One call makes one sum over its whole range, added in lanes and then
+// across them in a fixed order; the caller picks the ranges (forces.hpp:
+// the pairs of kSumParticles particles), so the sums do not depend on the
+// thread count.
 #pragma once
 #include <algorithm>
 #include <array>
@@ -42,11 +44,6 @@ const auto* records_of(const PairKernelInput& in) {
   if constexpr (Law::uses_velocity) return in.particles;
   else return in.positions;
 }
-
-// Force on the first member of pair q at f[3q .. 3q + 2] (ForceScratch).
-struct PairForces {
-  double* f;
-};
 
 template <class T>
 struct SumLanes {
@@ -97,29 +94,36 @@ template <int D, class Record>
   return pair_geometry(dx, dy, dz, a->radius + b->radius);
 }
 
-// Pairs [begin, end); with sums, begin is a multiple of kSumPairs and block
-// q / kSumPairs gets its sums in sums[q / kSumPairs].
-template <int D, bool kSums, class Law>
-inline void pair_forces_scalar(const Law& law, const PairKernelInput& in, const PairForces& out, std::int64_t begin,
-                               std::int64_t end, PairSums* sums = nullptr) {
-  for (std::int64_t b0 = begin; b0 < end;) {
-    const std::int64_t b1 = std::min(end, (b0 / kSumPairs + 1) * kSumPairs);
-    SumLanes<double> acc;
-    const auto* records = records_of<Law>(in);
-    for (std::int64_t q = b0; q < b1; ++q) {
-      const std::remove_cvref_t<decltype(*records)>*a, *b;
-      const PairGeometry<double> g = stored_pair<D>(in, records, q, a, b);
-      double vn = 0.0;
-      if constexpr (Law::uses_velocity) vn = normal_velocity(g, a->vx - b->vx, a->vy - b->vy, a->vz - b->vz, in.gammadot);
-      const double fmag = where_touching(g.zeta, law.force_over_r(g, vn));
-      out.f[3 * q] = g.dx * fmag;
-      out.f[3 * q + 1] = g.dy * fmag;
-      out.f[3 * q + 2] = g.dz * fmag;
-      if constexpr (kSums) accumulate_contact(acc, law, g, vn);
-    }
-    if constexpr (kSums) sums[b0 / kSumPairs] = reduce_lanes(acc);
-    b0 = b1;
+// Force on the first member of stored pair q (x y z; z = 0 in 2D).
+template <int D, class Law>
+[[gnu::always_inline]] inline std::array<double, 3> pair_force(const Law& law, const PairKernelInput& in,
+                                                               std::int64_t q, double* vn_out = nullptr,
+                                                               PairGeometry<double>* g_out = nullptr) {
+  const auto* records = records_of<Law>(in);
+  const std::remove_cvref_t<decltype(*records)>*a, *b;
+  const PairGeometry<double> g = stored_pair<D>(in, records, q, a, b);
+  double vn = 0.0;
+  if constexpr (Law::uses_velocity) vn = normal_velocity(g, a->vx - b->vx, a->vy - b->vy, a->vz - b->vz, in.gammadot);
+  const double fmag = where_touching(g.zeta, law.force_over_r(g, vn));
+  if (vn_out) *vn_out = vn;
+  if (g_out) *g_out = g;
+  return {g.dx * fmag, g.dy * fmag, g.dz * fmag};
+}
+
+// Pairs [in.begin, in.end): sink(q, f) for each in order, f pointing to
+// fx fy fz 0 (32-byte aligned), and with kSums their sum in *sum.
+template <int D, bool kSums, class Law, class Sink>
+inline void pair_forces_scalar(const Law& law, const PairKernelInput& in, Sink&& sink, PairSums* sum = nullptr) {
+  SumLanes<double> acc;
+  for (std::int64_t q = in.begin; q < in.end; ++q) {
+    double vn;
+    PairGeometry<double> g;
+    const std::array<double, 3> f = pair_force<D>(law, in, q, &vn, &g);
+    alignas(32) const double xyz[4] = {f[0], f[1], f[2], 0.0};
+    sink(q, xyz);
+    if constexpr (kSums) accumulate_contact(acc, law, g, vn);
   }
+  if constexpr (kSums) *sum = reduce_lanes(acc);
 }
 
 // The SIMD path this build compiles: the widest the target has.
@@ -150,8 +154,9 @@ inline PairSums reduce_lanes(const SumLanes<V>& s) {
 }
 
 // Pairs q0 .. q0 + lanes - 1, one per lane of V (V8 or V4).
+// Their forces go to xyz[4k .. 4k + 3] for lane k (fx fy fz 0).
 template <int D, bool kSums, class Law, class V>
-[[gnu::always_inline]] inline void pair_forces_block(const Law& law, const PairKernelInput& in, const PairForces& out,
+[[gnu::always_inline]] inline void pair_forces_block(const Law& law, const PairKernelInput& in, double* xyz,
                                                      std::int64_t q0, int lanes, SumLanes<V>& acc) {
   constexpr int W = V::kLanes;
   const std::uint32_t* e = in.entry + q0;
@@ -191,30 +196,37 @@ template <int D, bool kSums, class Law, class V>
   V vn(0.0);
   if constexpr (Law::uses_velocity) vn = normal_velocity(g, ci[4] - cj[4], ci[5] - cj[5], ci[6] - cj[6], V(in.gammadot));
   const V fmag = where_touching(g.zeta, law.force_over_r(g, vn));
-  store_interleaved3(out.f + 3 * q0, lanes, dx * fmag, dy * fmag, dz * fmag);
+  interleave4(xyz, dx * fmag, dy * fmag, dz * fmag);
   if constexpr (kSums) accumulate_contact(acc, law, g, vn);
 }
 
 }  // namespace simd
 #endif
 
-// Forces (and with kSums the block sums) of the pairs [in.begin, in.end),
-// by the SIMD path of this build, else the scalar loop.
-template <int D, bool kSums, class Law>
-inline void pair_forces(const Law& law, const PairKernelInput& in, const PairForces& out, PairSums* sums = nullptr) {
+// Forces (and with kSums their sum) of the pairs [in.begin, in.end), by
+// the SIMD path of this build, else the scalar loop. The sink is taken and
+// returned by value, so its state can live in registers through the loop.
+template <int D, bool kSums, class Law, class Sink>
+inline Sink pair_forces(const Law& law, const PairKernelInput& in, Sink sink, PairSums* sum = nullptr) {
 #if defined(__AVX512F__) || defined(__AVX2__)
   constexpr int W = KernelLanes::kLanes;
-  for (std::int64_t b0 = in.begin; b0 < in.end;) {
-    const std::int64_t b1 = std::min(in.end, (b0 / kSumPairs + 1) * kSumPairs);
-    SumLanes<KernelLanes> acc;
-    for (std::int64_t q = b0; q < b1; q += W)
-      simd::pair_forces_block<D, kSums>(law, in, out, q, int(std::min<std::int64_t>(W, b1 - q)), acc);
-    if constexpr (kSums) sums[b0 / kSumPairs] = simd::reduce_lanes(acc);
-    b0 = b1;
+  // In stages of kStage pairs: first the vector loop alone (its chunks
+  // overlap in the core), then the sink over the stage's forces, which stay
+  // in L1.
+  constexpr std::int64_t kStage = 256;
+  alignas(64) double xyz[4 * kStage];
+  SumLanes<KernelLanes> acc;
+  for (std::int64_t s0 = in.begin; s0 < in.end; s0 += kStage) {
+    const std::int64_t s1 = std::min(in.end, s0 + kStage);
+    for (std::int64_t q = s0; q < s1; q += W)
+      simd::pair_forces_block<D, kSums>(law, in, xyz + 4 * (q - s0), q, int(std::min<std::int64_t>(W, s1 - q)), acc);
+    for (std::int64_t q = s0; q < s1; ++q) sink(q, xyz + 4 * (q - s0));
   }
+  if constexpr (kSums) *sum = simd::reduce_lanes(acc);
 #else
-  pair_forces_scalar<D, kSums>(law, in, out, in.begin, in.end, sums);
+  pair_forces_scalar<D, kSums>(law, in, sink, sum);
 #endif
+  return sink;
 }
 
 }  // namespace granflow

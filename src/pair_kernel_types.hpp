@@ -19,8 +19,10 @@ struct alignas(32) PackedPosition {
   double x, y, z, radius;
 };
 
-// Pair sums are made per block of this many consecutive stored pairs.
-constexpr std::int64_t kSumPairs = 512;
+// Pair sums are made per block of this many consecutive particles (the
+// stored pairs whose first member they are), and a thread of the force pass
+// takes whole blocks.
+constexpr std::int64_t kSumParticles = 64;
 
 // Symmetric tensor components in the order xx, yy, zz, xy, xz, yz.
 constexpr int kSymmetric = 6;
@@ -40,12 +42,8 @@ struct ForceScratch {
   // 64-byte ones).
   std::vector<PackedParticle> particles;
   std::vector<PackedPosition> positions;
-  BalancedShares pair_shares, gather_shares;  // the threads' splits of the pair pass and the gather
-  // Per stored pair q, the force on its first member at [3q, 3q + 3):
-  // interleaved, so the gather's read of a pair is one load from one cache
-  // line, not three. One padding value lets it load 4 doubles at the last pair.
-  std::vector<double> pair_force;
-  std::vector<PairSums> block_sums;  // per block of kSumPairs stored pairs
+  BalancedShares shares;  // the threads' split of the force pass, in blocks of particles
+  std::vector<PairSums> block_sums;  // per block of kSumParticles particles
 
   // The records law Law reads.
   template <class Law>
@@ -59,11 +57,10 @@ struct ForceScratch {
     else return positions;
   }
 
-  void resize(std::size_t n, std::size_t pairs) {
+  void resize(std::size_t n) {
     if (!particles.empty()) particles.resize(n);
     if (!positions.empty()) positions.resize(n);
-    pair_force.resize(3 * pairs + 1, 0.0);
-    block_sums.resize((pairs + kSumPairs - 1) / kSumPairs);
+    block_sums.resize((n + kSumParticles - 1) / kSumParticles);
   }
 };
 

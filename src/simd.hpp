@@ -6,11 +6,12 @@
 //
 // Besides the operators each type has the same small set of helpers the
 // kernel is written against: load (aligned), first_lanes (blend by lane
-// count), store_first (store the first n lanes), store_interleaved3,
-// lane_sum (fixed order), two_bit_field (decode a field of packed words).
+// count), store_first (store the first n lanes), lane_sum (fixed order),
+// two_bit_field (decode a field of packed words), interleave4 (lanes as
+// x y z 0 quadruples).
 #pragma once
-#include <algorithm>
 #include <cstdint>
+#include <type_traits>
 #if defined(__AVX512F__) || defined(__AVX2__)
 #include <immintrin.h>
 #endif
@@ -57,21 +58,28 @@ inline V8 two_bit_field(const std::uint32_t* p, V8) {
   // Zero-masked with all lanes, as sqrt (GCC bug 105593).
   return V8(_mm512_maskz_cvtepi32_pd(__mmask8(0xFF), _mm256_and_si256(_mm256_srli_epi32(w, kShift), _mm256_set1_epi32(3))));
 }
-// Lanes [0, n) of x, y, z stored interleaved: p[3k + 0..2] = x_k, y_k, z_k.
-inline void store_interleaved3(double* p, int n, V8 x, V8 y, V8 z) {
-  // Each output vector takes x and y lanes by one two-source permute, then
-  // its z lanes by a second (indices 8..15 name the second source).
-  const auto permute = [](__m512d a, __m512i idx, __m512d b) { return _mm512_permutex2var_pd(a, idx, b); };
-  const __m512d xy0 = permute(x.v, _mm512_setr_epi64(0, 8, 0, 1, 9, 0, 2, 10), y.v);
-  const __m512d xy1 = permute(x.v, _mm512_setr_epi64(0, 3, 11, 0, 4, 12, 0, 5), y.v);
-  const __m512d xy2 = permute(x.v, _mm512_setr_epi64(13, 0, 6, 14, 0, 7, 15, 0), y.v);
-  const __m512d out0 = permute(xy0, _mm512_setr_epi64(0, 1, 8, 3, 4, 9, 6, 7), z.v);
-  const __m512d out1 = permute(xy1, _mm512_setr_epi64(10, 1, 2, 11, 4, 5, 12, 7), z.v);
-  const __m512d out2 = permute(xy2, _mm512_setr_epi64(0, 13, 2, 3, 14, 5, 6, 15), z.v);
-  const auto first = [x](int k) { return lane_mask(std::clamp(k, 0, 8), x); };
-  _mm512_mask_storeu_pd(p, first(3 * n), out0);
-  _mm512_mask_storeu_pd(p + 8, first(3 * n - 8), out1);
-  _mm512_mask_storeu_pd(p + 16, first(3 * n - 16), out2);
+// Lane k of x, y, z at out[4k .. 4k + 2], out[4k + 3] = 0 (out: 32 doubles,
+// 64-byte aligned): each pair's force as one 4-double load for the sink.
+inline void interleave4(double* out, V8 x, V8 y, V8 z) {
+  // Zero-masked with all lanes, as sqrt (GCC bug 105593).
+  const __mmask8 all(0xFF);
+  const __m512d zero = _mm512_setzero_pd();
+  const __m512d xy_even = _mm512_maskz_unpacklo_pd(all, x.v, y.v), xy_odd = _mm512_maskz_unpackhi_pd(all, x.v, y.v);
+  const __m512d z_even = _mm512_maskz_unpacklo_pd(all, z.v, zero), z_odd = _mm512_maskz_unpackhi_pd(all, z.v, zero);
+  // 128-bit lanes: [xy0 xy2 z0 z2] and [xy1 xy3 z1 z3], then pairs 4..7.
+  const auto shuffle = [all](__m512d a, __m512d b, auto imm) {
+    return _mm512_maskz_shuffle_f64x2(all, a, b, decltype(imm)::value);
+  };
+  using lo_lo = std::integral_constant<int, 0x44>;
+  using hi_hi = std::integral_constant<int, 0xEE>;
+  using even = std::integral_constant<int, 0x88>;
+  using odd = std::integral_constant<int, 0xDD>;
+  const __m512d p0 = shuffle(xy_even, z_even, lo_lo{}), q0 = shuffle(xy_odd, z_odd, lo_lo{});
+  const __m512d p1 = shuffle(xy_even, z_even, hi_hi{}), q1 = shuffle(xy_odd, z_odd, hi_hi{});
+  _mm512_store_pd(out, shuffle(p0, q0, even{}));
+  _mm512_store_pd(out + 8, shuffle(p0, q0, odd{}));
+  _mm512_store_pd(out + 16, shuffle(p1, q1, even{}));
+  _mm512_store_pd(out + 24, shuffle(p1, q1, odd{}));
 }
 // x where zeta > 0, else 0: the lane form of contact.hpp's where_touching.
 inline V8 where_positive(V8 zeta, V8 x) {
@@ -116,13 +124,14 @@ inline V4 two_bit_field(const std::uint32_t* p, V4) {
   const __m128i w = _mm_loadu_si128(reinterpret_cast<const __m128i*>(p));
   return V4(_mm256_cvtepi32_pd(_mm_and_si128(_mm_srli_epi32(w, kShift), _mm_set1_epi32(3))));
 }
-inline void store_interleaved3(double* p, int n, V4 x, V4 y, V4 z) {
-  alignas(32) double lane[3][4];
-  _mm256_store_pd(lane[0], x.v);
-  _mm256_store_pd(lane[1], y.v);
-  _mm256_store_pd(lane[2], z.v);
-  for (int k = 0; k < n; ++k)
-    for (int a = 0; a < 3; ++a) p[3 * k + a] = lane[a][k];
+inline void interleave4(double* out, V4 x, V4 y, V4 z) {
+  const __m256d zero = _mm256_setzero_pd();
+  const __m256d xy_even = _mm256_unpacklo_pd(x.v, y.v), xy_odd = _mm256_unpackhi_pd(x.v, y.v);
+  const __m256d z_even = _mm256_unpacklo_pd(z.v, zero), z_odd = _mm256_unpackhi_pd(z.v, zero);
+  _mm256_store_pd(out, _mm256_permute2f128_pd(xy_even, z_even, 0x20));
+  _mm256_store_pd(out + 4, _mm256_permute2f128_pd(xy_odd, z_odd, 0x20));
+  _mm256_store_pd(out + 8, _mm256_permute2f128_pd(xy_even, z_even, 0x31));
+  _mm256_store_pd(out + 12, _mm256_permute2f128_pd(xy_odd, z_odd, 0x31));
 }
 inline V4 where_positive(V4 zeta, V4 x) {
   return V4(_mm256_and_pd(_mm256_cmp_pd(zeta.v, _mm256_setzero_pd(), _CMP_GT_OQ), x.v));

@@ -133,6 +133,35 @@ void sums_change_no_force_and_no_thread_count() {
 TEST(ForceSums, NoForceChangeAndThreadCountInvariant3D) { sums_change_no_force_and_no_thread_count<3>(); }
 TEST(ForceSums, NoForceChangeAndThreadCountInvariant2D) { sums_change_no_force_and_no_thread_count<2>(); }
 
+// The force on each particle is the documented sum, bit for bit, at any
+// thread count: from zero, minus the pairs (j, i) then plus the pairs
+// (i, j), in stored-pair order. With 3 and 4 threads middle slabs both
+// recompute pairs from below and leave pairs to the slab above.
+template <int D>
+void forces_follow_the_stored_pair_order() {
+  ThreadCount keep;
+  Fixture<D> f(900, D == 3 ? 0.64 : 0.84, 0.23, 13);
+  compute_forces(f.p, f.box, f.list, f.law, f.gammadot);  // packs the records
+  const ForceScratch& s = f.list.force_scratch();
+  const std::int64_t npairs = std::int64_t(f.list.pair_count());
+  const PairKernelInput in{s.particles.data(), f.list.entries().data(), f.list.first_members().data(), 0, npairs,
+                           f.box.L, f.box.offset, f.gammadot, s.positions.data()};
+  std::vector<Vec<D>> want(f.p.size());
+  pair_forces_scalar<D, false>(f.law, in, [&](std::int64_t q, const double* fq) {
+    const std::uint32_t i = f.list.first_members()[q], j = PairEntry::index(f.list.entries()[q]);
+    for (int a = 0; a < D; ++a) want[j][a] -= fq[a];  // j > i: all of j's terms as partner precede its own
+    for (int a = 0; a < D; ++a) want[i][a] += fq[a];
+  });
+  for (int threads : {1, 2, 3, 4}) {
+    omp_set_num_threads(threads);
+    compute_forces(f.p, f.box, f.list, f.law, f.gammadot);
+    EXPECT_EQ(f.p.force, want) << threads << " threads";
+  }
+}
+
+TEST(ForceSums, ForcesFollowStoredPairOrder3D) { forces_follow_the_stored_pair_order<3>(); }
+TEST(ForceSums, ForcesFollowStoredPairOrder2D) { forces_follow_the_stored_pair_order<2>(); }
+
 // Central differences of U with step h: error O(h^2 k) per component, plus
 // round-off eps U / h; h = 1e-6 gives ~1e-10 on forces of order 0.1.
 template <int D>

@@ -29,23 +29,29 @@ void compare_kernels(const Law& law, double phi, double offset_fraction) {
     for (int a = 0; a < D; ++a) v[a] = unit_uniform(gen) - 0.5;
   PairList<D> list(0.3, 1.4);
   list.rebuild(p, box, 0.0);
-  compute_forces(p, box, list, law, 0.01);  // fills the packed records and runs the dispatching kernel
+  compute_forces(p, box, list, law, 0.01);  // fills the packed records
   ForceScratch& s = list.force_scratch();
-  const std::vector<double> f = s.pair_force;
   const std::int64_t npairs = std::int64_t(list.pair_count());
   ASSERT_GT(npairs, 8 * 20);
   const PairKernelInput in{s.particles.data(), list.entries().data(), list.first_members().data(), 0, npairs,
                            box.L, box.offset, 0.01, s.positions.data()};
   ASSERT_EQ(s.records_for<Law>().size(), std::size_t(n)) << "the law's records";
-  std::vector<double> g(3 * npairs);
-  std::vector<PairSums> scalar_sums((npairs + kSumPairs - 1) / kSumPairs), simd_sums(scalar_sums.size());
-  pair_forces_scalar<D, true>(law, in, PairForces{g.data()}, 0, npairs, scalar_sums.data());
-  {
-    std::vector<double> h(3 * npairs);
-    pair_forces<D, true>(law, in, PairForces{h.data()}, simd_sums.data());
+  // Each pair's force, and the sums per block of particles, by each path.
+  std::vector<double> f(3 * npairs, -1.0), g(3 * npairs, -1.0);
+  const auto into = [](std::vector<double>& out) {
+    return [&out](std::int64_t q, const double* fq) {
+      for (int a = 0; a < 3; ++a) out[3 * q + a] = fq[a];
+    };
+  };
+  const std::int64_t blocks = (n + kSumParticles - 1) / kSumParticles;
+  std::vector<PairSums> scalar_sums(blocks), simd_sums(blocks);
+  for (std::int64_t b = 0; b < blocks; ++b) {
+    const PairKernelInput part = detail::block_input(in, list, b);
+    pair_forces_scalar<D, true>(law, part, into(g), &scalar_sums[b]);
+    pair_forces<D, true>(law, part, into(f), &simd_sums[b]);
   }
   // Block sums: the same terms, added in lanes then across them; a
-  // relative 1e-12 bounds that reordering of 512 additions.
+  // relative 1e-12 bounds that reordering of ~500 additions.
   for (std::size_t b = 0; b < scalar_sums.size(); ++b) {
     EXPECT_EQ(simd_sums[b].contacts, scalar_sums[b].contacts) << "block " << b;
     EXPECT_NEAR(simd_sums[b].energy, scalar_sums[b].energy, 1e-12 * std::abs(scalar_sums[b].energy)) << "block " << b;
