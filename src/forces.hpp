@@ -2,15 +2,19 @@
 // the contact sums of the same pass (energy, virials, contacts); no
 // integrator inside, so MD and the minimisers share it.
 //
-// Determinism: the force on particle i is one sum in stored-pair order,
-// from zero: minus the forces of the pairs (j, i), j < i, then plus those of
-// its own pairs (i, j). A thread owns a contiguous range of particles: it
-// adds its own pairs' forces straight into both members when the partner is
-// its own too, and before that recomputes the pairs reaching into its range
-// from below (whose first member another thread owns), so no thread writes
-// another's forces and no per-pair buffer is kept. The contact sums are
-// added per fixed block of particles, blocks in order. Neither order depends
-// on the thread count, and asking for the sums changes no force.
+// Determinism. A law with velocities (MD): the force on particle i is one
+// sum in stored-pair order, from zero: minus the forces of the pairs (j, i),
+// j < i, then plus those of its own pairs (i, j). A thread owns a contiguous
+// range of particles: it adds its own pairs' forces straight into both
+// members when the partner is its own too, and before that recomputes the
+// pairs reaching into its range from below (whose first member another
+// thread owns), so no thread writes another's forces and no per-pair buffer
+// is kept. A velocity-free law (the minimisers'), whose pair force is too
+// cheap to carry that scalar pass: each pair's force goes to a per-pair
+// buffer, and after a barrier the force on i is summed over its own pairs,
+// then minus those where it is the partner. The contact sums are added per
+// fixed block of particles, blocks in order. No order depends on the thread
+// count, and asking for the sums changes no force.
 #pragma once
 #include <omp.h>
 
@@ -192,11 +196,69 @@ void subtract_pairs_from_below(const Law& law, const PairKernelInput& in, const 
     }
 }
 
+// The velocity-free laws' pass 2: particle i's force from the per-pair
+// buffer, its own pairs in order, then those where it is the partner.
+template <int D>
+[[gnu::always_inline]] inline void gather_force(const PairList<D>& list, const double* pair_force, std::int64_t i,
+                                                Vec<D>& force) {
+  const std::uint32_t *start = list.start().data(), *rstart = list.reverse_start().data();
+  const std::uint32_t* rpair = list.reverse_pairs().data();
+  static_assert(sizeof(Vec<D>) == D * sizeof(double), "forces are D packed doubles per particle");
+#if defined(__AVX2__)
+  // One aligned 4-double load a pair (x y z 0); per component the same
+  // additions in the same order as the scalar loop below.
+  __m256d s = _mm256_setzero_pd();
+  for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) s = _mm256_add_pd(s, _mm256_load_pd(pair_force + 4 * q));
+  for (std::uint32_t q = rstart[i]; q < rstart[i + 1]; ++q)
+    s = _mm256_sub_pd(s, _mm256_load_pd(pair_force + 4 * rpair[q]));
+  store_triple<D>(reinterpret_cast<double*>(&force), Triple{_mm256_castpd256_pd128(s), _mm256_extractf128_pd(s, 1)});
+#else
+  Triple sum{};
+  for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) sum = add(sum, load_triple<3>(pair_force + 4 * q));
+  for (std::uint32_t q = rstart[i]; q < rstart[i + 1]; ++q) sum = sub(sum, load_triple<3>(pair_force + 4 * rpair[q]));
+  store_triple<D>(reinterpret_cast<double*>(&force), sum);
+#endif
+}
+
 inline double seconds_since(std::chrono::steady_clock::time_point start) {
   return std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count();
 }
 
 }  // namespace detail
+
+// forces_in_team's form for a velocity-free law (see the top): pass 1 the
+// pair forces of whole blocks of particles into the per-pair buffer, with
+// with_sums the blocks' sums; a barrier; pass 2 the gather. Each pass is
+// split by the threads' measured speeds.
+template <int D, class Law, class FollowUp>
+void two_pass_forces(const Team& team, Particles<D>& p, PairList<D>& list, const Law& law,
+                     const PairKernelInput& in, const FollowUp& follow_up, bool with_sums) {
+  ForceScratch& scratch = list.force_scratch();
+  const std::int64_t n = std::int64_t(p.size());
+  if (scratch.pair_force.size() != std::size_t(in.end)) {  // first use after a build, as for the records
+    team.barrier();
+    if (team.leader()) scratch.pair_force.resize(std::size_t(in.end));
+    team.barrier();
+  }
+  static_assert(sizeof(PairForce) == 4 * sizeof(double));
+  double* buffer = reinterpret_cast<double*>(scratch.pair_force.data());
+  const auto pairs_start = std::chrono::steady_clock::now();
+  const auto blocks = scratch.shares.begin_pass(team, detail::particle_blocks(n));
+  for (std::int64_t b = blocks.begin; b < blocks.end; ++b) {
+    const PairKernelInput part = detail::block_input(in, list, b);
+    if (with_sums) pair_forces_to<D, true>(law, part, buffer, &scratch.block_sums[b]);
+    else pair_forces_to<D, false>(law, part, buffer);
+  }
+  scratch.shares.end_pass(team, blocks, detail::seconds_since(pairs_start));
+  team.barrier();
+  const auto gather_start = std::chrono::steady_clock::now();
+  const auto mine = scratch.gather_shares.begin_pass(team, n);
+  for (std::int64_t i = mine.begin; i < mine.end; ++i) {
+    detail::gather_force(list, buffer, i, p.force[i]);
+    follow_up(i);
+  }
+  scratch.gather_shares.end_pass(team, mine, detail::seconds_since(gather_start));
+}
 
 // The force evaluation's share of one thread of `team`; every thread of the
 // team calls it. The thread takes whole blocks of particles (a split that
@@ -223,6 +285,10 @@ void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairLi
   }
   const PairKernelInput in{scratch.particles.data(), list.entries().data(), list.first_members().data(), 0,
                            std::int64_t(list.pair_count()), box.L, box.offset, gammadot, scratch.positions.data()};
+  if constexpr (!Law::uses_velocity) {
+    two_pass_forces(team, p, list, law, in, follow_up, with_sums);
+    return;
+  }
   const auto start = std::chrono::steady_clock::now();
   const auto blocks = scratch.shares.begin_pass(team, detail::particle_blocks(n));
   const std::int64_t lo = std::min(n, blocks.begin * kSumParticles), hi = std::min(n, blocks.end * kSumParticles);

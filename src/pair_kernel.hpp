@@ -229,4 +229,27 @@ inline Sink pair_forces(const Law& law, const PairKernelInput& in, Sink sink, Pa
   return sink;
 }
 
+// The same forces written to out[4q .. 4q + 3] (fx fy fz 0) for each pair q
+// of [in.begin, in.end), straight from the lanes: the per-pair buffer of
+// forces.hpp's two-pass form. A short last chunk goes through the stack, so
+// nothing past in.end is written (those slots may be another thread's).
+template <int D, bool kSums, class Law>
+inline void pair_forces_to(const Law& law, const PairKernelInput& in, double* out, PairSums* sum = nullptr) {
+#if defined(__AVX512F__) || defined(__AVX2__)
+  constexpr int W = KernelLanes::kLanes;
+  SumLanes<KernelLanes> acc;
+  for (std::int64_t q = in.begin; q < in.end; q += W) {
+    const int lanes = int(std::min<std::int64_t>(W, in.end - q));
+    alignas(64) double tail[4 * W];
+    // One call site: the kernel is inlined once (two made GCC stop inlining the record transposes).
+    simd::pair_forces_block<D, kSums>(law, in, lanes == W ? out + 4 * q : tail, q, lanes, acc);
+    if (lanes < W) std::copy(tail, tail + 4 * lanes, out + 4 * q);
+  }
+  if constexpr (kSums) *sum = simd::reduce_lanes(acc);
+#else
+  pair_forces_scalar<D, kSums>(law, in, [out](std::int64_t q, const double* fq) { std::copy(fq, fq + 4, out + 4 * q); },
+                               sum);
+#endif
+}
+
 }  // namespace granflow

@@ -36,6 +36,12 @@ struct PairSums {
   std::int64_t contacts = 0;
 };
 
+// A stored pair's force on its first member, padded to one aligned
+// 4-double load.
+struct alignas(32) PairForce {
+  double x, y, z, zero;
+};
+
 struct ForceScratch {
   // The records the laws evaluated on this list read (forces_in_team sizes
   // each on first use; a list the minimisers alone use never holds the
@@ -43,6 +49,11 @@ struct ForceScratch {
   std::vector<PackedParticle> particles;
   std::vector<PackedPosition> positions;
   BalancedShares shares;  // the threads' split of the force pass, in blocks of particles
+  // The velocity-free laws' two-pass form (forces.hpp): per stored pair
+  // the force on its first member, and the split of the gather. Sized on
+  // first use, so an MD list never holds it.
+  std::vector<PairForce> pair_force;
+  BalancedShares gather_shares;
   std::vector<PairSums> block_sums;  // per block of kSumParticles particles
 
   // The records law Law reads.

@@ -58,8 +58,8 @@ inline V8 two_bit_field(const std::uint32_t* p, V8) {
   // Zero-masked with all lanes, as sqrt (GCC bug 105593).
   return V8(_mm512_maskz_cvtepi32_pd(__mmask8(0xFF), _mm256_and_si256(_mm256_srli_epi32(w, kShift), _mm256_set1_epi32(3))));
 }
-// Lane k of x, y, z at out[4k .. 4k + 2], out[4k + 3] = 0 (out: 32 doubles,
-// 64-byte aligned): each pair's force as one 4-double load for the sink.
+// Lane k of x, y, z at out[4k .. 4k + 2], out[4k + 3] = 0 (out: 32
+// doubles): each pair's force as one 4-double load for its reader.
 inline void interleave4(double* out, V8 x, V8 y, V8 z) {
   // Zero-masked with all lanes, as sqrt (GCC bug 105593).
   const __mmask8 all(0xFF);
@@ -76,10 +76,10 @@ inline void interleave4(double* out, V8 x, V8 y, V8 z) {
   using odd = std::integral_constant<int, 0xDD>;
   const __m512d p0 = shuffle(xy_even, z_even, lo_lo{}), q0 = shuffle(xy_odd, z_odd, lo_lo{});
   const __m512d p1 = shuffle(xy_even, z_even, hi_hi{}), q1 = shuffle(xy_odd, z_odd, hi_hi{});
-  _mm512_store_pd(out, shuffle(p0, q0, even{}));
-  _mm512_store_pd(out + 8, shuffle(p0, q0, odd{}));
-  _mm512_store_pd(out + 16, shuffle(p1, q1, even{}));
-  _mm512_store_pd(out + 24, shuffle(p1, q1, odd{}));
+  _mm512_storeu_pd(out, shuffle(p0, q0, even{}));
+  _mm512_storeu_pd(out + 8, shuffle(p0, q0, odd{}));
+  _mm512_storeu_pd(out + 16, shuffle(p1, q1, even{}));
+  _mm512_storeu_pd(out + 24, shuffle(p1, q1, odd{}));
 }
 // x where zeta > 0, else 0: the lane form of contact.hpp's where_touching.
 inline V8 where_positive(V8 zeta, V8 x) {
@@ -128,10 +128,10 @@ inline void interleave4(double* out, V4 x, V4 y, V4 z) {
   const __m256d zero = _mm256_setzero_pd();
   const __m256d xy_even = _mm256_unpacklo_pd(x.v, y.v), xy_odd = _mm256_unpackhi_pd(x.v, y.v);
   const __m256d z_even = _mm256_unpacklo_pd(z.v, zero), z_odd = _mm256_unpackhi_pd(z.v, zero);
-  _mm256_store_pd(out, _mm256_permute2f128_pd(xy_even, z_even, 0x20));
-  _mm256_store_pd(out + 4, _mm256_permute2f128_pd(xy_odd, z_odd, 0x20));
-  _mm256_store_pd(out + 8, _mm256_permute2f128_pd(xy_even, z_even, 0x31));
-  _mm256_store_pd(out + 12, _mm256_permute2f128_pd(xy_odd, z_odd, 0x31));
+  _mm256_storeu_pd(out, _mm256_permute2f128_pd(xy_even, z_even, 0x20));
+  _mm256_storeu_pd(out + 4, _mm256_permute2f128_pd(xy_odd, z_odd, 0x20));
+  _mm256_storeu_pd(out + 8, _mm256_permute2f128_pd(xy_even, z_even, 0x31));
+  _mm256_storeu_pd(out + 12, _mm256_permute2f128_pd(xy_odd, z_odd, 0x31));
 }
 inline V4 where_positive(V4 zeta, V4 x) {
   return V4(_mm256_and_pd(_mm256_cmp_pd(zeta.v, _mm256_setzero_pd(), _CMP_GT_OQ), x.v));
