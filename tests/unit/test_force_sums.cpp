@@ -134,33 +134,52 @@ TEST(ForceSums, NoForceChangeAndThreadCountInvariant3D) { sums_change_no_force_a
 TEST(ForceSums, NoForceChangeAndThreadCountInvariant2D) { sums_change_no_force_and_no_thread_count<2>(); }
 
 // The force on each particle is the documented sum, bit for bit, at any
-// thread count: from zero, minus the pairs (j, i) then plus the pairs
-// (i, j), in stored-pair order. With 3 and 4 threads middle slabs both
-// recompute pairs from below and leave pairs to the slab above.
-template <int D>
-void forces_follow_the_stored_pair_order() {
+// thread count. A law with velocities: from zero, minus the pairs (j, i)
+// then plus the pairs (i, j), in stored-pair order (with 3 and 4 threads
+// middle slabs both recompute pairs from below and leave pairs to the slab
+// above). A velocity-free law: its own pairs (i, j) first, then minus the
+// pairs (j, i), each in stored-pair order.
+template <int D, class Law>
+void forces_follow_the_documented_order(const Law& law) {
   ThreadCount keep;
   Fixture<D> f(900, D == 3 ? 0.64 : 0.84, 0.23, 13);
-  compute_forces(f.p, f.box, f.list, f.law, f.gammadot);  // packs the records
+  compute_forces(f.p, f.box, f.list, law, f.gammadot);  // packs the records
   const ForceScratch& s = f.list.force_scratch();
   const std::int64_t npairs = std::int64_t(f.list.pair_count());
   const PairKernelInput in{s.particles.data(), f.list.entries().data(), f.list.first_members().data(), 0, npairs,
                            f.box.L, f.box.offset, f.gammadot, s.positions.data()};
+  std::vector<std::array<double, 3>> pair(npairs);
+  pair_forces_scalar<D, false>(law, in, [&](std::int64_t q, const double* fq) { pair[q] = {fq[0], fq[1], fq[2]}; });
   std::vector<Vec<D>> want(f.p.size());
-  pair_forces_scalar<D, false>(f.law, in, [&](std::int64_t q, const double* fq) {
-    const std::uint32_t i = f.list.first_members()[q], j = PairEntry::index(f.list.entries()[q]);
-    for (int a = 0; a < D; ++a) want[j][a] -= fq[a];  // j > i: all of j's terms as partner precede its own
-    for (int a = 0; a < D; ++a) want[i][a] += fq[a];
-  });
+  if constexpr (Law::uses_velocity) {
+    for (std::int64_t q = 0; q < npairs; ++q) {
+      const std::uint32_t i = f.list.first_members()[q], j = PairEntry::index(f.list.entries()[q]);
+      for (int a = 0; a < D; ++a) want[j][a] -= pair[q][a];  // j > i: all of j's terms as partner precede its own
+      for (int a = 0; a < D; ++a) want[i][a] += pair[q][a];
+    }
+  } else {
+    for (std::size_t i = 0; i < f.p.size(); ++i) {
+      for (std::uint32_t q = f.list.start()[i]; q < f.list.start()[i + 1]; ++q)
+        for (int a = 0; a < D; ++a) want[i][a] += pair[q][a];
+      for (std::uint32_t r = f.list.reverse_start()[i]; r < f.list.reverse_start()[i + 1]; ++r)
+        for (int a = 0; a < D; ++a) want[i][a] -= pair[f.list.reverse_pairs()[r]][a];
+    }
+  }
   for (int threads : {1, 2, 3, 4}) {
     omp_set_num_threads(threads);
-    compute_forces(f.p, f.box, f.list, f.law, f.gammadot);
+    compute_forces(f.p, f.box, f.list, law, f.gammadot);
     EXPECT_EQ(f.p.force, want) << threads << " threads";
   }
 }
 
-TEST(ForceSums, ForcesFollowStoredPairOrder3D) { forces_follow_the_stored_pair_order<3>(); }
-TEST(ForceSums, ForcesFollowStoredPairOrder2D) { forces_follow_the_stored_pair_order<2>(); }
+TEST(ForceSums, ForcesFollowDocumentedOrder3D) {
+  forces_follow_the_documented_order<3>(SpringDashpot::from_restitution(1.0, 0.7));
+}
+TEST(ForceSums, ForcesFollowDocumentedOrder2D) {
+  forces_follow_the_documented_order<2>(SpringDashpot::from_restitution(1.0, 0.7));
+}
+TEST(ForceSums, HarmonicForcesFollowDocumentedOrder3D) { forces_follow_the_documented_order<3>(Harmonic{1.0}); }
+TEST(ForceSums, HarmonicForcesFollowDocumentedOrder2D) { forces_follow_the_documented_order<2>(Harmonic{1.0}); }
 
 // Central differences of U with step h: error O(h^2 k) per component, plus
 // round-off eps U / h; h = 1e-6 gives ~1e-10 on forces of order 0.1.
