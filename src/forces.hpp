@@ -182,18 +182,41 @@ struct OwnedForces {
 };
 
 // The first terms of the forces on particles [lo, hi): minus the forces of
-// the pairs (i, j) with i below lo, in pair order (a particle's pairs as
-// partner are stored by rising pair index, i.e. rising i).
+// the pairs (i, j) with i below lo, particle by particle, each in pair
+// order (a particle's pairs as partner are stored by rising pair index).
+// Those pairs are listed, then computed by the vector kernel, then
+// subtracted in the listed order.
 template <int D, class Law>
 void subtract_pairs_from_below(const Law& law, const PairKernelInput& in, const PairList<D>& list, Vec<D>* f,
                                std::int64_t lo, std::int64_t hi) {
   const std::uint32_t* rstart = list.reverse_start().data();
   const std::uint32_t* rpair = list.reverse_pairs().data();
-  for (std::int64_t j = lo; j < hi; ++j)
+  const std::uint32_t* lowest = list.lowest_partners().data();
+  // Per thread, kept between calls (the pass allocates only when they grow).
+  thread_local std::vector<std::uint32_t> entry, first, partner;
+  thread_local std::vector<PairForce> force;
+  entry.clear();
+  first.clear();
+  partner.clear();
+  for (std::int64_t j = lo; j < hi; ++j) {
+    if (lowest[j] >= lo) continue;
     for (std::uint32_t r = rstart[j]; r < rstart[j + 1] && in.first[rpair[r]] < lo; ++r) {
-      const std::array<double, 3> fq = pair_force<D>(law, in, rpair[r]);
-      for (int a = 0; a < D; ++a) f[j][a] -= fq[a];
+      entry.push_back(in.entry[rpair[r]]);
+      first.push_back(in.first[rpair[r]]);
+      partner.push_back(std::uint32_t(j));
     }
+  }
+  force.resize(entry.size());
+  PairKernelInput listed = in;
+  listed.entry = entry.data();
+  listed.first = first.data();
+  listed.begin = 0;
+  listed.end = std::int64_t(entry.size());
+  pair_forces_to<D, false>(law, listed, reinterpret_cast<double*>(force.data()));
+  for (std::size_t k = 0; k < entry.size(); ++k) {
+    const double fq[3] = {force[k].x, force[k].y, force[k].z};
+    for (int a = 0; a < D; ++a) f[partner[k]][a] -= fq[a];
+  }
 }
 
 // The velocity-free laws' pass 2: particle i's force from the per-pair

@@ -161,7 +161,7 @@ class PairList {
   std::size_t memory_bytes() const {
     const auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     return b(cell_of_) + b(cell_start_) + b(cell_members_) + b(start_) + b(entry_) + b(first_) +
-           b(reverse_start_) + b(reverse_pair_) + b(build_position_) + b(scratch_.particles) + b(scratch_.positions) +
+           b(reverse_start_) + b(reverse_pair_) + b(lowest_partner_) + b(build_position_) + b(scratch_.particles) + b(scratch_.positions) +
            b(scratch_.pair_force);
   }
   std::int64_t builds() const { return builds_; }
@@ -172,6 +172,8 @@ class PairList {
   // Pairs in which particle j is the second member, as indices into entries().
   const std::vector<std::uint32_t>& reverse_start() const { return reverse_start_; }
   const std::vector<std::uint32_t>& reverse_pairs() const { return reverse_pair_; }
+  // lowest_partners()[j]: the lowest i of the pairs (i, j), or j if none.
+  const std::vector<std::uint32_t>& lowest_partners() const { return lowest_partner_; }
   // Work arrays of the force evaluation, sized with the list.
   ForceScratch& force_scratch() { return scratch_; }
 
@@ -331,6 +333,13 @@ class PairList {
     reverse_pair_.resize(entry_.size());
     std::vector<std::uint32_t> next(reverse_start_.begin(), reverse_start_.end() - 1);
     for (std::uint32_t q = 0; q < entry_.size(); ++q) reverse_pair_[next[PairEntry::index(entry_[q])]++] = q;
+    // The lowest first member among each particle's pairs as partner (itself
+    // when it has none): a particle's pairs as partner come by rising pair
+    // index, so it is the first one's.
+    lowest_partner_.resize(n);
+    for (std::size_t j = 0; j < n; ++j)
+      lowest_partner_[j] =
+          reverse_start_[j] < reverse_start_[j + 1] ? first_[reverse_pair_[reverse_start_[j]]] : std::uint32_t(j);
   }
 
   double skin_, max_contact_;
@@ -338,7 +347,7 @@ class PairList {
   std::vector<int> cell_of_;
   bool contiguous_ = false;  // each cell's members are consecutive indices (after a sort)
   std::vector<std::uint32_t> cell_start_, cell_members_;
-  std::vector<std::uint32_t> start_, entry_, first_, reverse_start_, reverse_pair_;
+  std::vector<std::uint32_t> start_, entry_, first_, reverse_start_, reverse_pair_, lowest_partner_;
   ForceScratch scratch_;
   std::vector<Vec<D>> build_position_;
   double build_offset_ = 0, build_strain_ = 0;
