@@ -101,6 +101,17 @@ bool records_match(const Particles<D>& p, const ForceScratch& scratch) {
   return true;
 }
 
+// Resizes a work array of the list to `size` on its first use (or after a
+// rebuild changed it): every thread reads the size before the leader
+// changes it, and no one uses it before the change.
+template <class Vector>
+void resize_in_team(const Team& team, Vector& v, std::size_t size) {
+  if (v.size() == size) return;
+  team.barrier();
+  if (team.leader()) v.resize(size);
+  team.barrier();
+}
+
 inline std::int64_t particle_blocks(std::int64_t n) { return (n + kSumParticles - 1) / kSumParticles; }
 
 // The stored pairs of particle block b: those whose first member is in it.
@@ -258,11 +269,7 @@ void two_pass_forces(const Team& team, Particles<D>& p, PairList<D>& list, const
                      const PairKernelInput& in, const FollowUp& follow_up, bool with_sums) {
   ForceScratch& scratch = list.force_scratch();
   const std::int64_t n = std::int64_t(p.size());
-  if (scratch.pair_force.size() != std::size_t(in.end)) {  // first use after a build, as for the records
-    team.barrier();
-    if (team.leader()) scratch.pair_force.resize(std::size_t(in.end));
-    team.barrier();
-  }
+  detail::resize_in_team(team, scratch.pair_force, std::size_t(in.end));
   static_assert(sizeof(PairForce) == 4 * sizeof(double));
   double* buffer = reinterpret_cast<double*>(scratch.pair_force.data());
   const auto pairs_start = std::chrono::steady_clock::now();
@@ -297,11 +304,7 @@ void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairLi
   ForceScratch& scratch = list.force_scratch();
   const std::int64_t n = std::int64_t(p.size());
   auto& records = scratch.records_for<Law>();
-  if (records.size() != std::size_t(n)) {  // first use: every thread read the size before anyone changes it
-    team.barrier();
-    if (team.leader()) records.resize(std::size_t(n));
-    team.barrier();
-  }
+  detail::resize_in_team(team, records, std::size_t(n));
   if (!records_packed) {
     for_each_in_share(team, n, [&](std::int64_t i) { pack_particle(p, i, records[i]); });
     team.barrier();

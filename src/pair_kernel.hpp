@@ -94,32 +94,19 @@ template <int D, class Record>
   return pair_geometry(dx, dy, dz, a->radius + b->radius);
 }
 
-// Force on the first member of stored pair q (x y z; z = 0 in 2D).
-template <int D, class Law>
-[[gnu::always_inline]] inline std::array<double, 3> pair_force(const Law& law, const PairKernelInput& in,
-                                                               std::int64_t q, double* vn_out = nullptr,
-                                                               PairGeometry<double>* g_out = nullptr) {
-  const auto* records = records_of<Law>(in);
-  const std::remove_cvref_t<decltype(*records)>*a, *b;
-  const PairGeometry<double> g = stored_pair<D>(in, records, q, a, b);
-  double vn = 0.0;
-  if constexpr (Law::uses_velocity) vn = normal_velocity(g, a->vx - b->vx, a->vy - b->vy, a->vz - b->vz, in.gammadot);
-  const double fmag = where_touching(g.zeta, law.force_over_r(g, vn));
-  if (vn_out) *vn_out = vn;
-  if (g_out) *g_out = g;
-  return {g.dx * fmag, g.dy * fmag, g.dz * fmag};
-}
-
 // Pairs [in.begin, in.end): sink(q, f) for each in order, f pointing to
-// fx fy fz 0 (32-byte aligned), and with kSums their sum in *sum.
+// fx fy fz 0 (32-byte aligned; z = 0 in 2D), and with kSums their sum in *sum.
 template <int D, bool kSums, class Law, class Sink>
 inline void pair_forces_scalar(const Law& law, const PairKernelInput& in, Sink&& sink, PairSums* sum = nullptr) {
   SumLanes<double> acc;
+  const auto* records = records_of<Law>(in);
   for (std::int64_t q = in.begin; q < in.end; ++q) {
-    double vn;
-    PairGeometry<double> g;
-    const std::array<double, 3> f = pair_force<D>(law, in, q, &vn, &g);
-    alignas(32) const double xyz[4] = {f[0], f[1], f[2], 0.0};
+    const std::remove_cvref_t<decltype(*records)>*a, *b;
+    const PairGeometry<double> g = stored_pair<D>(in, records, q, a, b);
+    double vn = 0.0;
+    if constexpr (Law::uses_velocity) vn = normal_velocity(g, a->vx - b->vx, a->vy - b->vy, a->vz - b->vz, in.gammadot);
+    const double fmag = where_touching(g.zeta, law.force_over_r(g, vn));
+    alignas(32) const double xyz[4] = {g.dx * fmag, g.dy * fmag, g.dz * fmag, 0.0};
     sink(q, xyz);
     if constexpr (kSums) accumulate_contact(acc, law, g, vn);
   }
