@@ -399,16 +399,16 @@ ContactSums<D> contact_sums(const Particles<D>& p, const Box<D>& box, const Pair
 template <int D>
 void contact_flags(const Particles<D>& p, const Box<D>& box, const PairList<D>& list, std::vector<std::uint8_t>& in_contact) {
   const std::int64_t n = std::int64_t(p.size());
-  std::vector<PackedParticle> packed(p.size());
+  std::vector<PackedPosition> packed(p.size());  // positions only: half the bytes of a full record
   for (std::int64_t i = 0; i < n; ++i) pack_particle(p, i, packed[i]);
   const std::int64_t npairs = std::int64_t(list.pair_count());
-  const PairKernelInput in{packed.data(), list.entries().data(), list.first_members().data(), 0, npairs,
-                           box.L, box.offset, 0.0};
+  const PairKernelInput in{nullptr, list.entries().data(), list.first_members().data(), 0, npairs,
+                           box.L, box.offset, 0.0, packed.data()};
   in_contact.assign(list.pair_count(), 0);
 #pragma omp parallel for schedule(static)
   for (std::int64_t q = 0; q < npairs; ++q) {
-    const PackedParticle *a, *b;
-    in_contact[q] = stored_pair<D>(in, in.particles, q, a, b).zeta > 0;
+    const PackedPosition *a, *b;
+    in_contact[q] = stored_pair<D>(in, in.positions, q, a, b).zeta > 0;
   }
 }
 

@@ -264,6 +264,11 @@ class PairList {
     const double skin = skin_;
     const auto shift = image_shift_table(box);
     const int nthreads = omp_get_max_threads();
+    // The old list is dead: freed before the new one grows, so a build
+    // holds no more than the list it leaves (peak RSS). Each thread's part
+    // starts at the old density plus 5% and grows by a quarter.
+    const double per_particle = n > 0 ? 1.05 * double(entry_.size()) / double(n) : 0.0;
+    for (auto* v : {&entry_, &first_, &reverse_pair_}) std::vector<std::uint32_t>().swap(*v);
     std::vector<std::vector<std::uint32_t>> local(nthreads);
     std::vector<std::uint32_t> count(n, 0);
     std::vector<std::pair<std::int64_t, std::int64_t>> range(nthreads, {0, 0});
@@ -277,6 +282,7 @@ class PairList {
       std::vector<std::pair<int, int>> cells;
       int cells_of = -1;  // the cell whose stencil `cells` holds (sorted particles share it)
       auto& out = local[t];
+      out.resize(std::size_t(per_particle * double(hi - lo)));
       std::size_t len = 0;
       for (std::int64_t i = lo; i < hi; ++i) {
         if (cell_of_[i] != cells_of) {
@@ -298,7 +304,7 @@ class PairList {
             const std::int64_t skip = i + 1 - std::int64_t(cell_members_[q]);
             q += std::uint32_t(std::clamp<std::int64_t>(skip, 0, q_end - q));
           }
-          if (out.size() < len + (q_end - q)) out.resize(2 * (len + (q_end - q)) + 64);
+          if (out.size() < len + (q_end - q)) out.resize(len + len / 4 + (q_end - q) + 64);
           for (; q < q_end; ++q) {
             const std::uint32_t j = cell_members_[q];
             const Vec<D> dr = ri - p.position[j] - shift[code];
@@ -320,6 +326,7 @@ class PairList {
     for (int t = 0; t < nthreads; ++t) {
       const auto [lo, hi] = range[t];
       std::copy(local[t].begin(), local[t].end(), entry_.begin() + start_[lo]);
+      std::vector<std::uint32_t>().swap(local[t]);
       for (std::int64_t i = lo; i < hi; ++i)
         for (std::uint32_t q = start_[i]; q < start_[i + 1]; ++q) first_[q] = std::uint32_t(i);
     }

@@ -130,22 +130,19 @@ struct Runner {
     frame_strain = sys.strain();
   }
 
-  Checkpoint checkpoint() const {
-    Checkpoint c;
-    put_particles(c, sys.particles(), sys.box());
-    c.step = step;
-    c.strain = sys.strain();
-    c.build_position = flatten(sys.pair_list().build_position());
-    c.build_offset = sys.pair_list().build_offset();
-    c.build_strain = sys.pair_list().build_strain();
-    c.reference_position = flatten(frame_position);
-    c.reference_strain = frame_strain;
-    return c;
-  }
-
   void save() {
     check_finite_state(sys.particles(), step, ctx.checkpoint);
-    save_checkpoint(checkpoint(), writer, ctx.checkpoint, ctx.config_toml);
+    Checkpoint c;
+    put_box(c, sys.box());
+    c.step = step;
+    c.strain = sys.strain();
+    c.build_offset = sys.pair_list().build_offset();
+    c.build_strain = sys.pair_list().build_strain();
+    c.reference_strain = frame_strain;
+    CheckpointArrays arrays = particle_arrays(sys.particles());
+    arrays.build_position = flat_view(sys.pair_list().build_position());
+    arrays.reference_position = flat_view(frame_position);
+    save_checkpoint(c, arrays, writer, ctx.checkpoint, ctx.config_toml);
   }
 
   // One minimisation after an affine step dgamma from the current state.

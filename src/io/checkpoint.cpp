@@ -33,6 +33,19 @@ constexpr VectorField kVectorFields[] = {
     {"reference_position", &Checkpoint::reference_position},
 };
 
+// The same fields as the writer reads them.
+struct VectorView {
+  const char* name;
+  std::span<const double> CheckpointArrays::*member;
+};
+constexpr VectorView kVectorViews[] = {
+    {"position", &CheckpointArrays::position},
+    {"velocity", &CheckpointArrays::velocity},
+    {"force", &CheckpointArrays::force},
+    {"build_position", &CheckpointArrays::build_position},
+    {"reference_position", &CheckpointArrays::reference_position},
+};
+
 struct DoubleField {
   const char* name;
   double Checkpoint::*member;
@@ -57,17 +70,17 @@ constexpr CountField kCountFields[] = {
     {"samples_written", &Checkpoint::samples_written},
 };
 
-void validate(const Checkpoint& c, const std::string& name) {
+void validate(const Checkpoint& c, const CheckpointArrays& a, const std::string& name) {
   if (c.dimension != 2 && c.dimension != 3)
     throw IoError(fmt::format("cannot write checkpoint '{}': dimension is {}, must be 2 or 3",
                               name, c.dimension));
-  for (const auto& [field, member] : kVectorFields)
-    if ((c.*member).size() % static_cast<std::size_t>(c.dimension) != 0)
+  for (const auto& [field, member] : kVectorViews)
+    if ((a.*member).size() % static_cast<std::size_t>(c.dimension) != 0)
       throw IoError(fmt::format("cannot write checkpoint '{}': {} has {} values, not a multiple of {}",
-                                name, field, (c.*member).size(), c.dimension));
+                                name, field, (a.*member).size(), c.dimension));
 }
 
-void write_contents(hid_t file, const Checkpoint& c) {
+void write_contents(hid_t file, const Checkpoint& c, const CheckpointArrays& a) {
   const h5::Group g = h5::create_group(file, kCheckpointGroup);
   write_format_version(file);
   h5::write_attribute(g, "dimension", c.dimension);
@@ -75,19 +88,19 @@ void write_contents(hid_t file, const Checkpoint& c) {
   for (const auto& [field, member] : kDoubleFields) h5::write_attribute(g, field, c.*member);
   for (const auto& [field, member] : kCountFields) h5::write_attribute(g, field, c.*member);
   h5::write_string_dataset(g, "config", c.config_toml);
-  h5::write_dataset(g, "tag", {c.tag.size()}, c.tag);
-  h5::write_dataset(g, "species", {c.species.size()}, c.species);
-  h5::write_dataset(g, "radius", {c.radius.size()}, c.radius);
+  h5::write_dataset(g, "tag", {a.tag.size()}, a.tag);
+  h5::write_dataset(g, "species", {a.species.size()}, a.species);
+  h5::write_dataset(g, "radius", {a.radius.size()}, a.radius);
   const auto d = static_cast<hsize_t>(c.dimension);
-  for (const auto& [field, member] : kVectorFields)
-    h5::write_dataset(g, field, {(c.*member).size() / d, d}, c.*member);
+  for (const auto& [field, member] : kVectorViews)
+    h5::write_dataset(g, field, {(a.*member).size() / d, d}, a.*member);
 }
 
 // Writes and closes the HDF5 file; the close must succeed, since it writes
 // the metadata that makes the file readable.
-void write_file(const std::filesystem::path& path, const Checkpoint& c) {
+void write_file(const std::filesystem::path& path, const Checkpoint& c, const CheckpointArrays& a) {
   h5::File file = h5::create_file(path, /*truncate=*/true);
-  write_contents(file, c);
+  write_contents(file, c, a);
   if (!file.close()) throw IoError(fmt::format("cannot close '{}' after writing", path.string()));
 }
 
@@ -146,13 +159,13 @@ void check_consistent(const Checkpoint& c, const std::string& name) {
 
 }  // namespace
 
-void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint) {
-  validate(checkpoint, path.string());
+void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint, const CheckpointArrays& arrays) {
+  validate(checkpoint, arrays, path.string());
   std::filesystem::path tmp = path;
   tmp += ".tmp";
   std::error_code ec;
   try {
-    write_file(tmp, checkpoint);
+    write_file(tmp, checkpoint, arrays);
     fsync_path(tmp, O_RDONLY, "file");
     std::filesystem::rename(tmp, path, ec);
     if (ec)

@@ -22,7 +22,11 @@ inline constexpr const char* kCheckpointGroup = "/granflow/checkpoint";
 
 // Atomic replace: writes path+".tmp", fsyncs it, renames it over path and
 // fsyncs the directory, so path always holds a complete checkpoint.
-void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint);
+// The particle arrays are `arrays`; checkpoint's own are not read.
+void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint, const CheckpointArrays& arrays);
+inline void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint) {
+  write_checkpoint(path, checkpoint, arrays_of(checkpoint));
+}
 
 // Reads and checks a checkpoint: sizes, tags and values must be consistent.
 Checkpoint read_checkpoint(const std::filesystem::path& path);

@@ -9,6 +9,7 @@
 #include <cstddef>
 #include <cstdint>
 #include <filesystem>
+#include <span>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -514,7 +515,7 @@ std::vector<T> read_all(hid_t loc, const std::string& path) {
 // A fixed-size (contiguous) dataset; values.size() must equal prod(dims).
 template <Number T>
 void write_dataset(hid_t loc, const std::string& path, const std::vector<hsize_t>& dims,
-                   const std::vector<T>& values) {
+                   std::span<const T> values) {
   const Dataspace space = simple_space(dims);
   Dataset dset(H5Dcreate2(loc, path.c_str(), file_type<T>(), space, H5P_DEFAULT,
                           H5P_DEFAULT, H5P_DEFAULT));
@@ -522,6 +523,19 @@ void write_dataset(hid_t loc, const std::string& path, const std::vector<hsize_t
   if (values.empty()) return;
   if (H5Dwrite(dset, memory_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
     fail_on(dset, "write");
+}
+template <Number T>
+void write_dataset(hid_t loc, const std::string& path, const std::vector<hsize_t>& dims,
+                   const std::vector<T>& values) {
+  write_dataset(loc, path, dims, std::span<const T>(values));
+}
+
+// Transfer properties for one string: HDF5 converts variable-length text
+// through a buffer of 1 MB by default, which its free lists then keep.
+inline PropList small_transfer() {
+  PropList dxpl(H5Pcreate(H5P_DATASET_XFER));
+  H5Pset_buffer(dxpl, 4096, nullptr, nullptr);
+  return dxpl;
 }
 
 // A scalar variable-length string dataset (for text too long for comfort
@@ -532,7 +546,7 @@ inline void write_string_dataset(hid_t loc, const std::string& path, const std::
                           H5P_DEFAULT));
   if (!dset) fail(loc, fmt::format("cannot create dataset {}", path));
   const char* text = value.c_str();
-  if (H5Dwrite(dset, type, H5S_ALL, H5S_ALL, H5P_DEFAULT, &text) < 0) fail_on(dset, "write");
+  if (H5Dwrite(dset, type, H5S_ALL, H5S_ALL, small_transfer(), &text) < 0) fail_on(dset, "write");
 }
 
 inline std::string read_string_dataset(hid_t loc, const std::string& path) {
@@ -541,7 +555,7 @@ inline std::string read_string_dataset(hid_t loc, const std::string& path) {
   if (H5Tget_class(type) != H5T_STRING) fail_on(dset, "read as text");
   bool ok = true;
   std::string value = read_string_value(type, [&](hid_t mem, void* buf) {
-    ok = H5Dread(dset, mem, H5S_ALL, H5S_ALL, H5P_DEFAULT, buf) >= 0;
+    ok = H5Dread(dset, mem, H5S_ALL, H5S_ALL, small_transfer(), buf) >= 0;
     return ok;
   });
   if (!ok) fail_on(dset, "read");

@@ -2,6 +2,7 @@
 // run-file layer. Arrays are flat (N*d, row i = particle with tag i).
 #pragma once
 #include <cstdint>
+#include <span>
 #include <string>
 #include <vector>
 
@@ -87,6 +88,32 @@ struct Checkpoint {
   // Rows of the driver's own tables (e.g. aqs steps and events) at the checkpoint.
   std::vector<std::pair<std::string, std::int64_t>> table_rows;
 };
+
+// A checkpoint's particle arrays as its writer reads them: views of a
+// driver's state, or of a Checkpoint's own vectors (arrays_of), so that a
+// save copies no particle data.
+struct CheckpointArrays {
+  std::span<const std::int64_t> tag;
+  std::span<const int> species;
+  std::span<const double> radius, position, velocity, force, build_position, reference_position;
+};
+
+inline CheckpointArrays arrays_of(const Checkpoint& c) {
+  return {c.tag, c.species, c.radius, c.position, c.velocity, c.force, c.build_position, c.reference_position};
+}
+
+// c with its own copies of the arrays.
+inline Checkpoint with_arrays(Checkpoint c, const CheckpointArrays& a) {
+  c.tag.assign(a.tag.begin(), a.tag.end());
+  c.species.assign(a.species.begin(), a.species.end());
+  c.radius.assign(a.radius.begin(), a.radius.end());
+  c.position.assign(a.position.begin(), a.position.end());
+  c.velocity.assign(a.velocity.begin(), a.velocity.end());
+  c.force.assign(a.force.begin(), a.force.end());
+  c.build_position.assign(a.build_position.begin(), a.build_position.end());
+  c.reference_position.assign(a.reference_position.begin(), a.reference_position.end());
+  return c;
+}
 
 // An initial state read from a file (xyz, LAMMPS data, granflow run/checkpoint).
 struct InitialState {

@@ -62,7 +62,9 @@ struct FrameElement {
   std::string path;
   std::vector<hsize_t> row;  // shape of one frame's value
   hsize_t chunk_rows;
-  std::function<std::vector<double>(const Frame&)> get;
+  // The frame's own array, or the value built in `scratch` (no copy of a
+  // frame's particle arrays while it is written).
+  std::function<const std::vector<double>&(const Frame&, std::vector<double>& scratch)> get;
   std::function<void(Frame&, std::vector<double>&&)> set;
 };
 
@@ -76,14 +78,14 @@ std::vector<double> box_edges(int d, double box_length, double offset) {
 
 FrameElement frame_scalar(const std::string& path, double Frame::*member) {
   return {path, {}, kFrameChunk,
-          [member](const Frame& f) { return std::vector<double>{f.*member}; },
+          [member](const Frame& f, std::vector<double>& v) -> const std::vector<double>& { return v = {f.*member}; },
           [member](Frame& f, std::vector<double>&& v) { f.*member = v.at(0); }};
 }
 
 FrameElement frame_array(const std::string& path, std::vector<hsize_t> row,
                          hsize_t chunk_rows, std::vector<double> Frame::*member) {
   return {path, std::move(row), chunk_rows,
-          [member](const Frame& f) { return f.*member; },
+          [member](const Frame& f, std::vector<double>&) -> const std::vector<double>& { return f.*member; },
           [member](Frame& f, std::vector<double>&& v) { f.*member = std::move(v); }};
 }
 
@@ -101,7 +103,9 @@ std::vector<FrameElement> frame_elements(int d, std::int64_t particles, double b
   std::vector<FrameElement> elements;
   elements.push_back(
       {kParticles + "/box/edges", {ud, ud}, kFrameChunk,
-       [d, box_length](const Frame& f) { return box_edges(d, box_length, f.lees_edwards_offset); },
+       [d, box_length](const Frame& f, std::vector<double>& v) -> const std::vector<double>& {
+         return v = box_edges(d, box_length, f.lees_edwards_offset);
+       },
        [](Frame&, std::vector<double>&&) {}});  // the offset is read from its observable
   // One frame per chunk: frames are large and read one at a time.
   elements.push_back(frame_array(kParticles + "/position", {n, ud}, 1, &Frame::position));
@@ -113,13 +117,15 @@ std::vector<FrameElement> frame_elements(int d, std::int64_t particles, double b
   for (const auto& [name, member] : kScalarMembers) {
     elements.push_back(
         {std::string("/observables/") + name, {}, kFrameChunk,
-         [m = member](const Frame& f) { return std::vector<double>{f.observables.*m}; },
+         [m = member](const Frame& f, std::vector<double>& v) -> const std::vector<double>& {
+           return v = {f.observables.*m};
+         },
          [m = member](Frame& f, std::vector<double>&& v) { f.observables.*m = v.at(0); }});
   }
   for (const auto& [name, member] : kTensorMembers) {
     elements.push_back(
         {std::string("/observables/") + name, {ud, ud}, kFrameChunk,
-         [m = member](const Frame& f) { return f.observables.*m; },
+         [m = member](const Frame& f, std::vector<double>&) -> const std::vector<double>& { return f.observables.*m; },
          [m = member](Frame& f, std::vector<double>&& v) { f.observables.*m = std::move(v); }});
   }
   return elements;
@@ -500,17 +506,19 @@ void RunFileWriter::write_frame(const Frame& frame) {
   if (!file_) throw IoError("write_frame on a closed run file writer");
   const auto elements = frame_elements(dimension_, particles_, box_length_, contents_);
   // Check every entry before writing any, so a bad frame leaves the file as it was.
-  std::vector<std::vector<double>> values;
-  for (const FrameElement& e : elements) {
-    values.push_back(e.get(frame));
+  std::vector<std::vector<double>> scratch(elements.size());
+  std::vector<const std::vector<double>*> values;
+  for (std::size_t i = 0; i < elements.size(); ++i) {
+    const FrameElement& e = elements[i];
+    values.push_back(&e.get(frame, scratch[i]));
     const hsize_t expected = h5::element_count(e.row);
-    if (values.back().size() != expected)
+    if (values.back()->size() != expected)
       throw IoError(fmt::format("'{}': frame at step {}: {} needs {} values, got {}", name_,
-                                frame.step, e.path, expected, values.back().size()));
+                                frame.step, e.path, expected, values.back()->size()));
   }
   const auto index = static_cast<hsize_t>(frames_);
   for (std::size_t i = 0; i < elements.size(); ++i) {
-    put_row(file_, elements[i].path + "/value", index, values[i].data());
+    put_row(file_, elements[i].path + "/value", index, values[i]->data());
     put_row(file_, elements[i].path + "/step", index, &frame.step);
     if (contents_.time) put_row(file_, elements[i].path + "/time", index, &frame.time);
   }

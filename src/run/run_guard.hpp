@@ -41,9 +41,10 @@ void check_finite_sums(const Particles<D>& p, std::int64_t step, const std::file
                                    step, p.tag[fastest], kept_checkpoint_note(checkpoint)));
 }
 
-// Flushes the run file, then writes checkpoint c atomically with the
-// writer's counters and the config: the two always agree.
-void save_checkpoint(Checkpoint c, RunFileWriter& writer, const std::filesystem::path& path,
-                     const std::string& config_toml);
+// Flushes the run file, then writes checkpoint c with the particle arrays
+// `arrays` atomically, with the writer's counters and the config: the two
+// always agree.
+void save_checkpoint(Checkpoint c, const CheckpointArrays& arrays, RunFileWriter& writer,
+                     const std::filesystem::path& path, const std::string& config_toml);
 
 }  // namespace granflow

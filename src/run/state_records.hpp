@@ -4,6 +4,7 @@
 #pragma once
 #include <omp.h>
 
+#include <span>
 #include <string>
 #include <vector>
 
@@ -20,6 +21,13 @@ std::vector<double> flatten(const std::vector<Vec<D>>& v) {
   for (std::size_t i = 0; i < v.size(); ++i)
     for (int a = 0; a < D; ++a) out[i * D + a] = v[i][a];
   return out;
+}
+
+// The same values in place: Vec<D> is D packed doubles.
+template <int D>
+std::span<const double> flat_view(const std::vector<Vec<D>>& v) {
+  static_assert(sizeof(Vec<D>) == D * sizeof(double), "Vec<D> must be D packed doubles");
+  return {reinterpret_cast<const double*>(v.data()), v.size() * D};
 }
 
 template <int D>
@@ -69,24 +77,26 @@ Frame frame_of(const Particles<D>& p, const Box<D>& box, std::int64_t step, doub
   Box<D> folded = box;
   folded.offset = box.wrapped_offset();
   fr.lees_edwards_offset = folded.offset;
-  std::vector<Vec<D>> wrapped(p.size());
-  for (std::size_t i = 0; i < p.size(); ++i) wrapped[i] = folded.wrap(p.position[i]);
-  fr.position = by_tag(p, wrapped);
+  fr.position.resize(p.size() * D);
+  for (std::size_t i = 0; i < p.size(); ++i) {
+    const Vec<D> r = folded.wrap(p.position[i]);
+    for (int a = 0; a < D; ++a) fr.position[p.tag[i] * D + a] = r[a];
+  }
   return fr;
 }
 
-// The particle arrays of a checkpoint (internal order: a resumed run keeps it).
+// The box of a checkpoint, and views of its particle arrays (internal
+// order: a resumed run keeps it).
 template <int D>
-void put_particles(Checkpoint& c, const Particles<D>& p, const Box<D>& box) {
+void put_box(Checkpoint& c, const Box<D>& box) {
   c.dimension = D;
   c.box_length = box.L;
   c.continuous_offset = box.offset;
-  c.tag = p.tag;
-  c.species = p.species;
-  c.radius = p.radius;
-  c.position = flatten(p.position);
-  c.velocity = flatten(p.velocity);
-  c.force = flatten(p.force);
+}
+
+template <int D>
+CheckpointArrays particle_arrays(const Particles<D>& p) {
+  return {p.tag, p.species, p.radius, flat_view(p.position), flat_view(p.velocity), flat_view(p.force), {}, {}};
 }
 
 template <int D>
