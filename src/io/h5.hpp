@@ -444,6 +444,10 @@ Dataset create_extendible(hid_t loc, const std::string& path,
   PropList dcpl(H5Pcreate(H5P_DATASET_CREATE));
   check(H5Pset_chunk(dcpl, static_cast<int>(chunk.size()), chunk.data()), loc,
         fmt::format("cannot set chunking of {}", path));
+  // Every row is written before it is read, so none needs a fill value;
+  // with one, HDF5 stages a new chunk larger than its cache (a frame) in a
+  // buffer its free lists keep, instead of writing it from the caller's array.
+  check(H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER), loc, fmt::format("cannot set the fill time of {}", path));
   Dataset dset(H5Dcreate2(loc, path.c_str(), file_type<T>(), space, H5P_DEFAULT, dcpl,
                           H5P_DEFAULT));
   if (!dset) fail(loc, fmt::format("cannot create dataset {}", path));
