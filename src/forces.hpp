@@ -85,6 +85,36 @@ struct NoFollowUp {
 
 namespace detail {
 
+// The first touch of a particle's record and force comes as a partner, about
+// forward_reach() particles ahead of the block being computed. Those touches
+// are scattered, so the hardware prefetcher misses them and, once the
+// records outgrow the caches (N >~ 1e5), each one waits for memory; this
+// asks for them a little earlier. Forces only up to `hi`: they are written,
+// and the lines past it are another thread's. Measured at N = 262144, one
+// thread: a lead of 1.1 to 1.3 reaches were equally good (bench/RESULTS.md).
+constexpr double kPrefetchLead = 1.25;
+
+// GCC 12 deletes loops of __builtin_prefetch in this function (C++ lets it
+// assume a loop ends, and a prefetch is no observable effect), so on x86
+// the hint is an asm statement it must keep.
+inline void prefetch_line(const void* at) {
+#if defined(__x86_64__)
+  asm volatile("prefetcht0 %0" : : "m"(*static_cast<const char*>(at)));
+#else
+  __builtin_prefetch(at, 0, 3);
+#endif
+}
+
+template <class Record, int D>
+void prefetch_frontier(const std::vector<Record>& records, const Vec<D>* f, std::int64_t begin, std::int64_t n,
+                       std::int64_t hi) {
+  const std::int64_t end = std::min(n, begin + kSumParticles);
+  for (std::int64_t k = begin; k < end; ++k) prefetch_line(records.data() + k);
+  const char* bytes = reinterpret_cast<const char*>(f);
+  for (std::int64_t at = begin * std::int64_t(sizeof(Vec<D>)); at < std::min(end, hi) * std::int64_t(sizeof(Vec<D>)); at += 64)
+    prefetch_line(bytes + at);
+}
+
 // The records law Law reads hold the particles' current state.
 template <class Law, int D>
 bool records_match(const Particles<D>& p, const ForceScratch& scratch) {
@@ -323,7 +353,9 @@ void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairLi
   if (lo > 0) detail::subtract_pairs_from_below(law, in, list, f, lo, hi);
   static_assert(sizeof(Vec<D>) == D * sizeof(double), "forces are D packed doubles per particle");
   detail::OwnedForces<D> sink{reinterpret_cast<double*>(f), in.entry, in.first, std::uint32_t(hi)};
+  const std::int64_t lead = std::int64_t(detail::kPrefetchLead * double(list.forward_reach()));
   for (std::int64_t b = blocks.begin; b < blocks.end; ++b) {
+    detail::prefetch_frontier(records, f, b * kSumParticles + lead, n, hi);
     const PairKernelInput part = detail::block_input(in, list, b);
     if (with_sums) sink = pair_forces<D, true>(law, part, sink, &scratch.block_sums[b]);
     else sink = pair_forces<D, false>(law, part, sink);

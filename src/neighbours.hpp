@@ -165,6 +165,16 @@ class PairList {
            b(scratch_.positions) + b(scratch_.pair_force);
   }
   std::int64_t builds() const { return builds_; }
+  // How far past particle i, in sorted index, the partners of i typically
+  // reach: the particles of one layer of cells (a row in 2D) and one cell,
+  // at the mean density. The force pass prefetches that far ahead.
+  std::int64_t forward_reach() const {
+    double cells = 1, reach = 1;
+    for (int m = 0; m < D; ++m) cells *= ncell_[m];
+    for (int m = 0; m < D - 1; ++m) reach *= ncell_[m];
+    if constexpr (D == 3) reach += ncell_[0];
+    return std::int64_t((reach + 1) * double(build_position_.size()) / cells);
+  }
   const std::vector<std::uint32_t>& start() const { return start_; }
   const std::vector<std::uint32_t>& entries() const { return entry_; }
   // first_members()[q]: the particle i whose list holds stored pair q.
