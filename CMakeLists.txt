@@ -17,7 +17,7 @@ set(CMAKE_EXPORT_COMPILE_COMMANDS ON)
 find_package(OpenMP REQUIRED)
 # Debian's shared HDF5 loads 30 further libraries (curl, OpenSSL, GnuTLS,
 # Kerberos, LDAP) for its remote-file drivers, and the process then starts
-# at 12 MB; the archive brings only what granflow calls (5 MB).
+# at 12.3 MB; with the archive, which brings only what granflow calls, 6.2 MB.
 # --as-needed keeps the remote drivers' libraries off the binary.
 option(GRANFLOW_STATIC_HDF5 "Link HDF5's static archive (a smaller process)" ON)
 set(HDF5_USE_STATIC_LIBRARIES ${GRANFLOW_STATIC_HDF5})

@@ -94,7 +94,7 @@ namespace detail {
 // thread: a lead of 1.1 to 1.3 reaches were equally good (bench/RESULTS.md).
 constexpr double kPrefetchLead = 1.25;
 
-// GCC 12 deletes loops of __builtin_prefetch in this function (C++ lets it
+// GCC 12 deleted loops of __builtin_prefetch here (C++ lets it
 // assume a loop ends, and a prefetch is no observable effect), so on x86
 // the hint is an asm statement it must keep.
 inline void prefetch_line(const void* at) {
