@@ -118,7 +118,8 @@ MdSystem<D> initial_system(const Context& ctx) {
 template <int D>
 void save(const Context& ctx, const MdSystem<D>& sys, RunFileWriter& writer) {
   check_finite_state(sys.particles(), sys.step(), ctx.checkpoint);  // never checkpoint a non-finite state
-  save_checkpoint(md_checkpoint_header(sys), md_checkpoint_arrays(sys), writer, ctx.checkpoint, ctx.config_toml);
+  save_checkpoint(md_checkpoint_header(sys), engine_arrays(sys.particles(), sys.pair_list()), writer, ctx.checkpoint,
+                  ctx.config_toml);
 }
 
 template <int D>

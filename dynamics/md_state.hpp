@@ -14,30 +14,21 @@ Frame md_frame(const MdSystem<D>& s) {
   return f;
 }
 
-// A checkpoint of s without its particle arrays, which md_checkpoint_arrays
-// views in place.
+// A checkpoint of s without its particle arrays, which
+// engine_arrays(s.particles(), s.pair_list()) views in place.
 template <int D>
 Checkpoint md_checkpoint_header(const MdSystem<D>& s) {
   Checkpoint c;
-  put_box(c, s.box());
+  put_engine_state(c, s.box(), s.pair_list());
   c.step = s.step();
   c.time = s.time();
   c.strain = s.strain();
-  c.build_offset = s.pair_list().build_offset();
-  c.build_strain = s.pair_list().build_strain();
   return c;
 }
 
 template <int D>
-CheckpointArrays md_checkpoint_arrays(const MdSystem<D>& s) {
-  CheckpointArrays a = particle_arrays(s.particles());
-  a.build_position = flat_view(s.pair_list().build_position());
-  return a;
-}
-
-template <int D>
 Checkpoint md_checkpoint(const MdSystem<D>& s) {
-  return with_arrays(md_checkpoint_header(s), md_checkpoint_arrays(s));
+  return with_arrays(md_checkpoint_header(s), engine_arrays(s.particles(), s.pair_list()));
 }
 
 // Continues exactly where md_checkpoint() left off: same order, same list, same forces.

@@ -111,8 +111,8 @@ void prefetch_frontier(const std::vector<Record>& records, const Vec<D>* f, std:
   const std::int64_t end = std::min(n, begin + kSumParticles);
   for (std::int64_t k = begin; k < end; ++k) prefetch_line(records.data() + k);
   const char* bytes = reinterpret_cast<const char*>(f);
-  for (std::int64_t at = begin * std::int64_t(sizeof(Vec<D>)); at < std::min(end, hi) * std::int64_t(sizeof(Vec<D>)); at += 64)
-    prefetch_line(bytes + at);
+  const std::int64_t bytes_end = std::min(end, hi) * std::int64_t(sizeof(Vec<D>));
+  for (std::int64_t at = begin * std::int64_t(sizeof(Vec<D>)); at < bytes_end; at += 64) prefetch_line(bytes + at);
 }
 
 // The records law Law reads hold the particles' current state.

@@ -133,14 +133,11 @@ struct Runner {
   void save() {
     check_finite_state(sys.particles(), step, ctx.checkpoint);
     Checkpoint c;
-    put_box(c, sys.box());
+    put_engine_state(c, sys.box(), sys.pair_list());
     c.step = step;
     c.strain = sys.strain();
-    c.build_offset = sys.pair_list().build_offset();
-    c.build_strain = sys.pair_list().build_strain();
     c.reference_strain = frame_strain;
-    CheckpointArrays arrays = particle_arrays(sys.particles());
-    arrays.build_position = flat_view(sys.pair_list().build_position());
+    CheckpointArrays arrays = engine_arrays(sys.particles(), sys.pair_list());
     arrays.reference_position = flat_view(frame_position);
     save_checkpoint(c, arrays, writer, ctx.checkpoint, ctx.config_toml);
   }

@@ -20,30 +20,19 @@ namespace {
 
 constexpr const char* kTableRowsPrefix = "rows_";  // attributes rows_<table> of Checkpoint::table_rows
 
-// Per-particle vectors of d values each, stored as [N, d] datasets.
+// Per-particle vectors of d values each, stored as [N, d] datasets: where
+// the reader puts each one, and where the writer reads it.
 struct VectorField {
   const char* name;
   std::vector<double> Checkpoint::*member;
+  std::span<const double> CheckpointArrays::*view;
 };
 constexpr VectorField kVectorFields[] = {
-    {"position", &Checkpoint::position},
-    {"velocity", &Checkpoint::velocity},
-    {"force", &Checkpoint::force},
-    {"build_position", &Checkpoint::build_position},
-    {"reference_position", &Checkpoint::reference_position},
-};
-
-// The same fields as the writer reads them.
-struct VectorView {
-  const char* name;
-  std::span<const double> CheckpointArrays::*member;
-};
-constexpr VectorView kVectorViews[] = {
-    {"position", &CheckpointArrays::position},
-    {"velocity", &CheckpointArrays::velocity},
-    {"force", &CheckpointArrays::force},
-    {"build_position", &CheckpointArrays::build_position},
-    {"reference_position", &CheckpointArrays::reference_position},
+    {"position", &Checkpoint::position, &CheckpointArrays::position},
+    {"velocity", &Checkpoint::velocity, &CheckpointArrays::velocity},
+    {"force", &Checkpoint::force, &CheckpointArrays::force},
+    {"build_position", &Checkpoint::build_position, &CheckpointArrays::build_position},
+    {"reference_position", &Checkpoint::reference_position, &CheckpointArrays::reference_position},
 };
 
 struct DoubleField {
@@ -74,10 +63,10 @@ void validate(const Checkpoint& c, const CheckpointArrays& a, const std::string&
   if (c.dimension != 2 && c.dimension != 3)
     throw IoError(fmt::format("cannot write checkpoint '{}': dimension is {}, must be 2 or 3",
                               name, c.dimension));
-  for (const auto& [field, member] : kVectorViews)
-    if ((a.*member).size() % static_cast<std::size_t>(c.dimension) != 0)
+  for (const auto& [field, member, view] : kVectorFields)
+    if ((a.*view).size() % static_cast<std::size_t>(c.dimension) != 0)
       throw IoError(fmt::format("cannot write checkpoint '{}': {} has {} values, not a multiple of {}",
-                                name, field, (a.*member).size(), c.dimension));
+                                name, field, (a.*view).size(), c.dimension));
 }
 
 void write_contents(hid_t file, const Checkpoint& c, const CheckpointArrays& a) {
@@ -92,8 +81,8 @@ void write_contents(hid_t file, const Checkpoint& c, const CheckpointArrays& a) 
   h5::write_dataset(g, "species", {a.species.size()}, a.species);
   h5::write_dataset(g, "radius", {a.radius.size()}, a.radius);
   const auto d = static_cast<hsize_t>(c.dimension);
-  for (const auto& [field, member] : kVectorViews)
-    h5::write_dataset(g, field, {(a.*member).size() / d, d}, a.*member);
+  for (const auto& [field, member, view] : kVectorFields)
+    h5::write_dataset(g, field, {(a.*view).size() / d, d}, a.*view);
 }
 
 // Writes and closes the HDF5 file; the close must succeed, since it writes
@@ -141,7 +130,7 @@ void check_consistent(const Checkpoint& c, const std::string& name) {
   if (c.species.size() != n) bad(fmt::format("{} tags but {} species", n, c.species.size()));
   if (c.radius.size() != n) bad(fmt::format("{} tags but {} radii", n, c.radius.size()));
   // Positions always; the other arrays are the driver's and may be absent.
-  for (const auto& [field, member] : kVectorFields)
+  for (const auto& [field, member, view] : kVectorFields)
     if ((c.*member).size() != n * d && ((c.*member).size() != 0 || member == &Checkpoint::position))
       bad(fmt::format("{} has {} values, expected {} x {}", field, (c.*member).size(), n, d));
   std::vector<char> seen(n, 0);
@@ -192,7 +181,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   c.tag = h5::read_all<std::int64_t>(g, "tag");
   c.species = h5::read_all<int>(g, "species");
   c.radius = h5::read_all<double>(g, "radius");
-  for (const auto& [field, member] : kVectorFields) c.*member = h5::read_all<double>(g, field);
+  for (const auto& [field, member, view] : kVectorFields) c.*member = h5::read_all<double>(g, field);
   const std::string prefix = kTableRowsPrefix;
   for (const std::string& attr : h5::attribute_names(g))
     if (attr.rfind(prefix, 0) == 0) c.table_rows.emplace_back(attr.substr(prefix.size()), h5::read_attribute<std::int64_t>(g, attr));

@@ -11,6 +11,7 @@
 #include "box.hpp"
 #include "io/provenance.hpp"
 #include "io/records.hpp"
+#include "neighbours.hpp"
 #include "particles.hpp"
 
 namespace granflow {
@@ -85,18 +86,28 @@ Frame frame_of(const Particles<D>& p, const Box<D>& box, std::int64_t step, doub
   return fr;
 }
 
-// The box of a checkpoint, and views of its particle arrays (internal
-// order: a resumed run keeps it).
+// What every driver's checkpoint holds of the engine: the box and the pair
+// list's build, and views of the particle arrays and build positions
+// (internal order: a resumed run keeps it).
 template <int D>
-void put_box(Checkpoint& c, const Box<D>& box) {
+void put_engine_state(Checkpoint& c, const Box<D>& box, const PairList<D>& list) {
   c.dimension = D;
   c.box_length = box.L;
   c.continuous_offset = box.offset;
+  c.build_offset = list.build_offset();
+  c.build_strain = list.build_strain();
 }
 
 template <int D>
-CheckpointArrays particle_arrays(const Particles<D>& p) {
-  return {p.tag, p.species, p.radius, flat_view(p.position), flat_view(p.velocity), flat_view(p.force), {}, {}};
+CheckpointArrays engine_arrays(const Particles<D>& p, const PairList<D>& list) {
+  return {p.tag,
+          p.species,
+          p.radius,
+          flat_view(p.position),
+          flat_view(p.velocity),
+          flat_view(p.force),
+          flat_view(list.build_position()),
+          {}};
 }
 
 template <int D>
