@@ -1,4 +1,5 @@
-// MdSystem <-> run-file records: md frames carry the nonaffine velocities;
+// MdSystem <-> run-file records: md frames carry the nonaffine velocities
+// (rows read from the system when written: write a frame before the next step);
 // a checkpoint holds everything needed to continue bit for bit.
 #pragma once
 #include "dynamics/md_system.hpp"
@@ -9,8 +10,9 @@ namespace granflow {
 
 template <int D>
 Frame md_frame(const MdSystem<D>& s) {
-  Frame f = frame_of(s.particles(), s.box(), s.step(), s.time(), s.strain());
-  f.velocity = by_tag(s.particles(), s.particles().velocity);
+  const TagIndex index = tag_index(s.particles());
+  Frame f = frame_of(s.particles(), s.box(), s.step(), s.time(), s.strain(), index);
+  f.velocity_rows = tag_order_rows(s.particles().velocity, index);
   return f;
 }
 

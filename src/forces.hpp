@@ -427,20 +427,28 @@ ContactSums<D> contact_sums(const Particles<D>& p, const Box<D>& box, const Pair
 }
 
 // in_contact[q] = 1 when stored pair q touches (zeta > 0), from the
-// positions; the pair geometry is the kernel's. For the rattler analysis.
+// positions; the pair geometry is the kernel's (stored_pair), read from the
+// particle arrays in place rather than from packed records (peak memory:
+// this runs beside a frame's output). For the rattler analysis.
 template <int D>
 void contact_flags(const Particles<D>& p, const Box<D>& box, const PairList<D>& list, std::vector<std::uint8_t>& in_contact) {
   const std::int64_t n = std::int64_t(p.size());
-  std::vector<PackedPosition> packed(p.size());  // positions only: half the bytes of a full record
-  for (std::int64_t i = 0; i < n; ++i) pack_particle(p, i, packed[i]);
-  const std::int64_t npairs = std::int64_t(list.pair_count());
-  const PairKernelInput in{nullptr, list.entries().data(), list.first_members().data(), 0, npairs,
-                           box.L, box.offset, 0.0, packed.data()};
+  const std::uint32_t* start = list.start().data();
+  const std::uint32_t* entry = list.entries().data();
   in_contact.assign(list.pair_count(), 0);
 #pragma omp parallel for schedule(static)
-  for (std::int64_t q = 0; q < npairs; ++q) {
-    const PackedPosition *a, *b;
-    in_contact[q] = stored_pair<D>(in, in.positions, q, a, b).zeta > 0;
+  for (std::int64_t i = 0; i < n; ++i) {
+    const Vec<D>& a = p.position[i];
+    for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
+      const std::uint32_t j = PairEntry::index(entry[q]);
+      const Vec<D>& b = p.position[j];
+      const int code = PairEntry::code(entry[q]);
+      const double n0 = PairEntry::image(code, 0), n1 = PairEntry::image(code, 1);
+      const double dx = a[0] - b[0] - (n0 * box.L + n1 * box.offset);
+      const double dy = a[1] - b[1] - n1 * box.L;
+      const double dz = D == 3 ? a[D - 1] - b[D - 1] - PairEntry::image(code, 2) * box.L : 0.0;
+      in_contact[q] = pair_geometry(dx, dy, dz, p.radius[i] + p.radius[j]).zeta > 0;
+    }
   }
 }
 

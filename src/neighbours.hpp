@@ -268,18 +268,24 @@ class PairList {
     }
   }
 
+  // The list's arrays keep their capacity from build to build, and a build
+  // allocates nothing once they are large enough: each allocation of a
+  // build left the heap a hole the next one could not reuse, and the peak
+  // RSS grew by them. The threads find their pairs into first_'s storage
+  // (dead until it is refilled at the end), each from an offset at the old
+  // list's density plus 5%; a thread whose part outgrows its room goes on
+  // in a vector of its own.
   void fill_pairs(const Particles<D>& p, const Box<D>& box) {
     index_cells();
     const std::int64_t n = std::int64_t(p.size());
     const double skin = skin_;
     const auto shift = image_shift_table(box);
     const int nthreads = omp_get_max_threads();
-    // The old list is dead: freed before the new one grows, so a build
-    // holds no more than the list it leaves (peak RSS). Each thread's part
-    // starts at the old density plus 5% and grows by a quarter.
     const double per_particle = n > 0 ? 1.05 * double(entry_.size()) / double(n) : 0.0;
-    for (auto* v : {&entry_, &first_, &reverse_pair_}) std::vector<std::uint32_t>().swap(*v);
-    std::vector<std::vector<std::uint32_t>> local(nthreads);
+    const auto room_start = [&](std::int64_t i) { return std::size_t(per_particle * double(i)); };
+    if (first_.size() < room_start(n)) first_.resize(room_start(n));
+    std::vector<std::vector<std::uint32_t>> spilled(nthreads);
+    std::vector<std::uint8_t> in_room(nthreads, 1);
     std::vector<std::uint32_t> count(n, 0);
     std::vector<std::pair<std::int64_t, std::int64_t>> range(nthreads, {0, 0});
     // Each thread takes one contiguous range of i; concatenating the ranges
@@ -291,9 +297,8 @@ class PairList {
       range[t] = {lo, hi};
       std::vector<std::pair<int, int>> cells;
       int cells_of = -1;  // the cell whose stencil `cells` holds (sorted particles share it)
-      auto& out = local[t];
-      out.resize(std::size_t(per_particle * double(hi - lo)));
-      std::size_t len = 0;
+      std::uint32_t* out = first_.data() + room_start(lo);
+      std::size_t room = room_start(hi) - room_start(lo), len = 0;
       for (std::int64_t i = lo; i < hi; ++i) {
         if (cell_of_[i] != cells_of) {
           cells_of = cell_of_[i];
@@ -314,7 +319,14 @@ class PairList {
             const std::int64_t skip = i + 1 - std::int64_t(cell_members_[q]);
             q += std::uint32_t(std::clamp<std::int64_t>(skip, 0, q_end - q));
           }
-          if (out.size() < len + (q_end - q)) out.resize(len + len / 4 + (q_end - q) + 64);
+          if (room < len + (q_end - q)) {  // out of room: on in a vector of the thread's own
+            auto& own = spilled[t];
+            if (in_room[t]) own.assign(out, out + len);
+            in_room[t] = 0;
+            own.resize(len + len / 4 + (q_end - q) + 64);
+            out = own.data();
+            room = own.size();
+          }
           for (; q < q_end; ++q) {
             const std::uint32_t j = cell_members_[q];
             const Vec<D> dr = ri - p.position[j] - shift[code];
@@ -326,20 +338,22 @@ class PairList {
         }
         count[i] = std::uint32_t(len - before);
       }
-      out.resize(len);
     }
     start_.assign(n + 1, 0);
     for (std::int64_t i = 0; i < n; ++i) start_[i + 1] = start_[i] + count[i];
     entry_.resize(start_[n]);
-    first_.resize(start_[n]);
 #pragma omp parallel for schedule(static, 1)
     for (int t = 0; t < nthreads; ++t) {
       const auto [lo, hi] = range[t];
-      std::copy(local[t].begin(), local[t].end(), entry_.begin() + start_[lo]);
-      std::vector<std::uint32_t>().swap(local[t]);
-      for (std::int64_t i = lo; i < hi; ++i)
-        for (std::uint32_t q = start_[i]; q < start_[i + 1]; ++q) first_[q] = std::uint32_t(i);
+      const std::uint32_t* part = in_room[t] ? first_.data() + room_start(lo) : spilled[t].data();
+      std::copy(part, part + (start_[hi] - start_[lo]), entry_.begin() + start_[lo]);
     }
+    spilled.clear();
+    first_.resize(start_[n]);
+#pragma omp parallel for schedule(static, 1)
+    for (int t = 0; t < nthreads; ++t)
+      for (std::int64_t i = range[t].first; i < range[t].second; ++i)
+        for (std::uint32_t q = start_[i]; q < start_[i + 1]; ++q) first_[q] = std::uint32_t(i);
     scratch_.resize(n);
   }
 

@@ -22,19 +22,20 @@ double kinetic_energy(const Particles<D>& p) {
 // the remaining ones) and returns the coordination of what stays, 2 N_c / N'.
 template <int D>
 double coordination_without_rattlers(std::size_t n, const PairList<D>& list, const std::vector<std::uint8_t>& in_contact) {
-  std::vector<std::uint32_t> a, b;
   const auto& start = list.start();
   const auto& entry = list.entries();
-  for (std::size_t i = 0; i < n; ++i)
-    for (std::uint32_t q = start[i]; q < start[i + 1]; ++q)
-      if (in_contact[q]) { a.push_back(std::uint32_t(i)); b.push_back(PairEntry::index(entry[q])); }
   std::vector<std::uint8_t> alive(n, 1);
   std::vector<int> z(n);
   for (bool changed = true; changed;) {
     changed = false;
     std::fill(z.begin(), z.end(), 0);
-    for (std::size_t c = 0; c < a.size(); ++c)
-      if (alive[a[c]] && alive[b[c]]) { ++z[a[c]]; ++z[b[c]]; }
+    for (std::size_t i = 0; i < n; ++i) {
+      if (!alive[i]) continue;
+      for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
+        const std::uint32_t j = PairEntry::index(entry[q]);
+        if (in_contact[q] && alive[j]) { ++z[i]; ++z[j]; }
+      }
+    }
     for (std::size_t i = 0; i < n; ++i)
       if (alive[i] && z[i] < D + 1) { alive[i] = 0; changed = true; }
   }

@@ -28,10 +28,13 @@ struct Particles {
     radius.resize(n); species.resize(n); tag.resize(n);
   }
 
-  // Reorders every array so that new index k holds old index order[k].
+  // Reorders every array so that new index k holds old index order[k], in
+  // place: a rebuild allocates no second copy of the arrays (each one's
+  // would leave the heap a hole, and the peak RSS grew by them).
   void permute(const std::vector<std::uint32_t>& order) {
-    apply(position, order); apply(velocity, order); apply(force, order);
-    apply(radius, order); apply(species, order); apply(tag, order);
+    std::vector<bool> moved(order.size());
+    apply(position, order, moved); apply(velocity, order, moved); apply(force, order, moved);
+    apply(radius, order, moved); apply(species, order, moved); apply(tag, order, moved);
   }
 
   // Bytes held by the arrays (capacity), for memory accounting.
@@ -50,11 +53,23 @@ struct Particles {
   template <class T>
   static std::size_t bytes(const std::vector<T>& v) { return v.capacity() * sizeof(T); }
 
+  // Follows each cycle of the permutation: v[k] takes v[order[k]] before
+  // that slot is overwritten, and the cycle's last slot the first one's value.
   template <class T>
-  static void apply(std::vector<T>& v, const std::vector<std::uint32_t>& order) {
-    std::vector<T> out(v.size());
-    for (std::size_t k = 0; k < order.size(); ++k) out[k] = v[order[k]];
-    v.swap(out);
+  static void apply(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<bool>& moved) {
+    std::fill(moved.begin(), moved.end(), false);
+    for (std::size_t start = 0; start < order.size(); ++start) {
+      if (moved[start]) continue;
+      const T held = v[start];
+      std::size_t k = start;
+      for (;;) {
+        moved[k] = true;
+        const std::size_t from = order[k];
+        if (from == start) { v[k] = held; break; }
+        v[k] = v[from];
+        k = from;
+      }
+    }
   }
 };
 

@@ -484,6 +484,24 @@ void write_rows(hid_t dset, hsize_t first, const T* data, hsize_t count) {
     fail_on(dset, "write");
 }
 
+// Writes sub-rows [first, first+count) along axis 1 of row `row` (the rest
+// of the row's shape in full): one block of a frame's particles.
+template <Number T>
+void write_row_block(hid_t dset, hsize_t row, hsize_t first, const T* data, hsize_t count) {
+  if (count == 0) return;
+  Dataspace file_space(H5Dget_space(dset));
+  if (!file_space) fail_on(dset, "get the shape of");
+  std::vector<hsize_t> start(extent(file_space).size(), 0), size = extent(file_space);
+  start.at(0) = row;
+  size.at(0) = 1;
+  start.at(1) = first;
+  size.at(1) = count;
+  if (H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start.data(), nullptr, size.data(), nullptr) < 0)
+    fail_on(dset, "select a block of a row of");
+  const Dataspace mem_space = simple_space(size);
+  if (H5Dwrite(dset, memory_type<T>(), mem_space, file_space, H5P_DEFAULT, data) < 0) fail_on(dset, "write");
+}
+
 template <Number T>
 void append_rows(hid_t dset, const T* data, hsize_t count) {
   if (count == 0) return;

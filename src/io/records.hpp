@@ -2,6 +2,7 @@
 // run-file layer. Arrays are flat (N*d, row i = particle with tag i).
 #pragma once
 #include <cstdint>
+#include <functional>
 #include <span>
 #include <string>
 #include <vector>
@@ -41,6 +42,11 @@ struct RunHeader {
 };
 
 // A stored frame (H5MD particles + observables group).
+// Rows [first, first + count) of a particle array in tag order (d values
+// a row) written to out: how a driver hands the writer a frame's array
+// without a whole tag-order copy (the writer asks block by block).
+using ParticleRows = std::function<void(std::int64_t first, std::int64_t count, double* out)>;
+
 struct Frame {
   std::int64_t step = 0;
   double time = 0;
@@ -49,8 +55,17 @@ struct Frame {
   std::vector<double> position;     // wrapped, tag order
   std::vector<double> velocity;     // nonaffine velocity, tag order (md)
   std::vector<double> displacement; // nonaffine displacement since the previous frame, tag order (aqs)
+  // Set instead of the array of the same name (which then stays empty).
+  ParticleRows position_rows, velocity_rows;
   StateObservables observables;
 };
+
+// The whole array of `rows`: n rows of d values.
+inline std::vector<double> all_rows(const ParticleRows& rows, std::int64_t n, int d) {
+  std::vector<double> out(std::size_t(n) * std::size_t(d));
+  if (n > 0) rows(0, n, out.data());
+  return out;
+}
 
 // One dense time-series sample (/granflow/series).
 struct Sample {

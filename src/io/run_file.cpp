@@ -1,6 +1,7 @@
 // H5MD 1.1 run files; see run_file.hpp for the layout.
 #include "io/run_file.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 #include <cstdlib>
@@ -66,7 +67,14 @@ struct FrameElement {
   // frame's particle arrays while it is written).
   std::function<const std::vector<double>&(const Frame&, std::vector<double>& scratch)> get;
   std::function<void(Frame&, std::vector<double>&&)> set;
+  // A particle array the frame may hand over as rows instead (then written
+  // in blocks of kRowBlock particles).
+  ParticleRows Frame::*rows = nullptr;
 };
+
+// Particles per block of a frame array given as rows: the writer's only
+// buffer for it (96 KB in 3D).
+constexpr std::int64_t kRowBlock = 4096;
 
 // Lattice vectors as rows; the sheared a2 carries the Lees-Edwards offset.
 std::vector<double> box_edges(int d, double box_length, double offset) {
@@ -82,11 +90,11 @@ FrameElement frame_scalar(const std::string& path, double Frame::*member) {
           [member](Frame& f, std::vector<double>&& v) { f.*member = v.at(0); }};
 }
 
-FrameElement frame_array(const std::string& path, std::vector<hsize_t> row,
-                         hsize_t chunk_rows, std::vector<double> Frame::*member) {
+FrameElement frame_array(const std::string& path, std::vector<hsize_t> row, hsize_t chunk_rows,
+                         std::vector<double> Frame::*member, ParticleRows Frame::*rows = nullptr) {
   return {path, std::move(row), chunk_rows,
           [member](const Frame& f, std::vector<double>&) -> const std::vector<double>& { return f.*member; },
-          [member](Frame& f, std::vector<double>&& v) { f.*member = std::move(v); }};
+          [member](Frame& f, std::vector<double>&& v) { f.*member = std::move(v); }, rows};
 }
 
 // The datasets of each frame element: H5MD's value and step, and time where
@@ -108,8 +116,9 @@ std::vector<FrameElement> frame_elements(int d, std::int64_t particles, double b
        },
        [](Frame&, std::vector<double>&&) {}});  // the offset is read from its observable
   // One frame per chunk: frames are large and read one at a time.
-  elements.push_back(frame_array(kParticles + "/position", {n, ud}, 1, &Frame::position));
-  if (contents.velocity) elements.push_back(frame_array(kParticles + "/velocity", {n, ud}, 1, &Frame::velocity));
+  elements.push_back(frame_array(kParticles + "/position", {n, ud}, 1, &Frame::position, &Frame::position_rows));
+  if (contents.velocity)
+    elements.push_back(frame_array(kParticles + "/velocity", {n, ud}, 1, &Frame::velocity, &Frame::velocity_rows));
   if (contents.displacement)
     elements.push_back(frame_array(kParticles + "/displacement", {n, ud}, 1, &Frame::displacement));
   elements.push_back(frame_scalar("/observables/strain", &Frame::strain));
@@ -359,6 +368,20 @@ void put_row(hid_t file, const std::string& path, hsize_t index, const T* data) 
   h5::write_rows(dset, index, data, 1);
 }
 
+// The same for a frame's particle array given as rows (n of d values), in
+// blocks of kRowBlock particles.
+void put_row_blocks(hid_t file, const std::string& path, hsize_t index, const ParticleRows& rows, std::int64_t n,
+                    int d) {
+  const h5::Dataset dset = h5::open_dataset(file, path);
+  h5::resize_rows(dset, index + 1);
+  std::vector<double> block(static_cast<std::size_t>(std::min(n, kRowBlock) * d));
+  for (std::int64_t first = 0; first < n; first += kRowBlock) {
+    const std::int64_t count = std::min(kRowBlock, n - first);
+    rows(first, count, block.data());
+    h5::write_row_block(dset, index, static_cast<hsize_t>(first), block.data(), static_cast<hsize_t>(count));
+  }
+}
+
 template <h5::Number T>
 void put_rows(hid_t file, const std::string& path, hsize_t first, const std::vector<T>& data,
               hsize_t count) {
@@ -506,19 +529,23 @@ void RunFileWriter::write_frame(const Frame& frame) {
   if (!file_) throw IoError("write_frame on a closed run file writer");
   const auto elements = frame_elements(dimension_, particles_, box_length_, contents_);
   // Check every entry before writing any, so a bad frame leaves the file as it was.
+  // (Rows are made to the row's size, so only whole arrays are checked.)
+  const auto given_as_rows = [&frame](const FrameElement& e) { return e.rows && frame.*e.rows; };
   std::vector<std::vector<double>> scratch(elements.size());
   std::vector<const std::vector<double>*> values;
   for (std::size_t i = 0; i < elements.size(); ++i) {
     const FrameElement& e = elements[i];
-    values.push_back(&e.get(frame, scratch[i]));
+    values.push_back(given_as_rows(e) ? nullptr : &e.get(frame, scratch[i]));
     const hsize_t expected = h5::element_count(e.row);
-    if (values.back()->size() != expected)
+    if (values.back() && values.back()->size() != expected)
       throw IoError(fmt::format("'{}': frame at step {}: {} needs {} values, got {}", name_,
                                 frame.step, e.path, expected, values.back()->size()));
   }
   const auto index = static_cast<hsize_t>(frames_);
   for (std::size_t i = 0; i < elements.size(); ++i) {
-    put_row(file_, elements[i].path + "/value", index, values[i]->data());
+    if (given_as_rows(elements[i]))
+      put_row_blocks(file_, elements[i].path + "/value", index, frame.*elements[i].rows, particles_, dimension_);
+    else put_row(file_, elements[i].path + "/value", index, values[i]->data());
     put_row(file_, elements[i].path + "/step", index, &frame.step);
     if (contents_.time) put_row(file_, elements[i].path + "/time", index, &frame.time);
   }

@@ -4,6 +4,7 @@
 #pragma once
 #include <omp.h>
 
+#include <memory>
 #include <span>
 #include <string>
 #include <vector>
@@ -58,19 +59,31 @@ RunHeader run_header(const Particles<D>& p, double box_length, const std::string
   return h;
 }
 
-// In tag order, flat.
+// index[t]: the internal index of tag t (Particles::index_of_tag), shared
+// by the rows of one frame.
+using TagIndex = std::shared_ptr<const std::vector<std::uint32_t>>;
+
 template <int D>
-std::vector<double> by_tag(const Particles<D>& p, const std::vector<Vec<D>>& v) {
-  std::vector<double> out(p.size() * D);
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (int a = 0; a < D; ++a) out[p.tag[i] * D + a] = v[i][a];
-  return out;
+TagIndex tag_index(const Particles<D>& p) {
+  return std::make_shared<const std::vector<std::uint32_t>>(p.index_of_tag());
+}
+
+// Rows of v (internal order) in tag order, read from v when asked for.
+template <int D>
+ParticleRows tag_order_rows(const std::vector<Vec<D>>& v, TagIndex index) {
+  return [&v, index](std::int64_t first, std::int64_t count, double* out) {
+    for (std::int64_t t = first; t < first + count; ++t)
+      for (int a = 0; a < D; ++a) *out++ = v[(*index)[t]][a];
+  };
 }
 
 // A frame of positions wrapped into the cell of the folded offset, in tag
-// order; the driver adds its field (velocity or displacement) and observables.
+// order; the driver adds its field (velocity or displacement) and
+// observables. The positions are rows read from p when the frame is
+// written, so it must be written before p changes.
 template <int D>
-Frame frame_of(const Particles<D>& p, const Box<D>& box, std::int64_t step, double time, double strain) {
+Frame frame_of(const Particles<D>& p, const Box<D>& box, std::int64_t step, double time, double strain,
+               TagIndex index = nullptr) {
   Frame fr;
   fr.step = step;
   fr.time = time;
@@ -78,11 +91,13 @@ Frame frame_of(const Particles<D>& p, const Box<D>& box, std::int64_t step, doub
   Box<D> folded = box;
   folded.offset = box.wrapped_offset();
   fr.lees_edwards_offset = folded.offset;
-  fr.position.resize(p.size() * D);
-  for (std::size_t i = 0; i < p.size(); ++i) {
-    const Vec<D> r = folded.wrap(p.position[i]);
-    for (int a = 0; a < D; ++a) fr.position[p.tag[i] * D + a] = r[a];
-  }
+  if (!index) index = tag_index(p);
+  fr.position_rows = [&p, folded, index](std::int64_t first, std::int64_t count, double* out) {
+    for (std::int64_t t = first; t < first + count; ++t) {
+      const Vec<D> r = folded.wrap(p.position[(*index)[t]]);
+      for (int a = 0; a < D; ++a) *out++ = r[a];
+    }
+  };
   return fr;
 }
 

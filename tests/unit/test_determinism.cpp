@@ -82,6 +82,8 @@ RunResult run_with_threads(int threads, std::int64_t n, double phi, std::uint64_
   RunResult r;
   r.frame = md_frame(sys);
   const auto& q = sys.particles();
+  r.frame.position = all_rows(r.frame.position_rows, std::int64_t(q.size()), 3);
+  r.frame.velocity = all_rows(r.frame.velocity_rows, std::int64_t(q.size()), 3);
   r.force.assign(q.size() * 3, 0.0);
   for (std::size_t i = 0; i < q.size(); ++i)
     for (int a = 0; a < 3; ++a) r.force[q.tag[i] * 3 + a] = q.force[i][a];

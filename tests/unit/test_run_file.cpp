@@ -195,6 +195,44 @@ TEST_P(RunFileDims, RoundTripFramesSamplesHeader) {
   for (int i = 0; i < 2500; ++i) expect_sample_eq(samples[i], make_sample(d, i));
 }
 
+// A frame whose particle arrays come as rows is written block by block:
+// over two blocks of the writer's and a part, it reads back as the whole
+// arrays it stands for, and a rows-given and a whole frame mix in one file.
+TEST_P(RunFileDims, FrameGivenAsRowsReadsBackAsItsArrays) {
+  const int d = GetParam();
+  const int n = 9001;
+  RunHeader h = make_header(d);
+  h.species.assign(n, 1);
+  h.radius.assign(n, 0.7);
+  const fs::path path = file("rows.h5");
+  Frame whole = make_frame(d, 1);
+  whole.position = ramp(static_cast<std::size_t>(n * d), 3.0);
+  whole.velocity = ramp(static_cast<std::size_t>(n * d), -5.0);
+  Frame rows = whole;
+  rows.position.clear();
+  rows.velocity.clear();
+  std::int64_t asked = 0;  // rows handed out, to show the writer asked in blocks, each once
+  const auto rows_of = [&asked, d](const std::vector<double>& v) {
+    return [&v, &asked, d](std::int64_t first, std::int64_t count, double* out) {
+      EXPECT_LT(count, std::int64_t(v.size() / d));
+      asked += count;
+      std::copy(v.begin() + first * d, v.begin() + (first + count) * d, out);
+    };
+  };
+  rows.position_rows = rows_of(whole.position);
+  rows.velocity_rows = rows_of(whole.velocity);
+  {
+    RunFileWriter w = RunFileWriter::create(path, h, false);
+    w.write_frame(rows);
+    w.write_frame(whole);
+  }
+  EXPECT_EQ(asked, 2 * n);
+  const RunFileReader r(path);
+  ASSERT_EQ(r.frame_count(), 2);
+  expect_frame_eq(r.frame(0), whole);
+  expect_frame_eq(r.frame(1), whole);
+}
+
 TEST_P(RunFileDims, BoxEdgesHoldOffsetInSecondLatticeVector) {
   const int d = GetParam();
   const fs::path path = file("run.h5");
