@@ -18,6 +18,7 @@
 #pragma once
 #include <omp.h>
 
+#include <algorithm>
 #include <array>
 #include <chrono>
 #include <cstdint>
@@ -148,7 +149,8 @@ inline std::int64_t particle_blocks(std::int64_t n) { return (n + kSumParticles 
 template <int D>
 PairKernelInput block_input(PairKernelInput in, const PairList<D>& list, std::int64_t b) {
   const std::int64_t n = std::int64_t(list.start().size()) - 1;
-  in.begin = list.start()[std::min(n, b * kSumParticles)];
+  in.first_particle = std::min(n, b * kSumParticles);
+  in.begin = list.start()[in.first_particle];
   in.end = list.start()[std::min(n, (b + 1) * kSumParticles)];
   return in;
 }
@@ -196,14 +198,13 @@ struct OwnedForces {
   static constexpr std::uint32_t kNone = ~std::uint32_t(0);
   double* f;  // the particles' forces, D doubles each
   const std::uint32_t* entry;
-  const std::uint32_t* first;
   std::uint32_t hi;
   std::uint32_t current = kNone;  // the particle whose run this is
   Triple sum{};
 
-  [[gnu::always_inline]] void operator()(std::int64_t q, const double* fq) {
+  // Pair q, whose first member is i, with force fq on i.
+  [[gnu::always_inline]] void operator()(std::int64_t q, std::uint32_t i, const double* fq) {
     const Triple v = load_triple<3>(fq);
-    const std::uint32_t i = first[q];
     if (i != current) {  // its terms as partner are all in: they came from lower particles
       flush();
       current = i;
@@ -224,29 +225,38 @@ struct OwnedForces {
 
 // The first terms of the forces on particles [lo, hi): minus the forces of
 // the pairs (i, j) with i below lo, particle by particle, each in pair
-// order (a particle's pairs as partner are stored by rising pair index).
-// Those pairs are listed, then computed by the vector kernel, then
-// subtracted in the listed order.
+// order. Those pairs are listed (the long pairs into the range, then the
+// pairs of the particles [lo - long_reach, lo) that reach it: for one j the
+// first come from lower i than the second, and each in rising i), then
+// computed by the vector kernel, then subtracted in the listed order.
 template <int D, class Law>
 void subtract_pairs_from_below(const Law& law, const PairKernelInput& in, const PairList<D>& list, Vec<D>* f,
                                std::int64_t lo, std::int64_t hi) {
-  const std::uint32_t* rstart = list.reverse_start().data();
-  const std::uint32_t* rpair = list.reverse_pairs().data();
-  const std::uint32_t* lowest = list.lowest_partners().data();
   // Per thread, kept between calls (the pass allocates only when they grow).
   thread_local std::vector<std::uint32_t> entry, first, partner;
   thread_local std::vector<PairForce> force;
   entry.clear();
   first.clear();
   partner.clear();
-  for (std::int64_t j = lo; j < hi; ++j) {
-    if (lowest[j] >= lo) continue;
-    for (std::uint32_t r = rstart[j]; r < rstart[j + 1] && in.first[rpair[r]] < lo; ++r) {
-      entry.push_back(in.entry[rpair[r]]);
-      first.push_back(in.first[rpair[r]]);
-      partner.push_back(std::uint32_t(j));
+  const auto& long_pairs = list.long_pairs();
+  auto at = std::lower_bound(long_pairs.begin(), long_pairs.end(), std::uint32_t(lo),
+                             [](const auto& p, std::uint32_t j) { return p.partner < j; });
+  for (; at != long_pairs.end() && at->partner < hi; ++at)
+    if (at->first < lo) {
+      entry.push_back(at->entry);
+      first.push_back(at->first);
+      partner.push_back(at->partner);
     }
-  }
+  const std::int64_t reach = list.long_reach();
+  for (std::int64_t i = std::max<std::int64_t>(0, lo - reach); i < lo; ++i)
+    for (std::uint32_t q = list.start()[i]; q < list.start()[i + 1]; ++q) {
+      const std::uint32_t j = PairEntry::index(in.entry[q]);
+      if (j >= lo && j < hi && j - i < reach) {
+        entry.push_back(in.entry[q]);
+        first.push_back(std::uint32_t(i));
+        partner.push_back(j);
+      }
+    }
   force.resize(entry.size());
   PairKernelInput listed = in;
   listed.entry = entry.data();
@@ -299,6 +309,11 @@ void two_pass_forces(const Team& team, Particles<D>& p, PairList<D>& list, const
                      const PairKernelInput& in, const FollowUp& follow_up, bool with_sums) {
   ForceScratch& scratch = list.force_scratch();
   const std::int64_t n = std::int64_t(p.size());
+  if (!list.has_reverse()) {  // as resize_in_team: all read it before the leader builds
+    team.barrier();
+    if (team.leader()) list.build_reverse();
+    team.barrier();
+  }
   detail::resize_in_team(team, scratch.pair_force, std::size_t(in.end));
   static_assert(sizeof(PairForce) == 4 * sizeof(double));
   double* buffer = reinterpret_cast<double*>(scratch.pair_force.data());
@@ -339,7 +354,7 @@ void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairLi
     for_each_in_share(team, n, [&](std::int64_t i) { pack_particle(p, i, records[i]); });
     team.barrier();
   }
-  const PairKernelInput in{scratch.particles.data(), list.entries().data(), list.first_members().data(), 0,
+  const PairKernelInput in{scratch.particles.data(), list.entries().data(), list.first_offsets().data(), 0,
                            std::int64_t(list.pair_count()), box.L, box.offset, gammadot, scratch.positions.data()};
   if constexpr (!Law::uses_velocity) {
     two_pass_forces(team, p, list, law, in, follow_up, with_sums);
@@ -352,7 +367,7 @@ void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairLi
   for (std::int64_t i = lo; i < hi; ++i) f[i] = Vec<D>{};
   if (lo > 0) detail::subtract_pairs_from_below(law, in, list, f, lo, hi);
   static_assert(sizeof(Vec<D>) == D * sizeof(double), "forces are D packed doubles per particle");
-  detail::OwnedForces<D> sink{reinterpret_cast<double*>(f), in.entry, in.first, std::uint32_t(hi)};
+  detail::OwnedForces<D> sink{reinterpret_cast<double*>(f), in.entry, std::uint32_t(hi)};
   const std::int64_t lead = std::int64_t(detail::kPrefetchLead * double(list.forward_reach()));
   for (std::int64_t b = blocks.begin; b < blocks.end; ++b) {
     detail::prefetch_frontier(records, f, b * kSumParticles + lead, n, hi);
@@ -415,9 +430,9 @@ ContactSums<D> contact_sums(const Particles<D>& p, const Box<D>& box, const Pair
   records.resize(p.size());
   scratch.resize(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) pack_particle(p, std::int64_t(i), records[i]);
-  const PairKernelInput in{scratch.particles.data(), list.entries().data(), list.first_members().data(), 0,
+  const PairKernelInput in{scratch.particles.data(), list.entries().data(), list.first_offsets().data(), 0,
                            std::int64_t(list.pair_count()), box.L, box.offset, gammadot, scratch.positions.data()};
-  const auto ignore_force = [](std::int64_t, const double*) {};
+  const auto ignore_force = [](std::int64_t, std::uint32_t, const double*) {};
   run_team([&](const Team& team) {
     const auto [first, last] = team.share(detail::particle_blocks(std::int64_t(p.size())));
     for (std::int64_t b = first; b < last; ++b)

@@ -117,7 +117,9 @@ class PairList {
     if (p.size() > PairEntry::kIndexMask) throw std::runtime_error("too many particles for the pair list");
     assign_cells(p, box);
     fill_pairs(p, box);
-    fill_reverse(p.size());
+    fill_long_pairs();
+    reverse_ready_ = false;
+    if (reverse_wanted_) fill_reverse(p.size());
     ++builds_;
   }
 
@@ -160,8 +162,8 @@ class PairList {
   // Bytes held by the cell list, the pair list and the force work arrays.
   std::size_t memory_bytes() const {
     const auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
-    return b(cell_of_) + b(cell_start_) + b(cell_members_) + b(start_) + b(entry_) + b(first_) +
-           b(reverse_start_) + b(reverse_pair_) + b(lowest_partner_) + b(build_position_) + b(scratch_.particles) +
+    return b(cell_of_) + b(cell_start_) + b(cell_members_) + b(start_) + b(entry_) + b(first_offset_) + b(long_pairs_) +
+           b(reverse_start_) + b(reverse_pair_) + b(build_position_) + b(scratch_.particles) +
            b(scratch_.positions) + b(scratch_.pair_force);
   }
   std::int64_t builds() const { return builds_; }
@@ -177,13 +179,31 @@ class PairList {
   }
   const std::vector<std::uint32_t>& start() const { return start_; }
   const std::vector<std::uint32_t>& entries() const { return entry_; }
-  // first_members()[q]: the particle i whose list holds stored pair q.
-  const std::vector<std::uint32_t>& first_members() const { return first_; }
-  // Pairs in which particle j is the second member, as indices into entries().
-  const std::vector<std::uint32_t>& reverse_start() const { return reverse_start_; }
-  const std::vector<std::uint32_t>& reverse_pairs() const { return reverse_pair_; }
-  // lowest_partners()[j]: the lowest i of the pairs (i, j), or j if none.
-  const std::vector<std::uint32_t>& lowest_partners() const { return lowest_partner_; }
+  // first_offsets()[q]: the first member i of stored pair q less the first
+  // particle of its block of kSumParticles (the force pass works by block):
+  // one byte a pair where the member itself would take four.
+  const std::vector<std::uint8_t>& first_offsets() const { return first_offset_; }
+
+  // The stored pairs (i, j) with j - i >= long_reach(), by partner j and
+  // then i (pairs through the periodic wrap of the slowest cell axis): with
+  // them, the pairs reaching from below into particles [lo, hi) are these
+  // and those of particles [lo - long_reach(), lo), without a reverse list.
+  struct LongPair {
+    std::uint32_t partner, first, entry;
+  };
+  const std::vector<LongPair>& long_pairs() const { return long_pairs_; }
+  std::int64_t long_reach() const { return long_reach_; }
+
+  // The pairs in which particle j is the second member, as indices into
+  // entries() (the velocity-free laws' gather needs them). Built on the
+  // first call and then at every build; MD lists never hold them.
+  void build_reverse() {
+    reverse_wanted_ = true;
+    if (!reverse_ready_) fill_reverse(start_.empty() ? 0 : start_.size() - 1);
+  }
+  bool has_reverse() const { return reverse_ready_; }
+  const std::vector<std::uint32_t>& reverse_start() const { return require_reverse(reverse_start_); }
+  const std::vector<std::uint32_t>& reverse_pairs() const { return require_reverse(reverse_pair_); }
   // Work arrays of the force evaluation, sized with the list.
   ForceScratch& force_scratch() { return scratch_; }
 
@@ -271,10 +291,10 @@ class PairList {
   // The list's arrays keep their capacity from build to build, and a build
   // allocates nothing once they are large enough: each allocation of a
   // build left the heap a hole the next one could not reuse, and the peak
-  // RSS grew by them. The threads find their pairs into first_'s storage
-  // (dead until it is refilled at the end), each from an offset at the old
-  // list's density plus 5%; a thread whose part outgrows its room goes on
-  // in a vector of its own.
+  // RSS grew by them. Each thread finds its pairs into entry_ itself, from
+  // an offset at the old list's density plus 5%, and the parts then move
+  // down into place; a thread whose part outgrows its room goes on in a
+  // vector of its own.
   void fill_pairs(const Particles<D>& p, const Box<D>& box) {
     index_cells();
     const std::int64_t n = std::int64_t(p.size());
@@ -283,7 +303,7 @@ class PairList {
     const int nthreads = omp_get_max_threads();
     const double per_particle = n > 0 ? 1.05 * double(entry_.size()) / double(n) : 0.0;
     const auto room_start = [&](std::int64_t i) { return std::size_t(per_particle * double(i)); };
-    if (first_.size() < room_start(n)) first_.resize(room_start(n));
+    if (entry_.size() < room_start(n)) entry_.resize(room_start(n));
     std::vector<std::vector<std::uint32_t>> spilled(nthreads);
     std::vector<std::uint8_t> in_room(nthreads, 1);
     std::vector<std::uint32_t> count(n, 0);
@@ -297,7 +317,7 @@ class PairList {
       range[t] = {lo, hi};
       std::vector<std::pair<int, int>> cells;
       int cells_of = -1;  // the cell whose stencil `cells` holds (sorted particles share it)
-      std::uint32_t* out = first_.data() + room_start(lo);
+      std::uint32_t* out = entry_.data() + room_start(lo);
       std::size_t room = room_start(hi) - room_start(lo), len = 0;
       for (std::int64_t i = lo; i < hi; ++i) {
         if (cell_of_[i] != cells_of) {
@@ -341,20 +361,47 @@ class PairList {
     }
     start_.assign(n + 1, 0);
     for (std::int64_t i = 0; i < n; ++i) start_[i + 1] = start_[i] + count[i];
-    entry_.resize(start_[n]);
-#pragma omp parallel for schedule(static, 1)
+    // With every part in its room, each one's place is at or below its room
+    // (the rooms before it hold at least the pairs before it), so moving
+    // them down in thread order overwrites nothing unread. Otherwise the
+    // parts still in their rooms are set aside first.
+    const bool all_in_room = std::all_of(in_room.begin(), in_room.end(), [](std::uint8_t r) { return r != 0; });
+    for (int t = 0; t < nthreads && !all_in_room; ++t) {
+      const auto [lo, hi] = range[t];
+      if (in_room[t]) spilled[t].assign(entry_.begin() + room_start(lo), entry_.begin() + room_start(lo) + count_of(lo, hi));
+    }
+    if (entry_.size() < start_[n]) entry_.resize(start_[n]);
     for (int t = 0; t < nthreads; ++t) {
       const auto [lo, hi] = range[t];
-      const std::uint32_t* part = in_room[t] ? first_.data() + room_start(lo) : spilled[t].data();
-      std::copy(part, part + (start_[hi] - start_[lo]), entry_.begin() + start_[lo]);
+      const std::uint32_t* part = all_in_room ? entry_.data() + room_start(lo) : spilled[t].data();
+      if (part != entry_.data() + start_[lo]) std::copy(part, part + count_of(lo, hi), entry_.begin() + start_[lo]);
     }
-    spilled.clear();
-    first_.resize(start_[n]);
-#pragma omp parallel for schedule(static, 1)
-    for (int t = 0; t < nthreads; ++t)
-      for (std::int64_t i = range[t].first; i < range[t].second; ++i)
-        for (std::uint32_t q = start_[i]; q < start_[i + 1]; ++q) first_[q] = std::uint32_t(i);
+    entry_.resize(start_[n]);
+    first_offset_.resize(start_[n]);
+    static_assert(kSumParticles <= 256, "a first member's offset in its block must fit a byte");
+#pragma omp parallel for schedule(static)
+    for (std::int64_t i = 0; i < n; ++i)
+      std::fill(first_offset_.begin() + start_[i], first_offset_.begin() + start_[i + 1],
+                std::uint8_t(i % kSumParticles));
     scratch_.resize(n);
+  }
+
+  std::uint32_t count_of(std::int64_t lo, std::int64_t hi) const { return start_[hi] - start_[lo]; }
+
+  // Two layers of cells past each particle's: farther pairs are few (the
+  // wrap of the slowest axis) and go to the long list.
+  void fill_long_pairs() {
+    long_reach_ = std::max<std::int64_t>(1, 2 * forward_reach());
+    long_pairs_.clear();
+    const std::int64_t n = std::int64_t(start_.size()) - 1;
+    for (std::int64_t i = 0; i < n; ++i)
+      for (std::uint32_t q = start_[i]; q < start_[i + 1]; ++q) {
+        const std::uint32_t j = PairEntry::index(entry_[q]);
+        if (std::int64_t(j) - i >= long_reach_) long_pairs_.push_back({j, std::uint32_t(i), entry_[q]});
+      }
+    std::sort(long_pairs_.begin(), long_pairs_.end(), [](const LongPair& a, const LongPair& b) {
+      return a.partner != b.partner ? a.partner < b.partner : a.first < b.first;
+    });
   }
 
   void fill_reverse(std::size_t n) {
@@ -364,13 +411,12 @@ class PairList {
     reverse_pair_.resize(entry_.size());
     std::vector<std::uint32_t> next(reverse_start_.begin(), reverse_start_.end() - 1);
     for (std::uint32_t q = 0; q < entry_.size(); ++q) reverse_pair_[next[PairEntry::index(entry_[q])]++] = q;
-    // The lowest first member among each particle's pairs as partner (itself
-    // when it has none): a particle's pairs as partner come by rising pair
-    // index, so it is the first one's.
-    lowest_partner_.resize(n);
-    for (std::size_t j = 0; j < n; ++j)
-      lowest_partner_[j] =
-          reverse_start_[j] < reverse_start_[j + 1] ? first_[reverse_pair_[reverse_start_[j]]] : std::uint32_t(j);
+    reverse_ready_ = true;
+  }
+
+  const std::vector<std::uint32_t>& require_reverse(const std::vector<std::uint32_t>& v) const {
+    if (!reverse_ready_) throw std::logic_error("PairList: the reverse pairs were not built (call build_reverse)");
+    return v;
   }
 
   double skin_, max_contact_;
@@ -378,7 +424,11 @@ class PairList {
   std::vector<int> cell_of_;
   bool contiguous_ = false;  // each cell's members are consecutive indices (after a sort)
   std::vector<std::uint32_t> cell_start_, cell_members_;
-  std::vector<std::uint32_t> start_, entry_, first_, reverse_start_, reverse_pair_, lowest_partner_;
+  std::vector<std::uint32_t> start_, entry_, reverse_start_, reverse_pair_;
+  std::vector<std::uint8_t> first_offset_;
+  std::vector<LongPair> long_pairs_;
+  std::int64_t long_reach_ = 1;
+  bool reverse_wanted_ = false, reverse_ready_ = false;
   ForceScratch scratch_;
   std::vector<Vec<D>> build_position_;
   double build_offset_ = 0, build_strain_ = 0;

@@ -31,12 +31,29 @@ namespace granflow {
 struct PairKernelInput {
   const PackedParticle* particles;  // the records of a law with velocities
   const std::uint32_t* entry;  // packed partner + image code
-  const std::uint32_t* first;  // first member of each pair
+  // Each pair's first member less first_particle (PairList::first_offsets:
+  // the range's first members lie in one block of kSumParticles particles).
+  const std::uint8_t* first_offset;
   std::int64_t begin, end;     // pair range
   double L, offset;            // lattice: shift = (n0 L + n1 offset, n1 L, n2 L)
   double gammadot;
   const PackedPosition* positions = nullptr;  // the records of a velocity-free law
+  std::int64_t first_particle = 0;  // the first particle of the range's block
+  // Pairs listed out of the list's order (forces.hpp's pairs from below)
+  // name their first members here instead.
+  const std::uint32_t* first = nullptr;
 };
+
+// The first member of pair q of the input's range.
+[[gnu::always_inline]] inline std::uint32_t first_member(const PairKernelInput& in, std::int64_t q) {
+  return in.first ? in.first[q] : std::uint32_t(in.first_particle + in.first_offset[q]);
+}
+
+// Those of pairs [q0, q1) into out.
+inline void first_members(const PairKernelInput& in, std::int64_t q0, std::int64_t q1, std::uint32_t* out) {
+  if (in.first) std::copy(in.first + q0, in.first + q1, out);
+  else for (std::int64_t q = q0; q < q1; ++q) out[q - q0] = std::uint32_t(in.first_particle + in.first_offset[q]);
+}
 
 // The records law `Law` reads.
 template <class Law>
@@ -78,13 +95,14 @@ inline PairSums reduce_lanes(const SumLanes<double>& s) {
   return out;
 }
 
-// Geometry of stored pair q from the records (PackedParticle or
-// PackedPosition); a, b receive them.
+// Geometry of stored pair q, whose first member is i, from the records
+// (PackedParticle or PackedPosition); a, b receive them.
 template <int D, class Record>
 [[gnu::always_inline]] inline PairGeometry<double> stored_pair(const PairKernelInput& in, const Record* records,
-                                                               std::int64_t q, const Record*& a, const Record*& b) {
+                                                               std::uint32_t i, std::int64_t q, const Record*& a,
+                                                               const Record*& b) {
   const std::uint32_t e = in.entry[q];
-  a = &records[in.first[q]];
+  a = &records[i];
   b = &records[PairEntry::index(e)];
   const int code = PairEntry::code(e);
   const double n0 = PairEntry::image(code, 0), n1 = PairEntry::image(code, 1);
@@ -94,24 +112,31 @@ template <int D, class Record>
   return pair_geometry(dx, dy, dz, a->radius + b->radius);
 }
 
-// Pairs [in.begin, in.end): sink(q, f) for each in order, f pointing to
-// fx fy fz 0 (32-byte aligned; z = 0 in 2D), and with kSums their sum in *sum.
+// Pairs [in.begin, in.end): sink(q, i, f) for each in order, i its first
+// member, f pointing to fx fy fz 0 (32-byte aligned; z = 0 in 2D), and
+// with kSums their sum in *sum.
 template <int D, bool kSums, class Law, class Sink>
 inline void pair_forces_scalar(const Law& law, const PairKernelInput& in, Sink&& sink, PairSums* sum = nullptr) {
   SumLanes<double> acc;
   const auto* records = records_of<Law>(in);
   for (std::int64_t q = in.begin; q < in.end; ++q) {
     const std::remove_cvref_t<decltype(*records)>*a, *b;
-    const PairGeometry<double> g = stored_pair<D>(in, records, q, a, b);
+    const std::uint32_t i = first_member(in, q);
+    const PairGeometry<double> g = stored_pair<D>(in, records, i, q, a, b);
     double vn = 0.0;
     if constexpr (Law::uses_velocity) vn = normal_velocity(g, a->vx - b->vx, a->vy - b->vy, a->vz - b->vz, in.gammadot);
     const double fmag = where_touching(g.zeta, law.force_over_r(g, vn));
     alignas(32) const double xyz[4] = {g.dx * fmag, g.dy * fmag, g.dz * fmag, 0.0};
-    sink(q, xyz);
+    sink(q, i, xyz);
     if constexpr (kSums) accumulate_contact(acc, law, g, vn);
   }
   if constexpr (kSums) *sum = reduce_lanes(acc);
 }
+
+// The SIMD loops work in stages of this many pairs (a multiple of every
+// lane count): first the vector loop alone (its chunks overlap in the
+// core), then the sink over the stage's forces, which stay in L1.
+constexpr std::int64_t kStage = 256;
 
 // The SIMD path this build compiles: the widest the target has.
 #if defined(__AVX512F__)
@@ -140,14 +165,15 @@ inline PairSums reduce_lanes(const SumLanes<V>& s) {
   return out;
 }
 
-// Pairs q0 .. q0 + lanes - 1, one per lane of V (V8 or V4).
-// Their forces go to xyz[4k .. 4k + 3] for lane k (fx fy fz 0).
+// Pairs q0 .. q0 + lanes - 1, one per lane of V (V8 or V4), with first
+// members first[0 .. lanes - 1]. Their forces go to xyz[4k .. 4k + 3] for
+// lane k (fx fy fz 0).
 template <int D, bool kSums, class Law, class V>
-[[gnu::always_inline]] inline void pair_forces_block(const Law& law, const PairKernelInput& in, double* xyz,
-                                                     std::int64_t q0, int lanes, SumLanes<V>& acc) {
+[[gnu::always_inline]] inline void pair_forces_block(const Law& law, const PairKernelInput& in,
+                                                     const std::uint32_t* first, double* xyz, std::int64_t q0,
+                                                     int lanes, SumLanes<V>& acc) {
   constexpr int W = V::kLanes;
   const std::uint32_t* e = in.entry + q0;
-  const std::uint32_t* first = in.first + q0;
   alignas(64) std::uint32_t e_tail[W], first_tail[W];
   if (lanes < W) {  // idle lanes repeat a valid pair
     for (int k = 0; k < W; ++k) {
@@ -197,17 +223,16 @@ template <int D, bool kSums, class Law, class Sink>
 inline Sink pair_forces(const Law& law, const PairKernelInput& in, Sink sink, PairSums* sum = nullptr) {
 #if defined(__AVX512F__) || defined(__AVX2__)
   constexpr int W = KernelLanes::kLanes;
-  // In stages of kStage pairs: first the vector loop alone (its chunks
-  // overlap in the core), then the sink over the stage's forces, which stay
-  // in L1.
-  constexpr std::int64_t kStage = 256;
   alignas(64) double xyz[4 * kStage];
+  alignas(64) std::uint32_t first[kStage];
   SumLanes<KernelLanes> acc;
   for (std::int64_t s0 = in.begin; s0 < in.end; s0 += kStage) {
     const std::int64_t s1 = std::min(in.end, s0 + kStage);
+    first_members(in, s0, s1, first);
     for (std::int64_t q = s0; q < s1; q += W)
-      simd::pair_forces_block<D, kSums>(law, in, xyz + 4 * (q - s0), q, int(std::min<std::int64_t>(W, s1 - q)), acc);
-    for (std::int64_t q = s0; q < s1; ++q) sink(q, xyz + 4 * (q - s0));
+      simd::pair_forces_block<D, kSums>(law, in, first + (q - s0), xyz + 4 * (q - s0), q,
+                                        int(std::min<std::int64_t>(W, s1 - q)), acc);
+    for (std::int64_t q = s0; q < s1; ++q) sink(q, first[q - s0], xyz + 4 * (q - s0));
   }
   if constexpr (kSums) *sum = simd::reduce_lanes(acc);
 #else
@@ -225,16 +250,22 @@ inline void pair_forces_to(const Law& law, const PairKernelInput& in, double* ou
 #if defined(__AVX512F__) || defined(__AVX2__)
   constexpr int W = KernelLanes::kLanes;
   SumLanes<KernelLanes> acc;
-  for (std::int64_t q = in.begin; q < in.end; q += W) {
-    const int lanes = int(std::min<std::int64_t>(W, in.end - q));
-    alignas(64) double tail[4 * W];
-    // One call site: the kernel is inlined once (two made GCC stop inlining the record transposes).
-    simd::pair_forces_block<D, kSums>(law, in, lanes == W ? out + 4 * q : tail, q, lanes, acc);
-    if (lanes < W) std::copy(tail, tail + 4 * lanes, out + 4 * q);
+  alignas(64) std::uint32_t first[kStage];
+  for (std::int64_t s0 = in.begin; s0 < in.end; s0 += kStage) {  // stages a multiple of W: the same lanes
+    const std::int64_t s1 = std::min(in.end, s0 + kStage);
+    first_members(in, s0, s1, first);
+    for (std::int64_t q = s0; q < s1; q += W) {
+      const int lanes = int(std::min<std::int64_t>(W, s1 - q));
+      alignas(64) double tail[4 * W];
+      // One call site: the kernel is inlined once (two made GCC stop inlining the record transposes).
+      simd::pair_forces_block<D, kSums>(law, in, first + (q - s0), lanes == W ? out + 4 * q : tail, q, lanes, acc);
+      if (lanes < W) std::copy(tail, tail + 4 * lanes, out + 4 * q);
+    }
   }
   if constexpr (kSums) *sum = simd::reduce_lanes(acc);
 #else
-  pair_forces_scalar<D, kSums>(law, in, [out](std::int64_t q, const double* fq) { std::copy(fq, fq + 4, out + 4 * q); },
+  pair_forces_scalar<D, kSums>(law, in,
+                               [out](std::int64_t q, std::uint32_t, const double* fq) { std::copy(fq, fq + 4, out + 4 * q); },
                                sum);
 #endif
 }

@@ -146,17 +146,20 @@ void forces_follow_the_documented_order(const Law& law) {
   compute_forces(f.p, f.box, f.list, law, f.gammadot);  // packs the records
   const ForceScratch& s = f.list.force_scratch();
   const std::int64_t npairs = std::int64_t(f.list.pair_count());
-  const PairKernelInput in{s.particles.data(), f.list.entries().data(), f.list.first_members().data(), 0, npairs,
+  const PairKernelInput in{s.particles.data(), f.list.entries().data(), f.list.first_offsets().data(), 0, npairs,
                            f.box.L, f.box.offset, f.gammadot, s.positions.data()};
   std::vector<std::array<double, 3>> pair(npairs);
-  pair_forces_scalar<D, false>(law, in, [&](std::int64_t q, const double* fq) { pair[q] = {fq[0], fq[1], fq[2]}; });
+  for (std::int64_t b = 0; b < detail::particle_blocks(std::int64_t(f.p.size())); ++b)
+    pair_forces_scalar<D, false>(law, detail::block_input(in, f.list, b),
+                                 [&](std::int64_t q, std::uint32_t, const double* fq) { pair[q] = {fq[0], fq[1], fq[2]}; });
   std::vector<Vec<D>> want(f.p.size());
   if constexpr (Law::uses_velocity) {
-    for (std::int64_t q = 0; q < npairs; ++q) {
-      const std::uint32_t i = f.list.first_members()[q], j = PairEntry::index(f.list.entries()[q]);
-      for (int a = 0; a < D; ++a) want[j][a] -= pair[q][a];  // j > i: all of j's terms as partner precede its own
-      for (int a = 0; a < D; ++a) want[i][a] += pair[q][a];
-    }
+    for (std::uint32_t i = 0; i < f.p.size(); ++i)
+      for (std::uint32_t q = f.list.start()[i]; q < f.list.start()[i + 1]; ++q) {
+        const std::uint32_t j = PairEntry::index(f.list.entries()[q]);
+        for (int a = 0; a < D; ++a) want[j][a] -= pair[q][a];  // j > i: all of j's terms as partner precede its own
+        for (int a = 0; a < D; ++a) want[i][a] += pair[q][a];
+      }
   } else {
     for (std::size_t i = 0; i < f.p.size(); ++i) {
       for (std::uint32_t q = f.list.start()[i]; q < f.list.start()[i + 1]; ++q)

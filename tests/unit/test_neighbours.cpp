@@ -153,11 +153,9 @@ ListContents read_list(const PairList<D>& list, std::size_t N) {
   ListContents c;
   const auto& start = list.start();
   const auto& entries = list.entries();
-  const auto& first = list.first_members();
   auto fail = [&](const std::string& s) { if (c.errors.size() < 5) c.errors.push_back(s); };
   if (start.size() != N + 1) { fail("start().size() != N + 1"); return c; }
   if (start[0] != 0 || start[N] != entries.size()) fail("start() does not span entries()");
-  if (first.size() != entries.size()) { fail("first_members().size() != entries().size()"); return c; }
   if (list.pair_count() != entries.size()) fail("pair_count() != entries().size()");
   std::unordered_set<std::uint64_t> pairs;
   for (std::uint32_t i = 0; i < N; ++i) {
@@ -166,7 +164,6 @@ ListContents read_list(const PairList<D>& list, std::size_t N) {
       const std::uint32_t e = entries[q];
       const std::uint32_t j = PairEntry::index(e);
       const int code = PairEntry::code(e);
-      if (first[q] != i) fail("first_members()[" + std::to_string(q) + "] != " + std::to_string(i));
       if (j <= i || j >= N) fail("entry " + std::to_string(q) + " has partner " + std::to_string(j) + " for i = " + std::to_string(i));
       const Image<D> n = image_of_code<D>(code);
       bool valid = code >= 0 && code < kImageCodes<D> && image_code<D>(n) == code;
@@ -416,13 +413,14 @@ void check_list_thread_independent(std::int64_t n, double phi, std::uint64_t see
   PairList<D> ref(kSkin, 2 * kRatio * kSmallRadius);
   omp_set_num_threads(1);
   ref.build(p, box, 0.0);
+  ref.build_reverse();
   for (int threads : {2, 3}) {
     omp_set_num_threads(threads);
     PairList<D> list(kSkin, 2 * kRatio * kSmallRadius);
     list.build(p, box, 0.0);
+    list.build_reverse();
     EXPECT_EQ(list.entries(), ref.entries()) << threads << " threads";
     EXPECT_EQ(list.start(), ref.start()) << threads << " threads";
-    EXPECT_EQ(list.first_members(), ref.first_members()) << threads << " threads";
     EXPECT_EQ(list.reverse_start(), ref.reverse_start()) << threads << " threads";
     EXPECT_EQ(list.reverse_pairs(), ref.reverse_pairs()) << threads << " threads";
   }

@@ -33,13 +33,13 @@ void compare_kernels(const Law& law, double phi, double offset_fraction) {
   ForceScratch& s = list.force_scratch();
   const std::int64_t npairs = std::int64_t(list.pair_count());
   ASSERT_GT(npairs, 8 * 20);
-  const PairKernelInput in{s.particles.data(), list.entries().data(), list.first_members().data(), 0, npairs,
+  const PairKernelInput in{s.particles.data(), list.entries().data(), list.first_offsets().data(), 0, npairs,
                            box.L, box.offset, 0.01, s.positions.data()};
   ASSERT_EQ(s.records_for<Law>().size(), std::size_t(n)) << "the law's records";
   // Each pair's force, and the sums per block of particles, by each path.
   std::vector<double> f(3 * npairs, -1.0), g(3 * npairs, -1.0);
   const auto into = [](std::vector<double>& out) {
-    return [&out](std::int64_t q, const double* fq) {
+    return [&out](std::int64_t q, std::uint32_t, const double* fq) {
       for (int a = 0; a < 3; ++a) out[3 * q + a] = fq[a];
     };
   };
