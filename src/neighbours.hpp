@@ -120,6 +120,7 @@ class PairList {
     fill_long_pairs();
     reverse_ready_ = false;
     if (reverse_wanted_) fill_reverse(p.size());
+    std::vector<int>().swap(cell_of_);  // a build's alone: not held between builds
     ++builds_;
   }
 
@@ -254,20 +255,26 @@ class PairList {
     return order;
   }
 
+  // Cell c's members are cell_start_[c] .. cell_start_[c+1] - 1 of
+  // cell_members_, or, when the particles are sorted by cell (after a
+  // rebuild's sort: contiguous_), those particle indices themselves, and
+  // cell_members_ is not held.
   void index_cells() {
     const int nc = cell_count();
     cell_start_.assign(nc + 1, 0);
-    cell_members_.resize(cell_of_.size());
     for (int c : cell_of_) ++cell_start_[c + 1];
     for (int c = 0; c < nc; ++c) cell_start_[c + 1] += cell_start_[c];
+    contiguous_ = std::is_sorted(cell_of_.begin(), cell_of_.end());
+    if (contiguous_) {
+      std::vector<std::uint32_t>().swap(cell_members_);
+      return;
+    }
+    cell_members_.resize(cell_of_.size());
     std::vector<std::uint32_t> next(cell_start_.begin(), cell_start_.end() - 1);
     for (std::size_t i = 0; i < cell_of_.size(); ++i) cell_members_[next[cell_of_[i]]++] = std::uint32_t(i);
-    // After a sort every cell's members are a run of consecutive indices.
-    contiguous_ = true;
-    for (int c = 0; c < nc && contiguous_; ++c)
-      for (std::uint32_t q = cell_start_[c] + 1; q < cell_start_[c + 1]; ++q)
-        if (cell_members_[q] != cell_members_[q - 1] + 1) { contiguous_ = false; break; }
   }
+
+  std::uint32_t member(std::uint32_t q) const { return contiguous_ ? q : cell_members_[q]; }
 
   // Neighbour cells of cell coordinate k with the lattice image each one is
   // seen through.
@@ -306,7 +313,7 @@ class PairList {
     if (entry_.size() < room_start(n)) entry_.resize(room_start(n));
     std::vector<std::vector<std::uint32_t>> spilled(nthreads);
     std::vector<std::uint8_t> in_room(nthreads, 1);
-    std::vector<std::uint32_t> count(n, 0);
+    start_.assign(n + 1, 0);  // each particle's pair count at i + 1 first
     std::vector<std::pair<std::int64_t, std::int64_t>> range(nthreads, {0, 0});
     // Each thread takes one contiguous range of i; concatenating the ranges
     // in order gives the same list for any thread count.
@@ -336,7 +343,7 @@ class PairList {
           // When a cell's members are a run of consecutive particle
           // indices, only the part of the run after i can hold partners j > i.
           if (contiguous_ && q < q_end) {
-            const std::int64_t skip = i + 1 - std::int64_t(cell_members_[q]);
+            const std::int64_t skip = i + 1 - std::int64_t(q);
             q += std::uint32_t(std::clamp<std::int64_t>(skip, 0, q_end - q));
           }
           if (room < len + (q_end - q)) {  // out of room: on in a vector of the thread's own
@@ -348,7 +355,7 @@ class PairList {
             room = own.size();
           }
           for (; q < q_end; ++q) {
-            const std::uint32_t j = cell_members_[q];
+            const std::uint32_t j = member(q);
             const Vec<D> dr = ri - p.position[j] - shift[code];
             const double reach = reach_i + p.radius[j];
             // Branch-free append: always write, keep it when it is a pair.
@@ -356,11 +363,10 @@ class PairList {
             len += (j > i) & (norm2(dr) < reach * reach);
           }
         }
-        count[i] = std::uint32_t(len - before);
+        start_[i + 1] = std::uint32_t(len - before);
       }
     }
-    start_.assign(n + 1, 0);
-    for (std::int64_t i = 0; i < n; ++i) start_[i + 1] = start_[i] + count[i];
+    for (std::int64_t i = 0; i < n; ++i) start_[i + 1] += start_[i];
     // With every part in its room, each one's place is at or below its room
     // (the rooms before it hold at least the pairs before it), so moving
     // them down in thread order overwrites nothing unread. Otherwise the
@@ -422,7 +428,7 @@ class PairList {
   double skin_, max_contact_;
   Image<D> ncell_{};
   std::vector<int> cell_of_;
-  bool contiguous_ = false;  // each cell's members are consecutive indices (after a sort)
+  bool contiguous_ = false;  // the particles are sorted by cell (index_cells)
   std::vector<std::uint32_t> cell_start_, cell_members_;
   std::vector<std::uint32_t> start_, entry_, reverse_start_, reverse_pair_;
   std::vector<std::uint8_t> first_offset_;

@@ -24,8 +24,8 @@ template <int D>
 double coordination_without_rattlers(std::size_t n, const PairList<D>& list, const std::vector<std::uint8_t>& in_contact) {
   const auto& start = list.start();
   const auto& entry = list.entries();
-  std::vector<std::uint8_t> alive(n, 1);
-  std::vector<int> z(n);
+  std::vector<bool> alive(n, true);
+  std::vector<std::uint16_t> z(n);  // contacts of a particle: a few dozen at most
   for (bool changed = true; changed;) {
     changed = false;
     std::fill(z.begin(), z.end(), 0);
@@ -37,7 +37,7 @@ double coordination_without_rattlers(std::size_t n, const PairList<D>& list, con
       }
     }
     for (std::size_t i = 0; i < n; ++i)
-      if (alive[i] && z[i] < D + 1) { alive[i] = 0; changed = true; }
+      if (alive[i] && z[i] < D + 1) { alive[i] = false; changed = true; }
   }
   std::int64_t kept = 0, contacts = 0;
   for (std::size_t i = 0; i < n; ++i)

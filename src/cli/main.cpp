@@ -3,6 +3,8 @@
 #include <fmt/format.h>
 #include <fmt/ranges.h>
 
+#include <malloc.h>
+
 #include <CLI/CLI.hpp>
 #include <algorithm>
 #include <exception>
@@ -14,6 +16,12 @@
 #include "io/provenance.hpp"
 
 int main(int argc, char** argv) {
+  // Blocks of 128 KB and more are mapped on their own and unmapped when
+  // freed. glibc otherwise raises this threshold to the size of each such
+  // block freed, after which the large temporaries of a run (output, list
+  // builds) come from the heap and stay resident as holes: 1.2 MB more
+  // peak RSS at N = 65536 (bench/RESULTS.md).
+  mallopt(M_MMAP_THRESHOLD, 128 * 1024);
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
   CLI::App app{"granflow: sheared dense granular matter by MD and AQS"};

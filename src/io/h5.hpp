@@ -252,6 +252,12 @@ inline File create_file(const std::filesystem::path& path, bool truncate) {
   silence_errors();
   const std::string name = path.string();
   PropList fapl = file_access();
+  // The 1.10 format: an extendible dataset's chunk index is then an
+  // extensible array of a few hundred bytes, where the earliest format's
+  // B-tree node takes 17 KB of the metadata cache (1.3 MB for a run file's
+  // ~75 of them). Readable by HDF5 1.10 and later (h5py, h5dump).
+  if (H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110) < 0)
+    throw IoError(fmt::format("cannot create '{}': cannot set the file format version ({})", name, error_detail()));
   File file(H5Fcreate(name.c_str(), truncate ? H5F_ACC_TRUNC : H5F_ACC_EXCL,
                       H5P_DEFAULT, fapl));
   if (!file) throw IoError(fmt::format("cannot create '{}': {}", name, error_detail()));
