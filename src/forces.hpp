@@ -442,9 +442,9 @@ ContactSums<D> contact_sums(const Particles<D>& p, const Box<D>& box, const Pair
 }
 
 // in_contact[q] = 1 when stored pair q touches (zeta > 0), from the
-// positions; the pair geometry is the kernel's (stored_pair), read from the
-// particle arrays in place rather than from packed records (peak memory:
-// this runs beside a frame's output). For the rattler analysis.
+// positions; the pair geometry is the kernel's (record_pair), of records
+// packed pair by pair rather than an array of them (peak memory: this runs
+// beside a frame's output). For the rattler analysis.
 template <int D>
 void contact_flags(const Particles<D>& p, const Box<D>& box, const PairList<D>& list, std::vector<std::uint8_t>& in_contact) {
   const std::int64_t n = std::int64_t(p.size());
@@ -453,16 +453,11 @@ void contact_flags(const Particles<D>& p, const Box<D>& box, const PairList<D>& 
   in_contact.assign(list.pair_count(), 0);
 #pragma omp parallel for schedule(static)
   for (std::int64_t i = 0; i < n; ++i) {
-    const Vec<D>& a = p.position[i];
+    PackedPosition a, b;
+    pack_particle(p, i, a);
     for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
-      const std::uint32_t j = PairEntry::index(entry[q]);
-      const Vec<D>& b = p.position[j];
-      const int code = PairEntry::code(entry[q]);
-      const double n0 = PairEntry::image(code, 0), n1 = PairEntry::image(code, 1);
-      const double dx = a[0] - b[0] - (n0 * box.L + n1 * box.offset);
-      const double dy = a[1] - b[1] - n1 * box.L;
-      const double dz = D == 3 ? a[D - 1] - b[D - 1] - PairEntry::image(code, 2) * box.L : 0.0;
-      in_contact[q] = pair_geometry(dx, dy, dz, p.radius[i] + p.radius[j]).zeta > 0;
+      pack_particle(p, PairEntry::index(entry[q]), b);
+      in_contact[q] = record_pair<D>(a, b, PairEntry::code(entry[q]), box.L, box.offset).zeta > 0;
     }
   }
 }

@@ -241,7 +241,6 @@ class PairList {
     return n;
   }
 
-  // Stable counting sort by cell; also leaves cell_start_ for the build.
   // Stable counting sort of the particles by cell index (row-major cells:
   // x-neighbours are adjacent in memory). A Z-order curve over the cells
   // measured slower here (bench/RESULTS.md).

@@ -95,6 +95,18 @@ inline PairSums reduce_lanes(const SumLanes<double>& s) {
   return out;
 }
 
+// Geometry of the pair (a, b) of records seen through image `code` of a
+// lattice of side L and offset `offset`.
+template <int D, class Record>
+[[gnu::always_inline]] inline PairGeometry<double> record_pair(const Record& a, const Record& b, int code, double L,
+                                                               double offset) {
+  const double n0 = PairEntry::image(code, 0), n1 = PairEntry::image(code, 1);
+  const double dx = a.x - b.x - (n0 * L + n1 * offset);
+  const double dy = a.y - b.y - n1 * L;
+  const double dz = D == 3 ? a.z - b.z - PairEntry::image(code, 2) * L : 0.0;
+  return pair_geometry(dx, dy, dz, a.radius + b.radius);
+}
+
 // Geometry of stored pair q, whose first member is i, from the records
 // (PackedParticle or PackedPosition); a, b receive them.
 template <int D, class Record>
@@ -104,12 +116,7 @@ template <int D, class Record>
   const std::uint32_t e = in.entry[q];
   a = &records[i];
   b = &records[PairEntry::index(e)];
-  const int code = PairEntry::code(e);
-  const double n0 = PairEntry::image(code, 0), n1 = PairEntry::image(code, 1);
-  const double dx = a->x - b->x - (n0 * in.L + n1 * in.offset);
-  const double dy = a->y - b->y - n1 * in.L;
-  const double dz = D == 3 ? a->z - b->z - PairEntry::image(code, 2) * in.L : 0.0;
-  return pair_geometry(dx, dy, dz, a->radius + b->radius);
+  return record_pair<D>(*a, *b, PairEntry::code(e), in.L, in.offset);
 }
 
 // Pairs [in.begin, in.end): sink(q, i, f) for each in order, i its first
