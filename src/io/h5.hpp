@@ -467,45 +467,35 @@ inline void resize_rows(hid_t dset, hsize_t rows) {
   if (H5Dset_extent(dset, dims.data()) < 0) fail_on(dset, "resize");
 }
 
-// The file and memory dataspaces selecting rows [first, first+count).
-inline std::pair<Dataspace, Dataspace> row_selection(hid_t dset, hsize_t first,
-                                                     hsize_t count) {
+// The file and memory dataspaces selecting rows [first, first+count) and,
+// with part_count > 0, of each only entries [part_first, part_first +
+// part_count) along axis 1 (one block of a frame's particles).
+inline std::pair<Dataspace, Dataspace> row_selection(hid_t dset, hsize_t first, hsize_t count,
+                                                     hsize_t part_first = 0, hsize_t part_count = 0) {
   Dataspace file_space(H5Dget_space(dset));
   if (!file_space) fail_on(dset, "get the shape of");
   std::vector<hsize_t> start(extent(file_space).size(), 0), size = extent(file_space);
   start.at(0) = first;
   size.at(0) = count;
+  if (part_count > 0) {
+    start.at(1) = part_first;
+    size.at(1) = part_count;
+  }
   if (H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start.data(), nullptr, size.data(),
                           nullptr) < 0)
     fail_on(dset, "select rows of");
   return {std::move(file_space), simple_space(size)};
 }
 
-// Writes `count` rows (count * row size values of T) starting at row `first`.
+// Writes `count` rows (count * row size values of T) starting at row
+// `first`, or with part_count > 0 only that part of each (row_selection).
 template <Number T>
-void write_rows(hid_t dset, hsize_t first, const T* data, hsize_t count) {
+void write_rows(hid_t dset, hsize_t first, const T* data, hsize_t count, hsize_t part_first = 0,
+                hsize_t part_count = 0) {
   if (count == 0) return;
-  const auto [file_space, mem_space] = row_selection(dset, first, count);
+  const auto [file_space, mem_space] = row_selection(dset, first, count, part_first, part_count);
   if (H5Dwrite(dset, memory_type<T>(), mem_space, file_space, H5P_DEFAULT, data) < 0)
     fail_on(dset, "write");
-}
-
-// Writes sub-rows [first, first+count) along axis 1 of row `row` (the rest
-// of the row's shape in full): one block of a frame's particles.
-template <Number T>
-void write_row_block(hid_t dset, hsize_t row, hsize_t first, const T* data, hsize_t count) {
-  if (count == 0) return;
-  Dataspace file_space(H5Dget_space(dset));
-  if (!file_space) fail_on(dset, "get the shape of");
-  std::vector<hsize_t> start(extent(file_space).size(), 0), size = extent(file_space);
-  start.at(0) = row;
-  size.at(0) = 1;
-  start.at(1) = first;
-  size.at(1) = count;
-  if (H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start.data(), nullptr, size.data(), nullptr) < 0)
-    fail_on(dset, "select a block of a row of");
-  const Dataspace mem_space = simple_space(size);
-  if (H5Dwrite(dset, memory_type<T>(), mem_space, file_space, H5P_DEFAULT, data) < 0) fail_on(dset, "write");
 }
 
 template <Number T>

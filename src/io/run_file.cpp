@@ -378,7 +378,7 @@ void put_row_blocks(hid_t file, const std::string& path, hsize_t index, const Pa
   for (std::int64_t first = 0; first < n; first += kRowBlock) {
     const std::int64_t count = std::min(kRowBlock, n - first);
     rows(first, count, block.data());
-    h5::write_row_block(dset, index, static_cast<hsize_t>(first), block.data(), static_cast<hsize_t>(count));
+    h5::write_rows(dset, index, block.data(), 1, static_cast<hsize_t>(first), static_cast<hsize_t>(count));
   }
 }
 

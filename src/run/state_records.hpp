@@ -4,6 +4,7 @@
 #pragma once
 #include <omp.h>
 
+#include <functional>
 #include <memory>
 #include <span>
 #include <string>
@@ -68,12 +69,15 @@ TagIndex tag_index(const Particles<D>& p) {
   return std::make_shared<const std::vector<std::uint32_t>>(p.index_of_tag());
 }
 
-// Rows of v (internal order) in tag order, read from v when asked for.
-template <int D>
-ParticleRows tag_order_rows(const std::vector<Vec<D>>& v, TagIndex index) {
-  return [&v, index](std::int64_t first, std::int64_t count, double* out) {
-    for (std::int64_t t = first; t < first + count; ++t)
-      for (int a = 0; a < D; ++a) *out++ = v[(*index)[t]][a];
+// Rows of v (internal order) in tag order, each as map(v[i]), read from v
+// when asked for.
+template <int D, class Map = std::identity>
+ParticleRows tag_order_rows(const std::vector<Vec<D>>& v, TagIndex index, Map map = {}) {
+  return [&v, index, map](std::int64_t first, std::int64_t count, double* out) {
+    for (std::int64_t t = first; t < first + count; ++t) {
+      const Vec<D> r = map(v[(*index)[t]]);
+      for (int a = 0; a < D; ++a) *out++ = r[a];
+    }
   };
 }
 
@@ -91,13 +95,8 @@ Frame frame_of(const Particles<D>& p, const Box<D>& box, std::int64_t step, doub
   Box<D> folded = box;
   folded.offset = box.wrapped_offset();
   fr.lees_edwards_offset = folded.offset;
-  if (!index) index = tag_index(p);
-  fr.position_rows = [&p, folded, index](std::int64_t first, std::int64_t count, double* out) {
-    for (std::int64_t t = first; t < first + count; ++t) {
-      const Vec<D> r = folded.wrap(p.position[(*index)[t]]);
-      for (int a = 0; a < D; ++a) *out++ = r[a];
-    }
-  };
+  fr.position_rows = tag_order_rows(p.position, index ? index : tag_index(p),
+                                    [folded](const Vec<D>& r) { return folded.wrap(r); });
   return fr;
 }
 
