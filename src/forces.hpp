@@ -227,47 +227,54 @@ struct OwnedForces {
 // the pairs (i, j) with i below lo, particle by particle, each in pair
 // order. Those pairs are listed (the long pairs into the range, then the
 // pairs of the particles [lo - long_reach, lo) that reach it: for one j the
-// first come from lower i than the second, and each in rising i), then
-// computed by the vector kernel, then subtracted in the listed order.
+// first come from lower i than the second, and each in rising i), computed
+// by the vector kernel and subtracted in the listed order, kFromBelowChunk
+// at a time (so the lists are small beside the particles' arrays).
+constexpr std::size_t kFromBelowChunk = 1024;
+
 template <int D, class Law>
 void subtract_pairs_from_below(const Law& law, const PairKernelInput& in, const PairList<D>& list, Vec<D>* f,
                                std::int64_t lo, std::int64_t hi) {
-  // Per thread, kept between calls (the pass allocates only when they grow).
+  // Per thread, kept between calls.
   thread_local std::vector<std::uint32_t> entry, first, partner;
   thread_local std::vector<PairForce> force;
   entry.clear();
   first.clear();
   partner.clear();
+  const auto subtract_listed = [&] {
+    force.resize(entry.size());
+    PairKernelInput listed = in;
+    listed.entry = entry.data();
+    listed.first = first.data();
+    listed.begin = 0;
+    listed.end = std::int64_t(entry.size());
+    pair_forces_to<D, false>(law, listed, reinterpret_cast<double*>(force.data()));
+    for (std::size_t k = 0; k < entry.size(); ++k) {
+      const double fq[3] = {force[k].x, force[k].y, force[k].z};
+      for (int a = 0; a < D; ++a) f[partner[k]][a] -= fq[a];
+    }
+    entry.clear();
+    first.clear();
+    partner.clear();
+  };
+  const auto list_pair = [&](std::uint32_t e, std::uint32_t i, std::uint32_t j) {
+    entry.push_back(e);
+    first.push_back(i);
+    partner.push_back(j);
+    if (entry.size() == kFromBelowChunk) subtract_listed();
+  };
   const auto& long_pairs = list.long_pairs();
   auto at = std::lower_bound(long_pairs.begin(), long_pairs.end(), std::uint32_t(lo),
                              [](const auto& p, std::uint32_t j) { return p.partner < j; });
   for (; at != long_pairs.end() && at->partner < hi; ++at)
-    if (at->first < lo) {
-      entry.push_back(at->entry);
-      first.push_back(at->first);
-      partner.push_back(at->partner);
-    }
+    if (at->first < lo) list_pair(at->entry, at->first, at->partner);
   const std::int64_t reach = list.long_reach();
   for (std::int64_t i = std::max<std::int64_t>(0, lo - reach); i < lo; ++i)
     for (std::uint32_t q = list.start()[i]; q < list.start()[i + 1]; ++q) {
       const std::uint32_t j = PairEntry::index(in.entry[q]);
-      if (j >= lo && j < hi && j - i < reach) {
-        entry.push_back(in.entry[q]);
-        first.push_back(std::uint32_t(i));
-        partner.push_back(j);
-      }
+      if (j >= lo && j < hi && j - i < reach) list_pair(in.entry[q], std::uint32_t(i), j);
     }
-  force.resize(entry.size());
-  PairKernelInput listed = in;
-  listed.entry = entry.data();
-  listed.first = first.data();
-  listed.begin = 0;
-  listed.end = std::int64_t(entry.size());
-  pair_forces_to<D, false>(law, listed, reinterpret_cast<double*>(force.data()));
-  for (std::size_t k = 0; k < entry.size(); ++k) {
-    const double fq[3] = {force[k].x, force[k].y, force[k].z};
-    for (int a = 0; a < D; ++a) f[partner[k]][a] -= fq[a];
-  }
+  subtract_listed();
 }
 
 // The velocity-free laws' pass 2: particle i's force from the per-pair

@@ -97,8 +97,9 @@ class PairList {
           throw std::domain_error("particle " + std::to_string(p.tag[i]) + " (tag) has a non-finite or runaway position");
     }
     assign_cells(p, box);
-    p.permute(sort_by_cell());
-    build(p, box, strain);
+    destinations_by_cell();
+    p.permute_to(cell_of_);
+    build(p, box, strain);  // its cell indices overwrite the destinations
   }
 
   // Builds the list from the positions as they are (no wrap, no sort): also
@@ -114,7 +115,6 @@ class PairList {
     build_position_ = p.position;
     build_offset_ = box.offset;
     build_strain_ = strain;
-    if (p.size() > PairEntry::kIndexMask) throw std::runtime_error("too many particles for the pair list");
     assign_cells(p, box);
     fill_pairs(p, box);
     fill_long_pairs();
@@ -215,6 +215,7 @@ class PairList {
 
  private:
   void assign_cells(const Particles<D>& p, const Box<D>& b) {
+    if (p.size() > PairEntry::kIndexMask) throw std::runtime_error("too many particles for the pair list");
     for (int m = 0; m < D; ++m) {
       ncell_[m] = int(b.face_distance(m) / list_cutoff());
       if (ncell_[m] < 1)
@@ -242,16 +243,15 @@ class PairList {
   }
 
   // Stable counting sort of the particles by cell index (row-major cells:
-  // x-neighbours are adjacent in memory). A Z-order curve over the cells
-  // measured slower here (bench/RESULTS.md).
-  std::vector<std::uint32_t> sort_by_cell() {
+  // x-neighbours are adjacent in memory): cell_of_[i] becomes particle i's
+  // index in that order (in place: the rebuild holds no second array). A
+  // Z-order curve over the cells measured slower here (bench/RESULTS.md).
+  void destinations_by_cell() {
     const int nc = cell_count();
-    std::vector<std::uint32_t> count(nc + 1, 0), order(cell_of_.size());
-    for (int c : cell_of_) ++count[c + 1];
-    for (int c = 0; c < nc; ++c) count[c + 1] += count[c];
-    std::vector<std::uint32_t> next(count.begin(), count.end() - 1);
-    for (std::size_t i = 0; i < cell_of_.size(); ++i) order[next[cell_of_[i]]++] = std::uint32_t(i);
-    return order;
+    std::vector<std::uint32_t> next(nc + 1, 0);
+    for (int c : cell_of_) ++next[c + 1];
+    for (int c = 0; c < nc; ++c) next[c + 1] += next[c];
+    for (int& c : cell_of_) c = int(next[c]++);
   }
 
   // Cell c's members are cell_start_[c] .. cell_start_[c+1] - 1 of

@@ -28,13 +28,14 @@ struct Particles {
     radius.resize(n); species.resize(n); tag.resize(n);
   }
 
-  // Reorders every array so that new index k holds old index order[k], in
-  // place: a rebuild allocates no second copy of the arrays (each one's
-  // would leave the heap a hole, and the peak RSS grew by them).
-  void permute(const std::vector<std::uint32_t>& order) {
-    std::vector<bool> moved(order.size());
-    apply(position, order, moved); apply(velocity, order, moved); apply(force, order, moved);
-    apply(radius, order, moved); apply(species, order, moved); apply(tag, order, moved);
+  // Moves every array's element i to index destination[i], in place: a
+  // rebuild allocates no second copy of the arrays (each one's would leave
+  // the heap a hole, and the peak RSS grew by them).
+  template <class Index>
+  void permute_to(const std::vector<Index>& destination) {
+    std::vector<bool> moved(destination.size());
+    apply(position, destination, moved); apply(velocity, destination, moved); apply(force, destination, moved);
+    apply(radius, destination, moved); apply(species, destination, moved); apply(tag, destination, moved);
   }
 
   // Bytes held by the arrays (capacity), for memory accounting.
@@ -53,22 +54,20 @@ struct Particles {
   template <class T>
   static std::size_t bytes(const std::vector<T>& v) { return v.capacity() * sizeof(T); }
 
-  // Follows each cycle of the permutation: v[k] takes v[order[k]] before
-  // that slot is overwritten, and the cycle's last slot the first one's value.
-  template <class T>
-  static void apply(std::vector<T>& v, const std::vector<std::uint32_t>& order, std::vector<bool>& moved) {
+  // Follows each cycle of the permutation: the value carried from the
+  // cycle's start goes to its destination, and that slot's old value on.
+  template <class T, class Index>
+  static void apply(std::vector<T>& v, const std::vector<Index>& destination, std::vector<bool>& moved) {
     std::fill(moved.begin(), moved.end(), false);
-    for (std::size_t start = 0; start < order.size(); ++start) {
+    for (std::size_t start = 0; start < destination.size(); ++start) {
       if (moved[start]) continue;
-      const T held = v[start];
-      std::size_t k = start;
-      for (;;) {
-        moved[k] = true;
-        const std::size_t from = order[k];
-        if (from == start) { v[k] = held; break; }
-        v[k] = v[from];
-        k = from;
+      moved[start] = true;
+      T carried = v[start];
+      for (std::size_t to = std::size_t(destination[start]); to != start; to = std::size_t(destination[to])) {
+        std::swap(carried, v[to]);
+        moved[to] = true;
       }
+      v[start] = carried;
     }
   }
 };

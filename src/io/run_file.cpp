@@ -622,6 +622,21 @@ void RunFileWriter::flush() {
   h5::check(H5Fflush(file_, H5F_SCOPE_GLOBAL), file_, "cannot flush");
 }
 
+void RunFileWriter::while_closed(const std::function<void()>& write) {
+  flush();
+  if (!file_.close()) throw IoError(fmt::format("cannot close '{}' before writing the checkpoint", name_));
+  try {
+    write();
+  } catch (...) {
+    try {
+      file_ = h5::open_file(name_, /*writable=*/true);
+    } catch (...) {  // the first failure is the one to report
+    }
+    throw;
+  }
+  file_ = h5::open_file(name_, /*writable=*/true);
+}
+
 // ---- RunFileReader -------------------------------------------------------
 
 RunFileReader::RunFileReader(const std::filesystem::path& path)

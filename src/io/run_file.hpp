@@ -23,6 +23,7 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -71,6 +72,11 @@ class RunFileWriter {
   // Appends a row to /granflow/<table>, created with the first row's columns.
   void append_table_row(const std::string& table, const TableRow& row);
   void flush();                              // buffered samples + H5Fflush
+  // Runs `write` (a checkpoint's) with the run file flushed and closed, and
+  // reopens it after: HDF5 gives each open file a 0.5 MB metadata-cache
+  // table, so a second file written beside the open run file raised the
+  // peak memory by that much.
+  void while_closed(const std::function<void()>& write);
 
   std::int64_t frames_written() const { return frames_; }
   std::int64_t samples_written() const {

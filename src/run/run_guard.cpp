@@ -11,12 +11,11 @@ std::string kept_checkpoint_note(const std::filesystem::path& checkpoint) {
 
 void save_checkpoint(Checkpoint c, const CheckpointArrays& arrays, RunFileWriter& writer,
                      const std::filesystem::path& path, const std::string& config_toml) {
-  writer.flush();
   c.config_toml = config_toml;
   c.frames_written = writer.frames_written();
   c.samples_written = writer.samples_written();
   c.table_rows = writer.table_rows();
-  write_checkpoint(path, c, arrays);
+  writer.while_closed([&] { write_checkpoint(path, c, arrays); });
 }
 
 }  // namespace granflow
