@@ -17,8 +17,8 @@ struct Particles {
   std::vector<Vec<D>> velocity;  // nonaffine (peculiar) velocity du
   std::vector<Vec<D>> force;
   std::vector<double> radius;
-  std::vector<int> species;      // 0 = small, 1 = large
-  std::vector<std::int64_t> tag;
+  std::vector<std::uint8_t> species;  // 0 = small, 1 = large
+  std::vector<std::uint32_t> tag;
   double mass = 1.0;             // equal masses (SCIENCE.md section 1)
 
   std::size_t size() const { return position.size(); }

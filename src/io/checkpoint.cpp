@@ -7,6 +7,7 @@
 #include <cerrno>
 #include <cmath>
 #include <cstring>
+#include <limits>
 #include <string>
 #include <system_error>
 
@@ -77,8 +78,9 @@ void write_contents(hid_t file, const Checkpoint& c, const CheckpointArrays& a) 
   for (const auto& [field, member] : kDoubleFields) h5::write_attribute(g, field, c.*member);
   for (const auto& [field, member] : kCountFields) h5::write_attribute(g, field, c.*member);
   h5::write_string_dataset(g, "config", c.config_toml);
-  h5::write_dataset(g, "tag", {a.tag.size()}, a.tag);
-  h5::write_dataset(g, "species", {a.species.size()}, a.species);
+  // Stored as 64- and 32-bit integers, whatever the engine holds them in.
+  h5::write_dataset_as<std::int64_t>(g, "tag", {a.tag.size()}, a.tag);
+  h5::write_dataset_as<int>(g, "species", {a.species.size()}, a.species);
   h5::write_dataset(g, "radius", {a.radius.size()}, a.radius);
   const auto d = static_cast<hsize_t>(c.dimension);
   for (const auto& [field, member, view] : kVectorFields)
@@ -117,6 +119,20 @@ h5::Group open_checkpoint_group(hid_t file, const std::string& name) {
   return h5::open_group(file, kCheckpointGroup);
 }
 
+// The file's 64- and 32-bit integers in the engine's narrower types; a
+// value outside them is damage (check_consistent judges the rest).
+template <class To, class From>
+std::vector<To> narrowed(const std::vector<From>& wide, const char* field, const std::string& name) {
+  std::vector<To> out(wide.size());
+  for (std::size_t i = 0; i < wide.size(); ++i) {
+    if (wide[i] < 0 || wide[i] > From(std::numeric_limits<To>::max()))
+      throw IoError(fmt::format("checkpoint '{}' is damaged or was edited: {} {} at index {} is out of range; resume "
+                                "from another checkpoint or start again with --overwrite", name, field, wide[i], i));
+    out[i] = To(wide[i]);
+  }
+  return out;
+}
+
 // A truncated or edited checkpoint: sizes, tags, species, radii and the
 // state must agree with each other before a run continues from it.
 void check_consistent(const Checkpoint& c, const std::string& name) {
@@ -134,8 +150,8 @@ void check_consistent(const Checkpoint& c, const std::string& name) {
     if ((c.*member).size() != n * d && ((c.*member).size() != 0 || member == &Checkpoint::position))
       bad(fmt::format("{} has {} values, expected {} x {}", field, (c.*member).size(), n, d));
   std::vector<char> seen(n, 0);
-  for (std::int64_t t : c.tag) {
-    if (t < 0 || std::size_t(t) >= n || seen[std::size_t(t)]) bad(fmt::format("the tags are not 0..{} once each", n - 1));
+  for (std::uint32_t t : c.tag) {
+    if (std::size_t(t) >= n || seen[std::size_t(t)]) bad(fmt::format("the tags are not 0..{} once each", n - 1));
     seen[std::size_t(t)] = 1;
   }
   for (std::size_t i = 0; i < n; ++i) {
@@ -178,8 +194,8 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   for (const auto& [field, member] : kCountFields)
     c.*member = h5::read_attribute<std::int64_t>(g, field);
   c.config_toml = h5::read_string_dataset(g, "config");
-  c.tag = h5::read_all<std::int64_t>(g, "tag");
-  c.species = h5::read_all<int>(g, "species");
+  c.tag = narrowed<std::uint32_t>(h5::read_all<std::int64_t>(g, "tag"), "tag", name);
+  c.species = narrowed<std::uint8_t>(h5::read_all<int>(g, "species"), "species", name);
   c.radius = h5::read_all<double>(g, "radius");
   for (const auto& [field, member, view] : kVectorFields) c.*member = h5::read_all<double>(g, field);
   const std::string prefix = kTableRowsPrefix;

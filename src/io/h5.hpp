@@ -162,13 +162,15 @@ inline void check(herr_t status, hid_t loc, std::string_view what) {
 // ---- types ---------------------------------------------------------------
 
 template <class T>
-concept Number = std::is_same_v<T, double> || std::is_same_v<T, int> ||
-                 std::is_same_v<T, std::int64_t>;
+concept Number = std::is_same_v<T, double> || std::is_same_v<T, int> || std::is_same_v<T, std::int64_t> ||
+                 std::is_same_v<T, std::uint32_t> || std::is_same_v<T, std::uint8_t>;
 
 template <Number T>
 hid_t memory_type() {
   if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
   else if constexpr (std::is_same_v<T, int>) return H5T_NATIVE_INT;
+  else if constexpr (std::is_same_v<T, std::uint32_t>) return H5T_NATIVE_UINT32;
+  else if constexpr (std::is_same_v<T, std::uint8_t>) return H5T_NATIVE_UINT8;
   else return H5T_NATIVE_INT64;
 }
 
@@ -177,6 +179,8 @@ template <Number T>
 hid_t file_type() {
   if constexpr (std::is_same_v<T, double>) return H5T_IEEE_F64LE;
   else if constexpr (std::is_same_v<T, int>) return H5T_STD_I32LE;
+  else if constexpr (std::is_same_v<T, std::uint32_t>) return H5T_STD_U32LE;
+  else if constexpr (std::is_same_v<T, std::uint8_t>) return H5T_STD_U8LE;
   else return H5T_STD_I64LE;
 }
 
@@ -530,30 +534,38 @@ std::vector<T> read_all(hid_t loc, const std::string& path) {
   return read_all<T>(open_dataset(loc, path));
 }
 
-// A fixed-size (contiguous) dataset; values.size() must equal prod(dims).
-template <Number T>
-void write_dataset(hid_t loc, const std::string& path, const std::vector<hsize_t>& dims,
-                   std::span<const T> values) {
-  const Dataspace space = simple_space(dims);
-  Dataset dset(H5Dcreate2(loc, path.c_str(), file_type<T>(), space, H5P_DEFAULT,
-                          H5P_DEFAULT, H5P_DEFAULT));
-  if (!dset) fail(loc, fmt::format("cannot create dataset {}", path));
-  if (values.empty()) return;
-  if (H5Dwrite(dset, memory_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
-    fail_on(dset, "write");
-}
-template <Number T>
-void write_dataset(hid_t loc, const std::string& path, const std::vector<hsize_t>& dims,
-                   const std::vector<T>& values) {
-  write_dataset(loc, path, dims, std::span<const T>(values));
-}
-
 // Transfer properties for one string: HDF5 converts variable-length text
 // through a buffer of 1 MB by default, which its free lists then keep.
 inline PropList small_transfer() {
   PropList dxpl(H5Pcreate(H5P_DATASET_XFER));
   H5Pset_buffer(dxpl, 4096, nullptr, nullptr);
   return dxpl;
+}
+
+// A fixed-size (contiguous) dataset of file type FileT (HDF5 converts the
+// values); values.size() must equal prod(dims).
+template <Number FileT, Number T>
+void write_dataset_as(hid_t loc, const std::string& path, const std::vector<hsize_t>& dims,
+                      std::span<const T> values) {
+  const Dataspace space = simple_space(dims);
+  Dataset dset(H5Dcreate2(loc, path.c_str(), file_type<FileT>(), space, H5P_DEFAULT,
+                          H5P_DEFAULT, H5P_DEFAULT));
+  if (!dset) fail(loc, fmt::format("cannot create dataset {}", path));
+  if (values.empty()) return;
+  // A conversion goes through HDF5's buffer, 1 MB unless set, which its free lists then keep.
+  const PropList dxpl = std::is_same_v<FileT, T> ? PropList() : small_transfer();
+  if (H5Dwrite(dset, memory_type<T>(), H5S_ALL, H5S_ALL, dxpl ? hid_t(dxpl) : H5P_DEFAULT, values.data()) < 0)
+    fail_on(dset, "write");
+}
+template <Number T>
+void write_dataset(hid_t loc, const std::string& path, const std::vector<hsize_t>& dims,
+                   std::span<const T> values) {
+  write_dataset_as<T>(loc, path, dims, values);
+}
+template <Number T>
+void write_dataset(hid_t loc, const std::string& path, const std::vector<hsize_t>& dims,
+                   const std::vector<T>& values) {
+  write_dataset(loc, path, dims, std::span<const T>(values));
 }
 
 // A scalar variable-length string dataset (for text too long for comfort

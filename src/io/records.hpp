@@ -85,8 +85,8 @@ struct Checkpoint {
   double time = 0;
   double strain = 0;
   double continuous_offset = 0;     // the offset as the engine holds it (not folded)
-  std::vector<std::int64_t> tag;
-  std::vector<int> species;
+  std::vector<std::uint32_t> tag;
+  std::vector<std::uint8_t> species;
   std::vector<double> radius;
   std::vector<double> position;     // N*d
   std::vector<double> velocity;     // N*d
@@ -108,8 +108,8 @@ struct Checkpoint {
 // driver's state, or of a Checkpoint's own vectors (arrays_of), so that a
 // save copies no particle data.
 struct CheckpointArrays {
-  std::span<const std::int64_t> tag;
-  std::span<const int> species;
+  std::span<const std::uint32_t> tag;
+  std::span<const std::uint8_t> species;
   std::span<const double> radius, position, velocity, force, build_position, reference_position;
 };
 

@@ -56,7 +56,7 @@ Particles<D> pair_state(double ri, double rj, double dist, const Vec<D>& n, cons
   p.velocity[0] = vi;
   p.velocity[1] = vj;
   p.radius = {ri, rj};
-  p.species = {ri > 0.6 ? 1 : 0, rj > 0.6 ? 1 : 0};
+  p.species = {std::uint8_t(ri > 0.6), std::uint8_t(rj > 0.6)};
   p.tag = {0, 1};
   return p;
 }

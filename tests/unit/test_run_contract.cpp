@@ -191,5 +191,24 @@ TEST_F(RunContract, DamagedCheckpointsAreRefusedByName) {
   }
 }
 
+// The file stores tags as 64-bit and species as 32-bit integers; the engine
+// holds them narrower, and a stored value outside that is refused, not cut.
+TEST_F(RunContract, StoredIntegersOutsideTheEnginesTypesAreRefused) {
+  const fs::path path = file("c.h5");
+  const auto overwrite = [&](const std::string& field, auto values) {
+    write_checkpoint(path, small_checkpoint());
+    const h5::File f = h5::open_file(path, /*writable=*/true);
+    const h5::Dataset d = h5::open_dataset(f, std::string(kCheckpointGroup) + "/" + field);
+    using T = typename decltype(values)::value_type;
+    ASSERT_GE(H5Dwrite(d, h5::memory_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), 0);
+  };
+  overwrite("tag", std::vector<std::int64_t>{2, -1, 1});
+  EXPECT_NE(io_error_of([&] { read_checkpoint(path); }).find("tag -1 at index 1 is out of range"), std::string::npos);
+  overwrite("tag", std::vector<std::int64_t>{2, 0, std::int64_t(1) << 32});
+  EXPECT_NE(io_error_of([&] { read_checkpoint(path); }).find("tag 4294967296 at index 2"), std::string::npos);
+  overwrite("species", std::vector<int>{0, 256, 0});
+  EXPECT_NE(io_error_of([&] { read_checkpoint(path); }).find("species 256 at index 1"), std::string::npos);
+}
+
 }  // namespace
 }  // namespace granflow

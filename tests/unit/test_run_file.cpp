@@ -334,6 +334,29 @@ TEST_F(RunFileTest, ReopenKeepsPrefixThenAppends) {
   EXPECT_EQ(h5::shape(h5::open_dataset(f, "/granflow/series/pressure_tensor")).at(0), 1500u);
 }
 
+// A checkpoint is written with the run file closed: inside while_closed the
+// file is shut (its pending samples on disk, readable by another handle),
+// after it the writer goes on appending; a failing write still reopens it.
+TEST_F(RunFileTest, WhileClosedShutsTheFileAndWritesOnAfter) {
+  const int d = 3;
+  const fs::path path = file("run.h5");
+  RunFileWriter w = RunFileWriter::create(path, make_header(d), false);
+  w.write_frame(make_frame(d, 0));
+  for (int i = 0; i < 10; ++i) w.append_sample(make_sample(d, i));
+  w.while_closed([&] {
+    EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE), 0);
+    EXPECT_EQ(RunFileReader(path).samples().size(), 10u);
+  });
+  EXPECT_THROW(w.while_closed([] { throw std::runtime_error("checkpoint failed"); }), std::runtime_error);
+  w.write_frame(make_frame(d, 1));
+  w.append_sample(make_sample(d, 10));
+  w.flush();
+  const RunFileReader r(path);
+  ASSERT_EQ(r.frame_count(), 2);
+  expect_frame_eq(r.frame(1), make_frame(d, 1));
+  EXPECT_EQ(r.samples().size(), 11u);
+}
+
 TEST_F(RunFileTest, ReopenRefusesToKeepMoreThanStored) {
   const fs::path path = file("run.h5");
   write_run(path, 2, 2, 100);
