@@ -87,12 +87,15 @@ struct NoFollowUp {
 namespace detail {
 
 // The first touch of a particle's record and force comes as a partner, about
-// forward_reach() particles ahead of the block being computed. Those touches
-// are scattered, so the hardware prefetcher misses them and, once the
-// records outgrow the caches (N >~ 1e5), each one waits for memory; this
-// asks for them a little earlier. Forces only up to `hi`: they are written,
-// and the lines past it are another thread's. Measured at N = 262144, one
-// thread: a lead of 1.1 to 1.3 reaches were equally good (bench/RESULTS.md).
+// forward_reach() particles ahead of the particle being computed. Those
+// touches are scattered, so the hardware prefetcher misses them and, once
+// the records outgrow the caches (N >~ 1e5), each one waits for memory; the
+// force pass asks for them this many reaches ahead, one particle's as each
+// particle's pairs begin (a burst of a block's 64 at once stalled on the
+// outstanding misses). Forces only up to `hi`: they are written, and the
+// lines past it are another thread's. Measured at N = 262144, one thread:
+// leads of 1.05 to 1.6 reaches were equally good, 0.8 was 34% slower
+// (bench/RESULTS.md).
 constexpr double kPrefetchLead = 1.25;
 
 // GCC 12 deleted loops of __builtin_prefetch here (C++ lets it
@@ -104,16 +107,6 @@ inline void prefetch_line(const void* at) {
 #else
   __builtin_prefetch(at, 0, 3);
 #endif
-}
-
-template <class Record, int D>
-void prefetch_frontier(const std::vector<Record>& records, const Vec<D>* f, std::int64_t begin, std::int64_t n,
-                       std::int64_t hi) {
-  const std::int64_t end = std::min(n, begin + kSumParticles);
-  for (std::int64_t k = begin; k < end; ++k) prefetch_line(records.data() + k);
-  const char* bytes = reinterpret_cast<const char*>(f);
-  const std::int64_t bytes_end = std::min(end, hi) * std::int64_t(sizeof(Vec<D>));
-  for (std::int64_t at = begin * std::int64_t(sizeof(Vec<D>)); at < bytes_end; at += 64) prefetch_line(bytes + at);
 }
 
 // The records law Law reads hold the particles' current state.
@@ -199,6 +192,10 @@ struct OwnedForces {
   double* f;  // the particles' forces, D doubles each
   const std::uint32_t* entry;
   std::uint32_t hi;
+  // The record and force of particle i + lead are fetched as i's run starts (kPrefetchLead).
+  const void* records = nullptr;
+  std::size_t record_bytes = 0;
+  std::uint32_t lead = 0, n = 0;
   std::uint32_t current = kNone;  // the particle whose run this is
   Triple sum{};
 
@@ -209,6 +206,7 @@ struct OwnedForces {
       flush();
       current = i;
       sum = load(i);
+      ahead(i);
     }
     sum = add(sum, v);
     const std::uint32_t j = PairEntry::index(entry[q]);
@@ -216,9 +214,15 @@ struct OwnedForces {
   }
   void flush() {
     if (current != kNone) store(current, sum);
+    current = kNone;
   }
 
  private:
+  [[gnu::always_inline]] void ahead(std::uint32_t i) const {
+    const std::uint32_t k = i + lead;
+    if (k < n) prefetch_line(static_cast<const char*>(records) + std::size_t(k) * record_bytes);
+    if (k < hi) prefetch_line(f + D * std::size_t(k));
+  }
   [[gnu::always_inline]] Triple load(std::uint32_t i) const { return load_triple<D>(f + D * std::size_t(i)); }
   [[gnu::always_inline]] void store(std::uint32_t i, Triple v) const { store_triple<D>(f + D * std::size_t(i), v); }
 };
@@ -348,8 +352,8 @@ void two_pass_forces(const Team& team, Particles<D>& p, PairList<D>& list, const
 // subtracts the pairs reaching in from below, then runs the pair kernel
 // (pair_kernel.hpp) over its particles' pairs, with with_sums the blocks'
 // contact sums. follow_up(i) runs on each of its particles once the forces
-// are final. It ends without a barrier: one must follow before anyone reads
-// other threads' forces or the sums.
+// are final: after each block. It ends without a barrier: one must follow
+// before anyone reads other threads' forces or the sums.
 template <int D, class Law, class FollowUp>
 void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairList<D>& list, const Law& law,
                     double gammadot, const FollowUp& follow_up, bool records_packed, bool with_sums) {
@@ -374,17 +378,19 @@ void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairLi
   for (std::int64_t i = lo; i < hi; ++i) f[i] = Vec<D>{};
   if (lo > 0) detail::subtract_pairs_from_below(law, in, list, f, lo, hi);
   static_assert(sizeof(Vec<D>) == D * sizeof(double), "forces are D packed doubles per particle");
-  detail::OwnedForces<D> sink{reinterpret_cast<double*>(f), in.entry, std::uint32_t(hi)};
   const std::int64_t lead = std::int64_t(detail::kPrefetchLead * double(list.forward_reach()));
+  detail::OwnedForces<D> sink{reinterpret_cast<double*>(f), in.entry, std::uint32_t(hi),
+                              records.data(), sizeof(records[0]), std::uint32_t(lead), std::uint32_t(n)};
   for (std::int64_t b = blocks.begin; b < blocks.end; ++b) {
-    detail::prefetch_frontier(records, f, b * kSumParticles + lead, n, hi);
     const PairKernelInput part = detail::block_input(in, list, b);
     if (with_sums) sink = pair_forces<D, true>(law, part, sink, &scratch.block_sums[b]);
     else sink = pair_forces<D, false>(law, part, sink);
+    // The block's forces are final (its own pairs and all that reach it from
+    // below are in): its follow-up runs now, while they are in cache.
+    sink.flush();
+    for (std::int64_t i = b * kSumParticles; i < std::min(hi, (b + 1) * kSumParticles); ++i) follow_up(i);
   }
-  sink.flush();
   scratch.shares.end_pass(team, blocks, detail::seconds_since(start));
-  for (std::int64_t i = lo; i < hi; ++i) follow_up(i);
 }
 
 // The contact sums of the last force pass with sums, block by block in order.
