@@ -123,8 +123,11 @@ void save(const Context& ctx, const MdSystem<D>& sys, RunFileWriter& writer) {
 }
 
 template <int D>
-RunStats run_dimension(const Context& ctx) {
+RunStats run_dimension(Context& ctx) {
   MdSystem<D> sys = initial_system<D>(ctx);
+  // The system holds its own copy now: the input's arrays would stay beside it for the whole run.
+  ctx.initial.reset();
+  if (ctx.resume_from) drop_arrays(*ctx.resume_from);
   const auto& out = ctx.config.output;
   const std::int64_t total = ctx.setup.steps, snap = ctx.setup.snapshot_interval;
   RunStats stats;

@@ -5,6 +5,7 @@
 #include <functional>
 #include <span>
 #include <string>
+#include <type_traits>
 #include <vector>
 
 #include "state_observables.hpp"
@@ -128,6 +129,14 @@ inline Checkpoint with_arrays(Checkpoint c, const CheckpointArrays& a) {
   c.build_position.assign(a.build_position.begin(), a.build_position.end());
   c.reference_position.assign(a.reference_position.begin(), a.reference_position.end());
   return c;
+}
+
+// Frees c's particle arrays, keeping its clocks and counters (all a run
+// file's reopen reads), once a driver's state is built from them.
+inline void drop_arrays(Checkpoint& c) {
+  const auto drop = [](auto& v) { std::remove_reference_t<decltype(v)>().swap(v); };
+  drop(c.tag); drop(c.species); drop(c.radius); drop(c.position); drop(c.velocity); drop(c.force);
+  drop(c.build_position); drop(c.reference_position);
 }
 
 // An initial state read from a file (xyz, LAMMPS data, granflow run/checkpoint).
