@@ -97,6 +97,9 @@ namespace detail {
 // leads of 1.05 to 1.6 reaches were equally good, 0.8 was 34% slower
 // (bench/RESULTS.md).
 constexpr double kPrefetchLead = 1.25;
+// Below this many bytes of records (a core's L2 here) they stay in cache and
+// the hints are only cost: none are issued.
+constexpr std::size_t kPrefetchFromBytes = std::size_t(1) << 20;
 
 // GCC 12 deleted loops of __builtin_prefetch here (C++ lets it
 // assume a loop ends, and a prefetch is no observable effect), so on x86
@@ -192,7 +195,8 @@ struct OwnedForces {
   double* f;  // the particles' forces, D doubles each
   const std::uint32_t* entry;
   std::uint32_t hi;
-  // The record and force of particle i + lead are fetched as i's run starts (kPrefetchLead).
+  // The record and force of particle i + lead are fetched as i's run starts
+  // (kPrefetchLead), unless records is null.
   const void* records = nullptr;
   std::size_t record_bytes = 0;
   std::uint32_t lead = 0, n = 0;
@@ -219,6 +223,7 @@ struct OwnedForces {
 
  private:
   [[gnu::always_inline]] void ahead(std::uint32_t i) const {
+    if (!records) return;
     const std::uint32_t k = i + lead;
     if (k < n) prefetch_line(static_cast<const char*>(records) + std::size_t(k) * record_bytes);
     if (k < hi) prefetch_line(f + D * std::size_t(k));
@@ -380,7 +385,8 @@ void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairLi
   static_assert(sizeof(Vec<D>) == D * sizeof(double), "forces are D packed doubles per particle");
   const std::int64_t lead = std::int64_t(detail::kPrefetchLead * double(list.forward_reach()));
   detail::OwnedForces<D> sink{reinterpret_cast<double*>(f), in.entry, std::uint32_t(hi),
-                              records.data(), sizeof(records[0]), std::uint32_t(lead), std::uint32_t(n)};
+                              n * sizeof(records[0]) > detail::kPrefetchFromBytes ? records.data() : nullptr,
+                              sizeof(records[0]), std::uint32_t(lead), std::uint32_t(n)};
   for (std::int64_t b = blocks.begin; b < blocks.end; ++b) {
     const PairKernelInput part = detail::block_input(in, list, b);
     if (with_sums) sink = pair_forces<D, true>(law, part, sink, &scratch.block_sums[b]);
