@@ -3,6 +3,8 @@
 //   sllod:        dr/dt = du + gammadot y e_x,  m d(du)/dt = F - m gammadot du_y e_x
 //   affine-remap: x += dgamma y every step, then m d(du)/dt = F (the seed's scheme)
 #pragma once
+#include <algorithm>
+#include <array>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -60,11 +62,8 @@ class MdSystem {
     std::vector<PackedParticle>& packed = list_.force_scratch().particles;
     if (packed.size() != p_.size()) packed.resize(p_.size());  // a restored list has none yet
     PackedParticle* records = packed.data();
-    // Kick, drift, the pair kernel's records and the rebuild test in one pass.
-    double max_d2 = 0;
-    bool non_finite = false;
-#pragma omp parallel for schedule(static) reduction(max : max_d2) reduction(|| : non_finite)
-    for (std::int64_t i = 0; i < n; ++i) {
+    // Kick, drift, the pair kernel's records and |d_i|^2 for the rebuild test.
+    const auto drift = [&](std::int64_t i) {
       affine_shift(x[i], dgamma);
       Vec<D> u = v[i];
       if (sllod) u[0] -= h * gd * u[1];
@@ -74,30 +73,56 @@ class MdSystem {
       if (sllod) x[i][0] += gd * dt * 0.5 * (y0 + x[i][1]);
       v[i] = u;
       pack_particle(p_, i, records[i]);
-      const double d2 = list_.nonaffine_displacement2(i, x[i], new_strain);
-      max_d2 = std::max(max_d2, d2);
-      non_finite = non_finite || !std::isfinite(d2);  // std::max drops a NaN
-    }
+      return list_.nonaffine_displacement2(i, x[i], new_strain);
+    };
     strain_ = new_strain;
     box_.offset += gd * dt * box_.L;
     time_ += dt;
     ++step_;
-    // A non-finite position forces the rebuild, whose check names the particle.
-    const bool rebuild = non_finite || list_.needs_rebuild_given(max_d2, strain_);
-    if (rebuild) list_.rebuild(p_, box_, strain_);
     // The second half kick, once particle i's new force is known.
     const auto kick = [this, h, gd, inv_m, sllod](std::int64_t i) {
       Vec<D> u = p_.velocity[i] + p_.force[i] * (h * inv_m);
       if (sllod) u[0] -= h * gd * u[1];
       p_.velocity[i] = u;
     };
-    if (!with_sums) {
-      compute_forces(p_, box_, list_, par_.law, gd, kick, !rebuild);
+    // One team for the drift and, unless the list must be rebuilt (whose
+    // build runs its own threads), the force pass: one region a step.
+    struct alignas(64) Slot {
+      double max_d2 = 0;
+      bool non_finite = false;
+    };
+    std::array<Slot, BalancedShares::kMaxThreads> slots{};
+    bool rebuild = false;
+    run_team([&](const Team& team) {
+      Slot mine;
+      for_each_in_share(team, n, [&](std::int64_t i) {
+        const double d2 = drift(i);
+        mine.max_d2 = std::max(mine.max_d2, d2);
+        mine.non_finite = mine.non_finite || !std::isfinite(d2);  // std::max drops a NaN
+      });
+      if (team.size() > int(slots.size())) throw std::logic_error("MdSystem::advance: more threads than slots");
+      slots[team.rank()] = mine;
+      team.barrier();
+      double max_d2 = 0;
+      bool non_finite = false;
+      for (int t = 0; t < team.size(); ++t) {
+        max_d2 = std::max(max_d2, slots[t].max_d2);
+        non_finite = non_finite || slots[t].non_finite;
+      }
+      // A non-finite position forces the rebuild, whose check names the particle.
+      const bool rebuild_now = non_finite || list_.needs_rebuild_given(max_d2, strain_);
+      if (team.leader()) rebuild = rebuild_now;
+      if (!rebuild_now) forces_in_team(team, p_, box_, list_, par_.law, gd, kick, true, with_sums);
+    });
+    if (rebuild) {
+      list_.rebuild(p_, box_, strain_);
+      ContactSums<D> sums;
+      compute_forces(p_, box_, list_, par_.law, gd, kick, false, with_sums ? &sums : nullptr);
+      if (with_sums) return sums;
       return std::nullopt;
     }
-    ContactSums<D> sums;
-    compute_forces(p_, box_, list_, par_.law, gd, kick, !rebuild, &sums);
-    return sums;
+    if (!with_sums) return std::nullopt;
+    return block_sums_total<D>(list_.force_scratch());
   }
 
   // Observables of the current state (full-step velocities), computed afresh.

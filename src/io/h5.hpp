@@ -534,8 +534,9 @@ std::vector<T> read_all(hid_t loc, const std::string& path) {
   return read_all<T>(open_dataset(loc, path));
 }
 
-// Transfer properties for one string: HDF5 converts variable-length text
-// through a buffer of 1 MB by default, which its free lists then keep.
+// Transfer properties with a 4 KB conversion buffer: HDF5 converts text,
+// or numbers of another type, through a buffer of 1 MB by default, which
+// its free lists then keep.
 inline PropList small_transfer() {
   PropList dxpl(H5Pcreate(H5P_DATASET_XFER));
   H5Pset_buffer(dxpl, 4096, nullptr, nullptr);
