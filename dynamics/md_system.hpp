@@ -3,8 +3,9 @@
 //   sllod:        dr/dt = du + gammadot y e_x,  m d(du)/dt = F - m gammadot du_y e_x
 //   affine-remap: x += dgamma y every step, then m d(du)/dt = F (the seed's scheme)
 #pragma once
+#include <omp.h>
+
 #include <algorithm>
-#include <array>
 #include <cmath>
 #include <cstdint>
 #include <optional>
@@ -87,11 +88,7 @@ class MdSystem {
     };
     // One team for the drift and, unless the list must be rebuilt (whose
     // build runs its own threads), the force pass: one region a step.
-    struct alignas(64) Slot {
-      double max_d2 = 0;
-      bool non_finite = false;
-    };
-    std::array<Slot, BalancedShares::kMaxThreads> slots{};
+    slots_.resize(std::size_t(std::max(1, omp_get_max_threads())));  // a team is at most this large
     bool rebuild = false;
     run_team([&](const Team& team) {
       Slot mine;
@@ -100,14 +97,13 @@ class MdSystem {
         mine.max_d2 = std::max(mine.max_d2, d2);
         mine.non_finite = mine.non_finite || !std::isfinite(d2);  // std::max drops a NaN
       });
-      if (team.size() > int(slots.size())) throw std::logic_error("MdSystem::advance: more threads than slots");
-      slots[team.rank()] = mine;
+      slots_[team.rank()] = mine;
       team.barrier();
       double max_d2 = 0;
       bool non_finite = false;
       for (int t = 0; t < team.size(); ++t) {
-        max_d2 = std::max(max_d2, slots[t].max_d2);
-        non_finite = non_finite || slots[t].non_finite;
+        max_d2 = std::max(max_d2, slots_[t].max_d2);
+        non_finite = non_finite || slots_[t].non_finite;
       }
       // A non-finite position forces the rebuild, whose check names the particle.
       const bool rebuild_now = non_finite || list_.needs_rebuild_given(max_d2, strain_);
@@ -165,6 +161,12 @@ class MdSystem {
   void reset_clock() { step_ = 0; time_ = 0; }
 
  private:
+  // A thread's part of the rebuild test, on a cache line of its own.
+  struct alignas(64) Slot {
+    double max_d2 = 0;
+    bool non_finite = false;
+  };
+
   Particles<D> p_;
   Box<D> box_;
   MdParameters par_;
@@ -172,6 +174,7 @@ class MdSystem {
   std::int64_t step_ = 0;
   double time_ = 0;
   double strain_ = 0;
+  std::vector<Slot> slots_;
 };
 
 }  // namespace granflow
