@@ -366,6 +366,10 @@ void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairLi
   const std::int64_t n = std::int64_t(p.size());
   auto& records = scratch.records_for<Law>();
   detail::resize_in_team(team, records, std::size_t(n));
+#ifndef NDEBUG
+  if (records_packed && team.leader() && !detail::records_match<Law>(p, scratch))
+    throw std::logic_error("forces_in_team: the packed records are stale (records_packed was passed wrongly)");
+#endif
   if (!records_packed) {
     for_each_in_share(team, n, [&](std::int64_t i) { pack_particle(p, i, records[i]); });
     team.barrier();
@@ -412,16 +416,12 @@ ContactSums<D> block_sums_total(const ForceScratch& scratch) {
 // velocity), by forces_in_team on a team of its own. follow_up(i) runs as
 // soon as particle i's force is final (the integrator's half kick).
 // records_packed says the caller already packed the records of the current
-// positions and velocities (checked in debug builds). With `sums`, the
-// contact sums of this evaluation are written there, from the velocities
-// the forces were made of.
+// positions and velocities (forces_in_team checks it in debug builds). With
+// `sums`, the contact sums of this evaluation are written there, from the
+// velocities the forces were made of.
 template <int D, class Law, class FollowUp = NoFollowUp>
 void compute_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const Law& law, double gammadot,
                     FollowUp&& follow_up = {}, bool records_packed = false, ContactSums<D>* sums = nullptr) {
-#ifndef NDEBUG
-  if (records_packed && !detail::records_match<Law>(p, list.force_scratch()))
-    throw std::logic_error("compute_forces: the packed records are stale (records_packed was passed wrongly)");
-#endif
   run_team([&](const Team& team) {
     forces_in_team(team, p, box, list, law, gammadot, follow_up, records_packed, sums != nullptr);
   });

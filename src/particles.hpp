@@ -31,8 +31,7 @@ struct Particles {
   // Moves every array's element i to index destination[i], in place: a
   // rebuild allocates no second copy of the arrays (each one's would leave
   // the heap a hole, and the peak RSS grew by them).
-  template <class Index>
-  void permute_to(const std::vector<Index>& destination) {
+  void permute_to(const std::vector<int>& destination) {
     std::vector<bool> moved(destination.size());
     apply(position, destination, moved); apply(velocity, destination, moved); apply(force, destination, moved);
     apply(radius, destination, moved); apply(species, destination, moved); apply(tag, destination, moved);
@@ -56,8 +55,8 @@ struct Particles {
 
   // Follows each cycle of the permutation: the value carried from the
   // cycle's start goes to its destination, and that slot's old value on.
-  template <class T, class Index>
-  static void apply(std::vector<T>& v, const std::vector<Index>& destination, std::vector<bool>& moved) {
+  template <class T>
+  static void apply(std::vector<T>& v, const std::vector<int>& destination, std::vector<bool>& moved) {
     std::fill(moved.begin(), moved.end(), false);
     for (std::size_t start = 0; start < destination.size(); ++start) {
       if (moved[start]) continue;
