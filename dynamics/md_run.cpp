@@ -39,9 +39,6 @@ struct Context {
   std::optional<InitialState> initial;  // from a file
 };
 
-// A signal during the initial relaxation: nothing has been written yet.
-struct Interrupted {};
-
 struct RunStats {
   std::int64_t particles = 0, steps_run = 0;
   double wall_seconds = 0, volume_fraction = 0;
@@ -60,8 +57,10 @@ Particles<D> minimised_random_mixture(const Context& ctx, Box<D>& box) {
   minimisation::MinimiserSettings settings;
   settings.convergence.tolerance = ctx.config.aqs.force_tolerance;
   settings.max_iterations = ctx.config.aqs.max_iterations;
+  settings.interrupt = stop_requested;
   const auto fire = minimisation::make_minimiser("fire");
   const auto r = minimise_energy(p, box, list, Harmonic{ctx.config.contact.stiffness}, 0.0, *fire, settings);
+  if (r.status == minimisation::Status::interrupted) throw Interrupted{};
   if (r.status != minimisation::Status::converged)
     throw MinimisationError(fmt::format("the energy minimisation of the random start ended {} with max|F_i| = {:.3g} "
                                         "after {} iterations: raise aqs.max_iterations or loosen aqs.force_tolerance",

@@ -95,6 +95,7 @@ enum class Status {
   max_iterations,  // the iteration or force-evaluation budget ran out first
   non_finite,      // the objective returned a non-finite energy or force
   stalled,         // the method could make no further progress (line search or ODE step failed)
+  interrupted,     // MinimiserSettings::interrupt asked it to stop (a user's stop request)
 };
 
 inline const char* to_string(Status s) {
@@ -103,6 +104,7 @@ inline const char* to_string(Status s) {
     case Status::max_iterations: return "max_iterations";
     case Status::non_finite: return "non_finite";
     case Status::stalled: return "stalled";
+    case Status::interrupted: return "interrupted";
   }
   return "unknown";
 }

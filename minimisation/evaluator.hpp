@@ -49,6 +49,14 @@ class Evaluator {
 
   std::int64_t evaluations() const { return evaluations_; }
   bool budget_exhausted() const { return evaluations_ >= settings_.max_force_evaluations; }
+  // Whether settings.interrupt asked to stop (once true, it stays so). For
+  // a minimiser whose decisions one thread takes.
+  bool interrupted() const {
+    if (!interrupted_ && settings_.interrupt) interrupted_ = settings_.interrupt();
+    return interrupted_;
+  }
+  // The status of a minimisation that its budget or an interrupt ended.
+  Status out_of_budget() const { return interrupted() ? Status::interrupted : Status::max_iterations; }
 
   MinimiserResult result(Status status, std::int64_t iterations, const Point& p) const {
     MinimiserResult r;
@@ -66,6 +74,7 @@ class Evaluator {
   Objective& objective_;
   const MinimiserSettings& settings_;
   std::int64_t evaluations_ = 0;
+  mutable bool interrupted_ = false;
 };
 
 }  // namespace granflow::minimisation

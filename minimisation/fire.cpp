@@ -1,6 +1,7 @@
 #include "fire.hpp"
 
 #include <algorithm>
+#include <atomic>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -191,12 +192,18 @@ struct Outcome {
   Evaluator::Point point;
 };
 
+// The answer of settings.interrupt, asked by the team's leader at step k
+// into slot k % 2 and read by all at step k + 1: the step's passes end in
+// barriers, so every thread reads the same answer, and the next write to a
+// slot comes after all have read it.
+using InterruptSlots = std::array<std::atomic<bool>, 2>;
+
 // The FIRE loop as run by one thread of `team`: every thread takes the
 // same decisions from the same folded sums, and works on its share of the
 // arrays. eval is this thread's own bookkeeping.
 template <class State>
 Outcome fire_loop(const Team& team, Objective& objective, State& state, const MinimiserSettings& settings,
-                  Evaluator& eval, ReduceBuffers& buffers) {
+                  Evaluator& eval, ReduceBuffers& buffers, InterruptSlots& interrupt) {
   const FireSettings& p = settings.fire;
   const int d = objective.dimension();
   const double max_step = std::min(p.max_step, objective.max_step_hint());
@@ -213,6 +220,9 @@ Outcome fire_loop(const Team& team, Objective& objective, State& state, const Mi
   int downhill = 0, uphill = 0;  // consecutive steps with P > 0 and with P <= 0
   for (std::int64_t step = 1;; ++step) {
     if (step > settings.max_iterations || eval.budget_exhausted()) return finish(Status::max_iterations, step - 1);
+    if (step > 1 && interrupt[(step - 1) & 1].load(std::memory_order_relaxed))
+      return finish(Status::interrupted, step - 1);
+    if (team.leader() && settings.interrupt) interrupt[step & 1].store(settings.interrupt(), std::memory_order_relaxed);
 
     // Power P = F . v decides between speeding up and restarting.
     const bool downhill_step = s.fv > 0;
@@ -272,9 +282,10 @@ MinimiserResult run_fire(Objective& objective, State& state, const MinimiserSett
   ReduceBuffers buffers(objective.size());
   Outcome outcome;
   std::optional<Evaluator> leader;
+  InterruptSlots interrupt{};
   state.run([&](const Team& team) {
     Evaluator eval(objective, settings);
-    const Outcome o = fire_loop(team, objective, state, settings, eval, buffers);
+    const Outcome o = fire_loop(team, objective, state, settings, eval, buffers, interrupt);
     if (team.leader()) {
       outcome = o;
       leader.emplace(eval);

@@ -63,7 +63,7 @@ int rhs(sunrealtype, N_Vector y, N_Vector ydot, void* data) {
 
 int flow(N_Vector y, N_Vector ydot, Run& r) {
   if (r.stop != Stop::none) return -1;
-  if (r.eval->budget_exhausted()) {
+  if (r.eval->budget_exhausted() || r.eval->interrupted()) {
     r.stop = Stop::budget;
     return -1;
   }
@@ -173,7 +173,7 @@ MinimiserResult GradientFlow::minimise(Objective& objective, std::span<double> x
   const Evaluator::Point p = eval.evaluate(x, stop_x_);
   if (!p.finite) return eval.result(Status::non_finite, steps, p);
   if (p.converged) return eval.result(Status::converged, steps, p);
-  return eval.result(run.stop == Stop::budget ? Status::max_iterations : Status::stalled, steps, p);
+  return eval.result(run.stop == Stop::budget ? eval.out_of_budget() : Status::stalled, steps, p);
 }
 
 }  // namespace granflow::minimisation

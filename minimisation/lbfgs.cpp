@@ -130,7 +130,8 @@ double evaluate_for_nlopt(unsigned n, const double* x, double* grad, Run& r) {
     ++r.since_residual_drop;
   }
   if (p.converged) return halt(Stop::converged);
-  if (*r.descents >= r.settings->max_iterations || r.eval->budget_exhausted()) return halt(Stop::budget);
+  if (*r.descents >= r.settings->max_iterations || r.eval->budget_exhausted() || r.eval->interrupted())
+    return halt(Stop::budget);
   if (r.since_descent >= kEvaluationsWithoutDescent ||
       (r.trapezoidal && r.since_residual_drop >= kEvaluationsWithoutDescent))
     return halt(Stop::no_progress);
@@ -212,7 +213,7 @@ MinimiserResult Lbfgs::minimise(Objective& objective, std::span<double> x, const
     if (run.stop != Stop::none && run.stop != Stop::no_progress) {
       std::copy(stop_x_.begin(), stop_x_.end(), x.begin());  // the last point evaluated
       const Status s = run.stop == Stop::converged ? Status::converged
-                       : run.stop == Stop::budget  ? Status::max_iterations
+                       : run.stop == Stop::budget  ? eval.out_of_budget()
                                                    : Status::non_finite;
       return eval.result(s, descents, run.stop_point);
     }
@@ -223,6 +224,7 @@ MinimiserResult Lbfgs::minimise(Objective& objective, std::span<double> x, const
     if (!progress || eval.budget_exhausted()) {
       const Evaluator::Point p = eval.evaluate(x, force_);  // the contract: the last evaluation is at x
       if (!p.finite) return eval.result(Status::non_finite, descents, p);
+      if (!p.converged && eval.interrupted()) return eval.result(Status::interrupted, descents, p);
       return eval.result(p.converged ? Status::converged : Status::stalled, descents, p);
     }
   }

@@ -51,6 +51,9 @@ struct MinimiserSettings {
   FireSettings fire;
   LbfgsSettings lbfgs;
   GradientFlowSettings gradient_flow;
+  // Asked at every force evaluation, when set: true ends the minimisation
+  // as if its budget ran out, with Status::interrupted (a driver's SIGINT).
+  bool (*interrupt)() = nullptr;
 
   // Throws std::invalid_argument naming the first bad value.
   void validate() const;

@@ -85,8 +85,13 @@ AqsSystem<D> initial_system(const Context& ctx) {
     s.emplace(random_mixture<D>(sc.particles, sc.size_ratio, box, sc.seed), box, skin, ctx.setup.law, 0.0);
   }
   s->start();
-  // AQS starts from an energy minimum at the initial strain.
-  const MinimiserResult r = s->minimise(*ctx.minimiser, ctx.setup.settings);
+  // AQS starts from an energy minimum at the initial strain; a stop request
+  // ends it (nothing is written yet). Each step's minimisation runs to its
+  // end, and the request is taken after the step.
+  minimisation::MinimiserSettings settings = ctx.setup.settings;
+  settings.interrupt = stop_requested;
+  const MinimiserResult r = s->minimise(*ctx.minimiser, settings);
+  if (r.status == Status::interrupted) throw Interrupted{};
   require_converged(r, ctx, "the initial state");
   log_line(ctx.options, fmt::format("initial minimum: U/N = {:.6g} after {} iterations ({} force evaluations)",
                                     r.energy / double(s->particles().size()), r.iterations, r.force_evaluations));
@@ -232,8 +237,9 @@ struct Runner {
 };
 
 template <int D>
-Totals run_dimension(const Context& ctx) {
+Totals run_dimension(Context& ctx) {
   AqsSystem<D> sys = initial_system<D>(ctx);
+  ctx.initial.reset();  // the system holds its own copy now
   RunFileWriter writer = ctx.resume_from
       ? RunFileWriter::reopen(ctx.options.output, *ctx.resume_from, resume_record(ctx.options))
       : RunFileWriter::create(ctx.options.output,
@@ -246,6 +252,7 @@ Totals run_dimension(const Context& ctx) {
     runner.step = ctx.resume_from->step;
     runner.frame_position = unflatten<D>(ctx.resume_from->reference_position);
     runner.frame_strain = ctx.resume_from->reference_strain;
+    drop_arrays(*ctx.resume_from);  // all copied: the system's state and the reference positions
   } else {
     if (ctx.options.overwrite && fs::exists(ctx.checkpoint)) fs::remove(ctx.checkpoint);
     runner.frame_position = runner.sys.positions_by_tag();
@@ -324,7 +331,13 @@ int run_aqs(const DriverOptions& options) {
   ctx.setup = derive_aqs_setup(ctx.config, max_radius);
   ctx.minimiser = minimisation::make_minimiser(ctx.config.aqs.minimiser);
   const StopSignals signals;
-  const Totals t = sc.dimension == 3 ? run_dimension<3>(ctx) : run_dimension<2>(ctx);
+  Totals t;
+  try {
+    t = sc.dimension == 3 ? run_dimension<3>(ctx) : run_dimension<2>(ctx);
+  } catch (const Interrupted&) {
+    log_line(options, "stopped by a signal during the initial minimisation; nothing was written");
+    return kStoppedExitCode;
+  }
   if (t.exit_code == 0) summarise(ctx, t);
   return t.exit_code;
 }

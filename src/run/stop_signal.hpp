@@ -22,4 +22,11 @@ class StopSignals {
 // Exit code of a run stopped by a signal.
 inline constexpr int kStoppedExitCode = 130;
 
+// Thrown when a stop request ends a run in its preparation (a relaxation or
+// minimisation of the start), before it wrote anything.
+struct Interrupted {};
+
+// For MinimiserSettings::interrupt: whether a stop was requested.
+inline bool stop_requested() { return StopSignals::requested() != 0; }
+
 }  // namespace granflow

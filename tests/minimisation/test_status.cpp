@@ -2,6 +2,8 @@
 // contract, for each minimiser.
 #include <gtest/gtest.h>
 
+#include <omp.h>
+
 #include <cmath>
 #include <string>
 #include <vector>
@@ -78,6 +80,27 @@ TEST_P(Statuses, ForceEvaluationBudget) {
   EXPECT_EQ(r.status, Status::max_iterations);
   // Gradient flow evaluates once more at its last step end (the contract).
   EXPECT_LE(r.force_evaluations, 6);
+  expect_contract(probe, packing.x, r);
+}
+
+// A stop request (the drivers pass SIGINT's flag): the interrupt answers
+// yes from its fourth question on; FIRE asks once a step, the others once
+// an evaluation. Two threads, so FIRE's team must agree on the answer.
+int interrupt_questions = 0;
+bool yes_from_the_fourth() { return ++interrupt_questions > 3; }
+
+TEST_P(Statuses, AnInterruptEndsTheRunSoon) {
+  const int threads = omp_get_max_threads();
+  omp_set_num_threads(2);
+  interrupt_questions = 0;
+  settings.interrupt = yes_from_the_fourth;
+  Probe probe(packing.objective);
+  const MinimiserResult r = minimise(probe, packing.x);
+  omp_set_num_threads(threads);
+  EXPECT_EQ(r.status, Status::interrupted);
+  EXPECT_GE(interrupt_questions, 4);
+  EXPECT_LE(r.force_evaluations, 8);
+  EXPECT_GT(r.residual, settings.convergence.tolerance);
   expect_contract(probe, packing.x, r);
 }
 
