@@ -69,20 +69,24 @@ granflow_rate() {  # N PHI THREADS STEPS
 
 median() { tr ' ' '\n' | sort -g | awk '{a[NR]=$1} END{print a[int((NR+1)/2)]}'; }
 
-echo "| N | phi | cores | LAMMPS atom-steps/s | granflow atom-steps/s | ratio | granflow peak RSS (bytes/particle) |"
-echo "|---|---|---|---|---|---|---|"
+# ratio: of the two medians; paired ratios: granflow over LAMMPS in each
+# back-to-back pair, their median and range (a pair shares the machine's
+# state of the moment, so drifts of the machine cancel in it).
+echo "| N | phi | cores | LAMMPS atom-steps/s | granflow atom-steps/s | ratio | paired ratios: median (min-max) | granflow peak RSS (bytes/particle) |"
+echo "|---|---|---|---|---|---|---|---|"
 for n in $sizes; do
   steps=$([ "$n" = 8192 ] && echo "${STEPS_8192:-5000}" || echo "${STEPS_65536:-1000}")
   for phi in $phis; do
     for cores in 1 2; do
-      l=""; g=""
+      l=""; g=""; pairs=""
       for _ in $(seq "$reps"); do  # interleaved, so drifts of the machine hit both
-        l="$l $(lammps_rate $n $phi $cores $steps)"
-        g="$g $(granflow_rate $n $phi $cores $steps)"
+        lr=$(lammps_rate $n $phi $cores $steps); gr=$(granflow_rate $n $phi $cores $steps)
+        l="$l $lr"; g="$g $gr"; pairs="$pairs $(awk -v a="$gr" -v b="$lr" 'BEGIN{printf "%.4f", a/b}')"
       done
       lm=$(echo $l | median); gm=$(echo $g | median)
+      pm=$(echo $pairs | median); prange=$(echo $pairs | tr ' ' '\n' | sort -g | awk 'NR==1{lo=$1} {hi=$1} END{printf "%.2f-%.2f", lo, hi}')
       rss=$(cat "$work/gf_${n}_${phi}_${cores}.rss")
-      echo "| $n | $phi | $cores | $lm | $gm | $(awk -v a="$gm" -v b="$lm" 'BEGIN{printf "%.2f", a/b}') | $(awk -v k="$rss" -v n="$n" 'BEGIN{printf "%.0f", k*1024/n}') |"
+      echo "| $n | $phi | $cores | $lm | $gm | $(awk -v a="$gm" -v b="$lm" 'BEGIN{printf "%.2f", a/b}') | $(printf "%.2f" "$pm") ($prange) | $(awk -v k="$rss" -v n="$n" 'BEGIN{printf "%.0f", k*1024/n}') |"
     done
   done
 done
