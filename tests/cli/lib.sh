@@ -120,6 +120,28 @@ no_crash_in() {
   return 0
 }
 
+# stopped_before_output LABEL PATTERN ARGS...: granflow ARGS, run in a new
+# directory LABEL and sent SIGINT after 1.5 s, while it still prepares its
+# start, must exit 130 with a line matching PATTERN on stderr, no crash and
+# no file written.
+stopped_before_output() {
+  local label=$1 pattern=$2 pid rc
+  shift 2
+  mkdir "$WORK/$label" && cd "$WORK/$label" || exit 1
+  "$GRANFLOW" "$@" >"$WORK/logs/$label.out" 2>"$WORK/logs/$label.err" &
+  pid=$!
+  BG_PIDS="${BG_PIDS:-} $pid"
+  sleep 1.5
+  kill -INT "$pid" 2>/dev/null
+  wait "$pid"
+  rc=$?
+  check "$label: exit code 130 after SIGINT (got $rc)" test "$rc" -eq 130
+  check "$label: says nothing was written" grep -Eq "$pattern" "$WORK/logs/$label.err"
+  check "$label: no file written ($(ls))" test -z "$(ls)"
+  no_crash_in "$WORK/logs/$label.err" "$label"
+  cd "$WORK" || exit 1
+}
+
 # snapshot DIR: every file and directory under DIR (except logs/) with its
 # type, size, mode and mtime, and every file's checksum.
 snapshot() {

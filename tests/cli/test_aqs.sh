@@ -53,19 +53,8 @@ check "resumed run equals the uninterrupted one bit for bit" $AQS same ref.h5 cu
 
 # A signal during the initial minimisation of a random start (seconds at
 # N = 4096): exit 130 soon after, nothing written.
-mkdir initial && cd initial || exit 1
-"$GRANFLOW" aqs --set system.particles=4096 --set aqs.strain=0.01 -o run.h5 --threads 2 \
-  >"$WORK/logs/initial.out" 2>"$WORK/logs/initial.err" &
-pid=$!
-BG_PIDS="${BG_PIDS:-} $pid"
-sleep 1.5
-kill -INT "$pid" 2>/dev/null
-wait "$pid"
-rc=$?
-check "initial minimisation: exit code 130 after SIGINT (got $rc)" test "$rc" -eq 130
-check "initial minimisation: says nothing was written" grep -q 'initial minimisation; nothing was written' "$WORK/logs/initial.err"
-check "initial minimisation: no file written ($(ls))" test -z "$(ls)"
-cd "$WORK" || exit 1
+stopped_before_output initial 'initial minimisation; nothing was written' \
+  aqs --set system.particles=4096 --set aqs.strain=0.01 -o run.h5 --threads 2
 
 # Bad input: one line naming the key, nothing written.
 bad() { expect_clean_error "$@"; }

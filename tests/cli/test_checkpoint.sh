@@ -97,37 +97,11 @@ interrupt_and_resume INT 2
 interrupt_and_resume TERM 15
 
 # A signal during the initial relaxation (a random start relaxed to a tiny
-# K/N takes long): exit 130, nothing written.
-mkdir relax && cd relax || exit 1
-"$GRANFLOW" md -c "$SMALL_TOML" --set packing.relax_kinetic_energy=1e-30 -o run.h5 --threads 2 \
-  >"$WORK/logs/relax.out" 2>"$WORK/logs/relax.err" &
-pid=$!
-BG_PIDS="${BG_PIDS:-} $pid"
-sleep 1.5
-kill -INT "$pid" 2>/dev/null
-wait "$pid"
-rc=$?
-check "relaxation: exit code 130 after SIGINT (got $rc)" test "$rc" -eq 130
-check "relaxation: says nothing was written" grep -q 'initial relaxation' "$WORK/logs/relax.err"
-check "relaxation: no file written ($(ls))" test -z "$(ls)"
-no_crash_in "$WORK/logs/relax.err" relaxation
-cd "$WORK" || exit 1
-
-# The same during the energy minimisation of a random start (FIRE takes
-# seconds at N = 4096): the minimiser stops at the request.
-mkdir minimise && cd minimise || exit 1
-"$GRANFLOW" md -c "$SMALL_TOML" --set system.particles=4096 --set 'packing.relax="minimise"' -o run.h5 --threads 2 \
-  >"$WORK/logs/minimise.out" 2>"$WORK/logs/minimise.err" &
-pid=$!
-BG_PIDS="${BG_PIDS:-} $pid"
-sleep 1.5
-kill -INT "$pid" 2>/dev/null
-wait "$pid"
-rc=$?
-check "minimisation: exit code 130 after SIGINT (got $rc)" test "$rc" -eq 130
-check "minimisation: says nothing was written" grep -q 'initial relaxation' "$WORK/logs/minimise.err"
-check "minimisation: no file written ($(ls))" test -z "$(ls)"
-no_crash_in "$WORK/logs/minimise.err" minimisation
-cd "$WORK" || exit 1
+# K/N takes long), and during the energy minimisation of a random start
+# (FIRE takes seconds at N = 4096): exit 130, nothing written.
+stopped_before_output relaxation 'initial relaxation; nothing was written' \
+  md -c "$SMALL_TOML" --set packing.relax_kinetic_energy=1e-30 -o run.h5 --threads 2
+stopped_before_output minimisation 'initial relaxation; nothing was written' \
+  md -c "$SMALL_TOML" --set system.particles=4096 --set 'packing.relax="minimise"' -o run.h5 --threads 2
 
 finish
