@@ -55,6 +55,8 @@ class Evaluator {
     if (!interrupted_ && settings_.interrupt) interrupted_ = settings_.interrupt();
     return interrupted_;
   }
+  // Whether the minimiser must end now: budget spent or interrupt asked.
+  bool must_stop() const { return budget_exhausted() || interrupted(); }
   // The status of a minimisation that its budget or an interrupt ended.
   Status out_of_budget() const { return interrupted() ? Status::interrupted : Status::max_iterations; }
 

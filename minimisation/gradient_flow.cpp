@@ -63,7 +63,7 @@ int rhs(sunrealtype, N_Vector y, N_Vector ydot, void* data) {
 
 int flow(N_Vector y, N_Vector ydot, Run& r) {
   if (r.stop != Stop::none) return -1;
-  if (r.eval->budget_exhausted() || r.eval->interrupted()) {
+  if (r.eval->must_stop()) {
     r.stop = Stop::budget;
     return -1;
   }

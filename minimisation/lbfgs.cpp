@@ -130,8 +130,7 @@ double evaluate_for_nlopt(unsigned n, const double* x, double* grad, Run& r) {
     ++r.since_residual_drop;
   }
   if (p.converged) return halt(Stop::converged);
-  if (*r.descents >= r.settings->max_iterations || r.eval->budget_exhausted() || r.eval->interrupted())
-    return halt(Stop::budget);
+  if (*r.descents >= r.settings->max_iterations || r.eval->must_stop()) return halt(Stop::budget);
   if (r.since_descent >= kEvaluationsWithoutDescent ||
       (r.trapezoidal && r.since_residual_drop >= kEvaluationsWithoutDescent))
     return halt(Stop::no_progress);

@@ -553,7 +553,7 @@ void write_dataset_as(hid_t loc, const std::string& path, const std::vector<hsiz
                           H5P_DEFAULT, H5P_DEFAULT));
   if (!dset) fail(loc, fmt::format("cannot create dataset {}", path));
   if (values.empty()) return;
-  // A conversion goes through HDF5's buffer, 1 MB unless set, which its free lists then keep.
+  // Only a conversion uses the transfer buffer (small_transfer).
   const PropList dxpl = std::is_same_v<FileT, T> ? PropList() : small_transfer();
   if (H5Dwrite(dset, memory_type<T>(), H5S_ALL, H5S_ALL, dxpl ? hid_t(dxpl) : H5P_DEFAULT, values.data()) < 0)
     fail_on(dset, "write");
