@@ -92,11 +92,12 @@ class MdSystem {
     bool rebuild = false;
     run_team([&](const Team& team) {
       Slot mine;
-      for_each_in_share(team, n, [&](std::int64_t i) {
+      const auto [begin, end] = next_force_share(team, list_, n);
+      for (std::int64_t i = begin; i < end; ++i) {
         const double d2 = drift(i);
         mine.max_d2 = std::max(mine.max_d2, d2);
         mine.non_finite = mine.non_finite || !std::isfinite(d2);  // std::max drops a NaN
-      });
+      }
       slots_[team.rank()] = mine;
       team.barrier();
       double max_d2 = 0;

@@ -10,9 +10,12 @@
 // the work on [s.begin, s.end), then shares.end_pass(team, s, seconds).
 // Each call reads the fractions the previous one wrote (two buffers,
 // alternating: a thread writes only its own entry of the one not read now,
-// and a barrier separates two passes), so all threads agree on the split;
-// the alternation restarts with each team, whose threads all make the same
-// passes.
+// and a barrier separates two passes), so all threads agree on the split.
+// The buffer of pass k of a team is chosen by the team's id + k: the threads
+// of a team agree on both, and a team started next (id + 1, as the MD step's
+// team of one pass each) reads what the last pass of its predecessor wrote.
+// (Counting passes alone from 0 in each team read, in a team of one pass, a
+// buffer never written: the split stayed even.)
 #pragma once
 #include <algorithm>
 #include <array>
@@ -41,7 +44,7 @@ class BalancedShares {
       team_[t] = team.id();
       passes_[t] = 0;
     }
-    const Buffer& last = buffer_[parity(t)];
+    const Buffer& last = buffer_[1 - written(team)];
     // New fractions, the same on every thread: shares proportional to each
     // thread's items per second in the last pass, half way from the old.
     std::array<double, kMaxThreads> fraction{};
@@ -71,7 +74,7 @@ class BalancedShares {
   void end_pass(const Team& team, const Share& s, double seconds) {
     const int nt = team.size(), t = team.rank();
     if (nt == 1 || nt > kMaxThreads) return;
-    Buffer& next = buffer_[1 - parity(t)];
+    Buffer& next = buffer_[written(team)];
     next.fraction[t] = s.fraction;
     next.seconds[t] = seconds;
     if (team.leader()) next.threads = nt;
@@ -83,7 +86,8 @@ class BalancedShares {
     int threads = 0;
     std::array<double, kMaxThreads> fraction{}, seconds{};
   };
-  int parity(int t) const { return int(passes_[t] & 1); }
+  // The buffer this thread's current pass writes (the other one it reads).
+  int written(const Team& team) const { return int((team.id() + std::uint64_t(passes_[team.rank()])) & 1); }
 
   std::array<Buffer, 2> buffer_{};
   // Per thread: the team it last worked in and its passes in that team.

@@ -24,6 +24,7 @@
 #include <cstdint>
 #include <stdexcept>
 #include <type_traits>
+#include <utility>
 #include <vector>
 
 #include "box.hpp"
@@ -401,6 +402,16 @@ void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairLi
     for (std::int64_t i = b * kSumParticles; i < std::min(hi, (b + 1) * kSumParticles); ++i) follow_up(i);
   }
   scratch.shares.end_pass(team, blocks, detail::seconds_since(start));
+}
+
+// The particles [begin, end) this thread will own in the team's next
+// forces_in_team pass (its split is decided before the pass, from the last
+// one's times). A loop that writes what the pass then reads (the MD drift)
+// takes the same range, so those lines stay in the core that reads them.
+template <int D>
+std::pair<std::int64_t, std::int64_t> next_force_share(const Team& team, PairList<D>& list, std::int64_t n) {
+  const auto blocks = list.force_scratch().shares.begin_pass(team, detail::particle_blocks(n));
+  return {std::min(n, blocks.begin * kSumParticles), std::min(n, blocks.end * kSumParticles)};
 }
 
 // The contact sums of the last force pass with sums, block by block in order.

@@ -132,6 +132,25 @@ TEST(BalancedShares, CoverEveryIndexOnceAndFollowTheSpeeds) {
   }
 }
 
+// The MD step's use: a new team every step, one pass in each. The split
+// must still follow the speeds measured in the teams before (it once read,
+// in every such team, a buffer no pass had written, and stayed even).
+TEST(BalancedShares, ATeamOfOnePassFollowsTheTeamsBefore) {
+  Threads t(2);
+  BalancedShares shares;
+  constexpr std::int64_t n = 10000;
+  std::vector<std::int64_t> share0(40);
+  for (std::size_t step = 0; step < share0.size(); ++step)
+    run_team([&](const Team& team) {
+      const auto s = shares.begin_pass(team, n);
+      if (team.leader()) share0[step] = s.end - s.begin;
+      // Thread 0 reports itself three times as slow per item as thread 1.
+      shares.end_pass(team, s, (team.rank() == 0 ? 3e-9 : 1e-9) * double(s.end - s.begin) + 1e-12);
+    });
+  EXPECT_EQ(share0.front(), n / 2);
+  EXPECT_NEAR(double(share0.back()), n / 4.0, 0.05 * n / 4.0);
+}
+
 // Teams of different sizes started from different code (different body
 // types) must still each restart the alternation, or a thread that missed
 // a team reads the other buffer and the shares overlap or leave gaps.
