@@ -62,20 +62,8 @@ class MdSystem {
     const Vec<D>* f = p_.force.data();
     std::vector<PackedParticle>& packed = list_.force_scratch().particles;
     if (packed.size() != p_.size()) packed.resize(p_.size());  // a restored list has none yet
-    PackedParticle* records = packed.data();
-    // Kick, drift, the pair kernel's records and |d_i|^2 for the rebuild test.
-    const auto drift = [&](std::int64_t i) {
-      affine_shift(x[i], dgamma);
-      Vec<D> u = v[i];
-      if (sllod) u[0] -= h * gd * u[1];
-      u += f[i] * (h * inv_m);
-      const double y0 = x[i][1];
-      x[i] += u * dt;
-      if (sllod) x[i][0] += gd * dt * 0.5 * (y0 + x[i][1]);
-      v[i] = u;
-      pack_particle(p_, i, records[i]);
-      return list_.nonaffine_displacement2(i, x[i], new_strain);
-    };
+    const DriftArrays arrays{x, v, f, p_.radius.data(), packed.data(), list_.build_position().data()};
+    const DriftConstants c{h, gd, inv_m, dt, dgamma, new_strain - list_.build_strain()};
     strain_ = new_strain;
     box_.offset += gd * dt * box_.L;
     time_ += dt;
@@ -93,11 +81,8 @@ class MdSystem {
     run_team([&](const Team& team) {
       Slot mine;
       const auto [begin, end] = next_force_share(team, list_, n);
-      for (std::int64_t i = begin; i < end; ++i) {
-        const double d2 = drift(i);
-        mine.max_d2 = std::max(mine.max_d2, d2);
-        mine.non_finite = mine.non_finite || !std::isfinite(d2);  // std::max drops a NaN
-      }
+      if (sllod) drift<true>(arrays, c, begin, end, mine);
+      else drift<false>(arrays, c, begin, end, mine);
       slots_[team.rank()] = mine;
       team.barrier();
       double max_d2 = 0;
@@ -167,6 +152,51 @@ class MdSystem {
     double max_d2 = 0;
     bool non_finite = false;
   };
+
+  // What the drift reads and writes; no two alias (restrict lets the
+  // compiler keep each particle's values in registers across the stores).
+  struct DriftArrays {
+    Vec<D>* __restrict x;
+    Vec<D>* __restrict v;
+    const Vec<D>* __restrict f;
+    const double* __restrict radius;
+    PackedParticle* __restrict records;
+    const Vec<D>* __restrict build_position;
+  };
+  struct DriftConstants {
+    double h, gd, inv_m, dt, dgamma;
+    double strain_since_build;  // of the new positions
+  };
+
+  // Particles [begin, end): the affine remap, the first half kick, the
+  // drift, the pair kernel's records, and the largest |d_i|^2 since the
+  // list's build (PairList::nonaffine_displacement2's) into `slot`.
+  template <bool kSllod>
+  static void drift(const DriftArrays& a, const DriftConstants& c, std::int64_t begin, std::int64_t end, Slot& slot) {
+    for (std::int64_t i = begin; i < end; ++i) {
+      Vec<D> r = a.x[i];
+      affine_shift(r, c.dgamma);
+      Vec<D> u = a.v[i];
+      if constexpr (kSllod) u[0] -= c.h * c.gd * u[1];
+      u += a.f[i] * (c.h * c.inv_m);
+      const double y0 = r[1];
+      r += u * c.dt;
+      if constexpr (kSllod) r[0] += c.gd * c.dt * 0.5 * (y0 + r[1]);
+      a.x[i] = r;
+      a.v[i] = u;
+      PackedParticle& out = a.records[i];
+      out.x = r[0]; out.y = r[1]; out.z = D == 3 ? r[D - 1] : 0.0;
+      out.radius = a.radius[i];  // a restored list's records start empty
+      out.vx = u[0]; out.vy = u[1]; out.vz = D == 3 ? u[D - 1] : 0.0;
+      out.unused = 0.0;
+      const Vec<D>& b = a.build_position[i];
+      Vec<D> d = r - b;
+      d[0] -= c.strain_since_build * b[1];
+      const double d2 = norm2(d);
+      slot.max_d2 = std::max(slot.max_d2, d2);
+      slot.non_finite = slot.non_finite || !std::isfinite(d2);  // std::max drops a NaN
+    }
+  }
 
   Particles<D> p_;
   Box<D> box_;
