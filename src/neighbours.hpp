@@ -18,6 +18,7 @@
 
 #include "box.hpp"
 #include "particles.hpp"
+#include "pair_candidates.hpp"
 #include "pair_kernel_types.hpp"
 
 namespace granflow {
@@ -294,6 +295,24 @@ class PairList {
     }
   }
 
+  // The stencil's cells as runs of members: with particles sorted by cell,
+  // cells next to each other in the stencil's order (the x neighbours of a
+  // row) whose members follow each other and that share an image make one
+  // run, so the candidate loop sees the row at once. The candidates, and
+  // so the pairs, come in the same order as cell by cell.
+  void stencil_runs(const std::vector<std::pair<int, int>>& cells, std::vector<CandidateRun>& runs) const {
+    runs.clear();
+    for (auto [cell, code] : cells) {
+      const std::uint32_t begin = cell_start_[cell], end = cell_start_[cell + 1];
+      const std::uint32_t shifted = PairEntry::pack(0, code);
+      if (contiguous_ && !runs.empty() && runs.back().end == begin && runs.back().shift_index == code) {
+        runs.back().end = end;
+        continue;
+      }
+      runs.push_back({begin, end, shifted, code});
+    }
+  }
+
   // The list's arrays keep their capacity from build to build, and a build
   // allocates nothing once they are large enough: each allocation of a
   // build left the heap a hole the next one could not reuse, and the peak
@@ -322,7 +341,8 @@ class PairList {
       const std::int64_t lo = n * t / nt, hi = n * (t + 1) / nt;
       range[t] = {lo, hi};
       std::vector<std::pair<int, int>> cells;
-      int cells_of = -1;  // the cell whose stencil `cells` holds (sorted particles share it)
+      std::vector<CandidateRun> runs;
+      int cells_of = -1;  // the cell whose stencil `runs` holds (sorted particles share it)
       std::uint32_t* out = entry_.data() + room_start(lo);
       std::size_t room = room_start(hi) - room_start(lo), len = 0;
       for (std::int64_t i = lo; i < hi; ++i) {
@@ -332,33 +352,39 @@ class PairList {
           int c = cells_of;
           for (int m = 0; m < D; ++m) { k[m] = c % ncell_[m]; c /= ncell_[m]; }
           stencil(k, cells);
+          stencil_runs(cells, runs);
         }
         const Vec<D> ri = p.position[i];
         const double reach_i = p.radius[i] + skin;
         const std::size_t before = len;
-        for (auto [cell, code] : cells) {
-          std::uint32_t q = cell_start_[cell];
-          const std::uint32_t q_end = cell_start_[cell + 1];
-          // When a cell's members are a run of consecutive particle
-          // indices, only the part of the run after i can hold partners j > i.
-          if (contiguous_ && q < q_end) {
+        for (const CandidateRun& run : runs) {
+          std::uint32_t q = run.begin;
+          // When the runs are of consecutive particle indices, only the
+          // part of a run after i can hold partners j > i.
+          if (contiguous_ && q < run.end) {
             const std::int64_t skip = i + 1 - std::int64_t(q);
-            q += std::uint32_t(std::clamp<std::int64_t>(skip, 0, q_end - q));
+            q += std::uint32_t(std::clamp<std::int64_t>(skip, 0, run.end - q));
           }
-          if (room < len + (q_end - q)) {  // out of room: on in a vector of the thread's own
+          if (room < len + (run.end - q)) {  // out of room: on in a vector of the thread's own
             auto& own = spilled[t];
             if (in_room[t]) own.assign(out, out + len);
             in_room[t] = 0;
-            own.resize(len + len / 4 + (q_end - q) + 64);
+            own.resize(len + len / 4 + (run.end - q) + 64);
             out = own.data();
             room = own.size();
           }
-          for (; q < q_end; ++q) {
+          const Vec<D>& s = shift[run.shift_index];
+          if (contiguous_) {
+            len = append_candidates<D>(p.position.data(), p.radius.data(), std::uint32_t(i), ri, reach_i, s, run.code,
+                                       q, run.end, out, len);
+            continue;
+          }
+          for (; q < run.end; ++q) {
             const std::uint32_t j = member(q);
-            const Vec<D> dr = ri - p.position[j] - shift[code];
+            const Vec<D> dr = ri - p.position[j] - s;
             const double reach = reach_i + p.radius[j];
             // Branch-free append: always write, keep it when it is a pair.
-            out[len] = PairEntry::pack(j, code);
+            out[len] = j | run.code;
             len += (j > i) & (norm2(dr) < reach * reach);
           }
         }
