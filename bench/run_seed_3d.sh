@@ -21,7 +21,7 @@ mkdir -p "$work/states"
 python3 "$root/bench/replicate_data.py" "$decks/states/state_N8192_phi0.66.data" "$work/states/state_N65536_phi0.66.data" 2
 
 out=${KEEP:-$work}/seed_3d
-OMP_WAIT_POLICY=passive /usr/bin/time -f "%e %M" -o "$work/gf.time" "$gf" md --quiet --overwrite \
+/usr/bin/time -f "%e %M" -o "$work/gf.time" "$gf" md --quiet --overwrite \
     -o "$out.h5" --summary-json "$out.json" --threads 2 \
     --set "system.initial=\"$work/states/state_N65536_phi0.66.data\"" --set md.skin=0.2 \
     --set shear.rate=2.5e-5 --set shear.strain="$strain" --set shear.scheme='"affine-remap"' \

@@ -5,6 +5,7 @@
 #include <algorithm>
 #include <array>
 #include <cmath>
+#include <fstream>
 #include <limits>
 #include <map>
 #include <optional>
@@ -34,18 +35,36 @@ std::string_view trim(std::string_view s) {
   return s.substr(first, last - first + 1);
 }
 
-std::vector<Line> split_comments(const std::vector<std::string_view>& raw) {
-  std::vector<Line> lines;
-  lines.reserve(raw.size());
-  for (std::size_t k = 0; k < raw.size(); ++k) {
-    const std::string_view full = raw[k];
-    const auto hash = full.find('#');
-    Line line{k + 1, trim(full.substr(0, hash)), {}};
-    if (hash != std::string_view::npos) line.comment = trim(full.substr(hash + 1));
-    lines.push_back(line);
+// The file's lines one at a time, each split at its first '#', as
+// std::getline gives them (a last line without '\n' counts). Nothing but the
+// current line is held: a state of many atoms is parsed as it is read, and
+// its text never sits in memory whole (peak RSS).
+class LineStream {
+ public:
+  explicit LineStream(const fs::path& file) : file_(file), in_(file, std::ios::binary) {
+    if (!in_) fail(file, 0, "cannot open file for reading");
   }
-  return lines;
-}
+
+  // The next line into `line` (its views live until the next call), or false at the end.
+  bool next(Line& line) {
+    if (!std::getline(in_, buffer_)) {
+      if (in_.bad()) fail(file_, 0, "read error");
+      return false;
+    }
+    if (!buffer_.empty() && buffer_.back() == '\r') buffer_.pop_back();  // files from Windows
+    const std::string_view full = buffer_;
+    const auto hash = full.find('#');
+    line = Line{++number_, trim(full.substr(0, hash)), {}};
+    if (hash != std::string_view::npos) line.comment = trim(full.substr(hash + 1));
+    return true;
+  }
+
+ private:
+  const fs::path& file_;
+  std::ifstream in_;
+  std::string buffer_;
+  std::size_t number_ = 0;
+};
 
 // ---------------------------------------------------------------- header
 
@@ -162,14 +181,6 @@ const SectionKind* section_kind(std::string_view text) {
   return nullptr;
 }
 
-struct Section {
-  std::size_t line = 0;
-  std::string_view comment;  // e.g. "sphere" after "Atoms #"
-  std::vector<Line> body;
-};
-
-using Sections = std::map<std::string, Section, std::less<>>;
-
 long long section_length(const fs::path& file, const Line& line, const SectionKind& kind,
                          const Header& header) {
   const auto count = header_count(header, kind.count_keyword);
@@ -178,57 +189,6 @@ long long section_length(const fs::path& file, const Line& line, const SectionKi
                                         kind.count_keyword));
   if (kind.name == "PairIJ Coeffs") return *count * (*count + 1) / 2;
   return *count;
-}
-
-// Collects the next `length` non-blank lines as the section body.
-std::size_t read_section_body(const fs::path& file, const std::vector<Line>& lines,
-                              std::size_t i, const SectionKind& kind, long long length,
-                              Section& section) {
-  for (; i < lines.size() && static_cast<long long>(section.body.size()) < length; ++i) {
-    if (lines[i].text.empty()) continue;
-    if (section_kind(lines[i].text)) break;
-    section.body.push_back(lines[i]);
-  }
-  if (static_cast<long long>(section.body.size()) < length)
-    fail(file, section.line, fmt::format("{} section has {} lines, the header's '{}' count "
-                                         "needs {}", kind.name, section.body.size(),
-                                         kind.count_keyword, length));
-  return i;
-}
-
-// Header lines (after the title line 1) up to the first section keyword.
-std::size_t parse_header(const fs::path& file, const std::vector<Line>& lines, Header& header) {
-  std::size_t i = 1;
-  for (; i < lines.size() && !section_kind(lines[i].text); ++i)
-    if (!lines[i].text.empty()) parse_header_line(file, lines[i], header);
-  return i;
-}
-
-Sections parse_sections(const fs::path& file, const std::vector<Line>& lines, std::size_t i,
-                        const Header& header) {
-  Sections sections;
-  std::string previous;
-  for (; i < lines.size(); ++i) {
-    if (lines[i].text.empty()) continue;
-    const SectionKind* kind = section_kind(lines[i].text);
-    if (!kind)
-      fail(file, lines[i].number,
-           fmt::format("'{}' is not a section keyword (Atoms, Velocities, Masses, ...){}",
-                       lines[i].text,
-                       previous.empty() ? "" : ", or the " + previous +
-                                                   " section above has more lines than the "
-                                                   "header counts"));
-    const std::string name(kind->name);
-    if (const auto seen = sections.find(name); seen != sections.end())
-      fail(file, lines[i].number,
-           fmt::format("second {} section (first on line {})", name, seen->second.line));
-    Section section{lines[i].number, lines[i].comment, {}};
-    const long long length = section_length(file, lines[i], *kind, header);
-    i = read_section_body(file, lines, i + 1, *kind, length, section) - 1;
-    sections.emplace(name, std::move(section));
-    previous = name;
-  }
-  return sections;
 }
 
 // ---------------------------------------------------------------- box
@@ -358,31 +318,9 @@ void sort_by_id(const fs::path& file, std::string_view section, std::vector<Reco
                        std::max(records[k].line, records[k - 1].line)));
 }
 
-std::vector<Atom> parse_atoms(const fs::path& file, const Sections& sections,
-                              const Header& header) {
-  const auto found = sections.find("Atoms");
-  if (found == sections.end()) fail(file, 0, "no Atoms section, expected 'Atoms # sphere'");
-  const Section& section = found->second;
-  if (!section.comment.empty() && text_io::split_whitespace(section.comment)[0] != "sphere")
-    fail(file, section.line, fmt::format("Atoms section is marked '# {}', expected atom_style "
-                                         "sphere", section.comment));
-  const long long types = header_count(header, "atom types").value_or(0);
-  std::vector<Atom> atoms;
-  for (const Line& line : section.body) atoms.push_back(parse_atom(file, line, types));
-  sort_by_id(file, "Atoms", atoms);
-  return atoms;
-}
-
-// Velocities sorted like the atoms; empty when the file has no Velocities section.
-std::vector<Velocity> parse_velocities(const fs::path& file, const Sections& sections,
-                                       const std::vector<Atom>& atoms, int dimension) {
-  const auto found = sections.find("Velocities");
-  if (found == sections.end()) return {};
-  std::vector<Velocity> velocities;
-  for (const Line& line : found->second.body)
-    velocities.push_back(parse_velocity(file, line, dimension));
-  sort_by_id(file, "Velocities", velocities);
-  // Equal counts and unique ids: the first mismatch names an id missing on one side.
+// Each atom of Atoms has exactly one line in Velocities (both sorted by id):
+// the first mismatch names an id missing on one side.
+void check_velocity_ids(const fs::path& file, const std::vector<Atom>& atoms, const std::vector<Velocity>& velocities) {
   for (std::size_t k = 0; k < atoms.size(); ++k) {
     if (velocities[k].id < atoms[k].id)
       fail(file, velocities[k].line,
@@ -390,7 +328,6 @@ std::vector<Velocity> parse_velocities(const fs::path& file, const Sections& sec
     if (velocities[k].id > atoms[k].id)
       fail(file, atoms[k].line, fmt::format("atom id {} has no line in Velocities", atoms[k].id));
   }
-  return velocities;
 }
 
 // A 2D state lives in one z plane; dropping z must not lose information.
@@ -423,14 +360,82 @@ InitialState build_state(const fs::path& file, const Box& box, const std::vector
   return state;
 }
 
+// The sections after the header, from `line` (the first section keyword)
+// on: Atoms and Velocities parsed line by line, the others counted and
+// skipped. Each section's length is the header's count.
+struct ParsedSections {
+  std::vector<Atom> atoms;
+  std::vector<Velocity> velocities;
+  bool has_atoms = false;
+};
+
+ParsedSections parse_sections(const fs::path& file, LineStream& lines, Line line, bool have_line, const Header& header,
+                              int dimension, std::uintmax_t file_bytes) {
+  ParsedSections out;
+  const long long types = header_count(header, "atom types").value_or(0);
+  // Room for the declared atoms, but no more than the file could hold (a
+  // line is at least 8 bytes), so a wrong count cannot allocate wildly.
+  const auto expected = std::size_t(std::min<std::uintmax_t>(std::uintmax_t(header_count(header, "atoms").value_or(0)),
+                                                             file_bytes / 8 + 1));
+  std::map<std::string, std::size_t, std::less<>> seen;  // section -> its line
+  std::string previous;
+  while (have_line) {
+    if (line.text.empty()) {
+      have_line = lines.next(line);
+      continue;
+    }
+    const SectionKind* kind = section_kind(line.text);
+    if (!kind)
+      fail(file, line.number,
+           fmt::format("'{}' is not a section keyword (Atoms, Velocities, Masses, ...){}", line.text,
+                       previous.empty() ? "" : ", or the " + previous +
+                                                   " section above has more lines than the header counts"));
+    const std::string name(kind->name);
+    if (const auto first = seen.find(name); first != seen.end())
+      fail(file, line.number, fmt::format("second {} section (first on line {})", name, first->second));
+    seen.emplace(name, line.number);
+    const std::size_t section_line = line.number;
+    const bool atoms = name == "Atoms", velocities = name == "Velocities";
+    if (atoms && !line.comment.empty() && text_io::split_whitespace(line.comment)[0] != "sphere")
+      fail(file, line.number,
+           fmt::format("Atoms section is marked '# {}', expected atom_style sphere", line.comment));
+    if (atoms) out.atoms.reserve(expected);
+    if (velocities) out.velocities.reserve(expected);
+    const long long length = section_length(file, line, *kind, header);
+    long long body = 0;
+    have_line = false;  // the body's non-blank lines, until a section keyword or the count
+    while (body < length && lines.next(line)) {
+      if (line.text.empty()) continue;
+      if (section_kind(line.text)) {
+        have_line = true;
+        break;
+      }
+      if (atoms) out.atoms.push_back(parse_atom(file, line, types));
+      if (velocities) out.velocities.push_back(parse_velocity(file, line, dimension));
+      ++body;
+    }
+    if (body < length)
+      fail(file, section_line, fmt::format("{} section has {} lines, the header's '{}' count needs {}", kind->name,
+                                           body, kind->count_keyword, length));
+    if (!have_line) have_line = lines.next(line);
+    out.has_atoms = out.has_atoms || atoms;
+    previous = name;
+  }
+  return out;
+}
+
 }  // namespace
 
 InitialState read_lammps_data(const std::filesystem::path& file, int dimension) {
   text_io::check_dimension(file, dimension);
-  const text_io::TextLines raw = text_io::read_lines(file);
-  const auto lines = split_comments(raw.lines);
+  LineStream lines(file);
+  Line line;
+  lines.next(line);  // line 1, the title
+  // Header lines up to the first section keyword.
   Header header;
-  const std::size_t first_section = parse_header(file, lines, header);
+  bool have_line = false;
+  while ((have_line = lines.next(line)) && !section_kind(line.text))
+    if (!line.text.empty()) parse_header_line(file, line, header);
   const auto atom_count = header_count(header, "atoms");
   if (!atom_count) fail(file, 0, "header has no 'N atoms' line");
   if (*atom_count < 2)
@@ -438,11 +443,18 @@ InitialState read_lammps_data(const std::filesystem::path& file, int dimension) 
          fmt::format("header declares {} atoms, need at least 2", *atom_count));
   if (!header_count(header, "atom types")) fail(file, 0, "header has no 'M atom types' line");
   const Box box = parse_box(file, header, dimension);
-  const Sections sections = parse_sections(file, lines, first_section, header);
-  const auto atoms = parse_atoms(file, sections, header);
-  if (dimension == 2) check_flat(file, atoms);
-  const auto velocities = parse_velocities(file, sections, atoms, dimension);
-  return build_state(file, box, atoms, velocities, dimension);
+  std::error_code unknown_size;
+  const std::uintmax_t bytes = std::filesystem::file_size(file, unknown_size);
+  ParsedSections parsed = parse_sections(file, lines, line, have_line, header, dimension,
+                                         unknown_size ? std::uintmax_t(1) << 20 : bytes);
+  if (!parsed.has_atoms) fail(file, 0, "no Atoms section, expected 'Atoms # sphere'");
+  sort_by_id(file, "Atoms", parsed.atoms);
+  if (dimension == 2) check_flat(file, parsed.atoms);
+  if (!parsed.velocities.empty()) {
+    sort_by_id(file, "Velocities", parsed.velocities);
+    check_velocity_ids(file, parsed.atoms, parsed.velocities);
+  }
+  return build_state(file, box, parsed.atoms, parsed.velocities, dimension);
 }
 
 }  // namespace granflow
