@@ -184,11 +184,7 @@ class MdSystem {
       if constexpr (kSllod) r[0] += c.gd * c.dt * 0.5 * (y0 + r[1]);
       a.x[i] = r;
       a.v[i] = u;
-      PackedParticle& out = a.records[i];
-      out.x = r[0]; out.y = r[1]; out.z = D == 3 ? r[D - 1] : 0.0;
-      out.radius = a.radius[i];  // a restored list's records start empty
-      out.vx = u[0]; out.vy = u[1]; out.vz = D == 3 ? u[D - 1] : 0.0;
-      out.unused = 0.0;
+      pack_record<D>(r, u, a.radius[i], a.records[i]);  // the radius too: a restored list's records start empty
       const Vec<D>& b = a.build_position[i];
       Vec<D> d = r - b;
       d[0] -= c.strain_since_build * b[1];

@@ -65,13 +65,19 @@ struct ContactSums {
   }
 };
 
+// The pair kernel's record of a particle at x with velocity u and radius a.
+template <int D>
+inline void pack_record(const Vec<D>& x, const Vec<D>& u, double a, PackedParticle& r) {
+  r.x = x[0]; r.y = x[1]; r.z = D == 3 ? x[D - 1] : 0.0;
+  r.radius = a;
+  r.vx = u[0]; r.vy = u[1]; r.vz = D == 3 ? u[D - 1] : 0.0;
+  r.unused = 0.0;
+}
+
 // Writes particle i's record for the pair kernel.
 template <int D>
 inline void pack_particle(const Particles<D>& p, std::int64_t i, PackedParticle& r) {
-  r.x = p.position[i][0]; r.y = p.position[i][1]; r.z = D == 3 ? p.position[i][D - 1] : 0.0;
-  r.radius = p.radius[i];
-  r.vx = p.velocity[i][0]; r.vy = p.velocity[i][1]; r.vz = D == 3 ? p.velocity[i][D - 1] : 0.0;
-  r.unused = 0.0;
+  pack_record<D>(p.position[i], p.velocity[i], p.radius[i], r);
 }
 
 // The 32-byte record of a law without velocities.

@@ -274,8 +274,6 @@ class PairList {
     for (std::size_t i = 0; i < cell_of_.size(); ++i) cell_members_[next[cell_of_[i]]++] = std::uint32_t(i);
   }
 
-  std::uint32_t member(std::uint32_t q) const { return contiguous_ ? q : cell_members_[q]; }
-
   // Neighbour cells of cell coordinate k with the lattice image each one is
   // seen through.
   void stencil(const Image<D>& k, std::vector<std::pair<int, int>>& out) const {
@@ -374,19 +372,12 @@ class PairList {
             room = own.size();
           }
           const Vec<D>& s = shift[run.shift_index];
-          if (contiguous_) {
+          if (contiguous_)
             len = append_candidates<D>(p.position.data(), p.radius.data(), std::uint32_t(i), ri, reach_i, s, run.code,
                                        q, run.end, out, len);
-            continue;
-          }
-          for (; q < run.end; ++q) {
-            const std::uint32_t j = member(q);
-            const Vec<D> dr = ri - p.position[j] - s;
-            const double reach = reach_i + p.radius[j];
-            // Branch-free append: always write, keep it when it is a pair.
-            out[len] = j | run.code;
-            len += (j > i) & (norm2(dr) < reach * reach);
-          }
+          else
+            len = append_candidates_scalar<D>(p.position.data(), p.radius.data(), std::uint32_t(i), ri, reach_i, s,
+                                              run.code, q, run.end, out, len, cell_members_.data());
         }
         start_[i + 1] = std::uint32_t(len - before);
       }

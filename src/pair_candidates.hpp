@@ -25,13 +25,16 @@ struct CandidateRun {
 };
 
 // Pair (i, j) is kept when |r_i - r_j - shift|^2 < (reach_i + R_j)^2, with
-// reach_i = R_i + skin.
+// reach_i = R_i + skin. The candidates are j = q0 .. q1 - 1, or with
+// `members` (particles not sorted by cell) j = members[q] for those q.
 template <int D>
 inline std::size_t append_candidates_scalar(const Vec<D>* position, const double* radius, std::uint32_t i,
                                             const Vec<D>& ri, double reach_i, const Vec<D>& shift,
                                             std::uint32_t code, std::uint32_t q0, std::uint32_t q1,
-                                            std::uint32_t* out, std::size_t len) {
-  for (std::uint32_t j = q0; j < q1; ++j) {
+                                            std::uint32_t* out, std::size_t len,
+                                            const std::uint32_t* members = nullptr) {
+  for (std::uint32_t q = q0; q < q1; ++q) {
+    const std::uint32_t j = members ? members[q] : q;
     const Vec<D> dr = ri - position[j] - shift;
     const double reach = reach_i + radius[j];
     out[len] = j | code;  // branch-free append: always write, keep it when it is a pair
