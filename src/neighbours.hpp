@@ -23,6 +23,20 @@
 
 namespace granflow {
 
+// Sets v's size when its values need not be kept. Past the capacity it
+// frees the old buffer first and takes the size plus an eighth: resize()
+// would copy the old values into a new buffer beside them and double the
+// capacity, and that copy was the peak RSS of the first rebuild (about 17
+// bytes per particle at N = 65536).
+template <class T>
+void resize_discarding(std::vector<T>& v, std::size_t size) {
+  if (size > v.capacity()) {
+    std::vector<T>().swap(v);
+    v.reserve(size + size / 8);
+  }
+  v.resize(size);
+}
+
 // Image of a stored pair, packed with the partner index: low bits j, high
 // bits the image code, 2 bits per dimension holding n_a + 1 (so the force
 // loop decodes it with shifts, no table).
@@ -326,7 +340,7 @@ class PairList {
     const int nthreads = omp_get_max_threads();
     const double per_particle = n > 0 ? 1.05 * double(entry_.size()) / double(n) : 0.0;
     const auto room_start = [&](std::int64_t i) { return std::size_t(per_particle * double(i)); };
-    if (entry_.size() < room_start(n)) entry_.resize(room_start(n));
+    if (entry_.size() < room_start(n)) resize_discarding(entry_, room_start(n));
     std::vector<std::vector<std::uint32_t>> spilled(nthreads);
     std::vector<std::uint8_t> in_room(nthreads, 1);
     start_.assign(n + 1, 0);  // each particle's pair count at i + 1 first
@@ -392,14 +406,14 @@ class PairList {
       const auto [lo, hi] = range[t];
       if (in_room[t]) spilled[t].assign(entry_.begin() + room_start(lo), entry_.begin() + room_start(lo) + count_of(lo, hi));
     }
-    if (entry_.size() < start_[n]) entry_.resize(start_[n]);
+    if (entry_.size() < start_[n]) resize_discarding(entry_, start_[n]);
     for (int t = 0; t < nthreads; ++t) {
       const auto [lo, hi] = range[t];
       const std::uint32_t* part = all_in_room ? entry_.data() + room_start(lo) : spilled[t].data();
       if (part != entry_.data() + start_[lo]) std::copy(part, part + count_of(lo, hi), entry_.begin() + start_[lo]);
     }
     entry_.resize(start_[n]);
-    first_offset_.resize(start_[n]);
+    resize_discarding(first_offset_, start_[n]);
     static_assert(kSumParticles <= 256, "a first member's offset in its block must fit a byte");
 #pragma omp parallel for schedule(static)
     for (std::int64_t i = 0; i < n; ++i)
