@@ -1,7 +1,7 @@
-// The pair-list build's inner loop: which of a run of consecutive particles
-// q0 .. q1 - 1 (particles sorted by cell: a stencil row's cells are one run)
-// are partners j > i of particle i within the list cutoff, seen through one
-// lattice image. The AVX-512 path tests 8 candidates at a time and appends
+// The pair-list build's inner loop: which of a run of candidates, the
+// particles q0 .. q1 - 1 (sorted by cell: a stencil row's cells are one
+// run), are partners j > i of particle i within the list cutoff, seen
+// through one lattice image. The AVX-512 path tests 8 candidates at a time and appends
 // the kept ones in order with a compress store; the scalar loop is the
 // reference. Both make the same comparisons of the same numbers, so they
 // keep the same pairs in the same order.
@@ -13,7 +13,6 @@
 #include <immintrin.h>
 #endif
 
-#include "pair_kernel_types.hpp"
 #include "vec.hpp"
 
 namespace granflow {
