@@ -51,10 +51,11 @@ fi
 expect_ok resume aqs "${LONG[@]}" -o cut.h5 --threads 2 --resume
 check "resumed run equals the uninterrupted one bit for bit" $AQS same ref.h5 cut.h5
 
-# A signal during the initial minimisation of a random start (seconds at
-# N = 4096): exit 130 soon after, nothing written.
+# A signal during the initial minimisation of a random start (over 10 s at
+# N = 16384 here; 4096 took 0.9 s, less than the test's 1.5 s): exit 130
+# soon after, nothing written.
 stopped_before_output initial 'initial minimisation; nothing was written' \
-  aqs --set system.particles=4096 --set aqs.strain=0.01 -o run.h5 --threads 2
+  aqs --set system.particles=16384 --set aqs.strain=0.01 -o run.h5 --threads 2
 
 # Bad input: one line naming the key, nothing written.
 bad() { expect_clean_error "$@"; }

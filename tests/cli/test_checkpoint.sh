@@ -9,7 +9,7 @@
 . "$(dirname "$0")/lib.sh" "$@"
 
 SMALL_TOML=$DATA/cli/small_3d.toml
-STEPS=${GRANFLOW_CHECKPOINT_STEPS:-10000}
+STEPS=${GRANFLOW_CHECKPOINT_STEPS:-60000}  # over 1 s here: the signal comes 0.1 s after the first checkpoint (0.2 s)
 
 # A relaxed start, shared by every run below (so they skip the relaxation).
 mkdir prep && cd prep || exit 1
@@ -98,10 +98,10 @@ interrupt_and_resume TERM 15
 
 # A signal during the initial relaxation (a random start relaxed to a tiny
 # K/N takes long), and during the energy minimisation of a random start
-# (FIRE takes seconds at N = 4096): exit 130, nothing written.
+# (FIRE takes over 10 s at N = 16384 here, 0.8 s at 4096): exit 130, nothing written.
 stopped_before_output relaxation 'initial relaxation; nothing was written' \
   md -c "$SMALL_TOML" --set packing.relax_kinetic_energy=1e-30 -o run.h5 --threads 2
 stopped_before_output minimisation 'initial relaxation; nothing was written' \
-  md -c "$SMALL_TOML" --set system.particles=4096 --set 'packing.relax="minimise"' -o run.h5 --threads 2
+  md -c "$SMALL_TOML" --set system.particles=16384 --set 'packing.relax="minimise"' -o run.h5 --threads 2
 
 finish
