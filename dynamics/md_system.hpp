@@ -170,7 +170,7 @@ class MdSystem {
 
   // Particles [begin, end): the affine remap, the first half kick, the
   // drift, the pair kernel's records, and the largest |d_i|^2 since the
-  // list's build (PairList::nonaffine_displacement2's) into `slot`.
+  // list's build into `slot`.
   template <bool kSllod>
   static void drift(const DriftArrays& a, const DriftConstants& c, std::int64_t begin, std::int64_t end, Slot& slot) {
     for (std::int64_t i = begin; i < end; ++i) {
@@ -185,10 +185,7 @@ class MdSystem {
       a.x[i] = r;
       a.v[i] = u;
       pack_record<D>(r, u, a.radius[i], a.records[i]);  // the radius too: a restored list's records start empty
-      const Vec<D>& b = a.build_position[i];
-      Vec<D> d = r - b;
-      d[0] -= c.strain_since_build * b[1];
-      const double d2 = norm2(d);
+      const double d2 = nonaffine_displacement2(r, a.build_position[i], c.strain_since_build);
       slot.max_d2 = std::max(slot.max_d2, d2);
       slot.non_finite = slot.non_finite || !std::isfinite(d2);  // std::max drops a NaN
     }

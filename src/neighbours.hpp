@@ -37,6 +37,15 @@ void resize_discarding(std::vector<T>& v, std::size_t size) {
   v.resize(size);
 }
 
+// |d|^2 of the displacement of a particle now at r from its place at the
+// list's build, b, less the affine flow of the strain since then.
+template <int D>
+inline double nonaffine_displacement2(const Vec<D>& r, const Vec<D>& b, double strain_since_build) {
+  Vec<D> d = r - b;
+  d[0] -= strain_since_build * b[1];
+  return norm2(d);
+}
+
 // Image of a stored pair, packed with the partner index: low bits j, high
 // bits the image code, 2 bits per dimension holding n_a + 1 (so the force
 // loop decodes it with shifts, no table).
@@ -161,9 +170,7 @@ class PairList {
 
   // |d_i|^2 of particle i at position r and total strain `strain`.
   double nonaffine_displacement2(std::int64_t i, const Vec<D>& r, double strain) const {
-    Vec<D> d = r - build_position_[i];
-    d[0] -= (strain - build_strain_) * build_position_[i][1];
-    return norm2(d);
+    return granflow::nonaffine_displacement2(r, build_position_[i], strain - build_strain_);
   }
 
   // The same test for a max |d_i|^2 the caller computed (the MD step does it
@@ -316,12 +323,11 @@ class PairList {
     runs.clear();
     for (auto [cell, code] : cells) {
       const std::uint32_t begin = cell_start_[cell], end = cell_start_[cell + 1];
-      const std::uint32_t shifted = PairEntry::pack(0, code);
-      if (contiguous_ && !runs.empty() && runs.back().end == begin && runs.back().shift_index == code) {
+      if (contiguous_ && !runs.empty() && runs.back().end == begin && runs.back().code == code) {
         runs.back().end = end;
         continue;
       }
-      runs.push_back({begin, end, shifted, code});
+      runs.push_back({begin, end, code});
     }
   }
 
@@ -385,13 +391,14 @@ class PairList {
             out = own.data();
             room = own.size();
           }
-          const Vec<D>& s = shift[run.shift_index];
+          const Vec<D>& s = shift[run.code];
+          const std::uint32_t code = PairEntry::pack(0, run.code);
           if (contiguous_)
-            len = append_candidates<D>(p.position.data(), p.radius.data(), std::uint32_t(i), ri, reach_i, s, run.code,
-                                       q, run.end, out, len);
+            len = append_candidates<D>(p.position.data(), p.radius.data(), std::uint32_t(i), ri, reach_i, s, code, q,
+                                       run.end, out, len);
           else
-            len = append_candidates_scalar<D>(p.position.data(), p.radius.data(), std::uint32_t(i), ri, reach_i, s,
-                                              run.code, q, run.end, out, len, cell_members_.data());
+            len = append_candidates_scalar<D>(p.position.data(), p.radius.data(), std::uint32_t(i), ri, reach_i, s, code,
+                                              q, run.end, out, len, cell_members_.data());
         }
         start_[i + 1] = std::uint32_t(len - before);
       }

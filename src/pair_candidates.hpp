@@ -1,9 +1,9 @@
 // The pair-list build's inner loop: which of a run of candidates, the
 // particles q0 .. q1 - 1 (sorted by cell: a stencil row's cells are one
 // run), are partners j > i of particle i within the list cutoff, seen
-// through one lattice image. The AVX-512 path tests 8 candidates at a time and appends
-// the kept ones in order with a compress store; the scalar loop is the
-// reference. Both make the same comparisons of the same numbers, so they
+// through one lattice image. The AVX-512 path tests 8 candidates at a time
+// and appends the kept ones in order with a compress store; the scalar
+// loop is the reference. Both make the same comparisons of the same numbers, so they
 // keep the same pairs in the same order.
 #pragma once
 #include <cstddef>
@@ -19,12 +19,12 @@ namespace granflow {
 
 struct CandidateRun {
   std::uint32_t begin, end;  // particle indices
-  std::uint32_t code;        // image code of the run's cells, already shifted into place (PairEntry)
-  int shift_index;           // into the image shift table
+  int code;                  // image code of the run's cells
 };
 
 // Pair (i, j) is kept when |r_i - r_j - shift|^2 < (reach_i + R_j)^2, with
-// reach_i = R_i + skin. The candidates are j = q0 .. q1 - 1, or with
+// reach_i = R_i + skin; `code` is the image code already shifted into
+// place (PairEntry). The candidates are j = q0 .. q1 - 1, or with
 // `members` (particles not sorted by cell) j = members[q] for those q.
 template <int D>
 inline std::size_t append_candidates_scalar(const Vec<D>* position, const double* radius, std::uint32_t i,
