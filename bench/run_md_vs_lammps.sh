@@ -6,9 +6,13 @@
 # env:   DIM (3, or 2 for disks with the decks of bench/lammps_2d), REPS (3),
 #        SIZES ("8192 65536"), PHIS ("0.64 0.66" in 3D, "0.84" in 2D),
 #        STEPS_8192 (5000), STEPS_65536 (1000), LAMMPS_DECKS (../shared/peers/lammps),
-#        STATES (a folder kept between runs for the 2D states, which LAMMPS
-#        makes on first use: bench/lammps_2d/in.make_state_2d.lmp, ~1 min at N = 8192,
-#        and N = 16384, whose 2 x 2 replica is the N = 65536 state)
+#        STATES (a folder kept between runs, where LAMMPS makes the states
+#        on first use: ~3 min for each 3D N = 65536 state, ~1 min for each
+#        2D state). N = 8192 in 3D is the shared state of LAMMPS_DECKS.
+# Every state is made at its own N: a replica of a small state is periodic,
+# which both engines run faster than a state made at that N (at N = 65536,
+# phi = 0.66, granflow 4.0e7 against 3.6e7 atom-steps/s, LAMMPS 5.3e6
+# against 4.7e6; bench/RESULTS.md, stop 14).
 # Needs: lmp and mpirun (apt-get install lammps openmpi-bin).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
@@ -17,33 +21,27 @@ decks=${LAMMPS_DECKS:-$root/../shared/peers/lammps}
 reps=${REPS:-3}
 dim=${DIM:-3}
 sizes=${SIZES:-8192 65536}
+states=${STATES:-$root/build/bench_states}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 cp -r "$decks"/. "$work"/
-mkdir -p "$work/bench"
+cp "$root"/bench/lammps_2d/*.lmp "$work"/
+mkdir -p "$work/bench" "$states"
 if [ "$dim" = 3 ]; then
   phis=${PHIS:-0.64 0.66}
-  deck=in.md_bench.lmp; prefix=state
-  for phi in $phis; do
-    python3 "$root/bench/replicate_data.py" "$work/states/state_N8192_phi$phi.data" "$work/states/state_N65536_phi$phi.data" 2
-  done
+  deck=in.md_bench.lmp; prefix=state; maker=in.make_state.lmp
 else
   phis=${PHIS:-0.84}
-  deck=in.md_bench_2d.lmp; prefix=state2d
-  cp "$root"/bench/lammps_2d/*.lmp "$work"/
-  states=${STATES:-$root/build/bench_states_2d}
-  mkdir -p "$states"
-  # N = 65536 is the 2 x 2 replica of a 16384-disk state (a replica of the
-  # 8192 one would have 32768 or 131072 disks).
-  for phi in $phis; do
-    for m in 8192 16384; do
-      sm=$states/state2d_N${m}_phi$phi.data
-      [ -f "$sm" ] || (cd "$work" && lmp -in in.make_state_2d.lmp -var N $m -var phi "$phi" -var out "$sm" -log none -screen none >/dev/null)
-    done
-    cp "$states/state2d_N8192_phi$phi.data" "$work/states/"
-    python3 "$root/bench/replicate_data.py" "$states/state2d_N16384_phi$phi.data" "$work/states/state2d_N65536_phi$phi.data" 2 2
-  done
+  deck=in.md_bench_2d.lmp; prefix=state2d; maker=in.make_state_2d.lmp
 fi
+for phi in $phis; do
+  for n in $sizes; do
+    s=$states/${prefix}_N${n}_phi$phi.data
+    if [ "$dim" = 3 ] && [ "$n" = 8192 ]; then s=$decks/states/state_N8192_phi$phi.data; fi
+    [ -f "$s" ] || (cd "$work" && lmp -in $maker -var N $n -var phi "$phi" -var out "$s" -log none -screen none >/dev/null)
+    cp "$s" "$work/states/${prefix}_N${n}_phi$phi.data"
+  done
+done
 
 # LAMMPS: timesteps/s of the timed run (its "Performance" line) times N.
 lammps_rate() {  # N PHI NP STEPS

@@ -1,0 +1,65 @@
+#!/usr/bin/env bash
+# The cost per atom-step against N of granflow and LAMMPS on one core, on the
+# same states (phi = 0.66, gammadot t0 = 2.5e-5), one run at a time. Shows
+# how much of the rise with N the reference engine shares. Writes Markdown.
+#
+# usage: bench/run_scaling_vs_lammps.sh [GRANFLOW_BINARY] > table.md
+# env:   ATOM_STEPS (6.55e7 at every N), REPS (3 interleaved pairs; the
+#        medians are shown), LAMMPS_DECKS (../shared/peers/lammps),
+#        STATES (a folder kept between runs: LAMMPS makes each N's state there
+#        on first use, ~20 min in all, most of it N = 131072 and 262144)
+# Every state is made at its own N, not replicated: a replica is periodic
+# with the small cell's period, and both engines then run it as fast as the
+# small state (granflow at N = 16384: 19.7 ns per atom-step for 8 copies of
+# 2048 particles, 25.1 for a state made at 16384; bench/RESULTS.md).
+# Needs: lmp (apt-get install lammps).
+set -euo pipefail
+root=$(cd "$(dirname "$0")/.." && pwd)
+gf=${1:-$root/build/granflow}
+decks=${LAMMPS_DECKS:-$root/../shared/peers/lammps}
+atom_steps=${ATOM_STEPS:-65536000}
+reps=${REPS:-3}
+sizes=${SIZES:-1024 4096 8192 16384 65536 131072 262144}
+states=${STATES:-$root/build/bench_states_scaling}
+work=$(mktemp -d)
+trap 'rm -rf "$work"' EXIT
+cp -r "$decks"/. "$work"/
+mkdir -p "$states" "$work/bench"
+phi=0.66
+state() { echo "$states/state_N$1_phi$phi.data"; }
+for n in $sizes; do
+  [ -f "$(state $n)" ] || (cd "$work" && lmp -in in.make_state.lmp -var N $n -var phi $phi -var out "$(state $n)" \
+                               -log none -screen none >/dev/null)
+done
+
+# ns per atom-step of LAMMPS's timed run (its "Performance" line).
+lammps_ns() {  # N STEPS
+  local log="$work/bench/lmp_$1.log"
+  (cd "$work" && lmp -in in.md_bench.lmp -var data "$(state $1)" -var skin 0.2 -var nsteps "$2" -var nwarm 200 \
+      -log "$log" -screen none >/dev/null)
+  awk -v n="$1" '/TIMED RUN BEGINS/{f=1} f && /^Performance/{
+      for(i=1;i<=NF;i++) if($(i+1) ~ /timesteps\/s/) {printf "%.1f", 1e9/($i*n); exit}}' "$log"
+}
+# ns per atom-step of granflow's shear run (set-up excluded).
+granflow_ns() {  # N STEPS
+  "$gf" md --quiet --overwrite -o "$work/gf.h5" --summary-json "$work/gf.json" --threads 1 \
+      --set "system.initial=\"$(state $1)\"" --set md.steps="$2" --set md.skin=0.2 --set shear.rate=2.5e-5 \
+      --set output.sample_every=1000 >/dev/null
+  python3 -c "import json,sys; print('%.1f' % (1e9 / json.load(open(sys.argv[1]))['atom_steps_per_second']))" "$work/gf.json"
+}
+
+median() { tr ' ' '\n' | sort -g | awk '{a[NR]=$1} END{print a[int((NR+1)/2)]}'; }
+
+# Each engine's cost relative to its own at N = 1024 shows how flat it is.
+echo "| N | steps | LAMMPS ns per atom-step | LAMMPS / its N = 1024 | granflow ns per atom-step | granflow / its N = 1024 | LAMMPS / granflow |"
+echo "|---|---|---|---|---|---|---|"
+l0=""; g0=""
+for n in $sizes; do
+  steps=$(( atom_steps / n ))
+  l=""; g=""
+  for _ in $(seq "$reps"); do l="$l $(lammps_ns $n $steps)"; g="$g $(granflow_ns $n $steps)"; done
+  lm=$(echo $l | median); gm=$(echo $g | median)
+  [ -n "$l0" ] || { l0=$lm; g0=$gm; }
+  echo "| $n | $steps | $lm | $(awk -v a="$lm" -v b="$l0" 'BEGIN{printf "%.2f", a/b}') | $gm |" \
+       "$(awk -v a="$gm" -v b="$g0" 'BEGIN{printf "%.2f", a/b}') | $(awk -v a="$lm" -v b="$gm" 'BEGIN{printf "%.2f", a/b}') |"
+done
