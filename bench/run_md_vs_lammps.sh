@@ -24,6 +24,7 @@ sizes=${SIZES:-8192 65536}
 states=${STATES:-$root/build/bench_states}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+source "$root/bench/common.sh"
 cp -r "$decks"/. "$work"/
 cp "$root"/bench/lammps_2d/*.lmp "$work"/
 mkdir -p "$work/bench" "$states"
@@ -38,7 +39,7 @@ for phi in $phis; do
   for n in $sizes; do
     s=$states/${prefix}_N${n}_phi$phi.data
     if [ "$dim" = 3 ] && [ "$n" = 8192 ]; then s=$decks/states/state_N8192_phi$phi.data; fi
-    [ -f "$s" ] || (cd "$work" && lmp -in $maker -var N $n -var phi "$phi" -var out "$s" -log none -screen none >/dev/null)
+    lammps_state $maker $n "$phi" "$s"
     cp "$s" "$work/states/${prefix}_N${n}_phi$phi.data"
   done
 done
@@ -50,10 +51,7 @@ lammps_rate() {  # N PHI NP STEPS
              -var nwarm 200 -log "$log" -screen none)
   if [ "$3" = 1 ]; then (cd "$work" && "${cmd[@]}" >/dev/null)
   else (cd "$work" && mpirun -np "$3" --allow-run-as-root --oversubscribe "${cmd[@]}" >/dev/null); fi
-  # The atom count from LAMMPS's own loop line, checked against N.
-  awk -v n="$1" '/TIMED RUN BEGINS/{f=1} f && /^Loop time/{atoms=$(NF-1)}
-    f && /^Performance/{if (atoms != n) {print "LAMMPS ran " atoms " atoms, not " n > "/dev/stderr"; exit 1}
-      for(i=1;i<=NF;i++) if($(i+1) ~ /timesteps\/s/) {printf "%.4g", $i*n; exit}}' "$log"
+  lammps_atom_steps_per_second "$log" "$1"
 }
 
 # granflow: atom_steps_per_second of the shear run (set-up excluded), and peak RSS.
@@ -64,8 +62,6 @@ granflow_rate() {  # N PHI THREADS STEPS
       --set md.skin=0.2 --set shear.rate=2.5e-5 --set output.sample_every=1000 >/dev/null
   python3 -c "import json,sys; print('%.4g' % json.load(open(sys.argv[1]))['atom_steps_per_second'])" "$out.json"
 }
-
-median() { tr ' ' '\n' | sort -g | awk '{a[NR]=$1} END{print a[int((NR+1)/2)]}'; }
 
 # ratio: of the two medians; paired ratios: granflow over LAMMPS in each
 # back-to-back pair, their median and range (a pair shares the machine's

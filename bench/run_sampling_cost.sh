@@ -14,6 +14,7 @@ decks=${LAMMPS_DECKS:-$root/../shared/peers/lammps}
 reps=${REPS:-3}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+source "$root/bench/common.sh"
 cp "$decks/states/state_N8192_phi0.66.data" "$work/"
 python3 "$root/bench/replicate_data.py" "$work/state_N8192_phi0.66.data" "$work/state_N65536_phi0.66.data" 2
 
@@ -24,8 +25,6 @@ rate() {  # N THREADS STEPS SAMPLE_EVERY
       --set shear.rate=2.5e-5 --set shear.scheme='"affine-remap"' --set output.sample_every="$4" >/dev/null
   python3 -c "import json,sys; print('%.4g' % json.load(open(sys.argv[1]))['atom_steps_per_second'])" "$out.json"
 }
-
-median() { tr ' ' '\n' | sort -g | awk '{a[NR]=$1} END{print a[int((NR+1)/2)]}'; }
 
 echo "| N | threads | atom-steps/s, sample_every = 10 | atom-steps/s, sample_every = 1000 | ratio |"
 echo "|---|---|---|---|---|"

@@ -23,22 +23,21 @@ sizes=${SIZES:-1024 4096 8192 16384 65536 131072 262144}
 states=${STATES:-$root/build/bench_states_scaling}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
+source "$root/bench/common.sh"
 cp -r "$decks"/. "$work"/
 mkdir -p "$states" "$work/bench"
 phi=0.66
 state() { echo "$states/state_N$1_phi$phi.data"; }
-for n in $sizes; do
-  [ -f "$(state $n)" ] || (cd "$work" && lmp -in in.make_state.lmp -var N $n -var phi $phi -var out "$(state $n)" \
-                               -log none -screen none >/dev/null)
-done
+for n in $sizes; do lammps_state in.make_state.lmp $n $phi "$(state $n)"; done
 
-# ns per atom-step of LAMMPS's timed run (its "Performance" line).
+# ns per atom-step of LAMMPS's timed run.
 lammps_ns() {  # N STEPS
   local log="$work/bench/lmp_$1.log"
   (cd "$work" && lmp -in in.md_bench.lmp -var data "$(state $1)" -var skin 0.2 -var nsteps "$2" -var nwarm 200 \
       -log "$log" -screen none >/dev/null)
-  awk -v n="$1" '/TIMED RUN BEGINS/{f=1} f && /^Performance/{
-      for(i=1;i<=NF;i++) if($(i+1) ~ /timesteps\/s/) {printf "%.1f", 1e9/($i*n); exit}}' "$log"
+  local rate
+  rate=$(lammps_atom_steps_per_second "$log" "$1")
+  awk -v r="$rate" 'BEGIN{printf "%.1f", 1e9 / r}'
 }
 # ns per atom-step of granflow's shear run (set-up excluded).
 granflow_ns() {  # N STEPS
@@ -48,10 +47,9 @@ granflow_ns() {  # N STEPS
   python3 -c "import json,sys; print('%.1f' % (1e9 / json.load(open(sys.argv[1]))['atom_steps_per_second']))" "$work/gf.json"
 }
 
-median() { tr ' ' '\n' | sort -g | awk '{a[NR]=$1} END{print a[int((NR+1)/2)]}'; }
-
-# Each engine's cost relative to its own at N = 1024 shows how flat it is.
-echo "| N | steps | LAMMPS ns per atom-step | LAMMPS / its N = 1024 | granflow ns per atom-step | granflow / its N = 1024 | LAMMPS / granflow |"
+# Each engine's cost relative to its own at the first N shows how flat it is.
+first=${sizes%% *}
+echo "| N | steps | LAMMPS ns per atom-step | LAMMPS / its N = $first | granflow ns per atom-step | granflow / its N = $first | LAMMPS / granflow |"
 echo "|---|---|---|---|---|---|---|"
 l0=""; g0=""
 for n in $sizes; do
