@@ -223,6 +223,12 @@ inline PropList file_access() {
   PropList fapl(H5Pcreate(H5P_FILE_ACCESS));
   // Closing the file really closes it, so a following fsync sees all data.
   H5Pset_fclose_degree(fapl, H5F_CLOSE_STRONG);
+  // A file of the 1.10 format (as granflow wrote run files until 2026-12)
+  // whose writer was killed keeps its "open for write" flags, and HDF5
+  // then refuses to open it at all. This is h5clear's own fapl property:
+  // a read ignores the flags, a writable open clears them.
+  hbool_t clear_status_flags = true;
+  if (H5Pexist(fapl, "clear_status_flags") > 0) H5Pset(fapl, "clear_status_flags", &clear_status_flags);
 #if (H5_VERS_MAJOR == 1 && H5_VERS_MINOR == 10 && H5_VERS_RELEASE >= 7) || \
     H5_VERSION_GE(1, 12, 1)
   // Keep locking, but do not fail on file systems without flock (NFS, Lustre).
@@ -256,14 +262,18 @@ inline File create_file(const std::filesystem::path& path, bool truncate) {
   silence_errors();
   const std::string name = path.string();
   PropList fapl = file_access();
-  // The 1.10 format: an extendible dataset's chunk index is then an
-  // extensible array of a few hundred bytes, where the earliest format's
-  // B-tree node takes 17 KB of the metadata cache (1.3 MB for a run file's
-  // ~75 of them). Readable by HDF5 1.10 and later (h5py, h5dump).
-  if (H5Pset_libver_bounds(fapl, H5F_LIBVER_V110, H5F_LIBVER_V110) < 0)
+  // The 1.8 format (superblock 2): it has no "open for write" flags, which
+  // the 1.10 format leaves set when a writer is killed, so that no reader
+  // (h5py, h5dump, resume) opens the file again. Its chunk indices are v1
+  // B-trees; a node of 2 x kChunkBtreeRank entries keeps each one small in
+  // the metadata cache (the default 64 entries took 17 KB per dataset).
+  if (H5Pset_libver_bounds(fapl, H5F_LIBVER_V18, H5F_LIBVER_V18) < 0)
     throw IoError(fmt::format("cannot create '{}': cannot set the file format version ({})", name, error_detail()));
-  File file(H5Fcreate(name.c_str(), truncate ? H5F_ACC_TRUNC : H5F_ACC_EXCL,
-                      H5P_DEFAULT, fapl));
+  PropList fcpl(H5Pcreate(H5P_FILE_CREATE));
+  constexpr unsigned kChunkBtreeRank = 4;
+  if (H5Pset_istore_k(fcpl, kChunkBtreeRank) < 0)
+    throw IoError(fmt::format("cannot create '{}': cannot set the chunk index size ({})", name, error_detail()));
+  File file(H5Fcreate(name.c_str(), truncate ? H5F_ACC_TRUNC : H5F_ACC_EXCL, fcpl, fapl));
   if (!file) throw IoError(fmt::format("cannot create '{}': {}", name, error_detail()));
   return file;
 }

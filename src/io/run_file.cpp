@@ -442,10 +442,9 @@ void append_resume(hid_t file, const ResumeRecord& r) {
 
 // ---- RunFileWriter -------------------------------------------------------
 
-RunFileWriter::RunFileWriter(h5::File file, std::string name, int dimension, std::int64_t particles,
-                             double box_length, RunContents contents, std::int64_t frames, std::int64_t samples)
-    : file_(std::move(file)),
-      name_(std::move(name)),
+RunFileWriter::RunFileWriter(std::string name, int dimension, std::int64_t particles, double box_length,
+                             RunContents contents, std::int64_t frames, std::int64_t samples)
+    : name_(std::move(name)),
       dimension_(dimension),
       particles_(particles),
       box_length_(box_length),
@@ -453,6 +452,19 @@ RunFileWriter::RunFileWriter(h5::File file, std::string name, int dimension, std
       frames_(frames),
       samples_on_disk_(samples) {
   pending_.reserve(kSampleBlock);
+}
+
+template <class Write>
+void RunFileWriter::writing(Write&& write) {
+  file_ = h5::open_file(name_, /*writable=*/true);
+  try {
+    write();
+    h5::check(H5Fflush(file_, H5F_SCOPE_GLOBAL), file_, "cannot flush");
+  } catch (...) {
+    file_.close();
+    throw;
+  }
+  if (!file_.close()) throw IoError(fmt::format("cannot close '{}'", name_));
 }
 
 RunFileWriter RunFileWriter::create(const std::filesystem::path& path, const RunHeader& header,
@@ -471,8 +483,9 @@ RunFileWriter RunFileWriter::create(const std::filesystem::path& path, const Run
     std::filesystem::remove(path, ec);  // no half-written run file
     throw;
   }
-  return RunFileWriter(std::move(file), name, header.dimension, static_cast<std::int64_t>(header.species.size()),
-                       header.box_length, header.contents, 0, 0);
+  if (!file.close()) throw IoError(fmt::format("cannot close '{}'", name));
+  return RunFileWriter(name, header.dimension, static_cast<std::int64_t>(header.species.size()), header.box_length,
+                       header.contents, 0, 0);
 }
 
 RunFileWriter RunFileWriter::reopen(const std::filesystem::path& path, const Checkpoint& at, const ResumeRecord& resume) {
@@ -488,8 +501,8 @@ RunFileWriter RunFileWriter::reopen(const std::filesystem::path& path, const Che
   for (const auto& [table, keep] : at.table_rows) truncate_table(file, table, keep, name);
   append_resume(file, resume);
   h5::check(H5Fflush(file, H5F_SCOPE_GLOBAL), file, "cannot flush");
-  RunFileWriter w(std::move(file), name, s.dimension, s.particles, s.box_length, s.contents, at.frames_written,
-                  at.samples_written);
+  if (!file.close()) throw IoError(fmt::format("cannot close '{}'", name));
+  RunFileWriter w(name, s.dimension, s.particles, s.box_length, s.contents, at.frames_written, at.samples_written);
   for (const auto& [table, keep] : at.table_rows) w.table_rows_[table] = keep;
   return w;
 }
@@ -497,7 +510,6 @@ RunFileWriter RunFileWriter::reopen(const std::filesystem::path& path, const Che
 RunFileWriter& RunFileWriter::operator=(RunFileWriter&& other) noexcept {
   if (this != &other) {
     close_quietly();
-    file_ = std::move(other.file_);
     name_ = std::move(other.name_);
     dimension_ = other.dimension_;
     particles_ = other.particles_;
@@ -506,7 +518,9 @@ RunFileWriter& RunFileWriter::operator=(RunFileWriter&& other) noexcept {
     frames_ = other.frames_;
     samples_on_disk_ = other.samples_on_disk_;
     pending_ = std::move(other.pending_);
+    pending_rows_ = std::move(other.pending_rows_);
     table_rows_ = std::move(other.table_rows_);
+    other.name_.clear();
   }
   return *this;
 }
@@ -514,19 +528,16 @@ RunFileWriter& RunFileWriter::operator=(RunFileWriter&& other) noexcept {
 RunFileWriter::~RunFileWriter() { close_quietly(); }
 
 void RunFileWriter::close_quietly() noexcept {
-  if (!file_) return;
+  if (name_.empty()) return;  // moved from
   try {
     flush();
   } catch (const std::exception& e) {
     std::fprintf(stderr, "granflow: warning: %s\n", e.what());
   } catch (...) {
   }
-  if (!file_.close())
-    std::fprintf(stderr, "granflow: warning: closing '%s' failed\n", name_.c_str());
 }
 
 void RunFileWriter::write_frame(const Frame& frame) {
-  if (!file_) throw IoError("write_frame on a closed run file writer");
   const auto elements = frame_elements(dimension_, particles_, box_length_, contents_);
   // Check every entry before writing any, so a bad frame leaves the file as it was.
   // (Rows are made to the row's size, so only whole arrays are checked.)
@@ -542,28 +553,40 @@ void RunFileWriter::write_frame(const Frame& frame) {
                                 frame.step, e.path, expected, values.back()->size()));
   }
   const auto index = static_cast<hsize_t>(frames_);
-  for (std::size_t i = 0; i < elements.size(); ++i) {
-    if (given_as_rows(elements[i]))
-      put_row_blocks(file_, elements[i].path + "/value", index, frame.*elements[i].rows, particles_, dimension_);
-    else put_row(file_, elements[i].path + "/value", index, values[i]->data());
-    put_row(file_, elements[i].path + "/step", index, &frame.step);
-    if (contents_.time) put_row(file_, elements[i].path + "/time", index, &frame.time);
-  }
+  writing([&] {
+    write_pending();  // the file then holds everything up to this frame
+    for (std::size_t i = 0; i < elements.size(); ++i) {
+      if (given_as_rows(elements[i]))
+        put_row_blocks(file_, elements[i].path + "/value", index, frame.*elements[i].rows, particles_, dimension_);
+      else put_row(file_, elements[i].path + "/value", index, values[i]->data());
+      put_row(file_, elements[i].path + "/step", index, &frame.step);
+      if (contents_.time) put_row(file_, elements[i].path + "/time", index, &frame.time);
+    }
+  });
   ++frames_;
 }
 
 void RunFileWriter::append_sample(const Sample& sample) {
-  if (!file_) throw IoError("append_sample on a closed run file writer");
   const auto dd = static_cast<std::size_t>(dimension_ * dimension_);
   if (sample.observables.pressure_tensor.size() != dd)
     throw IoError(fmt::format("'{}': sample at step {}: pressure_tensor needs {} values, got {}",
                               name_, sample.step, dd, sample.observables.pressure_tensor.size()));
   pending_.push_back(sample);
-  if (pending_.size() >= kSampleBlock) write_pending_samples();
+  if (pending_.size() >= kSampleBlock) flush();
 }
 
 void RunFileWriter::append_table_row(const std::string& table, const TableRow& row) {
-  if (!file_) throw IoError("append_table_row on a closed run file writer");
+  const std::string path = table_path(table);
+  for (const auto& c : row.values)
+    if (c.data.size() != h5::element_count(c.shape))
+      throw IoError(fmt::format("'{}': {}/{} needs {} values per row, got {}", name_, path, c.name,
+                                h5::element_count(c.shape), c.data.size()));
+  pending_rows_.emplace_back(table, row);
+  ++table_rows_[table];
+  if (pending_rows_.size() >= kSampleBlock) flush();
+}
+
+void RunFileWriter::write_table_row(const std::string& table, const TableRow& row, hsize_t index) {
   const std::string path = table_path(table);
   if (!h5::exists(file_, path)) {
     const h5::Group g = h5::create_group(file_, path);
@@ -579,15 +602,8 @@ void RunFileWriter::append_table_row(const std::string& table, const TableRow& r
     }
     h5::write_attribute(g, "columns", fmt::format("{}", fmt::join(columns, ",")));
   }
-  const auto index = static_cast<hsize_t>(table_rows_[table]);
   for (const auto& c : row.counts) put_row(file_, path + "/" + c.name, index, &c.value);
-  for (const auto& c : row.values) {
-    if (c.data.size() != h5::element_count(c.shape))
-      throw IoError(fmt::format("'{}': {}/{} needs {} values per row, got {}", name_, path, c.name,
-                                h5::element_count(c.shape), c.data.size()));
-    put_row(file_, path + "/" + c.name, index, c.data.data());
-  }
-  ++table_rows_[table];
+  for (const auto& c : row.values) put_row(file_, path + "/" + c.name, index, c.data.data());
 }
 
 std::vector<std::pair<std::string, std::int64_t>> RunFileWriter::table_rows() const {
@@ -599,7 +615,13 @@ std::int64_t RunFileWriter::table_rows(const std::string& table) const {
   return it == table_rows_.end() ? 0 : it->second;
 }
 
-void RunFileWriter::write_pending_samples() {
+void RunFileWriter::write_pending() {
+  // Rows are numbered from the counts, which already include the pending ones.
+  std::map<std::string, std::int64_t> next;
+  for (const auto& [table, row] : pending_rows_) ++next[table];
+  for (auto& [table, pending] : next) pending = table_rows_[table] - pending;
+  for (const auto& [table, row] : pending_rows_) write_table_row(table, row, static_cast<hsize_t>(next[table]++));
+  pending_rows_.clear();
   if (pending_.empty()) return;
   const auto first = static_cast<hsize_t>(samples_on_disk_);
   const hsize_t count = pending_.size();
@@ -617,24 +639,8 @@ void RunFileWriter::write_pending_samples() {
 }
 
 void RunFileWriter::flush() {
-  if (!file_) return;
-  write_pending_samples();
-  h5::check(H5Fflush(file_, H5F_SCOPE_GLOBAL), file_, "cannot flush");
-}
-
-void RunFileWriter::while_closed(const std::function<void()>& write) {
-  flush();
-  if (!file_.close()) throw IoError(fmt::format("cannot close '{}' before writing the checkpoint", name_));
-  try {
-    write();
-  } catch (...) {
-    try {
-      file_ = h5::open_file(name_, /*writable=*/true);
-    } catch (...) {  // the first failure is the one to report
-    }
-    throw;
-  }
-  file_ = h5::open_file(name_, /*writable=*/true);
+  if (pending_.empty() && pending_rows_.empty()) return;
+  writing([this] { write_pending(); });
 }
 
 // ---- RunFileReader -------------------------------------------------------

@@ -23,7 +23,6 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
-#include <functional>
 #include <map>
 #include <string>
 #include <vector>
@@ -49,6 +48,10 @@ struct TableRow {
   std::vector<Values> values;
 };
 
+// The run file is open only while a write is in progress (frames, and
+// blocks of samples and table rows), so a writer killed at any other moment
+// leaves a complete, closed file, and no HDF5 metadata cache is held
+// between writes.
 class RunFileWriter {
  public:
   // Creates a new run file and writes the header. An existing path is
@@ -71,12 +74,7 @@ class RunFileWriter {
   void append_sample(const Sample& sample);  // buffered, written in blocks
   // Appends a row to /granflow/<table>, created with the first row's columns.
   void append_table_row(const std::string& table, const TableRow& row);
-  void flush();                              // buffered samples + H5Fflush
-  // Runs `write` (a checkpoint's) with the run file flushed and closed, and
-  // reopens it after: HDF5 gives each open file a 0.5 MB metadata-cache
-  // table, so a second file written beside the open run file raised the
-  // peak memory by that much.
-  void while_closed(const std::function<void()>& write);
+  void flush();                              // writes the buffered samples and table rows
 
   std::int64_t frames_written() const { return frames_; }
   std::int64_t samples_written() const {
@@ -86,12 +84,16 @@ class RunFileWriter {
   std::int64_t table_rows(const std::string& table) const;
 
  private:
-  RunFileWriter(h5::File file, std::string name, int dimension, std::int64_t particles,
-                double box_length, RunContents contents, std::int64_t frames, std::int64_t samples);
-  void write_pending_samples();
+  RunFileWriter(std::string name, int dimension, std::int64_t particles, double box_length,
+                RunContents contents, std::int64_t frames, std::int64_t samples);
+  // Opens the file, runs write, flushes and closes it (also on a throw).
+  template <class Write>
+  void writing(Write&& write);
+  void write_pending();
+  void write_table_row(const std::string& table, const TableRow& row, hsize_t index);
   void close_quietly() noexcept;
 
-  h5::File file_;
+  h5::File file_;  // open only inside writing()
   std::string name_;  // for messages
   int dimension_ = 3;
   std::int64_t particles_ = 0;
@@ -100,6 +102,7 @@ class RunFileWriter {
   std::int64_t frames_ = 0;
   std::int64_t samples_on_disk_ = 0;
   std::vector<Sample> pending_;
+  std::vector<std::pair<std::string, TableRow>> pending_rows_;
   std::map<std::string, std::int64_t> table_rows_;
 };
 

@@ -15,7 +15,8 @@ void save_checkpoint(Checkpoint c, const CheckpointArrays& arrays, RunFileWriter
   c.frames_written = writer.frames_written();
   c.samples_written = writer.samples_written();
   c.table_rows = writer.table_rows();
-  writer.while_closed([&] { write_checkpoint(path, c, arrays); });
+  writer.flush();  // the checkpoint's counts are then all on disk
+  write_checkpoint(path, c, arrays);
 }
 
 }  // namespace granflow

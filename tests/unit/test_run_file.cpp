@@ -334,27 +334,35 @@ TEST_F(RunFileTest, ReopenKeepsPrefixThenAppends) {
   EXPECT_EQ(h5::shape(h5::open_dataset(f, "/granflow/series/pressure_tensor")).at(0), 1500u);
 }
 
-// A checkpoint is written with the run file closed: inside while_closed the
-// file is shut (its pending samples on disk, readable by another handle),
-// after it the writer goes on appending; a failing write still reopens it.
-TEST_F(RunFileTest, WhileClosedShutsTheFileAndWritesOnAfter) {
+// The run file is open only during a write: between writes no HDF5 file is
+// open (a writer killed there leaves a closed file), what was flushed reads
+// back through another handle, and buffered table rows keep their order.
+TEST_F(RunFileTest, FileIsClosedBetweenWrites) {
   const int d = 3;
   const fs::path path = file("run.h5");
   RunFileWriter w = RunFileWriter::create(path, make_header(d), false);
+  EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE), 0);
   w.write_frame(make_frame(d, 0));
   for (int i = 0; i < 10; ++i) w.append_sample(make_sample(d, i));
-  w.while_closed([&] {
-    EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE), 0);
-    EXPECT_EQ(RunFileReader(path).samples().size(), 10u);
-  });
-  EXPECT_THROW(w.while_closed([] { throw std::runtime_error("checkpoint failed"); }), std::runtime_error);
-  w.write_frame(make_frame(d, 1));
+  for (int i = 0; i < 3; ++i) w.append_table_row("aqs", TableRow{{{"step", i}}, {{"strain", {0.5 * i}, {}, ""}}});
+  EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE), 0);
+  EXPECT_EQ(w.table_rows("aqs"), 3);
+  w.flush();
+  EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE), 0);
+  {
+    const RunFileReader r(path);
+    EXPECT_EQ(r.samples().size(), 10u);
+    EXPECT_EQ(r.table_counts("aqs", "step"), (std::vector<std::int64_t>{0, 1, 2}));
+  }
+  w.append_table_row("aqs", TableRow{{{"step", 3}}, {{"strain", {1.5}, {}, ""}}});
+  w.write_frame(make_frame(d, 1));  // writes the pending row first
   w.append_sample(make_sample(d, 10));
   w.flush();
   const RunFileReader r(path);
   ASSERT_EQ(r.frame_count(), 2);
   expect_frame_eq(r.frame(1), make_frame(d, 1));
   EXPECT_EQ(r.samples().size(), 11u);
+  EXPECT_EQ(r.table_column("aqs", "strain"), (std::vector<double>{0, 0.5, 1, 1.5}));
 }
 
 TEST_F(RunFileTest, ReopenRefusesToKeepMoreThanStored) {
