@@ -42,6 +42,43 @@ std::vector<SizeCurve> fit_curves(const std::vector<SizeRuns>& sizes, const std:
   return curves;
 }
 
+std::vector<std::size_t> strain_blocks(const std::vector<double>& strain, double start, double end,
+                                       std::size_t count) {
+  std::vector<std::size_t> out;
+  const double width = (end - start) / static_cast<double>(std::max<std::size_t>(count, 1));
+  for (double s : strain) {
+    const double k = width > 0 ? std::floor((s - start) / width) : 0.0;
+    out.push_back(static_cast<std::size_t>(std::clamp(k, 0.0, static_cast<double>(std::max<std::size_t>(count, 1) - 1))));
+  }
+  return out;
+}
+
+namespace {
+
+// One drawn run: its events i.i.d., or its blocks with replacement.
+std::vector<double> resample_run(const SizeRuns& s, std::size_t k, std::mt19937_64& rng) {
+  const auto& run = s.runs[k];
+  std::vector<double> drawn;
+  if (run.empty()) return drawn;
+  if (s.block.empty()) {
+    std::uniform_int_distribution<std::size_t> pick_event(0, run.size() - 1);
+    drawn.reserve(run.size());
+    for (std::size_t e = 0; e < run.size(); ++e) drawn.push_back(run[pick_event(rng)]);
+    return drawn;
+  }
+  const std::size_t count = std::max<std::size_t>(s.blocks[k], 1);
+  std::vector<std::vector<double>> by_block(count);
+  for (std::size_t e = 0; e < run.size(); ++e) by_block[std::min(s.block[k][e], count - 1)].push_back(run[e]);
+  std::uniform_int_distribution<std::size_t> pick_block(0, count - 1);
+  for (std::size_t b = 0; b < count; ++b) {
+    const auto& block = by_block[pick_block(rng)];
+    drawn.insert(drawn.end(), block.begin(), block.end());
+  }
+  return drawn;
+}
+
+}  // namespace
+
 std::vector<SizeRuns> resample(const std::vector<SizeRuns>& sizes, std::mt19937_64& rng) {
   std::vector<SizeRuns> out;
   for (const auto& s : sizes) {
@@ -49,16 +86,7 @@ std::vector<SizeRuns> resample(const std::vector<SizeRuns>& sizes, std::mt19937_
     r.box_length = s.box_length;
     if (!s.runs.empty()) {
       std::uniform_int_distribution<std::size_t> pick_run(0, s.runs.size() - 1);
-      for (std::size_t k = 0; k < s.runs.size(); ++k) {
-        const auto& run = s.runs[pick_run(rng)];
-        std::vector<double> drawn;
-        if (!run.empty()) {
-          std::uniform_int_distribution<std::size_t> pick_event(0, run.size() - 1);
-          drawn.reserve(run.size());
-          for (std::size_t e = 0; e < run.size(); ++e) drawn.push_back(run[pick_event(rng)]);
-        }
-        r.runs.push_back(std::move(drawn));
-      }
+      for (std::size_t k = 0; k < s.runs.size(); ++k) r.runs.push_back(resample_run(s, pick_run(rng), rng));
     }
     out.push_back(std::move(r));
   }
@@ -81,7 +109,9 @@ BootstrapResult bootstrap_collapse(const std::vector<SizeRuns>& sizes, const std
   BootstrapResult r;
   std::mt19937_64 rng(seed);
   for (int b = 0; b < replicates; ++b) {
-    const auto fit = fit_collapse(fit_curves(resample(sizes, rng), edges, settings), settings.bounds, start);
+    FitStarts starts{7, {}};
+    if (start) starts.points.push_back(*start);
+    const auto fit = fit_collapse(fit_curves(resample(sizes, rng), edges, settings), settings.bounds, starts);
     if (!fit) {
       ++r.failures;
       continue;

@@ -1,6 +1,8 @@
-// Bootstrap over runs and events: per system size, draw the runs with
-// replacement, then each drawn run's events with replacement, and refit.
-// The percentile interval of the refits is the confidence interval.
+// Bootstrap over runs and blocks of strain: per system size, draw the runs
+// with replacement, then each drawn run's blocks of consecutive strain with
+// replacement (events close in strain are correlated: an avalanche triggers
+// the next), and refit. Without blocks every event is its own block. The
+// percentile interval of the refits is the confidence interval.
 #pragma once
 #include <cstdint>
 #include <optional>
@@ -15,7 +17,16 @@ namespace granflow::avalanche {
 struct SizeRuns {
   double box_length = 0;
   std::vector<std::vector<double>> runs;
+  // Per run: the strain block of each event and the run's number of blocks
+  // (empty: each event its own block).
+  std::vector<std::vector<std::size_t>> block;
+  std::vector<std::size_t> blocks;
 };
+
+// The block of each strain when [start, end] is cut into `count` blocks of
+// equal strain (values outside go to the end blocks).
+std::vector<std::size_t> strain_blocks(const std::vector<double>& strain, double start, double end,
+                                       std::size_t count);
 
 struct FitSettings {
   int bins_per_decade = 8;
@@ -40,9 +51,9 @@ struct BootstrapResult {
 // One resampled copy of the data.
 std::vector<SizeRuns> resample(const std::vector<SizeRuns>& sizes, std::mt19937_64& rng);
 
-// `replicates` refits on resampled data, each started from `start` (the fit
-// of the full data; without it, from a grid); the interval holds
-// `confidence` of them.
+// `replicates` refits on resampled data, each from the best of a coarse
+// 7 x 7 grid and `start` (the fit of the full data), so a replicate can
+// leave the full fit's basin; the interval holds `confidence` of them.
 BootstrapResult bootstrap_collapse(const std::vector<SizeRuns>& sizes, const std::vector<double>& edges,
                                    const FitSettings& settings, int replicates, std::uint64_t seed,
                                    double confidence, std::optional<Start> start = std::nullopt);

@@ -118,32 +118,35 @@ double collapse_quality(const std::vector<SizeCurve>& curves, double tau, double
   return sum / weight;
 }
 
-std::optional<CollapseFit> fit_collapse(const std::vector<SizeCurve>& curves,
-                                        const CollapseBounds& b, std::optional<Start> start) {
+std::optional<CollapseFit> fit_collapse(const std::vector<SizeCurve>& curves, const CollapseBounds& bounds,
+                                        std::optional<Start> start) {
+  return start ? fit_collapse(curves, bounds, FitStarts{0, {*start}}) : fit_collapse(curves, bounds, FitStarts{});
+}
+
+std::optional<CollapseFit> fit_collapse(const std::vector<SizeCurve>& curves, const CollapseBounds& b,
+                                        const FitStarts& starts) {
   std::size_t sizes = 0;
   for (const auto& c : curves) sizes += c.density.size.size() >= 2 ? 1 : 0;
   if (sizes < 2) return std::nullopt;
   CollapseFit best;
   best.quality = std::numeric_limits<double>::infinity();
-  constexpr int kGrid = 13;
-  if (start) {
-    best.tau = std::clamp(start->tau, b.tau_min, b.tau_max);
-    best.d_f = std::clamp(start->d_f, b.d_f_min, b.d_f_max);
-    best.quality = collapse_quality(curves, best.tau, best.d_f);
-    best.evaluations = 1;
-  }
-  for (int i = 0; i < (start ? 0 : kGrid); ++i)
-    for (int j = 0; j < kGrid; ++j) {
-      const double tau = b.tau_min + (b.tau_max - b.tau_min) * i / (kGrid - 1);
-      const double d_f = b.d_f_min + (b.d_f_max - b.d_f_min) * j / (kGrid - 1);
-      const double q = collapse_quality(curves, tau, d_f);
-      ++best.evaluations;
-      if (q < best.quality) {
-        best.quality = q;
-        best.tau = tau;
-        best.d_f = d_f;
-      }
+  constexpr int kGrid = 13;  // the Nelder-Mead step is half this grid's spacing
+  auto try_start = [&](double tau, double d_f) {
+    tau = std::clamp(tau, b.tau_min, b.tau_max);
+    d_f = std::clamp(d_f, b.d_f_min, b.d_f_max);
+    const double q = collapse_quality(curves, tau, d_f);
+    ++best.evaluations;
+    if (q < best.quality) {
+      best.quality = q;
+      best.tau = tau;
+      best.d_f = d_f;
     }
+  };
+  for (const Start& p : starts.points) try_start(p.tau, p.d_f);
+  for (int i = 0; i < starts.grid; ++i)
+    for (int j = 0; j < starts.grid; ++j)
+      try_start(b.tau_min + (b.tau_max - b.tau_min) * i / (starts.grid - 1),
+                b.d_f_min + (b.d_f_max - b.d_f_min) * j / (starts.grid - 1));
   if (!std::isfinite(best.quality)) return std::nullopt;
 
   struct Context {

@@ -38,12 +38,19 @@ struct CollapseFit {
   std::size_t points_used = 0, evaluations = 0;
 };
 
-// Minimises the quality: a coarse grid over the bounds (or, given `start`,
-// that point instead), then NLopt's Nelder-Mead. Empty when fewer than two
-// sizes or no parameters give an overlap.
+// Minimises the quality: the best of the start points (a grid over the
+// bounds and/or given points), then NLopt's Nelder-Mead from it. Empty when
+// fewer than two sizes or no start gives an overlap.
 struct Start {
   double tau, d_f;
 };
+struct FitStarts {
+  int grid = 13;              // grid x grid points over the bounds; 0: none
+  std::vector<Start> points;  // tried besides the grid
+};
+std::optional<CollapseFit> fit_collapse(const std::vector<SizeCurve>& curves, const CollapseBounds& bounds,
+                                        const FitStarts& starts);
+// The full 13 x 13 grid, or given `start`, that point alone.
 std::optional<CollapseFit> fit_collapse(const std::vector<SizeCurve>& curves,
                                         const CollapseBounds& bounds,
                                         std::optional<Start> start = std::nullopt);

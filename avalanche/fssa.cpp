@@ -7,14 +7,12 @@
 
 #include <fmt/format.h>
 
+#include "avalanche/size_samples.hpp"
 #include "avalanche/units.hpp"
 #include "config/config.hpp"
 
 namespace granflow::avalanche {
 namespace {
-
-// Runs of one N and phi share L to rounding; group within a relative 1e-6.
-bool same_length(double a, double b) { return std::abs(a - b) <= 1e-6 * std::max(a, b); }
 
 std::string file_list(const std::vector<RunEvents>& runs, std::size_t max_names = 4) {
   std::string out;
@@ -28,6 +26,24 @@ std::vector<double> energies_dm(const EventCatalogue& e) {
   std::vector<double> v;
   for (double x : e.energy_drop) v.push_back(energy_in_dm(x));
   return v;
+}
+
+constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
+
+Predicted predicted(int d, double d_f, double d_f_low, double d_f_high) {
+  return {d - 1 - d_f, d - 1 - d_f_high, d - 1 - d_f_low};
+}
+
+// The seed's estimator on each run's drops above its own cut; a bootstrap
+// seed of its own so that it leaves the joint fit's replicates unchanged.
+void fit_seed_estimator(RouteResult& result, const FssaOptions& options) {
+  const auto sizes = with_events(size_samples(result.runs, own_threshold_events, options.blocks));
+  const auto best = fit_ccdf_collapse(sizes, options.fit.bounds, options.fit.min_count);
+  if (!best) return;
+  RouteCcdfFit fit{*best, bootstrap_ccdf_collapse(sizes, options.fit.bounds, options.fit.min_count,
+                                                  options.bootstrap, options.seed + 1, options.confidence)};
+  result.predicted_ccdf = predicted(result.dimension, best->d_f, fit.bootstrap.d_f_low, fit.bootstrap.d_f_high);
+  result.ccdf_fit = fit;
 }
 
 }  // namespace
@@ -52,9 +68,16 @@ RouteResult analyse_route(std::vector<RunEvents> runs, const FssaOptions& option
   RouteResult result;
   result.route = runs.front().route;
   result.dimension = runs.front().dimension;
-  result.predicted_spectrum_exponent = std::numeric_limits<double>::quiet_NaN();
+  result.predicted = result.predicted_ccdf = {kNaN, kNaN, kNaN};
+  result.drop_threshold = result.threshold_multiple = result.largest_noise = kNaN;
   std::stable_sort(runs.begin(), runs.end(),
                    [](const RunEvents& a, const RunEvents& b) { return a.box_length < b.box_length; });
+  if (result.route == "md") {
+    result.largest_noise = largest_noise(runs);
+    result.drop_threshold = common_threshold(runs, options.threshold);
+    if (!options.threshold.absolute) result.threshold_multiple = options.threshold.multiple;
+    apply_common_threshold(runs, result.drop_threshold);
+  }
   std::size_t total_events = 0;
   for (const RunEvents& r : runs) total_events += r.events.size();
   if (total_events == 0)
@@ -63,7 +86,6 @@ RouteResult analyse_route(std::vector<RunEvents> runs, const FssaOptions& option
   result.runs = std::move(runs);
   const int d = result.dimension;
 
-  std::vector<SizeRuns> samples;
   for (std::size_t i = 0; i < result.runs.size(); ++i) {
     const RunEvents& r = result.runs[i];
     if (result.sizes.empty() || !same_length(result.sizes.back().box_length, r.box_length)) {
@@ -71,7 +93,6 @@ RouteResult analyse_route(std::vector<RunEvents> runs, const FssaOptions& option
       g.box_length = r.box_length;
       g.box_length_dm = length_in_dm(r.box_length);
       result.sizes.push_back(std::move(g));
-      samples.push_back(SizeRuns{length_in_dm(r.box_length), {}});
     }
     SizeGroup& g = result.sizes.back();
     g.runs.push_back(i);
@@ -79,14 +100,12 @@ RouteResult analyse_route(std::vector<RunEvents> runs, const FssaOptions& option
       g.events.push_from(r.events, e);
       g.event_run.push_back(static_cast<std::int64_t>(i));
     }
-    samples.back().runs.push_back(energies_dm(r.events));
   }
   // A size without events has no distribution; it is reported, not fitted.
-  std::vector<SizeRuns> with_events;
-  for (std::size_t k = 0; k < result.sizes.size(); ++k)
-    if (result.sizes[k].events.size() > 0) with_events.push_back(samples[k]);
+  const std::vector<SizeRuns> fitted =
+      with_events(size_samples(result.runs, [](const RunEvents& r) { return r.events; }, options.blocks));
 
-  result.edges = common_edges(with_events, options.fit.bins_per_decade);
+  result.edges = common_edges(fitted, options.fit.bins_per_decade);
   for (SizeGroup& g : result.sizes) {
     const std::vector<double> e = energies_dm(g.events);
     std::vector<double> s;
@@ -95,25 +114,28 @@ RouteResult analyse_route(std::vector<RunEvents> runs, const FssaOptions& option
     g.stress = ccdf(s);
     if (!result.edges.empty()) g.density = log_binned_density(e, result.edges, options.fit.min_count);
   }
+  if (result.route == "md")
+    result.scan = threshold_scan(result.runs, options.threshold.scan, options.merge_rise, options.fit);
 
-  if (with_events.size() < 2) {
-    result.fit_message = with_events.size() == result.sizes.size()
+  if (fitted.size() < 2) {
+    result.fit_message = fitted.size() == result.sizes.size()
                              ? fmt::format("only one system size (L = {:.4g} d_m): the collapse fit needs two or more",
                                            result.sizes.front().box_length_dm)
                              : "fewer than two system sizes have events: the collapse fit needs two or more";
     return result;
   }
-  const auto best = fit_collapse(fit_curves(with_events, result.edges, options.fit), options.fit.bounds);
+  fit_seed_estimator(result, options);
+  const auto best = fit_collapse(fit_curves(fitted, result.edges, options.fit), options.fit.bounds);
   if (!best) {
     result.fit_message = "the scaled distributions of the sizes never overlap: no collapse to fit";
     return result;
   }
   RouteFit fit;
   fit.best = *best;
-  fit.bootstrap = bootstrap_collapse(with_events, result.edges, options.fit, options.bootstrap, options.seed,
+  fit.bootstrap = bootstrap_collapse(fitted, result.edges, options.fit, options.bootstrap, options.seed,
                                      options.confidence, Start{best->tau, best->d_f});
   result.fit = fit;
-  result.predicted_spectrum_exponent = d - 1 - best->d_f;
+  result.predicted = predicted(d, best->d_f, fit.bootstrap.d_f_low, fit.bootstrap.d_f_high);
   return result;
 }
 

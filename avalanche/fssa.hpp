@@ -1,8 +1,11 @@
 // The fssa analysis of many runs: group by route and system size L, the
 // CCDFs of Delta E and Delta sigma per L, the joint (tau, d_f) collapse fit
-// with bootstrap intervals, the collapsed curves, and the predicted
-// spectrum exponent d - 1 - d_f (SCIENCE.md section 6). All results are in
-// the units of units.hpp (d_m); the catalogues stay in code units.
+// over one common MD drop threshold (drop_thresholds.hpp) and beside it the
+// reference study's CCDF collapse over per-run thresholds
+// (ccdf_collapse.hpp), both with bootstrap intervals by strain blocks, the
+// threshold scan, the collapsed curves, and the predicted spectrum exponent
+// d - 1 - d_f from each (SCIENCE.md section 6). All results are in the units
+// of units.hpp (d_m); the catalogues stay in code units.
 #pragma once
 #include <cstdint>
 #include <filesystem>
@@ -11,10 +14,13 @@
 #include <vector>
 
 #include "avalanche/bootstrap.hpp"
+#include "avalanche/ccdf_collapse.hpp"
 #include "avalanche/collapse.hpp"
 #include "avalanche/distributions.hpp"
 #include "avalanche/event_catalogue.hpp"
+#include "avalanche/drop_thresholds.hpp"
 #include "avalanche/run_events.hpp"
+#include "avalanche/threshold_scan.hpp"
 
 namespace granflow::avalanche {
 
@@ -23,6 +29,9 @@ struct FssaOptions {
   int bootstrap = 200;
   std::uint64_t seed = 1;
   double confidence = 0.95;
+  std::size_t blocks = 10;   // bootstrap blocks of equal strain per run
+  ThresholdOptions threshold;
+  double merge_rise = 0;     // as loaded (LoadOptions), for the scan's labels
 };
 
 struct SizeGroup {
@@ -40,15 +49,29 @@ struct RouteFit {
   BootstrapResult bootstrap;
 };
 
+struct RouteCcdfFit {
+  CcdfFit best;
+  CcdfBootstrap bootstrap;
+};
+
+// d - 1 - d_f and its interval from d_f's; NaN without a fit.
+struct Predicted {
+  double value, low, high;
+};
+
 struct RouteResult {
   std::string route;
   int dimension = 3;
   std::vector<RunEvents> runs;
   std::vector<SizeGroup> sizes;   // ascending L
   std::vector<double> edges;      // common Delta E bin edges [k_s d_m^2]
-  std::optional<RouteFit> fit;
+  std::optional<RouteFit> fit;     // joint (tau, d_f), MD at the common threshold
   std::string fit_message;        // why there is no fit
-  double predicted_spectrum_exponent;  // d - 1 - d_f, NaN without a fit
+  std::optional<RouteCcdfFit> ccdf_fit;  // the seed's d_f, MD at per-run thresholds
+  Predicted predicted, predicted_ccdf;   // d - 1 - d_f from each fit
+  // MD: the common cut and what it is made of [k_s (2R_S)^2]; AQS: NaN.
+  double drop_threshold, threshold_multiple, largest_noise;
+  std::vector<ScanPoint> scan;    // MD only
 };
 
 // The runs of one route (same dimension) into a result. Throws ConfigError

@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "avalanche/drop_thresholds.hpp"
 #include "avalanche/units.hpp"
 #include "io/h5.hpp"
 
@@ -43,9 +44,16 @@ std::vector<std::string> names(const std::vector<std::filesystem::path>& paths) 
 
 struct FitNumbers {
   double tau = kNaN, tau_lo = kNaN, tau_hi = kNaN, d_f = kNaN, d_f_lo = kNaN, d_f_hi = kNaN, quality = kNaN;
+  double d_f_ccdf = kNaN, d_f_ccdf_lo = kNaN, d_f_ccdf_hi = kNaN, ccdf_distance = kNaN;
 };
 FitNumbers fit_numbers(const RouteResult& r) {
   FitNumbers n;
+  if (r.ccdf_fit) {
+    n.d_f_ccdf = r.ccdf_fit->best.d_f;
+    n.ccdf_distance = r.ccdf_fit->best.distance;
+    n.d_f_ccdf_lo = r.ccdf_fit->bootstrap.d_f_low;
+    n.d_f_ccdf_hi = r.ccdf_fit->bootstrap.d_f_high;
+  }
   if (!r.fit) return n;
   n.tau = r.fit->best.tau;
   n.d_f = r.fit->best.d_f;
@@ -135,6 +143,35 @@ void write_size(hid_t route_group, std::size_t k, const SizeGroup& g, const Rout
   write_seed_collapse(group, g, r.dimension);
 }
 
+void write_scan(hid_t route_group, const std::vector<ScanPoint>& scan) {
+  const h5::Group g = h5::create_group(route_group, "threshold_scan");
+  h5::write_attribute(g, "description", std::string(
+      "point fits (no bootstrap) at common cuts multiple x the largest steady noise; d_f_ccdf_own: the seed's "
+      "estimator at per-run cuts multiple x each run's own noise"));
+  auto col = [&](const char* name, auto member, const std::string& unit, const std::string& what) {
+    std::vector<double> v;
+    for (const ScanPoint& p : scan) v.push_back(member(p));
+    column(g, name, v, unit, what);
+  };
+  auto icol = [&](const char* name, auto member, const std::string& what) {
+    std::vector<std::int64_t> v;
+    for (const ScanPoint& p : scan) v.push_back(static_cast<std::int64_t>(member(p)));
+    int_column(g, name, v, "events", what);
+  };
+  col("multiple", [](const ScanPoint& p) { return p.multiple; }, "1", "of the largest steady noise");
+  col("threshold", [](const ScanPoint& p) { return energy_in_dm(p.threshold); }, energy_unit(), "the common cut");
+  col("merge_rise", [](const ScanPoint& p) { return p.merge_rise; }, "1",
+      "drops joined across rises below this x each run's noise; 0: not merged");
+  icol("events", [](const ScanPoint& p) { return p.events; }, "events above the common cut");
+  icol("own_events", [](const ScanPoint& p) { return p.own_events; }, "events above the per-run cuts");
+  col("tau", [](const ScanPoint& p) { return p.tau; }, "1", "joint fit at the common cut");
+  col("d_f", [](const ScanPoint& p) { return p.d_f; }, "1", "joint fit at the common cut");
+  col("collapse_quality", [](const ScanPoint& p) { return p.quality; }, "1", "joint fit at the common cut");
+  col("d_f_ccdf", [](const ScanPoint& p) { return p.d_f_ccdf; }, "1", "the seed's estimator at the common cut");
+  col("d_f_ccdf_own", [](const ScanPoint& p) { return p.d_f_ccdf_own; }, "1",
+      "the seed's estimator at the per-run cuts");
+}
+
 void write_route(hid_t file, const RouteResult& r, const std::vector<MeasuredSpectrum>& measured) {
   const h5::Group group = h5::create_group(file, "/fssa/" + r.route, /*track_attribute_order=*/true);
   const FitNumbers f = fit_numbers(r);
@@ -155,30 +192,55 @@ void write_route(hid_t file, const RouteResult& r, const std::vector<MeasuredSpe
   h5::write_attribute(group, "bootstrap_successes",
                       static_cast<std::int64_t>(r.fit ? r.fit->bootstrap.tau.size() : 0));
   h5::write_attribute(group, "bootstrap_failures", static_cast<std::int64_t>(r.fit ? r.fit->bootstrap.failures : 0));
-  h5::write_attribute(group, "predicted_spectrum_exponent", r.predicted_spectrum_exponent);
+  h5::write_attribute(group, "d_f_ccdf", f.d_f_ccdf);
+  h5::write_attribute(group, "d_f_ccdf_ci_low", f.d_f_ccdf_lo);
+  h5::write_attribute(group, "d_f_ccdf_ci_high", f.d_f_ccdf_hi);
+  h5::write_attribute(group, "ccdf_distance", f.ccdf_distance);
+  h5::write_attribute(group, "ccdf_bootstrap_successes",
+                      static_cast<std::int64_t>(r.ccdf_fit ? r.ccdf_fit->bootstrap.d_f.size() : 0));
+  h5::write_attribute(group, "predicted_spectrum_exponent", r.predicted.value);
+  h5::write_attribute(group, "predicted_spectrum_exponent_ci_low", r.predicted.low);
+  h5::write_attribute(group, "predicted_spectrum_exponent_ci_high", r.predicted.high);
+  h5::write_attribute(group, "predicted_spectrum_exponent_ccdf", r.predicted_ccdf.value);
+  h5::write_attribute(group, "predicted_spectrum_exponent_ccdf_ci_low", r.predicted_ccdf.low);
+  h5::write_attribute(group, "predicted_spectrum_exponent_ccdf_ci_high", r.predicted_ccdf.high);
+  h5::write_attribute(group, "drop_threshold", energy_in_dm(r.drop_threshold));
+  h5::write_attribute(group, "drop_threshold_multiple", r.threshold_multiple);
+  h5::write_attribute(group, "largest_noise", energy_in_dm(r.largest_noise));
   h5::write_attribute(group, "measured_spectrum_exponent", m.value);
   h5::write_attribute(group, "measured_spectrum_exponent_stderr", m.stderr_);
   h5::write_attribute(group, "measured_spectrum_files", static_cast<std::int64_t>(m.files));
+  h5::write_attribute(group, "measured_spectrum_box_length", length_in_dm(m.box_length));
   h5::write_attribute(group, "units", std::string("tau, d_f, exponents, quality: 1 (dimensionless)"));
 
   const h5::Group runs = h5::create_group(group, "runs");
   std::vector<std::string> files;
-  std::vector<double> lengths, thresholds;
-  std::vector<std::int64_t> events;
+  std::vector<double> lengths, thresholds, noise, own;
+  std::vector<std::int64_t> events, own_events;
   for (const RunEvents& run : r.runs) {
     files.push_back(run.path.string());
     lengths.push_back(length_in_dm(run.box_length));
     thresholds.push_back(energy_in_dm(run.threshold));
+    noise.push_back(energy_in_dm(run.noise));
+    own.push_back(energy_in_dm(run.own_threshold));
     events.push_back(static_cast<std::int64_t>(run.events.size()));
+    own_events.push_back(static_cast<std::int64_t>(own_threshold_events(run).size()));
   }
   strings(runs, "file", files);
   column(runs, "box_length", lengths, length_unit(), "L of the run");
   int_column(runs, "events", events, "events", "events of the run in the steady state");
-  column(runs, "drop_threshold", thresholds, energy_unit(), "MD: the energy-drop threshold applied; AQS: 0");
+  column(runs, "drop_threshold", thresholds, energy_unit(), "MD: the common energy-drop threshold of the joint fit; AQS: 0");
+  column(runs, "noise", noise, energy_unit(), "MD: median |U(i+1) - U(i)| over the steady window; AQS: 0");
+  column(runs, "own_threshold", own, energy_unit(),
+         "MD: the run's own cut, relative threshold x noise (the seed's estimator); AQS: 0");
+  int_column(runs, "own_threshold_events", own_events, "events", "events of the run above its own cut");
   column(group, "energy_bin_edges", r.edges, energy_unit(), "log-bin edges of the Delta E densities");
   const h5::Group boot = h5::create_group(group, "bootstrap");
   column(boot, "tau", r.fit ? r.fit->bootstrap.tau : std::vector<double>{}, "1", "tau of each bootstrap refit");
   column(boot, "d_f", r.fit ? r.fit->bootstrap.d_f : std::vector<double>{}, "1", "d_f of each bootstrap refit");
+  column(boot, "d_f_ccdf", r.ccdf_fit ? r.ccdf_fit->bootstrap.d_f : std::vector<double>{}, "1",
+         "d_f of each bootstrap refit of the seed's CCDF collapse");
+  if (!r.scan.empty()) write_scan(group, r.scan);
   for (std::size_t k = 0; k < r.sizes.size(); ++k) write_size(group, k, r.sizes[k], r, f);
 }
 
@@ -198,9 +260,13 @@ void write_all(hid_t file, const FssaReport& rep) {
   h5::write_attribute(top, "fit_min_size", rep.options.fit.fit_min_size);
   h5::write_attribute(top, "fit_min_size_unit", energy_unit());
   h5::write_attribute(top, "steady_strain", rep.load.steady_strain);
-  h5::write_attribute(top, "drop_threshold_absolute", rep.load.threshold.absolute);
+  h5::write_attribute(top, "bootstrap_blocks", static_cast<std::int64_t>(rep.options.blocks));
+  h5::write_attribute(top, "drop_threshold_absolute", rep.options.threshold.absolute.value_or(kNaN));
   h5::write_attribute(top, "drop_threshold_absolute_unit", std::string("k_s (2 R_S)^2 (code units, as in the run files)"));
-  h5::write_attribute(top, "drop_threshold_relative", rep.load.threshold.relative);
+  h5::write_attribute(top, "drop_threshold_multiple", rep.options.threshold.absolute ? kNaN : rep.options.threshold.multiple);
+  h5::write_attribute(top, "drop_threshold_relative", rep.load.relative_threshold);
+  h5::write_attribute(top, "merge_rise", rep.load.merge_rise);
+  h5::write_attribute(top, "threshold_scan_multiples", rep.options.threshold.scan);
   h5::write_attribute(top, "units", fmt::format("lengths {}, energies {}, stresses {} (SCIENCE.md section 1); "
                                                 "catalogue groups keep the run files' code units",
                                                 length_unit(), energy_unit(), stress_unit(rep.routes.front().dimension)));
@@ -229,9 +295,32 @@ void put_route(nlohmann::json& j, const std::string& prefix, const RouteResult& 
   for (const auto& g : r.sizes)
     sizes.push_back({{"box_length", g.box_length_dm}, {"runs", g.runs.size()}, {"events", g.events.size()}});
   j[prefix + "events_per_size"] = sizes;
-  j[prefix + "predicted_spectrum_exponent"] = number(r.predicted_spectrum_exponent);
+  j[prefix + "d_f_ccdf"] = number(f.d_f_ccdf);
+  j[prefix + "d_f_ccdf_ci_low"] = number(f.d_f_ccdf_lo);
+  j[prefix + "d_f_ccdf_ci_high"] = number(f.d_f_ccdf_hi);
+  j[prefix + "predicted_spectrum_exponent"] = number(r.predicted.value);
+  j[prefix + "predicted_spectrum_exponent_ci_low"] = number(r.predicted.low);
+  j[prefix + "predicted_spectrum_exponent_ci_high"] = number(r.predicted.high);
+  j[prefix + "predicted_spectrum_exponent_ccdf"] = number(r.predicted_ccdf.value);
+  j[prefix + "predicted_spectrum_exponent_ccdf_ci_low"] = number(r.predicted_ccdf.low);
+  j[prefix + "predicted_spectrum_exponent_ccdf_ci_high"] = number(r.predicted_ccdf.high);
+  j[prefix + "drop_threshold"] = number(energy_in_dm(r.drop_threshold));
+  j[prefix + "drop_threshold_multiple"] = number(r.threshold_multiple);
+  nlohmann::json scan = nlohmann::json::array();
+  for (const ScanPoint& p : r.scan)
+    scan.push_back({{"threshold", number(energy_in_dm(p.threshold))}, {"multiple", p.multiple},
+                    {"merge_rise", p.merge_rise}, {"events", p.events}, {"own_events", p.own_events},
+                    {"tau", number(p.tau)}, {"d_f", number(p.d_f)}, {"collapse_quality", number(p.quality)},
+                    {"d_f_ccdf", number(p.d_f_ccdf)}, {"d_f_ccdf_own", number(p.d_f_ccdf_own)}});
+  j[prefix + "threshold_scan"] = scan;
   j[prefix + "measured_spectrum_exponent"] = number(m.value);
   j[prefix + "measured_spectrum_exponent_stderr"] = number(m.stderr_);
+  j[prefix + "measured_spectrum_box_length"] = number(length_in_dm(m.box_length));
+  nlohmann::json trend = nlohmann::json::array();
+  for (const CombinedExponent& e : measured_by_size(measured, r.route))
+    trend.push_back({{"box_length", number(length_in_dm(e.box_length))}, {"exponent", number(e.value)},
+                     {"exponent_stderr", number(e.stderr_)}, {"files", e.files}});
+  j[prefix + "measured_spectrum_by_size"] = trend;
   j[prefix + "fit_status"] = r.fit ? std::string("ok") : r.fit_message;
 }
 
@@ -271,6 +360,9 @@ nlohmann::json fssa_summary(const FssaReport& report) {
   j["confidence"] = report.options.confidence;
   j["bootstrap_replicates"] = report.options.bootstrap;
   j["bootstrap_seed"] = report.options.seed;
+  j["bootstrap_blocks"] = report.options.blocks;
+  j["relative_threshold"] = report.load.relative_threshold;
+  j["merge_rise"] = report.load.merge_rise;
   j["units"] = {{"box_length", length_unit()}, {"energy_drop", energy_unit()}, {"exponents", "1"}};
   return j;
 }
@@ -304,8 +396,26 @@ std::string fssa_table(const FssaReport& report) {
     } else {
       out += fmt::format("  no collapse fit: {}\n", r.fit_message);
     }
-    out += fmt::format("  E(k) exponent: predicted d - 1 - d_f = {}   measured = {}{}\n",
-                       cell(r.predicted_spectrum_exponent), cell(m.value),
+    if (std::isfinite(r.drop_threshold))
+      out += fmt::format("  (joint fit over one drop threshold {} k_s d_m^2{})\n", cell(energy_in_dm(r.drop_threshold)),
+                         std::isfinite(r.threshold_multiple)
+                             ? fmt::format(" = {:g} x the largest steady median |dU|", r.threshold_multiple)
+                             : std::string());
+    if (r.ccdf_fit)
+      out += fmt::format("  seed's CCDF collapse (per-run thresholds): d_f_ccdf = {} [{}, {}]\n", cell(f.d_f_ccdf),
+                         cell(f.d_f_ccdf_lo), cell(f.d_f_ccdf_hi));
+    if (!r.scan.empty()) {
+      out += fmt::format("  threshold scan: {:>8} {:>12} {:>8} {:>7} {:>7} {:>8} {:>9} {:>9}\n", "x median",
+                         "cut", "events", "tau", "d_f", "quality", "d_f_ccdf", "ccdf_own");
+      for (const ScanPoint& p : r.scan)
+        out += fmt::format("  {:>14} {:>8g} {:>12} {:>8} {:>7} {:>7} {:>8} {:>9} {:>9}\n",
+                           p.merge_rise > 0 ? fmt::format("merged {:g}", p.merge_rise) : std::string(), p.multiple,
+                           cell(energy_in_dm(p.threshold)), p.events, cell(p.tau, "{:.3f}"), cell(p.d_f, "{:.3f}"),
+                           cell(p.quality, "{:.3g}"), cell(p.d_f_ccdf, "{:.3f}"), cell(p.d_f_ccdf_own, "{:.3f}"));
+    }
+    out += fmt::format("  E(k) exponent: predicted d - 1 - d_f = {} [{}, {}]   seed's (CCDF) {} [{}, {}]   measured = {}{}\n",
+                       cell(r.predicted.value), cell(r.predicted.low), cell(r.predicted.high),
+                       cell(r.predicted_ccdf.value), cell(r.predicted_ccdf.low), cell(r.predicted_ccdf.high), cell(m.value),
                        std::isfinite(m.stderr_) ? fmt::format(" +- {:.2g}", m.stderr_) : std::string());
   }
   return out;

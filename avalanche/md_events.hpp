@@ -37,4 +37,16 @@ double applied_threshold(const EnergySeries& series, const DropThreshold& thresh
 // is not finite.
 EventCatalogue detect_drops(const EnergySeries& series, const DropThreshold& threshold);
 
+// The median |U(i+1) - U(i)| over pairs of samples both at strain >
+// steady_strain: the noise of the steady state, which the loading transient
+// does not inflate. 0 for fewer than two such samples.
+double steady_noise(const EnergySeries& series, double steady_strain);
+
+// The drops of detect_drops with the cut `cut` [energy], after joining a
+// decreasing run to the event before it when the rise between them is below
+// `merge_rise` [energy] and the run ends lower (a drop interrupted by a noise
+// uptick is one drop; its size is the net fall). merge_rise = 0 joins nothing.
+// Throws as detect_drops.
+EventCatalogue find_drops(const EnergySeries& series, double cut, double merge_rise = 0);
+
 }  // namespace granflow::avalanche

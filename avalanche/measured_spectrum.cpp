@@ -1,7 +1,9 @@
 #include "avalanche/measured_spectrum.hpp"
 
+#include <algorithm>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include <fmt/format.h>
 
@@ -40,15 +42,20 @@ MeasuredSpectrum read_measured_spectrum(const std::filesystem::path& path) {
   m.stderr_ = h5::has_attribute(spectrum, "exponent_stderr") ? h5::read_attribute<double>(spectrum, "exponent_stderr")
                                                              : std::numeric_limits<double>::quiet_NaN();
   m.route = route_of_inputs(file);
+  const h5::Group analysis = h5::open_group(file, "/analysis");
+  m.box_length = h5::has_attribute(analysis, "box_length") ? h5::read_attribute<double>(analysis, "box_length") : 0;
   return m;
 }
 
 CombinedExponent combine_measured(const std::vector<MeasuredSpectrum>& files, const std::string& route) {
   const double nan = std::numeric_limits<double>::quiet_NaN();
+  double largest = -1;
+  for (const auto& f : files)
+    if (f.route.empty() || f.route == route) largest = std::max(largest, f.box_length);
   std::vector<const MeasuredSpectrum*> use;
   for (const auto& f : files)
-    if (f.route.empty() || f.route == route) use.push_back(&f);
-  CombinedExponent c{nan, nan, use.size()};
+    if ((f.route.empty() || f.route == route) && f.box_length == largest) use.push_back(&f);
+  CombinedExponent c{nan, nan, use.size(), largest};
   if (use.empty()) return c;
   bool all_errors = true;
   for (const auto* f : use) all_errors = all_errors && std::isfinite(f->stderr_) && f->stderr_ > 0;
@@ -72,6 +79,15 @@ CombinedExponent combine_measured(const std::vector<MeasuredSpectrum>& files, co
     c.stderr_ = std::sqrt(var / static_cast<double>(use.size() - 1) / static_cast<double>(use.size()));
   }
   return c;
+}
+
+std::vector<CombinedExponent> measured_by_size(const std::vector<MeasuredSpectrum>& files, const std::string& route) {
+  std::map<double, std::vector<MeasuredSpectrum>> by_size;
+  for (const auto& f : files)
+    if (f.route.empty() || f.route == route) by_size[f.box_length].push_back(f);
+  std::vector<CombinedExponent> out;
+  for (const auto& [L, same_size] : by_size) out.push_back(combine_measured(same_size, route));
+  return out;
 }
 
 }  // namespace granflow::avalanche

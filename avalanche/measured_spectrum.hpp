@@ -16,6 +16,7 @@ struct MeasuredSpectrum {
   std::string route;  // "md", "aqs", "mixed" or "" (unknown)
   double exponent = 0;
   double stderr_ = 0;  // NaN when the file has none
+  double box_length = 0;  // code units; exponents of different sizes are never pooled
 };
 
 // Throws IoError naming the file when /analysis/spectrum or `exponent` is missing.
@@ -24,11 +25,17 @@ MeasuredSpectrum read_measured_spectrum(const std::filesystem::path& path);
 struct CombinedExponent {
   double value, stderr_;  // NaN when no file applies
   std::size_t files = 0;
+  double box_length = 0;  // the size it is measured at
 };
 
-// Inverse-variance mean of the files of `route` (and of unknown route);
-// a plain mean with the standard error of the spread when any file lacks
-// an error.
+// The exponent at the largest box among the files of `route` (and of
+// unknown route), the headline: never pooled across sizes, which the
+// spectrum's finite-size trend would bias. Files of that one size pool
+// by their inverse-variance mean; a plain mean with the standard error of
+// the spread when any file lacks an error.
 CombinedExponent combine_measured(const std::vector<MeasuredSpectrum>& files, const std::string& route);
+
+// The same at every box length of the route, smallest first: the size trend.
+std::vector<CombinedExponent> measured_by_size(const std::vector<MeasuredSpectrum>& files, const std::string& route);
 
 }  // namespace granflow::avalanche

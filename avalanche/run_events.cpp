@@ -1,5 +1,6 @@
 #include "avalanche/run_events.hpp"
 
+#include <algorithm>
 #include <stdexcept>
 
 #include <fmt/format.h>
@@ -32,10 +33,29 @@ EventCatalogue steady_events(const EventCatalogue& all, double steady_strain) {
   return kept;
 }
 
+EventCatalogue drops_above(const EventCatalogue& all, double cut) {
+  EventCatalogue kept;
+  for (std::size_t i = 0; i < all.size(); ++i)
+    if (all.energy_drop[i] > cut) kept.push_from(all, i);
+  return kept;
+}
+
+void detect_md_events(RunEvents& run, const EnergySeries& series, const LoadOptions& options) {
+  run.strain_start = options.steady_strain;
+  if (!series.strain.empty()) run.strain_end = series.strain.back();
+  run.noise = steady_noise(series, options.steady_strain);
+  run.own_threshold = options.relative_threshold * run.noise;
+  run.threshold = run.own_threshold;
+  run.drops = steady_events(find_drops(series, 0.0, options.merge_rise * run.noise), options.steady_strain);
+  if (options.merge_rise > 0) run.drops_unmerged = steady_events(find_drops(series, 0.0), options.steady_strain);
+  run.events = drops_above(run.drops, run.threshold);
+}
+
 RunEvents load_run_events(const std::filesystem::path& path, const LoadOptions& options) {
   const std::string name = path.string();
   RunEvents run;
   run.path = path;
+  run.strain_start = options.steady_strain;
   {
     const h5::File file = h5::open_file(path, /*writable=*/false);
     for (const char* required : {"/granflow/provenance", "/particles/all/box", "/particles/all/radius"})
@@ -56,6 +76,10 @@ RunEvents load_run_events(const std::filesystem::path& path, const LoadOptions& 
         run.events = steady_events(read_catalogue(file, "/granflow/events"), options.steady_strain);
       else if (!h5::exists(file, "/granflow/aqs"))
         throw IoError(fmt::format("'{}' is an AQS run file without /granflow/events and /granflow/aqs", name));
+      run.drops = run.events;
+      for (double s : run.events.strain) run.strain_end = std::max(run.strain_end, s);
+      if (h5::exists(file, "/granflow/aqs/strain"))
+        for (double s : h5::read_all<double>(file, "/granflow/aqs/strain")) run.strain_end = std::max(run.strain_end, s);
       return run;
     }
     if (run.route != "md")
@@ -63,8 +87,7 @@ RunEvents load_run_events(const std::filesystem::path& path, const LoadOptions& 
   }
   const EnergySeries series = md_series(path);
   try {
-    run.threshold = applied_threshold(series, options.threshold);
-    run.events = steady_events(detect_drops(series, options.threshold), options.steady_strain);
+    detect_md_events(run, series, options);
   } catch (const std::invalid_argument& e) {
     throw IoError(fmt::format("'{}': {}", name, e.what()));
   }

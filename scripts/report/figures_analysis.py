@@ -82,7 +82,7 @@ def correlation(analyses, outdir):
         r = np.asarray(g["r"])
         cp = np.asarray(g["C_pair"])
         ok = cp > 0
-        xi = g["attrs"].get("xi_s", math.nan)
+        xi = g["attrs"].get("xi_s_pair", g["attrs"].get("xi_s", math.nan))
         ax.semilogy(units.length(r[ok]), cp[ok], "o", ms=3, color=c,
                     label=f"{a.label()}: xi_S = {units.length(xi):.3g} d_m")
         r_min = float(a.options.get("xi_r_min", units.D_M))
@@ -124,9 +124,16 @@ def _against_phi(analyses, outdir, name, title, value_fn, ylabel, caption):
 def xi_s_against_phi(analyses, outdir):
     def value(a):
         at = a.groups["correlation"]["attrs"]
-        return units.length(at.get("xi_s", math.nan)), units.length(at.get("xi_s_stderr", math.nan))
-    return _against_phi(_with(analyses, "correlation"), outdir, "xi_s_phi", "Correlation length xi_S against phi",
-                        value, "xi_S [d_m]", "xi_S from the exponential fit of C_pair(r), with its standard error.")
+        return units.length(at.get(key, math.nan)), units.length(at.get(key + "_stderr", math.nan))
+    have = _with(analyses, "correlation")
+    # The seed's C(r) fit where two phi have one; else the pair form's, named in the caption.
+    phis = {round(a.volume_fraction, 6) for a in have
+            if math.isfinite(a.groups["correlation"]["attrs"].get("xi_s", math.nan))}
+    key = "xi_s" if len(phis) >= 2 else "xi_s_pair"
+    source = "the weighted exponential fit of C(r)" if key == "xi_s" else \
+        "the exponential fit of C_pair(r) (C(r) has a tail above 2 standard errors at fewer than two phi)"
+    return _against_phi(have, outdir, "xi_s_phi", "Correlation length xi_S against phi",
+                        value, "xi_S [d_m]", f"xi_S from {source}, with its standard error.")
 
 
 def _predicted(a, fssas):
@@ -246,22 +253,34 @@ def fits(analyses):
         g = a.groups
         if "spectrum" in g:
             at = g["spectrum"]["attrs"]
-            rows.append(fg.Fit(f"beta, E(k) ~ k^beta ({a.label()})", at.get("exponent", math.nan),
-                               fg.uncertainty(at.get("exponent_stderr")), "1", src,
-                               f"k in [{units.wavenumber(at.get('fit_k_min', math.nan)):.3g}, "
-                               f"{units.wavenumber(at.get('fit_k_max', math.nan)):.3g}] 1/d_m, "
-                               f"{at.get('fit_shells', '?')} shells"))
+            window = (f"k in [{units.wavenumber(at.get('fit_k_min', math.nan)):.3g}, "
+                      f"{units.wavenumber(at.get('fit_k_max', math.nan)):.3g}] 1/d_m, {at.get('fit_shells', '?')} shells")
+            rows.append(fg.Fit(f"beta, E(k) ~ k^beta, shell-averaged fit ({a.label()})", at.get("exponent", math.nan),
+                               fg.uncertainty(at.get("exponent_stderr")), "1", src, window + ", block jackknife"))
+            for key, what in (("shell_mean_k", "at shell mean |k|"), ("shell_centre", "at shell centres (seed)")):
+                rows.append(fg.Fit(f"beta {what} ({a.label()})", at.get(f"exponent_{key}", math.nan),
+                                   fg.uncertainty(at.get(f"exponent_{key}_stderr")), "1", src, window))
+            w = g["spectrum"].get("windows", {})
+            for lo, hi, b, e in zip(w.get("k_min", []), w.get("k_max", []), w.get("exponent", []),
+                                    w.get("exponent_stderr", [])):
+                rows.append(fg.Fit(f"beta over a window ({a.label()})", float(b), fg.uncertainty(float(e)), "1", src,
+                                   f"k in [{units.wavenumber(lo):.3g}, {units.wavenumber(hi):.3g}] 1/d_m"))
         if "correlation" in g:
             at = g["correlation"]["attrs"]
-            rows.append(fg.Fit(f"xi_S from C_pair ({a.label()})", units.length(at.get("xi_s", math.nan)),
+            rows.append(fg.Fit(f"xi_S from C(r), weighted ({a.label()})", units.length(at.get("xi_s", math.nan)),
                                fg.uncertainty(units.length(at.get("xi_s_stderr", math.nan))), units.LENGTH, src,
-                               f"{at.get('xi_s_points', '?')} points"))
+                               f"{at.get('xi_s_points', '?')} points, r in [{units.length(at.get('xi_s_r_min', math.nan)):.3g}, "
+                               f"{units.length(at.get('xi_s_r_max', math.nan)):.3g}] d_m"))
+            rows.append(fg.Fit(f"xi_S from C_pair ({a.label()})", units.length(at.get("xi_s_pair", math.nan)),
+                               fg.uncertainty(units.length(at.get("xi_s_pair_stderr", math.nan))), units.LENGTH, src))
             rows.append(fg.Fit(f"xi_S from C_field ({a.label()})", units.length(at.get("xi_s_field", math.nan)),
                                fg.uncertainty(units.length(at.get("xi_s_field_stderr", math.nan))), units.LENGTH, src))
         if "clusters" in g:
             at = g["clusters"]["attrs"]
             rows.append(fg.Fit(f"alpha, P(N_C) ({a.label()})", at.get("alpha", math.nan),
-                               fg.uncertainty(at.get("alpha_stderr")), "1", src))
+                               fg.uncertainty(at.get("alpha_bootstrap_stderr", at.get("alpha_stderr"))), "1", src,
+                               f"N_C >= {at.get('fit_min_size', '?')} (KS distance {at.get('ks_distance', math.nan):.3g}), "
+                               "bootstrap over snapshots"))
             rows.append(fg.Fit(f"nu_C ({a.label()})", at.get("nu", math.nan), fg.uncertainty(at.get("nu_stderr")),
                                "particles", src, "fit converged" if at.get("fit_converged", 0) else "fit not converged"))
             rows.append(fg.Fit(f"xi_C = nu_C^(1/d) ({a.label()})", at.get("xi_c", math.nan), "—",

@@ -69,7 +69,16 @@ def _inputs_table(runs, analyses, fssas):
     return "\n".join(out)
 
 
-def write(outdir, sections, fit_rows, notes, runs, analyses, fssas):
+def _answer_table(rows, header):
+    if not rows:
+        return "<p class=\"missing\">No spectrum among the inputs: the answer needs a granflow analyze output.</p>"
+    out = ["<table><tr>" + "".join(f"<th>{_e(h)}</th>" for h in header) + "</tr>"]
+    out.extend("<tr>" + "".join(f"<td>{_e(c)}</td>" for c in r) + "</tr>" for r in rows)
+    out.append("</table>")
+    return "\n".join(out)
+
+
+def write(outdir, sections, fit_rows, notes, runs, analyses, fssas, answer=None):
     d = next((x.dimension for x in runs + analyses + fssas), None)
     made = sum(f.available for s in sections for f in s.figures)
     missing = [f for s in sections for f in s.figures if not f.available]
@@ -78,6 +87,9 @@ def write(outdir, sections, fit_rows, notes, runs, analyses, fssas):
             f"{len(runs)} run file(s), {len(analyses)} analysis output(s) and {len(fssas)} fssa output(s); "
             f"{made} figure(s), {len(missing)} not available. Units (SCIENCE.md section 1): lengths in "
             "d_m = 1.2 (2 R_S), stresses in k_s/d_m^(d-2), energies in k_s d_m^2, times in t0 = eta/k_s.</p>"]
+    if answer is not None:
+        body.append("<h2>The answer: E(k) ~ k^beta against d - 1 - d_f</h2>")
+        body.append(_answer_table(*answer))
     if notes:
         body.append("<h2>Notes on the inputs</h2><ul>" + "".join(f'<li class="note">{_e(n)}</li>' for n in notes)
                     + "</ul>")

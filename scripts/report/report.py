@@ -93,7 +93,9 @@ def build(args):
         for route, r in f.routes.items():
             if r["attrs"].get("fit_status", "ok") != "ok":
                 notes.append(f"'{f.path}' ({route}): no FSSA fit: {r['attrs'].get('fit_status')}")
-    path, made, missing = page.write(out, sections, rows, notes, runs, analyses, fssas)
+    import answer
+    path, made, missing = page.write(out, sections, rows, notes, runs, analyses, fssas,
+                                     (answer.rows(analyses, fssas), answer.HEADER))
     for f in failures:
         print(f"{PREFIX}: figure failed: {f}", file=sys.stderr)
     if failures:

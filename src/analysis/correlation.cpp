@@ -125,17 +125,43 @@ std::vector<double> pair_correlation_stderr(const PairSums& p) {
   return e;
 }
 
-std::vector<double> field_correlation(int dimension, const std::vector<double>& k, const std::vector<double>& E,
-                                      const std::vector<double>& r) {
-  double norm = 0;
-  for (double v : E) norm += v;
+namespace {
+
+double shell_volume(int dimension, double r0, double r1) {
+  return dimension == 3 ? 4 * M_PI / 3 * (r1 * r1 * r1 - r0 * r0 * r0) : M_PI * (r1 * r1 - r0 * r0);
+}
+
+}  // namespace
+
+std::vector<double> density_weighted_correlation(const PairSums& p, int dimension, double rho, double dr) {
+  // Pairs are counted once: the ordered sum over i != j is twice dot_sum.
+  std::vector<double> c(p.count.size());
+  for (std::size_t b = 0; b < c.size(); ++b)
+    c[b] = 2 * p.dot_sum[b] / (rho * shell_volume(dimension, b * dr, (b + 1) * dr) * p.u2_sum);
+  return c;
+}
+
+std::vector<double> density_weighted_correlation_stderr(const PairSums& p, int dimension, double rho, double dr) {
+  std::vector<double> e(p.count.size(), std::numeric_limits<double>::quiet_NaN());
+  for (std::size_t b = 0; b < e.size(); ++b) {
+    const double n = double(p.count[b]);
+    if (n < 2) continue;
+    const double mean = p.dot_sum[b] / n, var = std::max(0.0, p.dot2_sum[b] / n - mean * mean);
+    e[b] = 2 * std::sqrt(n * var * n / (n - 1)) / (rho * shell_volume(dimension, b * dr, (b + 1) * dr) * p.u2_sum);
+  }
+  return e;
+}
+
+std::vector<double> field_correlation(int dimension, const ShellPower& s, const std::vector<double>& r) {
+  const double self = s.particles * s.mean_u2;
+  const double norm = s.volume * s.particles * (s.particles / s.volume) * s.mean_u2;
   std::vector<double> c(r.size(), 0.0);
   for (std::size_t b = 0; b < r.size(); ++b) {
     double sum = 0;
-    for (std::size_t m = 0; m < k.size(); ++m) {
-      const double x = k[m] * r[b];
+    for (std::size_t m = 0; m < s.k.size(); ++m) {
+      const double x = s.k[m] * r[b];
       const double j = dimension == 3 ? (x == 0 ? 1.0 : std::sin(x) / x) : std::cyl_bessel_j(0.0, x);
-      sum += E[m] * j;
+      sum += s.modes[m] * (s.mode_power[m] - self) * j;
     }
     c[b] = sum / norm;
   }
@@ -155,11 +181,38 @@ TailFit fit_exponential_tail(const std::vector<double>& r, const std::vector<dou
   const double nan = std::numeric_limits<double>::quiet_NaN();
   if (x.size() < 3) {
     t.xi = t.xi_stderr = nan;
+    t.r_min = t.r_max = nan;
     return t;
   }
   const LineFit f = fit_line(x, y);
   t.xi = -1 / f.slope;
   t.xi_stderr = f.slope_stderr / (f.slope * f.slope);
+  t.r_min = x.front();
+  t.r_max = x.back();
+  return t;
+}
+
+TailFit fit_weighted_exponential_tail(const std::vector<double>& r, const std::vector<double>& c,
+                                      const std::vector<double>& c_stderr, double r_min, double r_max) {
+  // Weighted least squares of log C = a + s r, weights w = (C / dC)^2.
+  double sw = 0, swx = 0, swy = 0, swxx = 0, swxy = 0;
+  TailFit t;
+  for (std::size_t b = 0; b < r.size(); ++b) {
+    if (r[b] < r_min) continue;
+    if (r[b] > r_max || !(c_stderr[b] > 0) || !(c[b] > 2 * c_stderr[b])) break;
+    const double w = (c[b] / c_stderr[b]) * (c[b] / c_stderr[b]), y = std::log(c[b]);
+    sw += w, swx += w * r[b], swy += w * y, swxx += w * r[b] * r[b], swxy += w * r[b] * y;
+    if (t.points++ == 0) t.r_min = r[b];
+    t.r_max = r[b];
+  }
+  const double det = sw * swxx - swx * swx;
+  if (t.points < 3 || !(det > 0)) {
+    t.xi = t.xi_stderr = t.r_min = t.r_max = std::numeric_limits<double>::quiet_NaN();
+    return t;
+  }
+  const double slope = (sw * swxy - swx * swy) / det;
+  t.xi = -1 / slope;
+  t.xi_stderr = std::sqrt(sw / det) / (slope * slope);  // from the weights: dC are the bins' errors
   return t;
 }
 

@@ -63,6 +63,7 @@ nlohmann::json options_json(const AnalyzeRequest& q, double r_max) {
   j["theta_c"] = o.theta_c;
   j["pdf_bins"] = o.pdf_bins;
   j["cluster_min_size"] = o.cluster_min_size;
+  j["cluster_bootstrap"] = o.cluster_bootstrap;
   return j;
 }
 
@@ -112,10 +113,15 @@ void print_table(const Analysis& an, const Results& r, double seconds) {
   fmt::print("granflow analyze: {} snapshot(s), d = {}, N = {}, L = {:.6g} ({:.2f} s)\n", an.records().size(),
              an.dimension(), an.particles(), an.box_length(), seconds);
   fmt::print("  {:<34} {}\n", "quantity", "value");
-  if (o.wants("spectrum"))
+  if (o.wants("spectrum")) {
     fmt::print("  {:<34} {}\n", fmt::format("E(k) exponent beta, k in [{:.3g}, {:.3g}]", r.fit_k_min, r.fit_k_max),
                fmt_value(r.beta, r.beta_stderr));
+    fmt::print("  {:<34} {}\n", "  beta placed at shell mean |k|", fmt_value(r.beta_mean_k, r.beta_mean_k_stderr));
+    fmt::print("  {:<34} {}\n", "  beta placed at shell centres", fmt_value(r.beta_centre, r.beta_centre_stderr));
+  }
   if (o.wants("correlation")) {
+    fmt::print("  {:<34} {}\n", fmt::format("xi_S from C(r), r in [{:.3g}, {:.3g}] [2 R_S]", r.xi.r_min, r.xi.r_max),
+               fmt_value(r.xi.xi, r.xi.xi_stderr));
     fmt::print("  {:<34} {}\n", "xi_S from C_pair [2 R_S]", fmt_value(r.xi_pair.xi, r.xi_pair.xi_stderr));
     fmt::print("  {:<34} {}\n", "xi_S from C_field [2 R_S]", fmt_value(r.xi_field.xi, r.xi_field.xi_stderr));
   }
@@ -126,8 +132,9 @@ void print_table(const Analysis& an, const Results& r, double seconds) {
   }
   if (o.wants("clusters")) {
     const auto& f = r.cluster_fit;
-    fmt::print("  {:<34} {}\n", "cluster alpha", fmt_value(f.alpha, f.alpha_stderr));
-    fmt::print("  {:<34} {}\n", "cluster nu", fmt_value(f.nu, f.nu_stderr));
+    fmt::print("  {:<34} {}\n", fmt::format("cluster alpha (N_C >= {})", r.clusters.n_min),
+               fmt_value(f.alpha, r.clusters.alpha_bootstrap_stderr));
+    fmt::print("  {:<34} {}\n", "cluster nu", fmt_value(f.nu, r.clusters.nu_bootstrap_stderr));
     fmt::print("  {:<34} {}\n", "xi_C = nu^(1/d)", fmt_value(r.xi_c));
     fmt::print("  {:<34} {}\n", "multiaxial fraction", fmt_value(r.multiaxial_fraction));
   }
@@ -137,12 +144,32 @@ void write_summary(const fs::path& path, const Analysis& an, const Results& r, d
   nlohmann::json j;
   j["spectrum_exponent"] = number(r.beta);
   j["spectrum_exponent_stderr"] = number(r.beta_stderr);
-  j["xi_s"] = number(r.xi_pair.xi);
+  j["spectrum_exponent_shell_mean_k"] = number(r.beta_mean_k);
+  j["spectrum_exponent_shell_mean_k_stderr"] = number(r.beta_mean_k_stderr);
+  j["spectrum_exponent_shell_centre"] = number(r.beta_centre);
+  j["spectrum_exponent_shell_centre_stderr"] = number(r.beta_centre_stderr);
+  j["spectrum_fit_k_min"] = number(r.fit_k_min);
+  j["spectrum_fit_k_max"] = number(r.fit_k_max);
+  nlohmann::json windows = nlohmann::json::array();
+  for (std::size_t w = 0; w < r.window_beta.size(); ++w)
+    windows.push_back({{"k_min", r.window_k_min[w]}, {"k_max", r.window_k_max[w]}, {"shells", r.window_shells[w]},
+                       {"exponent", number(r.window_beta[w])}, {"exponent_stderr", number(r.window_beta_stderr[w])}});
+  j["spectrum_windows"] = windows;
+  j["xi_s"] = number(r.xi.xi);
+  j["xi_s_stderr"] = number(r.xi.xi_stderr);
+  j["xi_s_r_min"] = number(r.xi.r_min);
+  j["xi_s_r_max"] = number(r.xi.r_max);
+  j["xi_s_pair"] = number(r.xi_pair.xi);
+  j["xi_s_field"] = number(r.xi_field.xi);
   const char* names[] = {"kurtosis_x", "kurtosis_y", "kurtosis_z"};
   for (int a = 0; a < 3; ++a)
     j[names[a]] = a < int(r.du_pdf.size()) ? number(r.du_pdf[a].kurtosis) : nlohmann::json();
   j["cluster_alpha"] = number(r.cluster_fit.alpha);
   j["cluster_nu"] = number(r.cluster_fit.nu);
+  j["cluster_alpha_stderr"] = number(r.clusters.alpha_bootstrap_stderr);
+  j["cluster_nu_stderr"] = number(r.clusters.nu_bootstrap_stderr);
+  j["cluster_fit_min_size"] = r.clusters.n_min;
+  j["cluster_ks_distance"] = number(r.clusters.ks_distance);
   j["xi_c"] = number(r.xi_c);
   j["multiaxial_fraction"] = number(r.multiaxial_fraction);
   j["snapshots"] = an.records().size();
@@ -184,13 +211,16 @@ int run_analyze(AnalyzeRequest q) {
     inputs.push_back(open_run_input(p, q.options.from_strain, q.options.to_strain));
     const RunInput& a = inputs.front();
     const RunInput& b = inputs.back();
-    if (b.dimension != a.dimension || b.particles != a.particles || b.box_length != a.box_length)
-      throw IoError(fmt::format("'{}' (d = {}, N = {}, L = {:g}) cannot pool with '{}' (d = {}, N = {}, L = {:g})",
-                                b.path.string(), b.dimension, b.particles, b.box_length, a.path.string(),
-                                a.dimension, a.particles, a.box_length));
+    if (b.dimension != a.dimension || b.particles != a.particles || b.box_length != a.box_length ||
+        b.mean_diameter != a.mean_diameter)
+      throw IoError(fmt::format(
+          "'{}' (d = {}, N = {}, L = {:g}, d_m = {:g}) cannot pool with '{}' (d = {}, N = {}, L = {:g}, d_m = {:g})",
+          b.path.string(), b.dimension, b.particles, b.box_length, b.mean_diameter, a.path.string(), a.dimension,
+          a.particles, a.box_length, a.mean_diameter));
   }
   const RunInput& first = inputs.front();
-  Analysis an(q.options, first.dimension, first.box_length, first.particles);  // validates the options
+  const AnalysisOptions options = with_mean_diameter(q.options, first.mean_diameter, q.lengths_given);
+  Analysis an(options, first.dimension, first.box_length, first.particles, first.mean_diameter);  // validates the options
   if (first.dimension == 3) add_all<3>(an, inputs, q.quiet);
   else add_all<2>(an, inputs, q.quiet);
   const Results r = an.results();

@@ -16,6 +16,7 @@ struct AnalyzeRequest {
   std::filesystem::path summary_json;  // empty: none
   std::string only;                    // comma-separated parts; empty: all
   AnalysisOptions options;
+  std::set<std::string> lengths_given;  // length flags given on the command line (kept, not rescaled to d_m)
   int threads = 0;                     // 0: all cores
   bool overwrite = false, quiet = false;
   std::string command_line;

@@ -31,16 +31,33 @@ struct AnalysisOptions {
   // correlation
   double r_max = kDefault;                      // default L / 2
   double dr = 0.05;
-  double xi_r_min = kMeanDiameter;
+  double xi_r_min = 2 * kMeanDiameter;
   double xi_r_max = kDefault;                   // default r_max
   // coarse-grained fields and clusters
   double cg_width = kMeanDiameter;
   double cg_cut = 3 * kMeanDiameter;
   double theta_c = M_PI / 6;
   int pdf_bins = 101;
-  int cluster_min_size = 1;                     // smallest size in the likelihood fit
+  int cluster_min_size = 0;                     // smallest size in the likelihood fit; 0: by the KS distance
+  int cluster_bootstrap = 50;                   // bootstrap replicates over snapshots for the fit's errors
 
   bool wants(const std::string& part) const { return parts.count(part) > 0; }
 };
+
+// The length options not given on the command line (`given` holds their
+// flag names) rescaled from d_m = kMeanDiameter to the run's own d_m, so
+// every default stays the same multiple of the mean diameter.
+inline AnalysisOptions with_mean_diameter(AnalysisOptions o, double d_m, const std::set<std::string>& given) {
+  const double scale = d_m / kMeanDiameter;
+  const auto rescale = [&](const char* flag, double& value, bool is_wavenumber) {
+    if (!given.count(flag)) value = is_wavenumber ? value / scale : value * scale;
+  };
+  rescale("--k-max", o.k_max, true);
+  rescale("--fit-k-max", o.fit_k_max, true);
+  rescale("--xi-r-min", o.xi_r_min, false);
+  rescale("--cg-cut", o.cg_cut, false);
+  o.cg_width *= scale;  // the kernel's width is d_m itself, never an option
+  return o;
+}
 
 }  // namespace granflow::analysis

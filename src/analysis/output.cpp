@@ -5,15 +5,19 @@
 #include <cmath>
 #include <system_error>
 
+#include "analysis/spectrum_fit.hpp"
 #include "io/h5.hpp"
 
 namespace granflow::analysis {
 
 namespace {
 
-const char* kUnits =
-    "code units: lengths in 2 R_S = 1 (d_m = 1.2), wavenumbers in 1/length, mass m = 1, times as in the run "
-    "file; e(k) = (rho_0/2)|du_hat|^2 with rho_0 = N/L^d";
+std::string units(double d_m) {
+  return fmt::format(
+      "code units: lengths in 2 R_S = 1 (d_m = {:g}), wavenumbers in 1/length, mass m = 1, times as in the run "
+      "file; e(k) = (rho_0/2)|du_hat|^2 with rho_0 = N/L^d",
+      d_m);
+}
 
 void vec1(hid_t g, const std::string& name, const std::vector<double>& v) {
   h5::write_dataset<double>(g, name, {v.size()}, v);
@@ -69,7 +73,8 @@ void write_analysis_file(const std::filesystem::path& path, const Analysis& an, 
       for (const auto& [k, v] : meta.provenance) h5::write_attribute(prov, k, v);
     }
     const h5::Group root = h5::create_group(file, "/analysis", true);
-    h5::write_attribute(root, "units", std::string(kUnits));
+    h5::write_attribute(root, "units", units(an.mean_diameter()));
+    h5::write_attribute(root, "mean_diameter", an.mean_diameter());
     h5::write_attribute(root, "dimension", d);
     h5::write_attribute(root, "box_length", an.box_length());
     h5::write_attribute(root, "particles", an.particles());
@@ -95,8 +100,22 @@ void write_analysis_file(const std::filesystem::path& path, const Analysis& an, 
     if (o.wants("spectrum")) {
       const h5::Group g = h5::create_group(root, "spectrum", true);
       vec1(g, "k", r.k);
+      vec1(g, "k_mean", r.k_mean);
+      h5::write_dataset<std::int64_t>(g, "wavevectors", {r.k_count.size()}, r.k_count);
       vec1(g, "e", r.e);
       vec1(g, "E", r.E);
+      {
+        const h5::Group w = h5::create_group(g, "windows", true);
+        vec1(w, "k_min", r.window_k_min);
+        vec1(w, "k_max", r.window_k_max);
+        h5::write_dataset<std::int64_t>(w, "shells", {r.window_shells.size()}, r.window_shells);
+        vec1(w, "exponent", r.window_beta);
+        vec1(w, "exponent_stderr", r.window_beta_stderr);
+        const h5::Group l = h5::create_group(g, "local_slope", true);
+        vec1(l, "k", r.local_k);
+        vec1(l, "slope", r.local_slope);
+        h5::write_attribute(l, "definition", std::string("primary estimator over shells m - 1, m, m + 1; k of shell m"));
+      }
       std::vector<double> e_sum;
       std::vector<std::int64_t> count;
       for (const auto& row : an.shell_rows()) {
@@ -106,9 +125,25 @@ void write_analysis_file(const std::filesystem::path& path, const Analysis& an, 
       const hsize_t s = an.shell_rows().size(), m = an.shells();
       h5::write_dataset<double>(g, "shell_e_sum", {s, m}, e_sum);
       h5::write_dataset<std::int64_t>(g, "shell_count", {s, m}, count);
+      std::vector<double> q_sum, bin_q_sum;
+      std::vector<std::int64_t> bin_count;
+      for (const auto& row : an.shell_rows()) {
+        q_sum.insert(q_sum.end(), row.q_sum.begin(), row.q_sum.end());
+        bin_count.insert(bin_count.end(), row.bin_count.begin(), row.bin_count.end());
+        bin_q_sum.insert(bin_q_sum.end(), row.bin_q_sum.begin(), row.bin_q_sum.end());
+      }
+      const hsize_t bins = m * kShellBins;
+      h5::write_dataset<double>(g, "shell_q_sum", {s, m}, q_sum);
+      h5::write_dataset<std::int64_t>(g, "shell_bin_count", {s, bins}, bin_count);
+      h5::write_dataset<double>(g, "shell_bin_q_sum", {s, bins}, bin_q_sum);
       h5::write_attribute(g, "exponent", r.beta);
       h5::write_attribute(g, "exponent_stderr", r.beta_stderr);
+      h5::write_attribute(g, "exponent_method", estimator_name(SpectrumEstimator::shell_average));
       h5::write_attribute(g, "exponent_stderr_method", r.beta_stderr_method);
+      h5::write_attribute(g, "exponent_shell_mean_k", r.beta_mean_k);
+      h5::write_attribute(g, "exponent_shell_mean_k_stderr", r.beta_mean_k_stderr);
+      h5::write_attribute(g, "exponent_shell_centre", r.beta_centre);
+      h5::write_attribute(g, "exponent_shell_centre_stderr", r.beta_centre_stderr);
       h5::write_attribute(g, "fit_k_min", r.fit_k_min);
       h5::write_attribute(g, "fit_k_max", r.fit_k_max);
       h5::write_attribute(g, "fit_shells", r.fit_shells);
@@ -119,6 +154,8 @@ void write_analysis_file(const std::filesystem::path& path, const Analysis& an, 
     if (o.wants("correlation")) {
       const h5::Group g = h5::create_group(root, "correlation", true);
       vec1(g, "r", r.r);
+      vec1(g, "C", r.c);
+      vec1(g, "C_stderr", r.c_stderr);
       vec1(g, "C_pair", r.c_pair);
       vec1(g, "C_pair_stderr", r.c_pair_stderr);
       if (!r.c_field.empty()) vec1(g, "C_field", r.c_field);
@@ -134,9 +171,18 @@ void write_analysis_file(const std::filesystem::path& path, const Analysis& an, 
       h5::write_dataset<double>(g, "pair_dot_sum", {s, b}, dot);
       h5::write_dataset<std::int64_t>(g, "pair_count", {s, b}, count);
       h5::write_dataset<double>(g, "u2_sum", {s}, u2);
-      h5::write_attribute(g, "xi_s", r.xi_pair.xi);
-      h5::write_attribute(g, "xi_s_stderr", r.xi_pair.xi_stderr);
-      h5::write_attribute(g, "xi_s_points", r.xi_pair.points);
+      h5::write_attribute(g, "xi_s", r.xi.xi);
+      h5::write_attribute(g, "xi_s_stderr", r.xi.xi_stderr);
+      h5::write_attribute(g, "xi_s_points", r.xi.points);
+      h5::write_attribute(g, "xi_s_r_min", r.xi.r_min);
+      h5::write_attribute(g, "xi_s_r_max", r.xi.r_max);
+      h5::write_attribute(g, "xi_s_method", std::string("exponential fit of C(r) weighted by the bin errors, from "
+                                                        "--xi-r-min to where C falls below 2 standard errors"));
+      h5::write_attribute(g, "xi_s_pair", r.xi_pair.xi);
+      h5::write_attribute(g, "xi_s_pair_stderr", r.xi_pair.xi_stderr);
+      h5::write_attribute(g, "C_definition", std::string("sum_(i!=j) du_i . du_j delta(r - r_ij) / (N rho V_shell <|du|^2>)"));
+      h5::write_attribute(g, "C_field_definition",
+                          std::string("inverse transform of |du_hat|^2 - N <|du|^2> over the shells, normalised as C"));
       h5::write_attribute(g, "xi_s_field", r.xi_field.xi);
       h5::write_attribute(g, "xi_s_field_stderr", r.xi_field.xi_stderr);
       h5::write_attribute(g, "r_max", an.r_max());
@@ -172,7 +218,12 @@ void write_analysis_file(const std::filesystem::path& path, const Analysis& an, 
       h5::write_attribute(g, "nu", f.nu);
       h5::write_attribute(g, "nu_stderr", f.nu_stderr);
       h5::write_attribute(g, "fit_converged", int(f.converged));
-      h5::write_attribute(g, "fit_min_size", o.cluster_min_size);
+      h5::write_attribute(g, "fit_min_size", r.clusters.n_min);
+      h5::write_attribute(g, "fit_min_size_method", std::string(r.clusters.n_min_chosen ? "Kolmogorov-Smirnov distance (Clauset, Shalizi and Newman 2009)" : "given (--cluster-min-size)"));
+      h5::write_attribute(g, "ks_distance", r.clusters.ks_distance);
+      h5::write_attribute(g, "alpha_bootstrap_stderr", r.clusters.alpha_bootstrap_stderr);
+      h5::write_attribute(g, "nu_bootstrap_stderr", r.clusters.nu_bootstrap_stderr);
+      h5::write_attribute(g, "bootstrap_replicates", r.clusters.bootstrap_replicates);
       h5::write_attribute(g, "xi_c", r.xi_c);
       h5::write_attribute(g, "theta_c", o.theta_c);
       h5::write_attribute(g, "psi_c", std::cos(o.theta_c));

@@ -2,11 +2,14 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
 #include <chrono>
 #include <cmath>
 #include <limits>
+#include <map>
 
 #include "analysis/coarse_grain.hpp"
+#include "analysis/spectrum_fit.hpp"
 #include "config/config.hpp"
 
 namespace granflow::analysis {
@@ -28,8 +31,9 @@ double radial(int d, double k, double e) { return d == 3 ? 4 * M_PI * k * k * e 
 
 }  // namespace
 
-Analysis::Analysis(const AnalysisOptions& o, int dimension, double box_length, std::int64_t particles)
-    : options_(o), d_(dimension), L_(box_length), n_(particles) {
+Analysis::Analysis(const AnalysisOptions& o, int dimension, double box_length, std::int64_t particles,
+                   double mean_diameter)
+    : options_(o), d_(dimension), L_(box_length), n_(particles), d_m_(mean_diameter) {
   require(o.theta_c > 0 && o.theta_c < M_PI, fmt::format("--theta-c must be in (0, pi), got {:g}", o.theta_c));
   require(o.dr > 0, fmt::format("--dr must be positive, got {:g}", o.dr));
   require(o.cg_width > 0 && o.cg_cut > 0, fmt::format("--cg-cut must be positive, got {:g}", o.cg_cut));
@@ -37,7 +41,8 @@ Analysis::Analysis(const AnalysisOptions& o, int dimension, double box_length, s
   require(o.nufft_tolerance >= 1e-15 && o.nufft_tolerance < 1e-2,
           fmt::format("--nufft-tolerance must be in [1e-15, 1e-2), got {:g}", o.nufft_tolerance));
   require(o.pdf_bins >= 2, "the PDF needs at least 2 bins");
-  require(o.cluster_min_size >= 1, "--cluster-min-size must be >= 1");
+  require(o.cluster_min_size >= 0, "--cluster-min-size must be >= 0 (0: chosen by the Kolmogorov-Smirnov distance)");
+  require(o.cluster_bootstrap >= 0, "--cluster-bootstrap must be >= 0");
   r_max_ = std::isnan(o.r_max) ? L_ / 2 : o.r_max;
   require(r_max_ > 0 && r_max_ <= L_, fmt::format("--r-max must be in (0, L = {:g}], got {:g}", L_, r_max_));
   shells_ = shell_count(std::max(o.k_max, o.fit_k_max), L_);
@@ -113,6 +118,9 @@ void Analysis::add(const Snapshot<D>& s, const SnapshotRecord& record) {
     t0 = clock::now();
     cl = vortex_clusters(s, cg.omega, o.theta_c);
     const double psi_c = std::cos(o.theta_c);
+    std::map<std::int64_t, std::int64_t> sizes;
+    for (std::size_t c = 0; c < cl.size.size(); ++c) ++sizes[cl.size[c]];
+    snapshot_sizes_.emplace_back(sizes.begin(), sizes.end());
     for (std::size_t c = 0; c < cl.size.size(); ++c) {
       ++size_count_[cl.size[c]];
       psi_sum_[cl.size[c]] += cl.psi[c];
@@ -150,6 +158,7 @@ void Analysis::merge(const Analysis& b) {
     size_count_[c] += b.size_count_[c];
     psi_sum_[c] += b.psi_sum_[c];
   }
+  snapshot_sizes_.insert(snapshot_sizes_.end(), b.snapshot_sizes_.begin(), b.snapshot_sizes_.end());
   multiaxial_ += b.multiaxial_;
   clusters_2plus_ += b.clusters_2plus_;
   kept_.insert(kept_.end(), b.kept_.begin(), b.kept_.end());
@@ -163,67 +172,37 @@ void Analysis::merge(const Analysis& b) {
 Results Analysis::results() const {
   Results r;
   const AnalysisOptions& o = options_;
-  const double dk = 2 * M_PI / L_;
-  if (o.wants("spectrum") && !shell_rows_.empty()) {
-    std::vector<double> e_sum(shells_, 0.0), count(shells_, 0.0);
-    for (const ShellSums& row : shell_rows_)
-      for (int m = 0; m < shells_; ++m) {
-        e_sum[m] += row.e_sum[m];
-        count[m] += double(row.count[m]);
-      }
-    for (int m = 0; m < shells_; ++m) {
-      r.k.push_back((m + 1) * dk);
-      r.e.push_back(e_sum[m] / count[m]);
-      r.E.push_back(radial(d_, r.k[m], r.e[m]));
-    }
-    const auto fit = fit_shells();
-    const auto fit_of = [&](const std::vector<double>& E) {
-      std::vector<double> x, y;
-      for (int m : fit) {
-        x.push_back(std::log(r.k[m]));
-        y.push_back(std::log(E[m]));
-      }
-      return fit_line(x, y);
-    };
-    const LineFit pooled = fit_of(r.E);
-    r.beta = pooled.slope;
-    r.fit_shells = int(fit.size());
-    r.fit_k_min = r.k[fit.front()];
-    r.fit_k_max = r.k[fit.back()];
-    if (shell_rows_.size() >= 2) {
-      // Scatter of the per-snapshot exponents: their standard error of the mean.
-      std::vector<double> betas;
-      for (const ShellSums& row : shell_rows_) {
-        std::vector<double> E(shells_);
-        for (int m = 0; m < shells_; ++m) E[m] = radial(d_, r.k[m], row.e_sum[m] / double(row.count[m]));
-        betas.push_back(fit_of(E).slope);
-      }
-      double mean = 0, var = 0;
-      for (double b : betas) mean += b / double(betas.size());
-      for (double b : betas) var += (b - mean) * (b - mean) / double(betas.size() - 1);
-      r.beta_stderr = std::sqrt(var / double(betas.size()));
-      r.beta_stderr_method = "scatter of the per-snapshot exponents (standard error of the mean)";
-    } else {
-      r.beta_stderr = pooled.slope_stderr;
-      r.beta_stderr_method = "least-squares residuals (one snapshot)";
-    }
-  }
+  if (o.wants("spectrum") && !shell_rows_.empty()) spectrum_results(r);
   if (o.wants("correlation") && !pair_rows_.empty()) {
     PairSums pooled;
     for (const PairSums& p : pair_rows_) pooled.add(p);
     for (std::size_t b = 0; b < pooled.count.size(); ++b) r.r.push_back((b + 0.5) * o.dr);
     r.c_pair = pair_correlation(pooled);
     r.c_pair_stderr = pair_correlation_stderr(pooled);
+    const double rho = double(n_) / std::pow(L_, d_);
+    r.c = density_weighted_correlation(pooled, d_, rho, o.dr);
+    r.c_stderr = density_weighted_correlation_stderr(pooled, d_, rho, o.dr);
     const double hi = std::isnan(o.xi_r_max) ? r_max_ : o.xi_r_max;
+    r.xi = fit_weighted_exponential_tail(r.r, r.c, r.c_stderr, o.xi_r_min, hi);
     r.xi_pair = fit_exponential_tail(r.r, r.c_pair, o.xi_r_min, hi);
-    if (!r.E.empty()) {
-      r.c_field = field_correlation(d_, r.k, r.E, r.r);
+    if (!r.e.empty()) {
+      ShellPower power;
+      const double snapshots = double(shell_rows_.size());
+      power.particles = double(n_);
+      power.volume = std::pow(L_, d_);
+      power.mean_u2 = pooled.u2_sum / double(pooled.particles);
+      for (std::size_t m = 0; m < r.e.size(); ++m) {
+        power.k.push_back(r.k_mean[m]);
+        power.mode_power.push_back(2 * r.e[m] / rho);  // e = (rho / 2) |du_hat|^2
+        power.modes.push_back(double(r.k_count[m]) / snapshots);
+      }
+      r.c_field = field_correlation(d_, power, r.r);
       r.xi_field = fit_exponential_tail(r.r, r.c_field, o.xi_r_min, hi);
     } else {
       r.xi_field = {kNaN, kNaN, 0};
     }
   } else {
-    r.xi_pair = r.xi_field = {kNaN, kNaN, 0};
+    r.xi = r.xi_pair = r.xi_field = {kNaN, kNaN, 0};
   }
   if (o.wants("pdf")) {
     for (const auto& v : du_values_) r.du_pdf.push_back(make_pdf(v, o.pdf_bins));
@@ -254,7 +233,8 @@ Results Analysis::results() const {
       r.psi_of_size.push_back(c ? psi / double(c) : kNaN);
     }
     r.size_edges.push_back(double(edges.back()));
-    r.cluster_fit = fit_cutoff_power_law(size_count_, o.cluster_min_size, n_);
+    r.clusters = fit_cluster_sizes(size_count_, n_, o.cluster_min_size, snapshot_sizes_, o.cluster_bootstrap);
+    r.cluster_fit = r.clusters.fit;
     r.xi_c = std::pow(r.cluster_fit.nu, 1.0 / d_);
     r.multiaxial_fraction = clusters_2plus_ ? double(multiaxial_) / double(clusters_2plus_) : kNaN;
   } else {
@@ -262,6 +242,68 @@ Results Analysis::results() const {
     r.xi_c = r.multiaxial_fraction = kNaN;
   }
   return r;
+}
+
+namespace {
+
+// The exponents over windows of shell indices [first, last] inside the fit
+// range: all of it, without its first or last shell, its lower and upper halves.
+std::vector<std::pair<int, int>> exponent_windows(int first, int last) {
+  const int half = std::max(2, (last - first) / 2);
+  std::vector<std::pair<int, int>> out;
+  for (const auto& w : {std::pair{first, last}, std::pair{first + 1, last}, std::pair{first, last - 1},
+                        std::pair{first, first + half}, std::pair{last - half, last}})
+    if (w.second - w.first >= 2 && std::find(out.begin(), out.end(), w) == out.end()) out.push_back(w);
+  return out;
+}
+
+}  // namespace
+
+void Analysis::spectrum_results(Results& r) const {
+  const double dk = 2 * M_PI / L_;
+  PooledShells pooled(d_, dk, shells_);
+  for (const ShellSums& row : shell_rows_) pooled.add(row);
+  for (int m = 0; m < shells_; ++m) {
+    r.k.push_back((m + 1) * dk);
+    r.k_mean.push_back(pooled.mean_k(m));
+    r.k_count.push_back(std::int64_t(std::llround(pooled.count[m])));
+    r.e.push_back(pooled.e(m));
+    r.E.push_back(radial(d_, r.k[m], r.e[m]));
+  }
+  const auto fit = fit_shells();
+  const int first = fit.front(), last = fit.back();
+  const auto exponent = [&](SpectrumEstimator how, int lo, int hi) {
+    return jackknife_exponent(shell_rows_, d_, dk, how, lo, hi);
+  };
+  const ExponentFit primary = exponent(SpectrumEstimator::shell_average, first, last);
+  const ExponentFit mean_k = exponent(SpectrumEstimator::shell_mean_k, first, last);
+  const ExponentFit centre = exponent(SpectrumEstimator::shell_centre, first, last);
+  r.beta = primary.beta;
+  r.beta_stderr = primary.standard_error;
+  r.beta_mean_k = mean_k.beta;
+  r.beta_mean_k_stderr = mean_k.standard_error;
+  r.beta_centre = centre.beta;
+  r.beta_centre_stderr = centre.standard_error;
+  r.beta_stderr_method = shell_rows_.size() >= 2
+                             ? fmt::format("block jackknife over {} blocks of consecutive snapshots",
+                                           std::min<std::size_t>(shell_rows_.size(), 10))
+                             : std::string("none (one snapshot)");
+  r.fit_shells = int(fit.size());
+  r.fit_k_min = r.k[first];
+  r.fit_k_max = r.k[last];
+  for (const auto& [lo, hi] : exponent_windows(first, last)) {
+    const ExponentFit w = exponent(SpectrumEstimator::shell_average, lo, hi);
+    r.window_k_min.push_back(r.k[lo]);
+    r.window_k_max.push_back(r.k[hi]);
+    r.window_shells.push_back(hi - lo + 1);
+    r.window_beta.push_back(w.beta);
+    r.window_beta_stderr.push_back(w.standard_error);
+  }
+  const std::vector<double> weights = shell_weights(shell_rows_, pooled);
+  for (int m = 1; m + 1 < shells_; ++m) {
+    r.local_k.push_back(r.k[m]);
+    r.local_slope.push_back(spectrum_exponent(pooled, SpectrumEstimator::shell_average, m - 1, m + 1, weights));
+  }
 }
 
 template void Analysis::add<2>(const Snapshot<2>&, const SnapshotRecord&);

@@ -7,6 +7,7 @@
 #include <string>
 #include <vector>
 
+#include "analysis/cluster_fit.hpp"
 #include "analysis/clusters.hpp"
 #include "analysis/correlation.hpp"
 #include "analysis/fits.hpp"
@@ -33,26 +34,38 @@ struct Timings {
 };
 
 struct Results {
-  // spectrum
-  std::vector<double> k, e, E;
+  // spectrum: per shell its centre k, mean |k|, wavevector count (pooled), e and E at the centre
+  std::vector<double> k, k_mean, e, E;
+  std::vector<std::int64_t> k_count;
+  // beta: the primary (shell-averaged power law); beside it, named, the
+  // straight lines at each shell's mean |k| and at shell centres
   double beta = 0, beta_stderr = 0, fit_k_min = 0, fit_k_max = 0;
+  double beta_mean_k = 0, beta_mean_k_stderr = 0, beta_centre = 0, beta_centre_stderr = 0;
   int fit_shells = 0;
   std::string beta_stderr_method;
+  // the primary exponent over other windows inside the fit range, and local
+  // slopes (over shells m - 1, m, m + 1, placed at the centre shell's k)
+  std::vector<double> window_k_min, window_k_max, window_beta, window_beta_stderr;
+  std::vector<std::int64_t> window_shells;
+  std::vector<double> local_k, local_slope;
   // correlation
-  std::vector<double> r, c_pair, c_pair_stderr, c_field;
-  TailFit xi_pair, xi_field;
+  // correlation: the seed's density-weighted C(r) (xi from its weighted fit), C_pair, C_field
+  std::vector<double> r, c, c_stderr, c_pair, c_pair_stderr, c_field;
+  TailFit xi, xi_pair, xi_field;
   // pdfs (x, y[, z] of du; x, y, z or z of omega)
   std::vector<Pdf> du_pdf, omega_pdf;
   // clusters
   std::vector<double> size_edges, size_centre, size_pdf, psi_of_size;
-  CutoffPowerLawFit cluster_fit;
+  CutoffPowerLawFit cluster_fit;  // = clusters.fit
+  ClusterFit clusters;
   double xi_c = 0, multiaxial_fraction = 0, mean_cluster_size = 0;
   std::int64_t cluster_count = 0;
 };
 
 class Analysis {
  public:
-  Analysis(const AnalysisOptions& options, int dimension, double box_length, std::int64_t particles);
+  Analysis(const AnalysisOptions& options, int dimension, double box_length, std::int64_t particles,
+           double mean_diameter = kMeanDiameter);
 
   // Adds one snapshot (d must be the dimension given above).
   template <int D>
@@ -67,6 +80,7 @@ class Analysis {
   int dimension() const { return d_; }
   double box_length() const { return L_; }
   std::int64_t particles() const { return n_; }
+  double mean_diameter() const { return d_m_; }
   int shells() const { return shells_; }
   double r_max() const { return r_max_; }
   const std::vector<SnapshotRecord>& records() const { return records_; }
@@ -86,10 +100,13 @@ class Analysis {
   double fit_k_min() const;
 
  private:
+  void spectrum_results(Results& r) const;
+
   AnalysisOptions options_;
   int d_;
   double L_;
   std::int64_t n_;
+  double d_m_;
   int shells_;
   double r_max_;
   std::vector<SnapshotRecord> records_;
@@ -98,6 +115,7 @@ class Analysis {
   std::vector<std::vector<double>> du_values_, omega_values_;     // per component, pooled
   std::vector<std::vector<PowerSums>> du_moments_, omega_moments_;  // [snapshot][component]
   std::vector<std::int64_t> size_count_;  // clusters of each size 0..N
+  std::vector<SizeCounts> snapshot_sizes_;  // per snapshot, for the bootstrap
   std::vector<double> psi_sum_;           // sum of psi over the clusters of each size
   std::int64_t multiaxial_ = 0, clusters_2plus_ = 0;  // clusters with psi < psi_c / with N_C >= 2
   std::vector<KeptFields> kept_;

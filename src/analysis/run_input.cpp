@@ -2,6 +2,9 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+#include <cmath>
+
 #include "io/run_file.hpp"
 
 namespace granflow::analysis {
@@ -33,6 +36,10 @@ RunInput open_run_input(const std::filesystem::path& path, double from_strain, d
   in.particles = static_cast<std::int64_t>(header.species.size());
   if (header.radius.size() != header.species.size())
     throw IoError(fmt::format("'{}': {}/radius and {}/species differ in length", name, kParticles, kParticles));
+  const auto [small, large] = std::minmax_element(header.radius.begin(), header.radius.end());
+  if (header.radius.empty() || !(*small > 0) || !std::isfinite(*large))
+    throw IoError(fmt::format("'{}': {}/radius must hold positive finite radii", name, kParticles));
+  in.mean_diameter = *small + *large;
   const h5::File file = h5::open_file(path, false);
   in.field_path = pick_field_path(file, name);
   const std::int64_t count = reader.frame_count();

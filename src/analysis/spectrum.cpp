@@ -2,6 +2,7 @@
 
 #include <omp.h>
 
+#include <algorithm>
 #include <cmath>
 #include <complex>
 
@@ -32,6 +33,7 @@ ShellWavevectors<D> shell_wavevectors(const Box<D>& box, int shells) {
         if constexpr (D == 3) n[2] = n3;
         out.n.push_back(n);
         out.shell.push_back(m - 1);
+        out.q.push_back(q);
         for (int a = 0; a < D; ++a) out.nmax[a] = std::max(out.nmax[a], std::abs(n[a]));
       }
     }
@@ -97,9 +99,17 @@ ShellSums shell_sums(const Snapshot<D>& s, const ShellWavevectors<D>& k, const s
   ShellSums out;
   out.e_sum.assign(k.shells, 0.0);
   out.count.assign(k.shells, 0);
+  out.q_sum.assign(k.shells, 0.0);
+  out.bin_count.assign(std::size_t(k.shells) * kShellBins, 0);
+  out.bin_q_sum.assign(std::size_t(k.shells) * kShellBins, 0.0);
   for (std::size_t q = 0; q < k.n.size(); ++q) {
-    out.e_sum[k.shell[q]] += 0.5 * rho0 * power[q];
-    ++out.count[k.shell[q]];
+    const int m = k.shell[q];
+    out.e_sum[m] += 0.5 * rho0 * power[q];
+    ++out.count[m];
+    out.q_sum[m] += k.q[q];
+    const int bin = std::clamp(int((k.q[q] - (m + 0.5)) * kShellBins), 0, kShellBins - 1);
+    ++out.bin_count[std::size_t(m) * kShellBins + bin];
+    out.bin_q_sum[std::size_t(m) * kShellBins + bin] += k.q[q];
   }
   return out;
 }

@@ -17,6 +17,7 @@ template <int D>
 struct ShellWavevectors {
   std::vector<std::array<int, D>> n;  // lattice indices
   std::vector<int> shell;             // shell index m - 1
+  std::vector<double> q;              // |k| / dk
   std::array<int, D> nmax{};          // largest |n_m| used
   int shells = 0;
 };
@@ -31,11 +32,19 @@ std::vector<double> mode_power_direct(const Snapshot<D>& s, const ShellWavevecto
 template <int D>
 std::vector<double> mode_power_fast(const Snapshot<D>& s, const ShellWavevectors<D>& k, double tolerance);
 
+// Bins of |k| per shell: shell m spans [m - 1/2, m + 1/2) dk in this many.
+constexpr int kShellBins = 32;
+
 // Raw shell sums of one snapshot: sum of e over each shell's wavevectors
-// and their number (it depends on the offset).
+// and their number (it depends on the offset), the sum of q = |k| / dk,
+// and a histogram of q (count and sum of q per bin, [shell * kShellBins +
+// bin]) from which the shell average of any power of |k| follows to ~1e-5.
 struct ShellSums {
   std::vector<double> e_sum;
   std::vector<std::int64_t> count;
+  std::vector<double> q_sum;
+  std::vector<std::int64_t> bin_count;
+  std::vector<double> bin_q_sum;
 };
 
 template <int D>

@@ -30,8 +30,17 @@ void add_analyze_command(CLI::App& app, Action& action, const std::string& comma
   cmd->add_option("--xi-r-min", o.xi_r_min, "start of the exponential tail fit of C(r)")->capture_default_str();
   cmd->add_option("--cg-cut", o.cg_cut, "truncation radius of the coarse-graining kernel")->capture_default_str();
   cmd->add_option("--theta-c", o.theta_c, "vortex-cluster angle threshold in radians, in (0, pi)")->capture_default_str();
-  cmd->add_option("--cluster-min-size", o.cluster_min_size, "smallest cluster size in the likelihood fit")->capture_default_str();
-  cmd->callback([&action, q] { action = [q] { return analysis::run_analyze(*q); }; });
+  cmd->add_option("--cluster-min-size", o.cluster_min_size,
+                  "smallest cluster size in the likelihood fit (0: chosen by the Kolmogorov-Smirnov distance)")
+      ->capture_default_str();
+  cmd->add_option("--cluster-bootstrap", o.cluster_bootstrap,
+                  "bootstrap replicates over snapshots for the cluster fit's errors")
+      ->capture_default_str();
+  cmd->callback([&action, q, cmd] {
+    for (const char* flag : {"--k-max", "--fit-k-max", "--xi-r-min", "--cg-cut"})
+      if (cmd->count(flag) > 0) q->lengths_given.insert(flag);
+    action = [q] { return analysis::run_analyze(*q); };
+  });
 }
 
 }  // namespace granflow::cli

@@ -2,11 +2,13 @@
 #include <fmt/format.h>
 
 #include <algorithm>
+#include <cmath>
 #include <filesystem>
 #include <fstream>
 #include <memory>
 #include <system_error>
 
+#include "avalanche/drop_thresholds.hpp"
 #include "avalanche/fssa.hpp"
 #include "avalanche/fssa_output.hpp"
 #include "avalanche/measured_spectrum.hpp"
@@ -28,17 +30,32 @@ struct FssaCliOptions {
   bool overwrite = false, quiet = false;
   av::LoadOptions load;
   av::FssaOptions fssa;
+  double threshold = 0;       // --threshold, when given
+  bool threshold_given = false;
   std::string command_line;
 };
+
+// A bad number gets one line naming the option (NaN fails every comparison).
+void require(bool ok, const std::string& option, double value, const char* what) {
+  if (!ok) throw ConfigError(fmt::format("{} {} must be {}", option, value, what));
+}
 
 void check_options(const FssaCliOptions& o) {
   if (o.fssa.bootstrap < 1) throw ConfigError(fmt::format("--bootstrap {} must be >= 1", o.fssa.bootstrap));
   if (!(o.fssa.confidence > 0 && o.fssa.confidence < 1))
     throw ConfigError(fmt::format("--confidence {} must be in (0, 1)", o.fssa.confidence));
-  if (!(o.load.threshold.absolute >= 0))
-    throw ConfigError(fmt::format("--threshold {} must be >= 0", o.load.threshold.absolute));
-  if (!(o.load.threshold.relative >= 0))
-    throw ConfigError(fmt::format("--relative-threshold {} must be >= 0", o.load.threshold.relative));
+  if (o.threshold_given) require(o.threshold >= 0 && std::isfinite(o.threshold), "--threshold", o.threshold, "finite and >= 0");
+  const double multiple = o.fssa.threshold.multiple;
+  require(multiple >= 0 && std::isfinite(multiple), "--threshold-multiple", multiple, "finite and >= 0");
+  const double relative = o.load.relative_threshold;
+  require(relative >= 0 && std::isfinite(relative), "--relative-threshold", relative, "finite and >= 0");
+  require(o.load.merge_rise >= 0 && std::isfinite(o.load.merge_rise), "--merge-rise", o.load.merge_rise,
+          "finite and >= 0");
+  require(std::isfinite(o.load.steady_strain), "--steady-strain", o.load.steady_strain, "finite");
+  require(o.fssa.fit.fit_min_size >= 0 && std::isfinite(o.fssa.fit.fit_min_size), "--fit-min-size",
+          o.fssa.fit.fit_min_size, "finite and >= 0");
+  for (double m : o.fssa.threshold.scan) require(m > 0 && std::isfinite(m), "--scan", m, "finite and > 0");
+  if (o.fssa.blocks < 1) throw ConfigError(fmt::format("--bootstrap-blocks {} must be >= 1", o.fssa.blocks));
   if (o.fssa.fit.bins_per_decade < 1)
     throw ConfigError(fmt::format("--bins-per-decade {} must be >= 1", o.fssa.fit.bins_per_decade));
   std::error_code ec;
@@ -59,8 +76,10 @@ void write_json(const std::filesystem::path& path, const nlohmann::json& j) {
   std::filesystem::rename(tmp, path);
 }
 
-int run_fssa(const FssaCliOptions& o) {
+int run_fssa(FssaCliOptions o) {
   check_options(o);
+  if (o.threshold_given) o.fssa.threshold.absolute = o.threshold;
+  o.fssa.merge_rise = o.load.merge_rise;
   std::vector<av::RunEvents> runs;
   for (const auto& path : o.runs) runs.push_back(av::load_run_events(path, o.load));
   std::vector<av::MeasuredSpectrum> measured;
@@ -74,11 +93,15 @@ int run_fssa(const FssaCliOptions& o) {
   report.measured = measured;
   report.provenance = provenance(o.command_line, 1);
   std::vector<std::string> notes;
-  for (const auto& r : runs)
-    if (r.events.size() == 0)
-      notes.push_back(fmt::format("'{}' has no {} events in the steady state (strain > {})", r.path.string(),
-                                  r.route, o.load.steady_strain));
   auto by_route = av::split_by_route(std::move(runs));
+  // Each MD run's events are those above the route's one common cut.
+  for (auto& route_runs : by_route)
+    av::apply_common_threshold(route_runs, av::common_threshold(route_runs, o.fssa.threshold));
+  for (const auto& route_runs : by_route)
+    for (const auto& r : route_runs)
+      if (r.events.size() == 0)
+        notes.push_back(fmt::format("'{}' has no {} events in the steady state (strain > {}){}", r.path.string(),
+                                    r.route, o.load.steady_strain, r.route == "md" ? " above the drop threshold" : ""));
   auto events_of = [](const std::vector<av::RunEvents>& rr) {
     std::size_t n = 0;
     for (const auto& r : rr) n += r.events.size();
@@ -119,16 +142,27 @@ void add_fssa_command(CLI::App& app, Action& action, const std::string& command_
   cmd->add_option("--summary-json", opt->summary_json, "write the fitted numbers as JSON to this file");
   cmd->add_option("--analysis", opt->analysis, "granflow analyze outputs: the measured E(k) exponent");
   cmd->add_flag("--overwrite", opt->overwrite, "replace an existing output and summary");
-  cmd->add_option("--threshold", opt->load.threshold.absolute,
-                  "MD: smallest energy drop counted, code units k_s (2 R_S)^2")
+  cmd->add_option("--threshold", opt->threshold,
+                  "MD: the one energy-drop threshold of the joint fit, for every run, code units k_s (2 R_S)^2 "
+                  "(default: --threshold-multiple x the largest steady median |dU|)");
+  cmd->add_option("--threshold-multiple", opt->fssa.threshold.multiple,
+                  "MD: the joint fit's common threshold in units of the largest run's steady median |dU|")
       ->capture_default_str();
-  cmd->add_option("--relative-threshold", opt->load.threshold.relative,
-                  "MD: smallest drop counted in units of the median |dU| between samples "
-                  "(the larger of the two thresholds applies)")
+  cmd->add_option("--relative-threshold", opt->load.relative_threshold,
+                  "MD: each run's own threshold for the seed's CCDF collapse, in units of its median |dU|")
+      ->capture_default_str();
+  cmd->add_option("--merge-rise", opt->load.merge_rise,
+                  "MD: join decreasing runs across rises below this x the run's median |dU| (0: off)")
+      ->capture_default_str();
+  cmd->add_option("--scan", opt->fssa.threshold.scan,
+                  "MD: threshold scan, multiples of the largest steady median |dU| (comma-separated)")
+      ->delimiter(',')
       ->capture_default_str();
   cmd->add_option("--steady-strain", opt->load.steady_strain, "only events at strain above this count")
       ->capture_default_str();
-  cmd->add_option("--bootstrap", opt->fssa.bootstrap, "bootstrap refits (runs, then events within runs)")
+  cmd->add_option("--bootstrap", opt->fssa.bootstrap, "bootstrap refits (runs, then strain blocks within runs)")
+      ->capture_default_str();
+  cmd->add_option("--bootstrap-blocks", opt->fssa.blocks, "blocks of equal strain per run's steady window")
       ->capture_default_str();
   cmd->add_option("--seed", opt->fssa.seed, "seed of the bootstrap")->capture_default_str();
   cmd->add_option("--confidence", opt->fssa.confidence, "level of the bootstrap intervals")->capture_default_str();
@@ -140,7 +174,10 @@ void add_fssa_command(CLI::App& app, Action& action, const std::string& command_
                   "bins below this Delta E [k_s d_m^2] are not fitted (lower cutoff)")
       ->capture_default_str();
   cmd->add_flag("--quiet", opt->quiet, "no table on stdout");
-  cmd->callback([&action, opt] { action = [opt] { return run_fssa(*opt); }; });
+  cmd->callback([&action, opt, cmd] {
+    opt->threshold_given = cmd->count("--threshold") > 0;
+    action = [opt] { return run_fssa(*opt); };
+  });
 }
 
 }  // namespace granflow::cli

@@ -1,6 +1,7 @@
 // CCDF and log-binned density on hand-computed cases.
 #include <gtest/gtest.h>
 
+#include <algorithm>
 #include <cmath>
 
 #include "avalanche/bootstrap.hpp"
@@ -55,7 +56,7 @@ TEST(Distributions, QuantileInterpolates) {
 // Resampling keeps the number of runs and each drawn run's event count,
 // and draws only events of that size's runs.
 TEST(Distributions, ResampleRunsThenEvents) {
-  std::vector<SizeRuns> sizes{{10, {{1, 2, 3}, {10, 20}}}, {20, {{100}}}};
+  std::vector<SizeRuns> sizes{{10, {{1, 2, 3}, {10, 20}}, {}, {}}, {20, {{100}}, {}, {}}};
   std::mt19937_64 rng(1);
   for (int rep = 0; rep < 20; ++rep) {
     const auto r = resample(sizes, rng);
@@ -67,6 +68,33 @@ TEST(Distributions, ResampleRunsThenEvents) {
     }
     EXPECT_EQ(r[1].runs, (std::vector<std::vector<double>>{{100}}));
   }
+}
+
+// With strain blocks a drawn run is made of whole blocks: every block drawn
+// comes with all of its events, and the run keeps its number of blocks.
+TEST(Distributions, ResampleBlocksKeepsConsecutiveEventsTogether) {
+  SizeRuns s;
+  s.box_length = 10;
+  s.runs = {{1, 2, 3, 10, 20, 100}};
+  s.block = {strain_blocks({1.05, 1.1, 1.2, 1.5, 1.6, 1.95}, 1.0, 2.0, 3)};
+  s.blocks = {3};
+  EXPECT_EQ(s.block[0], (std::vector<std::size_t>{0, 0, 0, 1, 1, 2}));
+  std::mt19937_64 rng(3);
+  bool varied = false;
+  for (int rep = 0; rep < 50; ++rep) {
+    const auto r = resample({s}, rng);
+    ASSERT_EQ(r[0].runs.size(), 1u);
+    std::vector<double> v = r[0].runs[0];
+    const auto n = [&](double x) { return std::count(v.begin(), v.end(), x); };
+    EXPECT_EQ(n(1), n(2));
+    EXPECT_EQ(n(2), n(3));
+    EXPECT_EQ(n(10), n(20));
+    EXPECT_EQ(n(1) + n(10) + n(100), 3);  // three blocks drawn
+    varied = varied || v.size() != 6;
+  }
+  EXPECT_TRUE(varied);
+  // Strains outside the window fall into the end blocks.
+  EXPECT_EQ(strain_blocks({0.5, 2.5}, 1.0, 2.0, 4), (std::vector<std::size_t>{0, 3}));
 }
 
 }  // namespace

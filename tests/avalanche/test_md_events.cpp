@@ -127,6 +127,45 @@ TEST(MdEvents, StepNoiseIsTheMedianAbsoluteIncrement) {
   EXPECT_DOUBLE_EQ(step_noise({5}), 0.0);
 }
 
+TEST(MdEvents, SteadyNoiseIgnoresTheTransient) {
+  // Loud increments before strain 0.12 (sample 120), the ramp step after.
+  const auto s = sawtooth(200, 0.01, {}, [](std::size_t i) { return i < 120 ? alternating(i, 0.5) : 0.0; });
+  EXPECT_GT(step_noise(s.potential_energy), 0.5);
+  EXPECT_NEAR(steady_noise(s, 0.125), 0.01, 1e-12);
+  EXPECT_EQ(steady_noise(s, 10.0), 0.0);  // no steady samples
+}
+
+// A drop of 1.0, a rise of 0.05, a drop of 0.8: one event of 1.75 once rises
+// below 0.1 are merged, two without; a run after the rise that ends above
+// the first's end is not joined; a rise above the merge level splits.
+TEST(MdEvents, MergeJoinsDropsAcrossSmallRises) {
+  EnergySeries s = sawtooth(60, 0.0, {{10, 2, 1.0, 0.1}}, [](std::size_t) { return 0.0; });
+  std::vector<double>& u = s.potential_energy;
+  for (std::size_t i = 13; i < u.size(); ++i) u[i] += 0.05;  // the rise at sample 13
+  for (std::size_t i = 14; i < u.size(); ++i) u[i] -= 0.4 * static_cast<double>(std::min<std::size_t>(i - 13, 2));
+  // u: 10 ... 10 (s10) 9.5 9.0 (s12) 9.05 (s13) 8.65 8.25 (s15) then flat
+  const EventCatalogue apart = find_drops(s, 0.0, 0.0);
+  ASSERT_EQ(apart.size(), 2u);
+  EXPECT_NEAR(apart.energy_drop[0], 1.0, 1e-12);
+  EXPECT_NEAR(apart.energy_drop[1], 0.8, 1e-12);
+  const EventCatalogue merged = find_drops(s, 0.0, 0.1);
+  ASSERT_EQ(merged.size(), 1u);
+  EXPECT_NEAR(merged.energy_drop[0], 1.75, 1e-12);
+  EXPECT_EQ(merged.step[0], 1000);
+  EXPECT_DOUBLE_EQ(merged.duration[0], 0.5 * 5);  // samples 10 to 15
+  EXPECT_EQ(find_drops(s, 0.0, 0.04).size(), 2u);  // the rise 0.05 is above 0.04
+  // The cut applies to the merged size: 1.5 keeps the merged drop only.
+  EXPECT_EQ(find_drops(s, 1.5, 0.1).size(), 1u);
+  EXPECT_EQ(find_drops(s, 1.5, 0.0).size(), 0u);
+  // A small second run that ends above the first's end is not joined.
+  EnergySeries t = sawtooth(60, 0.0, {{10, 2, 1.0, 0.1}}, [](std::size_t) { return 0.0; });
+  for (std::size_t i = 13; i < t.potential_energy.size(); ++i) t.potential_energy[i] += 0.08;
+  for (std::size_t i = 14; i < t.potential_energy.size(); ++i) t.potential_energy[i] -= 0.02;
+  const EventCatalogue kept = find_drops(t, 0.0, 0.1);
+  ASSERT_EQ(kept.size(), 2u);
+  EXPECT_NEAR(kept.energy_drop[0], 1.0, 1e-12);
+}
+
 TEST(MdEvents, RejectsBadSeries) {
   EnergySeries s = sawtooth(10, 0.01, {}, [](std::size_t) { return 0.0; });
   s.potential_energy[3] = std::nan("");
@@ -136,6 +175,9 @@ TEST(MdEvents, RejectsBadSeries) {
   EXPECT_THROW(detect_drops(s, {}), std::invalid_argument);
   EXPECT_THROW(detect_drops(sawtooth(10, 0.01, {}, [](std::size_t) { return 0.0; }), DropThreshold{-1, 0}),
                std::invalid_argument);
+  EXPECT_THROW(find_drops(sawtooth(10, 0.01, {}, [](std::size_t) { return 0.0; }), std::nan(""), 0),
+               std::invalid_argument);
+  EXPECT_THROW(find_drops(sawtooth(10, 0.01, {}, [](std::size_t) { return 0.0; }), 0, -1), std::invalid_argument);
 }
 
 }  // namespace

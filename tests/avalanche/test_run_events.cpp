@@ -107,7 +107,7 @@ void write_aqs_file(const fs::path& path, const EventCatalogue& e, int d, double
 TEST_F(RunEventsTest, AqsEventsAreReadFromTheRunFile) {
   const EventCatalogue e = sample_catalogue();
   write_aqs_file(file("aqs.h5"), e, 2, 12.5);
-  const RunEvents all = load_run_events(file("aqs.h5"), LoadOptions{{}, 0.0});
+  const RunEvents all = load_run_events(file("aqs.h5"), LoadOptions{.steady_strain = 0.0});
   EXPECT_EQ(all.route, "aqs");
   EXPECT_EQ(all.dimension, 2);
   EXPECT_EQ(all.box_length, 12.5);
@@ -178,7 +178,7 @@ TEST_F(RunEventsTest, MdDropsComeFromTheSeries) {
   EXPECT_NEAR(r.events.energy_drop[1], 0.2, 1e-12);
   EXPECT_NEAR(r.events.strain_span[1], 0.01, 1e-12);
   // The 0.3 drop at strain 0.3 is there once the steady-state cut is lowered.
-  EXPECT_EQ(load_run_events(file("md.h5"), LoadOptions{{}, 0.0}).events.size(), 3u);
+  EXPECT_EQ(load_run_events(file("md.h5"), LoadOptions{.steady_strain = 0.0}).events.size(), 3u);
 }
 
 }  // namespace

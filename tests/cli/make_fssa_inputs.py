@@ -2,7 +2,8 @@
 
   md   OUT.h5 --box L --seed S [--dim D] [--events N]   an MD run file laid out
        as src/io/run_file.cpp writes it; U(t) is a ramp (0.01 per sample)
-       with one-sample drops whose sizes follow P(S) ~ S^-tau f(S/L^d_f)
+       with a one-sample drop every 3rd sample whose sizes follow
+       P(S) ~ S^-tau f(S/L^d_f); the ramp steps are the median |dU| (0.01)
   aqs  OUT.h5 --box L --seed S [--dim D] [--events N]   a run file with the
        AQS events group /granflow/events (the AQS driver's schema)
   analysis OUT.h5 --exponent X [--stderr E] [--mode M]  an analyze output
@@ -80,15 +81,16 @@ def run_layout(path, mode, dim, box, n_particles=8):
 def write_md(args):
     rng = np.random.default_rng(args.seed)
     sizes = draw_sizes(args.events, args.box, rng)
-    # Sample i: ramp +0.01 except a one-sample drop every 2nd sample; strain
-    # 1e-3 per sample from 0.5, so the first quarter or so is before steady state.
-    n = 2 * args.events + 2
+    # Sample i: ramp +0.01 except a one-sample drop every 3rd sample (so the
+    # median |dU| is a ramp step, 0.01, before and after strain 1); strain
+    # 1e-3 per sample from 0.5, so the first sixth or so is before steady state.
+    n = 3 * args.events + 2
     u = np.empty(n)
     sigma = np.empty(n)
     u[0], sigma[0] = 100.0, 0.1
     for i in range(1, n):
-        k = (i - 2) // 2
-        drop = i >= 2 and i % 2 == 0 and k < sizes.size
+        k = (i - 2) // 3
+        drop = i >= 2 and (i - 2) % 3 == 0 and k < sizes.size
         u[i] = u[i - 1] - sizes[k] if drop else u[i - 1] + 0.01
         sigma[i] = sigma[i - 1] - (1e-3 * sizes[k] if drop else -1e-5)
     strain = 0.5 + 1e-3 * np.arange(n)
@@ -150,7 +152,7 @@ def truth(args):
         if mode == "aqs":
             print(int(np.sum(f["granflow/events/strain"][()] > 1.0)))
         else:
-            # The drop samples (every 2nd from 2) at strain > 1, counted from their start sample.
+            # The drop samples (every 3rd from 2) at strain > 1, counted from their start sample.
             strain = f["granflow/series/strain"][()]
             u = f["granflow/series/potential_energy"][()]
             starts = [i for i in range(len(u) - 1) if u[i + 1] < u[i] and (i == 0 or u[i] >= u[i - 1])]

@@ -19,6 +19,8 @@ if expect_ok analyze3 analyze run.h5 "${FIT[@]}" --summary-json s.json --keep-fi
 import h5py, json, sys, numpy as np
 f = h5py.File(sys.argv[1]); s = json.load(open(sys.argv[2])); d = int(sys.argv[3])
 for p in ["/analysis/spectrum/k", "/analysis/spectrum/e", "/analysis/spectrum/E", "/analysis/correlation/r",
+          "/analysis/correlation/C", "/analysis/correlation/C_stderr", "/analysis/spectrum/k_mean",
+          "/analysis/spectrum/wavevectors", "/analysis/spectrum/windows/exponent", "/analysis/spectrum/local_slope/slope",
           "/analysis/correlation/C_pair", "/analysis/correlation/C_field", "/analysis/pdf/du/x/pdf",
           "/analysis/pdf/omega/z/pdf", "/analysis/clusters/P", "/analysis/clusters/N_C", "/analysis/vorticity",
           "/analysis/fields/snapshot_00000/omega", "/analysis/fields/snapshot_00000/cluster_label",
@@ -26,13 +28,19 @@ for p in ["/analysis/spectrum/k", "/analysis/spectrum/e", "/analysis/spectrum/E"
     assert p in f, p
 assert "units" in f["/analysis"].attrs
 assert "exponent" in f["/analysis/spectrum"].attrs and "alpha" in f["/analysis/clusters"].attrs
-keys = ["spectrum_exponent", "spectrum_exponent_stderr", "xi_s", "kurtosis_x", "kurtosis_y", "kurtosis_z",
-        "cluster_alpha", "cluster_nu", "xi_c", "multiaxial_fraction", "snapshots", "seconds", "seconds_spectrum",
-        "seconds_correlation", "seconds_vorticity", "seconds_clusters"]
+keys = ["spectrum_exponent", "spectrum_exponent_stderr", "spectrum_exponent_shell_mean_k",
+        "spectrum_exponent_shell_mean_k_stderr", "spectrum_exponent_shell_centre",
+        "spectrum_exponent_shell_centre_stderr", "spectrum_fit_k_min", "spectrum_fit_k_max", "spectrum_windows",
+        "xi_s", "xi_s_stderr", "xi_s_r_min", "xi_s_r_max", "xi_s_pair", "xi_s_field",
+        "kurtosis_x", "kurtosis_y", "kurtosis_z", "cluster_alpha", "cluster_nu", "cluster_alpha_stderr",
+        "cluster_nu_stderr", "cluster_fit_min_size", "cluster_ks_distance", "xi_c", "multiaxial_fraction",
+        "snapshots", "seconds", "seconds_spectrum", "seconds_correlation", "seconds_vorticity", "seconds_clusters"]
 assert sorted(keys) == sorted(s), sorted(s)
 n = f["/analysis"].attrs["snapshots"]
 assert s["snapshots"] == n == f["/analysis/spectrum/shell_count"].shape[0]
 assert np.isfinite(s["spectrum_exponent"]) and np.isfinite(s["kurtosis_x"])
+assert np.isfinite(s["spectrum_exponent_shell_centre"]) and len(s["spectrum_windows"]) >= 1
+assert f["/analysis"].attrs["mean_diameter"] == 1.2
 assert abs(f["/analysis/spectrum/exponent"] if False else f["/analysis/spectrum"].attrs["exponent"] - s["spectrum_exponent"]) < 1e-12
 assert f["/analysis/fields/snapshot_00000/omega"].shape == ((256, 3) if d == 3 else (256,))
 PY

@@ -3,9 +3,11 @@
 # make_fssa_inputs.py with h5py): MD files laid out as the md writer lays
 # them out, AQS files with /granflow/events, analyze outputs with the
 # measured E(k) exponent. Checks the summary JSON (keys, intervals, the
-# predicted d - 1 - d_f, the measured exponent, events per size), the output
+# predicted d - 1 - d_f, the measured exponent, events per size, the common
+# drop threshold, the seed's CCDF estimator, the threshold scan), the output
 # file's layout and units, MD and AQS side by side, and the bad-input
-# messages: one size only, no events, mixed dimensions, existing outputs.
+# messages: one size only, no events, mixed dimensions, existing outputs,
+# bad thresholds.
 . "$(dirname "$0")/lib.sh" "$@"
 
 MAKE="/usr/bin/python3 $CLI_DIR/make_fssa_inputs.py"
@@ -14,8 +16,8 @@ PY=/usr/bin/python3
 mkdir in && cd in || exit 1
 for L in 16 24 36; do
   for s in 1 2; do
-    $MAKE md "md_L${L}_$s.h5" --box $L --seed $((L * 10 + s)) --events 800
-    $MAKE aqs "aqs_L${L}_$s.h5" --box $L --seed $((L * 10 + s + 5)) --events 800
+    $MAKE md "md_L${L}_$s.h5" --box $L --seed $((L * 10 + s)) --events 1500
+    $MAKE aqs "aqs_L${L}_$s.h5" --box $L --seed $((L * 10 + s + 5)) --events 1500
   done
 done
 $MAKE md md2d.h5 --box 16 --dim 2 --seed 3 --events 200
@@ -45,7 +47,7 @@ if expect_ok md-only fssa $IN/md_L*.h5 -o md.h5 --summary-json md.json --bootstr
   no_crash_in "$ERR" md-only
   check "md: table names the fit" grep -q 'tau = ' "$OUT"
   check "md: table columns name units" grep -q 'L \[d_m\]' "$OUT"
-  KEYS='["d_f","d_f_ci_low","d_f_ci_high","tau","tau_ci_low","tau_ci_high","collapse_quality","events_per_size","predicted_spectrum_exponent","measured_spectrum_exponent"]'
+  KEYS='["d_f","d_f_ci_low","d_f_ci_high","tau","tau_ci_low","tau_ci_high","collapse_quality","events_per_size","predicted_spectrum_exponent","measured_spectrum_exponent","d_f_ccdf","d_f_ccdf_ci_low","d_f_ccdf_ci_high","predicted_spectrum_exponent_ci_low","predicted_spectrum_exponent_ci_high","predicted_spectrum_exponent_ccdf","predicted_spectrum_exponent_ccdf_ci_low","predicted_spectrum_exponent_ccdf_ci_high","drop_threshold","threshold_scan"]'
   check "md: every summary key" json_check md.json "all(k in j for k in $KEYS)"
   check "md: one route, no md_ keys" json_check md.json "j['routes'] == ['md'] and not any(k.startswith('md_') for k in j)"
   check "md: intervals hold the estimates" json_check md.json "j['tau_ci_low'] <= j['tau'] <= j['tau_ci_high'] and j['d_f_ci_low'] <= j['d_f'] <= j['d_f_ci_high']"
@@ -53,6 +55,13 @@ if expect_ok md-only fssa $IN/md_L*.h5 -o md.h5 --summary-json md.json --bootstr
   check "md: tau interval covers the truth 1.3" json_check md.json "j['tau_ci_low'] <= 1.3 <= j['tau_ci_high'] and j['tau_ci_high'] - j['tau_ci_low'] < 0.3"
   check "md: d_f interval covers the truth 1.5" json_check md.json "j['d_f_ci_low'] <= 1.5 <= j['d_f_ci_high'] and j['d_f_ci_high'] - j['d_f_ci_low'] < 1.5"
   check "md: predicted = d - 1 - d_f" json_check md.json "abs(j['predicted_spectrum_exponent'] - (3 - 1 - j['d_f'])) < 1e-12"
+  check "md: predicted interval from d_f's" json_check md.json "abs(j['predicted_spectrum_exponent_ci_low'] - (2 - j['d_f_ci_high'])) < 1e-12 and abs(j['predicted_spectrum_exponent_ci_high'] - (2 - j['d_f_ci_low'])) < 1e-12"
+  check "md: the seed's estimator with its interval" json_check md.json "j['d_f_ccdf_ci_low'] <= j['d_f_ccdf'] <= j['d_f_ccdf_ci_high'] and abs(j['predicted_spectrum_exponent_ccdf'] - (2 - j['d_f_ccdf'])) < 1e-12 and abs(j['predicted_spectrum_exponent_ccdf_ci_low'] - (2 - j['d_f_ccdf_ci_high'])) < 1e-12"
+  # The ramp steps (0.01 code units) are the median |dU|: the default cut is 4 of them, in k_s d_m^2.
+  check "md: drop threshold 4 x the largest median" json_check md.json "abs(j['drop_threshold'] - 0.04 / 1.44) < 1e-9 and j['drop_threshold_multiple'] == 4"
+  check "md: threshold scan at 0.5 ... 8 medians" json_check md.json \
+    "[p['multiple'] for p in j['threshold_scan']] == [0.5, 1, 2, 4, 8] and all(abs(p['threshold'] - p['multiple'] * 0.01 / 1.44) < 1e-9 for p in j['threshold_scan']) and all(set(p) >= {'threshold', 'd_f', 'tau', 'd_f_ccdf', 'collapse_quality'} for p in j['threshold_scan'])"
+  check "md: the scan at the default cut is the fit" json_check md.json "[(p['d_f'], p['tau']) for p in j['threshold_scan'] if p['multiple'] == 4] == [(j['d_f'], j['tau'])]"
   check "md: measured = inverse-variance mean 0.5" json_check md.json "abs(j['measured_spectrum_exponent'] - 0.5) < 1e-12"
   check "md: collapse quality finite and positive" json_check md.json "0 < j['collapse_quality'] < 5"
   n16=$(( $(expected_events $IN/md_L16_1.h5) + $(expected_events $IN/md_L16_2.h5) ))
@@ -89,8 +98,35 @@ f.visititems(units)
 assert "command_line" in f["fssa/provenance"].attrs
 assert len(f["fssa/inputs"].attrs["run_files"]) == 6
 assert len(f["fssa/md/bootstrap/tau"]) == 30
+assert len(f["fssa/md/bootstrap/d_f_ccdf"]) == 30
+scan = f["fssa/md/threshold_scan"]
+assert list(scan["multiple"][()]) == [0.5, 1, 2, 4, 8]
+for d in ["threshold", "events", "tau", "d_f", "collapse_quality", "d_f_ccdf", "d_f_ccdf_own"]:
+    assert len(scan[d]) == 5, d
+assert np.allclose(f["fssa/md/runs/noise"][()], 0.01 / 1.44), "steady median |dU| in k_s d_m^2"
+assert np.allclose(f["fssa/md/runs/drop_threshold"][()], 0.04 / 1.44), "one common cut"
+assert np.allclose(f["fssa/md/runs/own_threshold"][()], 0.08 / 1.44), "8 x each run's own median"
+assert np.isfinite(r.attrs["d_f_ccdf"]) and abs(r.attrs["drop_threshold"] - 0.04 / 1.44) < 1e-9
 PYEOF
 fi
+
+# An absolute --threshold (code units) overrides the multiple: drops of 1-2 go.
+if expect_ok md-threshold fssa $IN/md_L*.h5 -o md_thr.h5 --summary-json md_thr.json --bootstrap 5 --threshold 2 --quiet; then
+  check "threshold: the given cut, in k_s d_m^2" json_check md_thr.json "abs(j['drop_threshold'] - 2 / 1.44) < 1e-12 and j['drop_threshold_multiple'] is None"
+  check "threshold: fewer events" json_check md_thr.json \
+    "sum(s['events'] for s in j['events_per_size']) < sum(s['events'] for s in json.load(open('md.json'))['events_per_size'])"
+fi
+# Merging is an option; its scan is shown beside the unmerged one. The rises
+# here are two ramp steps (2 medians): below 1 median nothing is joined (the
+# joining itself: tests/avalanche/test_md_events.cpp); below 3 every drop
+# joins the one before, into one event per run that starts before strain 1.
+if expect_ok md-merge fssa $IN/md_L*.h5 -o md_merge.h5 --summary-json md_merge.json --bootstrap 5 --merge-rise 1 --scan 1,4 --quiet; then
+  check "merge: scan merged and unmerged" json_check md_merge.json \
+    "[(p['multiple'], p['merge_rise']) for p in j['threshold_scan']] == [(1, 1), (4, 1), (1, 0), (4, 0)] and j['merge_rise'] == 1"
+  check "merge: rises above the merge level join nothing" json_check md_merge.json \
+    "j['threshold_scan'][0]['events'] == j['threshold_scan'][2]['events'] and j['d_f'] == json.load(open('md.json'))['d_f']"
+fi
+expect_clean_error merge-all 'no md events in the steady state' fssa $IN/md_L*.h5 -o x.h5 --merge-rise 3
 
 # Same seed, same numbers: the bootstrap is reproducible.
 if expect_ok md-again fssa $IN/md_L*.h5 -o md_again.h5 --summary-json md_again.json --bootstrap 30 --analysis $IN/ana_md.h5 $IN/ana_md2.h5 --quiet; then
@@ -129,6 +165,13 @@ expect_clean_error missing 'nope\.h5' fssa nope.h5 -o x.h5
 expect_clean_error not-a-run 'ana_md\.h5' fssa $IN/ana_md.h5 -o x.h5
 expect_clean_error analysis-not-analysis 'md_L16_1\.h5.*analysis/spectrum' fssa $IN/md_L16_1.h5 -o x.h5 --analysis $IN/md_L16_1.h5
 expect_clean_error bad-bootstrap 'bootstrap' fssa $IN/md_L16_1.h5 -o x.h5 --bootstrap 0
+expect_clean_error negative-threshold '--threshold -1 must be' fssa $IN/md_L16_1.h5 -o x.h5 --threshold -1
+expect_clean_error nan-threshold '--threshold nan must be' fssa $IN/md_L16_1.h5 -o x.h5 --threshold nan
+expect_clean_error nan-multiple '--threshold-multiple nan must be' fssa $IN/md_L16_1.h5 -o x.h5 --threshold-multiple nan
+expect_clean_error negative-relative '--relative-threshold -2 must be' fssa $IN/md_L16_1.h5 -o x.h5 --relative-threshold -2
+expect_clean_error negative-merge '--merge-rise -1 must be' fssa $IN/md_L16_1.h5 -o x.h5 --merge-rise -1
+expect_clean_error zero-scan '--scan 0 must be' fssa $IN/md_L16_1.h5 -o x.h5 --scan 1,0
+expect_clean_error zero-blocks '--bootstrap-blocks' fssa $IN/md_L16_1.h5 -o x.h5 --bootstrap-blocks 0
 if expect_ok overwrite fssa $IN/md_L16_1.h5 $IN/md_L24_1.h5 -o md.h5 --bootstrap 5 --overwrite --quiet; then
   check "overwrite: replaced" $PY -c "import h5py,sys; f=h5py.File('md.h5'); sys.exit(0 if f['fssa/md'].attrs['runs'] == 2 else 1)"
 fi

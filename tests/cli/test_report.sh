@@ -18,7 +18,7 @@ MD=(--set output.steady_strain=0.5 --set output.sample_every=10 --set output.sna
   --set shear.strain=1.2 --set packing.relax_kinetic_energy=1e-4 --threads 2 --quiet)
 AQS=(--set system.particles=256 --set aqs.strain_step=1e-3 --set output.steady_strain=0.01
   --set packing.relax_kinetic_energy=1e-4 --threads 2 --quiet)
-ANA=(--fit-k-max 3 --threads 2 --quiet)
+ANA=(--fit-k-max 3 --threads 2 --quiet --xi-r-min 1.2)  # N = 256: its correlations are shorter than the default start, 2 d_m
 
 mkdir in && cd in || exit 1
 ok=1
