@@ -20,4 +20,6 @@ md_set:
   output.snapshot_every: 0.02
 aqs_set:
   aqs.strain_step: 1.0e-4
+  aqs.refine: true             # one event = one instability (SCIENCE.md 6); the step grows back after it
+  aqs.min_strain_step: 1.0e-6
   aqs.snapshot_every: 200

@@ -147,13 +147,16 @@ struct Runner {
     save_checkpoint(c, arrays, writer, ctx.checkpoint, ctx.config_toml);
   }
 
-  // One minimisation after an affine step dgamma from the current state.
-  MinimiserResult try_step(double dgamma) {
+  // One minimisation after an affine step dgamma from the current state;
+  // affine_energy is U right after the affine step.
+  MinimiserResult try_step(double dgamma, double& affine_energy) {
     sys.apply_strain(dgamma);
+    affine_energy = sys.energy();
     return sys.minimise(*ctx.minimiser, ctx.setup.step_settings);
   }
 
-  void record_event(const typename AqsSystem<D>::Saved& before, double energy_drop, double stress_drop) {
+  void record_event(const typename AqsSystem<D>::Saved& before, double energy_drop, double release,
+                    double stress_drop) {
     const std::vector<Vec<D>> du = sys.nonaffine_displacement(positions_by_tag(before.particles), before.strain);
     const EventMeasures m = measure_event(du, sys.positions_by_tag(), sys.box(), ctx.config.aqs.moved_threshold);
     const std::int64_t index = writer.table_rows("events");  // continues across a resume
@@ -162,6 +165,7 @@ struct Runner {
     row.values = {{"strain", {sys.strain()}, {}, "1"},
                   {"strain_before", {before.strain}, {}, "1"},
                   {"energy_drop", {energy_drop}, {}, "k_s length^2 (code units)"},
+                  {"release", {release}, {}, "k_s length^2 (code units)"},
                   {"stress_drop", {stress_drop}, {}, "k_s / length^(d-2) (code units)"},
                   {"participation_ratio", {m.participation_ratio}, {}, "1"},
                   {"radius_of_gyration", {m.radius_of_gyration}, {}, "length (code units)"}};
@@ -184,7 +188,8 @@ struct Runner {
     while (sys.strain() < target - 1e-3 * a.min_strain_step) {
       const double dgamma = std::min(h, target - sys.strain());
       const auto before = sys.save();
-      const MinimiserResult r = try_step(dgamma);
+      double affine_energy = 0;
+      const MinimiserResult r = try_step(dgamma, affine_energy);
       if (r.status != Status::converged) {
         sys.revert(before);
         save();  // the last good state stays checkpointed
@@ -200,8 +205,10 @@ struct Runner {
         continue;
       }
       writer.append_table_row("aqs", step_row(sys, step + 1, o1, r));
-      if (event) record_event(before, drop, o0.shear_stress - o1.shear_stress);
+      if (event)
+        record_event(before, drop, affine_energy - o1.potential_energy, o0.shear_stress - o1.shear_stress);
       o0 = o1;
+      h = std::min(2 * h, a.strain_step);  // after a refined event the step grows back
     }
     ++step;
   }

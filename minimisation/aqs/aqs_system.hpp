@@ -53,6 +53,16 @@ class AqsSystem {
     strain_ += dgamma;
   }
 
+  // U of the current positions (after an affine step, before minimising);
+  // the pair list is rebuilt first when the step outgrew its skin, as the
+  // minimiser's first evaluation would (so the minimisation that follows
+  // starts from the same list and gives the same bits).
+  double energy() {
+    if (list_.needs_rebuild(p_, strain_)) list_.rebuild(p_, box_, strain_);
+    sums_ = energy_and_forces(p_, box_, list_, law_);
+    return sums_.energy;
+  }
+
   // Minimises U at the current strain; on return the forces and sums are
   // those of the returned state (the minimisers' contract).
   minimisation::MinimiserResult minimise(minimisation::Minimiser& m, const minimisation::MinimiserSettings& s) {

@@ -79,6 +79,45 @@ def same(a, b):
         need(np.array_equal(x, y), f"last frame {name} differs (max {np.abs(x - y).max():.3g})")
 
 
+def release(path):
+    """Each event's release U(affine) - U(minimised) exceeds its net drop U(before) - U(minimised) by the
+    affine step's work on the state before, sigma_xy V dgamma to first order (the stress of the table row
+    at strain_before)."""
+    f = h5py.File(path, "r")
+    ev, tab = f["/granflow/events"], f["/granflow/aqs"]
+    rel, drop = ev["release"][()], ev["energy_drop"][()]
+    need(len(rel) == len(drop) > 0, "no events to check the release of")
+    need(np.all(rel >= 0), f"a negative release: {rel.min()}")
+    d = int(f["/particles/all/box"].attrs["dimension"])
+    volume = float(f["/granflow"].attrs["box_length"]) ** d
+    row_of = {round(x, 12): i for i, x in enumerate(tab["strain"][()])}
+    pairs = []
+    for k in range(len(rel)):
+        i = row_of.get(round(float(ev["strain_before"][k]), 12))
+        if i is not None:
+            pairs.append((k, tab["shear_stress"][i] * volume * (ev["strain"][k] - ev["strain_before"][k])))
+    # The second-order (elastic modulus) term matters where sigma crosses zero: a margin of the scale.
+    margin = 0.02 * max((abs(w) for _, w in pairs), default=0)
+    for k, work in pairs:
+        need(abs(rel[k] - drop[k] - work) <= 0.1 * abs(work) + margin,
+             f"event {k}: release - drop = {rel[k] - drop[k]:.4g}, the affine work {work:.4g}")
+    checked = len(pairs)
+    need(checked >= len(rel) // 2, f"only {checked} of {len(rel)} events have their state before in the table")
+
+
+def regrowth(path, step, min_step):
+    """With refinement the sub-step doubles after each accepted one: a full step holding e events takes at
+    most 1 + 2 e log2(step / min_step) accepted sub-steps (at a fixed small step after an event, the rest
+    of the step took up to step / min_step)."""
+    f = h5py.File(path, "r")
+    rows = np.bincount(f["/granflow/aqs/step"][()])
+    events = np.bincount(f["/granflow/events/step"][()], minlength=len(rows))
+    bound = 1 + 2 * events[:len(rows)] * np.ceil(np.log2(float(step) / float(min_step)))
+    worst = int(np.argmax(rows - bound))
+    need(np.all(rows <= bound), f"step {worst}: {rows[worst]} sub-steps for {events[worst]} event(s), "
+                                f"more than {bound[worst]:.0f}")
+
+
 def bracket(coarse, fine, min_step):
     c, f = h5py.File(coarse, "r"), h5py.File(fine, "r")
     fe = f["/granflow/events"]
@@ -91,7 +130,8 @@ def bracket(coarse, fine, min_step):
 
 
 if __name__ == "__main__":
-    {"layout": layout, "same": same, "bracket": bracket}[sys.argv[1]](*sys.argv[2:])
+    {"layout": layout, "same": same, "bracket": bracket, "release": release,
+     "regrowth": regrowth}[sys.argv[1]](*sys.argv[2:])
     for f in failures:
         print("FAIL(check_aqs):", f)
     sys.exit(1 if failures else 0)

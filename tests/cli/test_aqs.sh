@@ -32,6 +32,8 @@ done
 S=("${SMALL_AQS[@]}" --set system.dimension=2 --set system.volume_fraction=0.86)
 expect_ok refine aqs "${S[@]}" --set aqs.refine=true --set aqs.min_strain_step=1e-5 -o refined.h5 --threads 2
 check "refined events within min_strain_step and inside the coarse step" $AQS bracket run2.h5 refined.h5 1e-5
+check "each event's release is its net drop plus the affine step's work" $AQS release refined.h5
+check "after a refined event the sub-step grows back" $AQS regrowth refined.h5 2e-4 1e-5
 
 # Resume: interrupt by SIGINT after the first checkpoint, resume, compare.
 LONG=("${SMALL_AQS[@]}" --set aqs.strain=0.06 --set output.checkpoint_every=0.2)
