@@ -1,10 +1,12 @@
 #include "avalanche/run_events.hpp"
 
 #include <algorithm>
+#include <cmath>
 #include <stdexcept>
 
 #include <fmt/format.h>
 
+#include "config/config.hpp"
 #include "io/h5.hpp"
 #include "io/run_file.hpp"
 
@@ -51,16 +53,25 @@ void detect_md_events(RunEvents& run, const EnergySeries& series, const LoadOpti
   run.events = drops_above(run.drops, run.threshold);
 }
 
-RunEvents load_run_events(const std::filesystem::path& path, const LoadOptions& options) {
+RunEvents load_run_events(const std::filesystem::path& path, const LoadOptions& given) {
   const std::string name = path.string();
   RunEvents run;
   run.path = path;
-  run.strain_start = options.steady_strain;
+  LoadOptions options = given;
   {
     const h5::File file = h5::open_file(path, /*writable=*/false);
     for (const char* required : {"/granflow/provenance", "/particles/all/box", "/particles/all/radius"})
       if (!h5::exists(file, required))
         throw IoError(fmt::format("'{}' has no {}: not a granflow run file", name, required));
+    if (std::isnan(options.steady_strain)) {  // the run's own; a file without a stored config: the default
+      const h5::Group provenance = h5::open_group(file, "/granflow/provenance");
+      options.steady_strain =
+          h5::exists(provenance, "config")
+              ? config_from_toml(h5::read_string_dataset(provenance, "config"), name + " (its stored config)")
+                    .output.steady_strain
+              : Config{}.output.steady_strain;
+    }
+    run.strain_start = options.steady_strain;
     run.route = h5::read_attribute<std::string>(h5::open_group(file, "/granflow/provenance"), "mode");
     run.dimension = h5::read_attribute<int>(h5::open_group(file, "/particles/all/box"), "dimension");
     run.box_length = h5::read_attribute<double>(h5::open_group(file, "/granflow"), "box_length");

@@ -6,6 +6,7 @@
 // that fssa can cut all runs of a collapse at one common threshold later
 // (drop_thresholds.hpp).
 #pragma once
+#include <limits>
 #include <cstdint>
 #include <filesystem>
 #include <string>
@@ -33,7 +34,10 @@ struct RunEvents {
 
 struct LoadOptions {
   double relative_threshold = 8.0;  // MD: `events` are the drops above this x `noise`
-  double steady_strain = 1.0;
+  // Only events at strain above this count; NaN: each run's own
+  // output.steady_strain (from its stored config), so MD and AQS runs can
+  // start their steady states at different strains.
+  double steady_strain = std::numeric_limits<double>::quiet_NaN();
   double merge_rise = 0.0;          // MD: join drops across rises below this x `noise`
 };
 

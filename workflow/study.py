@@ -14,7 +14,9 @@ Keys (anything else is an error):
   strain           total strain of the md runs (shear.strain)
   aqs_strain       total strain of the aqs runs (aqs.strain; default: strain)
   steady_strain    start of the steady state (output.steady_strain of the runs,
-                   --from-strain of analyze, --steady-strain of fssa; default 1.0)
+                   which fssa reads, and --from-strain of analyze; default 1.0)
+  aqs_steady_strain  the same for the aqs runs (default: steady_strain)
+  aqs_sizes        N of the aqs runs (default: sizes)
   threads          threads per job (default 1)
   set              {key: value} granflow --set keys for both routes
   md_set, aqs_set  {key: value} --set keys for one route only
@@ -26,7 +28,7 @@ import os
 import shutil
 
 REQUIRED = ("dimension", "volume_fractions", "sizes", "seeds", "routes", "strain")
-OPTIONAL = ("name", "granflow", "rates", "aqs_strain", "steady_strain", "threads", "set", "md_set", "aqs_set", "analyze_args", "fssa_args")
+OPTIONAL = ("name", "granflow", "rates", "aqs_strain", "steady_strain", "aqs_steady_strain", "aqs_sizes", "threads", "set", "md_set", "aqs_set", "analyze_args", "fssa_args")
 
 
 class StudyError(Exception):
@@ -90,6 +92,7 @@ def load(cfg, configfiles):
         raise StudyError(f"study key 'dimension' must be 2 or 3, got {cfg['dimension']!r}")
     s["phis"] = _numbers(cfg, "volume_fractions", numbers.Real)
     s["sizes"] = _numbers(cfg, "sizes", int)
+    s["aqs_sizes"] = _numbers(cfg, "aqs_sizes", int) if "aqs_sizes" in cfg else s["sizes"]
     s["seeds"] = _numbers(cfg, "seeds", int)
     routes = cfg["routes"]
     if not isinstance(routes, list) or not routes or not set(routes) <= {"md", "aqs"} or len(set(routes)) != len(routes):
@@ -107,14 +110,20 @@ def load(cfg, configfiles):
     if isinstance(s["steady_strain"], bool) or not isinstance(s["steady_strain"], numbers.Real) \
             or s["steady_strain"] < 0:
         raise StudyError(f"study key 'steady_strain' must be a number >= 0, got {s['steady_strain']!r}")
+    s["aqs_steady_strain"] = cfg.get("aqs_steady_strain", s["steady_strain"])
+    if isinstance(s["aqs_steady_strain"], bool) or not isinstance(s["aqs_steady_strain"], numbers.Real) \
+            or s["aqs_steady_strain"] < 0:
+        raise StudyError(f"study key 'aqs_steady_strain' must be a number >= 0, got {s['aqs_steady_strain']!r}")
+    steady = {"strain": "steady_strain", "aqs_strain": "aqs_steady_strain"}
     for key in ("strain", "aqs_strain"):
         if key == "strain" and "md" not in routes or key == "aqs_strain" and "aqs" not in routes:
             continue
-        if not s[key] > s["steady_strain"]:
-            raise StudyError(f"study key '{key}' ({s[key]}) must exceed steady_strain ({s['steady_strain']}): "
+        if not s[key] > s[steady[key]]:
+            raise StudyError(f"study key '{key}' ({s[key]}) must exceed {steady[key]} ({s[steady[key]]}): "
                              "the runs would have no steady state")
-    s["analyze_args"] = ["--from-strain", repr(s["steady_strain"])] + _args(cfg, "analyze_args")
-    s["fssa_args"] = ["--steady-strain", repr(s["steady_strain"])] + _args(cfg, "fssa_args")
+    s["analyze_args"] = {route: ["--from-strain", repr(s[steady[total]])] + _args(cfg, "analyze_args")
+                         for route, total in (("md", "strain"), ("aqs", "aqs_strain"))}
+    s["fssa_args"] = _args(cfg, "fssa_args")  # fssa reads each run's output.steady_strain
     s["threads"] = cfg.get("threads", 1)
     if isinstance(s["threads"], bool) or not isinstance(s["threads"], int) or s["threads"] < 1:
         raise StudyError(f"study key 'threads' must be a positive integer, got {s['threads']!r}")
@@ -133,20 +142,22 @@ def runs(s):
     """{run name: {mode, phi, N, seed, rate, args}}; the run's files are runs/NAME.{h5,json}."""
     out = {}
     for phi in s["phis"]:
-        for n in s["sizes"]:
+        for n in sorted(set(s["sizes"]) | (set(s["aqs_sizes"]) if "aqs" in s["routes"] else set())):
             for seed in s["seeds"]:
                 base = [f"system.dimension={s['dimension']}", f"system.volume_fraction={phi!r}",
-                        f"system.particles={n}", f"system.seed={seed}",
-                        f"output.steady_strain={s['steady_strain']!r}"]
-                if "md" in s["routes"]:
+                        f"system.particles={n}", f"system.seed={seed}"]
+                md_base = base + [f"output.steady_strain={s['steady_strain']!r}"]
+                aqs_base = base + [f"output.steady_strain={s['aqs_steady_strain']!r}"]
+                if "md" in s["routes"] and n in s["sizes"]:
                     for rate in s["rates"]:
                         name = f"md_phi{phi}_N{n}_rate{rate}_s{seed}"
                         out[name] = dict(mode="md", phi=phi, N=n, seed=seed, rate=rate,
-                                         sets=base + [f"shear.strain={s['strain']!r}", f"shear.rate={rate!r}"]
+                                         sets=md_base + [f"shear.strain={s['strain']!r}", f"shear.rate={rate!r}"]
                                          + s["set"]["md"])
-                if "aqs" in s["routes"]:
+                if "aqs" in s["routes"] and n in s["aqs_sizes"]:
                     name = f"aqs_phi{phi}_N{n}_s{seed}"
-                    out[name] = dict(mode="aqs", phi=phi, N=n, seed=seed, rate=None, sets=base + [f"aqs.strain={s['aqs_strain']!r}"] + s["set"]["aqs"])
+                    out[name] = dict(mode="aqs", phi=phi, N=n, seed=seed, rate=None,
+                                     sets=aqs_base + [f"aqs.strain={s['aqs_strain']!r}"] + s["set"]["aqs"])
     return out
 
 

@@ -32,6 +32,7 @@ struct FssaCliOptions {
   av::FssaOptions fssa;
   double threshold = 0;       // --threshold, when given
   bool threshold_given = false;
+  bool steady_given = false;
   std::string command_line;
 };
 
@@ -51,7 +52,7 @@ void check_options(const FssaCliOptions& o) {
   require(relative >= 0 && std::isfinite(relative), "--relative-threshold", relative, "finite and >= 0");
   require(o.load.merge_rise >= 0 && std::isfinite(o.load.merge_rise), "--merge-rise", o.load.merge_rise,
           "finite and >= 0");
-  require(std::isfinite(o.load.steady_strain), "--steady-strain", o.load.steady_strain, "finite");
+  if (o.steady_given) require(std::isfinite(o.load.steady_strain), "--steady-strain", o.load.steady_strain, "finite");
   require(o.fssa.fit.fit_min_size >= 0 && std::isfinite(o.fssa.fit.fit_min_size), "--fit-min-size",
           o.fssa.fit.fit_min_size, "finite and >= 0");
   for (double m : o.fssa.threshold.scan) require(m > 0 && std::isfinite(m), "--scan", m, "finite and > 0");
@@ -101,7 +102,7 @@ int run_fssa(FssaCliOptions o) {
     for (const auto& r : route_runs)
       if (r.events.size() == 0)
         notes.push_back(fmt::format("'{}' has no {} events in the steady state (strain > {}){}", r.path.string(),
-                                    r.route, o.load.steady_strain, r.route == "md" ? " above the drop threshold" : ""));
+                                    r.route, r.strain_start, r.route == "md" ? " above the drop threshold" : ""));
   auto events_of = [](const std::vector<av::RunEvents>& rr) {
     std::size_t n = 0;
     for (const auto& r : rr) n += r.events.size();
@@ -158,8 +159,8 @@ void add_fssa_command(CLI::App& app, Action& action, const std::string& command_
                   "MD: threshold scan, multiples of the largest steady median |dU| (comma-separated)")
       ->delimiter(',')
       ->capture_default_str();
-  cmd->add_option("--steady-strain", opt->load.steady_strain, "only events at strain above this count")
-      ->capture_default_str();
+  cmd->add_option("--steady-strain", opt->load.steady_strain,
+                  "only events at strain above this count (default: each run's output.steady_strain)");
   cmd->add_option("--bootstrap", opt->fssa.bootstrap, "bootstrap refits (runs, then strain blocks within runs)")
       ->capture_default_str();
   cmd->add_option("--bootstrap-blocks", opt->fssa.blocks, "blocks of equal strain per run's steady window")
@@ -176,6 +177,7 @@ void add_fssa_command(CLI::App& app, Action& action, const std::string& command_
   cmd->add_flag("--quiet", opt->quiet, "no table on stdout");
   cmd->callback([&action, opt, cmd] {
     opt->threshold_given = cmd->count("--threshold") > 0;
+    opt->steady_given = cmd->count("--steady-strain") > 0;
     action = [opt] { return run_fssa(*opt); };
   });
 }

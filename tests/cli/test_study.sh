@@ -112,5 +112,28 @@ bad_study bad-dim "study key 'dimension' must be 2 or 3" "$(echo "$GOOD" | sed '
 bad_study no-steady "study key 'strain' \(0.05\) must exceed steady_strain" "$(echo "$GOOD" | sed 's/strain: 0.5/strain: 0.05/')"
 bad_study no-binary "granflow binary '/nonexistent/granflow' not found" "$GOOD
 granflow: /nonexistent/granflow"
+bad_study aqs-no-steady "study key 'aqs_strain' \(0.1\) must exceed aqs_steady_strain" "$(echo "$GOOD" | sed 's/\[md\]/[md, aqs]/')
+aqs_strain: 0.1
+aqs_steady_strain: 0.2"
+
+# Per-route sizes and steady states: aqs runs only at aqs_sizes, each route's
+# runs carry its own output.steady_strain, analyze starts there.
+check "aqs_sizes and aqs_steady_strain expand into the runs and analyses" /usr/bin/python3 - "$CLI_DIR/../../workflow" "$GRANFLOW" <<'PY'
+import sys
+sys.path.insert(0, sys.argv[1])
+import study
+s = study.load({"dimension": 3, "volume_fractions": [0.66], "sizes": [256, 512], "aqs_sizes": [256], "seeds": [1],
+                "routes": ["md", "aqs"], "rates": [1e-3], "strain": 0.5, "steady_strain": 0.3, "aqs_strain": 0.2,
+                "aqs_steady_strain": 0.1, "granflow": sys.argv[2]}, [])
+runs = study.runs(s)
+aqs = sorted(r["N"] for r in runs.values() if r["mode"] == "aqs")
+md = sorted(r["N"] for r in runs.values() if r["mode"] == "md")
+assert aqs == [256] and md == [256, 512], (aqs, md)
+for r in runs.values():
+    want = "output.steady_strain=0.1" if r["mode"] == "aqs" else "output.steady_strain=0.3"
+    assert want in r["sets"], r["sets"]
+assert s["analyze_args"]["aqs"][:2] == ["--from-strain", "0.1"] and s["analyze_args"]["md"][:2] == ["--from-strain", "0.3"]
+assert "--steady-strain" not in s["fssa_args"]
+PY
 
 finish
