@@ -113,6 +113,37 @@ def collapsed_ccdfs(fssas, outdir):
                    "where fssa found no fit, at the seed's d_f.")
 
 
+def threshold_scan(fssas, outdir):
+    name, title = "threshold_scan", "d_f against the energy-drop threshold"
+    items = [(f, n, r) for f, n, r in _routes(fssas) if len(r.get("scan", {}).get("multiple", []))]
+    if not items:
+        return fg.missing(name, title, "needs a granflow fssa output with MD runs (the scan is of the MD cut)")
+    fig, panels = _panels(items)
+    for ax, f, route, r in panels:
+        s = r["scan"]
+        merged = np.asarray(s.get("merge_rise", np.zeros(len(s["multiple"])))) > 0
+        for sel, style in ((~merged, "-"), (merged, "--")):
+            if not sel.any():
+                continue
+            m = np.asarray(s["multiple"])[sel]
+            tag = " (merged)" if style == "--" else ""
+            ax.semilogx(m, np.asarray(s["d_f"])[sel], "o" + style, label="joint fit, common cut" + tag)
+            ax.semilogx(m, np.asarray(s["d_f_ccdf"])[sel], "s" + style, label="seed's CCDF collapse, common cut" + tag)
+            ax.semilogx(m, np.asarray(s["d_f_ccdf_own"])[sel], "^" + style,
+                        label="seed's CCDF collapse, per-run cuts" + tag)
+        used = r["attrs"].get("drop_threshold_multiple", math.nan)
+        if math.isfinite(used):
+            ax.axvline(used, color="0.6", lw=0.8)
+        ax.set_title(_panel_title(f, route), fontsize=9)
+        ax.set_xlabel("threshold [multiples of the largest steady median |dU|]")
+        ax.set_ylabel("d_f [1]")
+        ax.legend(fontsize=7)
+    return fg.save(fig, outdir, name, title,
+                   "How each estimator of d_f depends on the noise threshold: point fits at each cut (no bootstrap); "
+                   "the grey line is the cut the fssa output used. An estimator that moves with the cut measures "
+                   "how the cut scales as much as the avalanches.")
+
+
 def fits(fssas):
     rows = []
     for f in fssas:

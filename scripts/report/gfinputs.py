@@ -254,7 +254,8 @@ def read_fssa(path):
                         entry[sub]["attrs"] = {a: _attr(s[sub], a) for a in s[sub].attrs}
                 sizes.append(entry)
                 k += 1
-            routes[name] = {"attrs": {a: _attr(g, a) for a in g.attrs}, "sizes": sizes}
+            scan = {c: g["threshold_scan"][c][()] for c in g["threshold_scan"]} if "threshold_scan" in g else {}
+            routes[name] = {"attrs": {a: _attr(g, a) for a in g.attrs}, "sizes": sizes, "scan": scan}
         return Fssa(path=path, dimension=d, attrs={a: _attr(top, a) for a in top.attrs}, routes=routes)
 
 

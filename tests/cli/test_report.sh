@@ -48,11 +48,11 @@ ALL=($IN/md_256_066.h5 $IN/md_256_062.h5 $IN/md_256_066_fast.h5 $IN/md_512_066.h
 
 # ---- the full report -------------------------------------------------------------------
 FIGS=pdf_du,pdf_omega,correlation,xi_s_phi,spectrum,ccdf_raw,ccdf_collapsed,clusters,xi_c_phi,psi,flow_rate,flow_phi
-FIGS=$FIGS,md_aqs_stress,md_aqs_spectrum,md_aqs_ccdf
+FIGS=$FIGS,md_aqs_stress,md_aqs_spectrum,md_aqs_ccdf,threshold_scan
 if expect_ok full report "${ALL[@]}" -o rep; then
   no_crash_in "$ERR" full
-  check "full: stdout says what it wrote" grep -q "wrote 'rep/index.html': 15 figures, 0 not available" "$OUT"
-  check "full: all 15 figures are drawn PNGs referenced by the page" $CHECK_REPORT rep --figures $FIGS \
+  check "full: stdout says what it wrote" grep -q "wrote 'rep/index.html': 16 figures, 0 not available" "$OUT"
+  check "full: all 16 figures are drawn PNGs referenced by the page" $CHECK_REPORT rep --figures $FIGS \
     --text 'xi_S from C_pair' --text 'beta, E(k) ~ k^beta' --text 'tau (md)' --text 'd_f (aqs)' \
     --text 'steady shear stress' --text 'k_s/d_m' --text '<td>d_m</td>' --text "$IN/fssa.h5" --text "$IN/ana_062.h5"
   check "full: no finished run is called unfinished" bash -c "! grep -q 'is unfinished' rep/index.html"
@@ -78,7 +78,7 @@ fi
 # ---- partial inputs: what cannot be drawn says why ----------------------------------------
 if expect_ok partial report $IN/md_256_066.h5 $IN/aqs_quiet.h5 -o partial; then
   check "partial: only the run figures; the rest are not available with reasons" $CHECK_REPORT partial \
-    --figures md_aqs_stress --missing pdf_du,correlation,spectrum,ccdf_raw,ccdf_collapsed,clusters,psi,flow_rate,flow_phi \
+    --figures md_aqs_stress --missing pdf_du,correlation,spectrum,ccdf_raw,ccdf_collapsed,threshold_scan,clusters,psi,flow_rate,flow_phi \
     --text "aqs_quiet.h5&#x27; (aqs) has no events" --text 'needs a granflow fssa output'
 fi
 if expect_ok one-phi report $IN/ana_066.h5 -o onephi; then
