@@ -6,6 +6,7 @@
 
 #include <fmt/format.h>
 
+#include "io/atomic_write.hpp"
 #include "avalanche/drop_thresholds.hpp"
 #include "avalanche/units.hpp"
 #include "io/h5.hpp"
@@ -334,16 +335,11 @@ void write_fssa_file(const std::filesystem::path& path, const FssaReport& report
   std::error_code ec;
   if (!overwrite && std::filesystem::exists(path, ec))
     throw IoError(fmt::format("'{}' exists; pass --overwrite to replace it", path.string()));
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  try {
+  write_atomically(path, [&](const std::filesystem::path& tmp) {
     h5::File file = h5::create_file(tmp, /*truncate=*/true);
     write_all(file, report);
-    if (!file.close()) throw IoError(fmt::format("cannot close '{}'", tmp.string()));
-    std::filesystem::rename(tmp, path);
-  } catch (...) {
-    std::filesystem::remove(tmp, ec);
-    throw;
-  }
+    if (!file.close()) throw IoError(fmt::format("cannot close '{}'", path.string()));
+  });
 }
 
 nlohmann::json fssa_summary(const FssaReport& report) {

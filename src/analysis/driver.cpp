@@ -9,6 +9,7 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
+#include "io/atomic_write.hpp"
 #include "analysis/output.hpp"
 #include "analysis/run_input.hpp"
 #include "config/config.hpp"
@@ -178,13 +179,7 @@ void write_summary(const fs::path& path, const Analysis& an, const Results& r, d
   j["seconds_correlation"] = an.timings().correlation;
   j["seconds_vorticity"] = an.timings().vorticity;
   j["seconds_clusters"] = an.timings().clusters;
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    out << j.dump(2) << "\n";
-    if (!out) throw IoError(fmt::format("cannot write '{}'", path.string()));
-  }
-  fs::rename(tmp, path);
+  write_text_atomically(path, j.dump(2) + "\n");
 }
 
 }  // namespace

@@ -5,6 +5,7 @@
 #include <cmath>
 #include <system_error>
 
+#include "io/atomic_write.hpp"
 #include "analysis/spectrum_fit.hpp"
 #include "io/h5.hpp"
 
@@ -57,10 +58,7 @@ void write_pdf(hid_t loc, const std::string& path, const std::vector<Pdf>& pdfs,
 
 void write_analysis_file(const std::filesystem::path& path, const Analysis& an, const Results& r,
                          const OutputMeta& meta) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  std::error_code ec;
-  std::filesystem::remove(tmp, ec);
-  try {
+  write_atomically(path, [&](const std::filesystem::path& tmp) {
     h5::File file = h5::create_file(tmp, true);
     const AnalysisOptions& o = an.options();
     const int d = an.dimension();
@@ -249,11 +247,7 @@ void write_analysis_file(const std::filesystem::path& path, const Analysis& an, 
       }
     }
     if (!file.close()) throw IoError(fmt::format("cannot close '{}'", path.string()));
-    std::filesystem::rename(tmp, path);
-  } catch (...) {
-    std::filesystem::remove(tmp, ec);
-    throw;
-  }
+  });
 }
 
 }  // namespace granflow::analysis

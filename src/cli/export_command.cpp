@@ -5,6 +5,7 @@
 #include <memory>
 
 #include "cli/commands.hpp"
+#include "io/atomic_write.hpp"
 #include "io/io_error.hpp"
 #include "io/run_file.hpp"
 #include "io/xyz.hpp"
@@ -25,15 +26,13 @@ int export_frame(const ExportOptions& o) {
   RunFileReader reader(o.run_file);
   const RunHeader header = reader.header();
   const Frame frame = reader.frame(o.frame);
-  const std::filesystem::path tmp = o.output.string() + ".tmp";
-  {
+  write_atomically(o.output, [&](const std::filesystem::path& tmp) {
     std::ofstream out(tmp);
     if (!out) throw IoError(fmt::format("cannot create '{}'", o.output.string()));
     write_xyz(out, header, frame);
-    out.flush();
+    out.close();
     if (!out) throw IoError(fmt::format("cannot write '{}'", o.output.string()));
-  }
-  std::filesystem::rename(tmp, o.output);
+  });
   const std::int64_t index = o.frame < 0 ? reader.frame_count() + o.frame : o.frame;
   fmt::print("wrote frame {} (step {}, strain {:.6g}) of '{}' to '{}'\n", index, frame.step, frame.strain,
              o.run_file.string(), o.output.string());

@@ -9,6 +9,7 @@
 #include <system_error>
 
 #include "avalanche/drop_thresholds.hpp"
+#include "io/atomic_write.hpp"
 #include "avalanche/fssa.hpp"
 #include "avalanche/fssa_output.hpp"
 #include "avalanche/measured_spectrum.hpp"
@@ -67,14 +68,7 @@ void check_options(const FssaCliOptions& o) {
 }
 
 void write_json(const std::filesystem::path& path, const nlohmann::json& j) {
-  const std::filesystem::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream out(tmp);
-    if (!out) throw IoError(fmt::format("cannot create '{}'", path.string()));
-    out << j.dump(2) << '\n';
-    if (!out) throw IoError(fmt::format("cannot write '{}'", path.string()));
-  }
-  std::filesystem::rename(tmp, path);
+  write_text_atomically(path, j.dump(2) + "\n");
 }
 
 int run_fssa(FssaCliOptions o) {

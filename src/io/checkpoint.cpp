@@ -1,5 +1,6 @@
 // Checkpoint files; see checkpoint.hpp for the layout.
 #include "io/checkpoint.hpp"
+#include "io/atomic_write.hpp"
 
 #include <fcntl.h>
 #include <unistd.h>
@@ -95,23 +96,6 @@ void write_file(const std::filesystem::path& path, const Checkpoint& c, const Ch
   if (!file.close()) throw IoError(fmt::format("cannot close '{}' after writing", path.string()));
 }
 
-void fsync_path(const std::filesystem::path& path, int flags, const char* what) {
-  const int fd = ::open(path.c_str(), flags);
-  if (fd < 0)
-    throw IoError(fmt::format("cannot open {} '{}' to sync it: {}", what, path.string(),
-                              std::strerror(errno)));
-  const int status = ::fsync(fd);
-  const int error = errno;
-  ::close(fd);
-  if (status != 0)
-    throw IoError(fmt::format("cannot sync {} '{}': {}", what, path.string(), std::strerror(error)));
-}
-
-std::filesystem::path directory_of(const std::filesystem::path& path) {
-  const std::filesystem::path parent = path.parent_path();
-  return parent.empty() ? std::filesystem::path(".") : parent;
-}
-
 h5::Group open_checkpoint_group(hid_t file, const std::string& name) {
   if (!h5::exists(file, kCheckpointGroup))
     throw IoError(fmt::format("'{}' has no {}: not a granflow checkpoint", name, kCheckpointGroup));
@@ -166,22 +150,7 @@ void check_consistent(const Checkpoint& c, const std::string& name) {
 
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint, const CheckpointArrays& arrays) {
   validate(checkpoint, arrays, path.string());
-  std::filesystem::path tmp = path;
-  tmp += ".tmp";
-  std::error_code ec;
-  try {
-    write_file(tmp, checkpoint, arrays);
-    fsync_path(tmp, O_RDONLY, "file");
-    std::filesystem::rename(tmp, path, ec);
-    if (ec)
-      throw IoError(fmt::format("cannot rename '{}' to '{}': {}", tmp.string(), path.string(),
-                                ec.message()));
-  } catch (...) {
-    std::filesystem::remove(tmp, ec);  // never leave a stale .tmp behind
-    throw;
-  }
-  // The rename is durable only once the directory entry is on disk.
-  fsync_path(directory_of(path), O_RDONLY | O_DIRECTORY, "directory");
+  write_atomically(path, [&](const std::filesystem::path& tmp) { write_file(tmp, checkpoint, arrays); });
 }
 
 Checkpoint read_checkpoint(const std::filesystem::path& path) {

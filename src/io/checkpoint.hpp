@@ -20,8 +20,7 @@ namespace granflow {
 // The group whose presence marks a file as a checkpoint.
 inline constexpr const char* kCheckpointGroup = "/granflow/checkpoint";
 
-// Atomic replace: writes path+".tmp", fsyncs it, renames it over path and
-// fsyncs the directory, so path always holds a complete checkpoint.
+// Atomic replace (io/atomic_write.hpp), so path always holds a complete checkpoint.
 // The particle arrays are `arrays`; checkpoint's own are not read.
 void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint, const CheckpointArrays& arrays);
 inline void write_checkpoint(const std::filesystem::path& path, const Checkpoint& checkpoint) {

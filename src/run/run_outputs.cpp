@@ -64,16 +64,6 @@ ResumeRecord resume_record(const DriverOptions& o) {
   return r;
 }
 
-void write_text_atomically(const fs::path& path, const std::string& text) {
-  const fs::path tmp = path.string() + ".tmp";
-  {
-    std::ofstream f(tmp);
-    f << text;
-    if (!f) throw IoError(fmt::format("cannot write '{}'", path.string()));
-  }
-  fs::rename(tmp, path);
-}
-
 void log_line(const DriverOptions& o, const std::string& text) {
   if (!o.quiet) fmt::print(stderr, "{}\n", text);
 }

@@ -7,6 +7,7 @@
 #include <string>
 
 #include "config/config.hpp"
+#include "io/atomic_write.hpp"
 #include "io/records.hpp"
 #include "run/driver_options.hpp"
 
@@ -28,8 +29,6 @@ std::optional<Checkpoint> prepare_outputs(const DriverOptions& options, const Co
 // The record a resumed run adds to its provenance.
 ResumeRecord resume_record(const DriverOptions& options);
 
-// Writes a small text file (a summary) through a temporary and a rename.
-void write_text_atomically(const std::filesystem::path& path, const std::string& text);
 
 // One log line on stderr unless quiet.
 void log_line(const DriverOptions& options, const std::string& text);
