@@ -1,4 +1,4 @@
-// The reference study's collapse (SCIENCE.md section 6): d_f alone, the
+// The reference study's collapse (docs/physics.md section 6): d_f alone, the
 // shift in ln(Delta E / L^d_f) that best overlays each size's CCDF, each
 // normalised over its own events. Beside the joint (tau, d_f) fit, never
 // alone: with a lower cut that moves with L (per-run noise thresholds grow

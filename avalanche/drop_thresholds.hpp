@@ -1,5 +1,5 @@
 // One MD energy-drop threshold for every run of a joint (tau, d_f) collapse
-// (SCIENCE.md section 6). Each run's noise, the median |dU| of its steady
+// (docs/physics.md section 6). Each run's noise, the median |dU| of its steady
 // window, grows like sqrt N (like L^1.5 in 3D): cutting each run at a
 // multiple of its own noise moves the lower cut with L and normalises each
 // size's density over a different range, which the collapse then reads as

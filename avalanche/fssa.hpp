@@ -4,7 +4,7 @@
 // reference study's CCDF collapse over per-run thresholds
 // (ccdf_collapse.hpp), both with bootstrap intervals by strain blocks, the
 // threshold scan, the collapsed curves, and the predicted spectrum exponent
-// d - 1 - d_f from each (SCIENCE.md section 6). All results are in the units
+// d - 1 - d_f from each (docs/physics.md section 6). All results are in the units
 // of units.hpp (d_m); the catalogues stay in code units.
 #pragma once
 #include <cstdint>

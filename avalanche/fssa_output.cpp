@@ -99,7 +99,7 @@ void write_collapsed(hid_t group, const SizeGroup& g, const FitNumbers& f) {
   column(c, "density_scaled_error", de, y_unit, "Poisson error of density_scaled");
 }
 
-// The seed's collapse (SCIENCE.md section 6): Delta E / L^d_f at the seed's
+// The seed's collapse (docs/physics.md section 6): Delta E / L^d_f at the seed's
 // d_f (1.5 in 3D, 1.2 in 2D), fit or no fit, so the figure can always be drawn.
 void write_seed_collapse(hid_t group, const SizeGroup& g, int d) {
   const double seed_d_f = d == 3 ? 1.5 : 1.2;
@@ -268,7 +268,7 @@ void write_all(hid_t file, const FssaReport& rep) {
   h5::write_attribute(top, "drop_threshold_relative", rep.load.relative_threshold);
   h5::write_attribute(top, "merge_rise", rep.load.merge_rise);
   h5::write_attribute(top, "threshold_scan_multiples", rep.options.threshold.scan);
-  h5::write_attribute(top, "units", fmt::format("lengths {}, energies {}, stresses {} (SCIENCE.md section 1); "
+  h5::write_attribute(top, "units", fmt::format("lengths {}, energies {}, stresses {} (docs/physics.md section 1); "
                                                 "catalogue groups keep the run files' code units",
                                                 length_unit(), energy_unit(), stress_unit(rep.routes.front().dimension)));
   const h5::Group prov = h5::create_group(file, "/fssa/provenance", true);

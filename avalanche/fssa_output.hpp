@@ -56,7 +56,7 @@ struct FssaReport {
 // existing path unless overwrite.
 void write_fssa_file(const std::filesystem::path& path, const FssaReport& report, bool overwrite);
 
-// Keys of SCIENCE-level results for the primary route at top level, and
+// Keys of study-level results for the primary route at top level, and
 // with md_ / aqs_ prefixes when both routes are present. NaN -> null.
 nlohmann::json fssa_summary(const FssaReport& report);
 

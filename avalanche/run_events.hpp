@@ -1,7 +1,7 @@
 // The events of one run file, whichever driver wrote it: AQS files carry
 // their catalogue under /granflow/events; MD files are scanned for energy
 // drops in /granflow/series (md_events.hpp). Only events at strain above
-// `steady_strain` are kept (SCIENCE.md section 4: steady state). An MD run
+// `steady_strain` are kept (docs/physics.md section 4: steady state). An MD run
 // keeps every drop (no cut) beside the events above its own relative cut, so
 // that fssa can cut all runs of a collapse at one common threshold later
 // (drop_thresholds.hpp).

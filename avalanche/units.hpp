@@ -1,5 +1,5 @@
 // Run files are in code units (k_s = 1, lengths in 2 R_S = 1); fssa reports
-// in the units of SCIENCE.md section 1: lengths in d_m = 1.2 (2 R_S),
+// in the units of docs/physics.md section 1: lengths in d_m = 1.2 (2 R_S),
 // energies in k_s d_m^2, stresses in k_s / d_m^(d-2).
 #pragma once
 #include <cmath>

@@ -5,14 +5,14 @@
 # of the whole force vector <= 1e-10 (LAMMPS's ftol), interleaved.
 #
 # usage: bench/run_aqs_vs_lammps.sh [GRANFLOW_BINARY] > table.md
-# env:   LAMMPS_DECKS (default ../shared/peers/lammps), SIZES (default "1024 4096"),
+# env:   LAMMPS_DECKS (required: the folder of the LAMMPS reference decks), SIZES (default "1024 4096"),
 #        STEPS (AQS steps per run, default 20), CORES (default "1 2"),
 #        WAIT (OMP_WAIT_POLICY of granflow: active (default) or passive),
 #        REPS (interleaved repetitions of each cell, median taken; default 1)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 gf=${1:-$root/build/granflow}
-decks=${LAMMPS_DECKS:-$root/../shared/peers/lammps}
+decks=${LAMMPS_DECKS:?set LAMMPS_DECKS to the folder of the LAMMPS reference decks (in.md_bench.lmp, in.make_state.lmp, settings.lmp, ...)}
 steps=${STEPS:-20}
 # OpenMP's wait policy for granflow: "active" (threads spin at barriers, as
 # on a dedicated node) or "passive" (they sleep: fair on a shared machine,

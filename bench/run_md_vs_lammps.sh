@@ -5,7 +5,7 @@
 # usage: bench/run_md_vs_lammps.sh [GRANFLOW_BINARY] > table.md
 # env:   DIM (3, or 2 for disks with the decks of bench/lammps_2d), REPS (3),
 #        SIZES ("8192 65536"), PHIS ("0.64 0.66" in 3D, "0.84" in 2D),
-#        STEPS_8192 (5000), STEPS_65536 (1000), LAMMPS_DECKS (../shared/peers/lammps),
+#        STEPS_8192 (5000), STEPS_65536 (1000), LAMMPS_DECKS (required: the folder of the LAMMPS reference decks),
 #        STATES (a folder kept between runs, where LAMMPS makes the states
 #        on first use: ~3 min for each 3D N = 65536 state, ~1 min for each
 #        2D state). N = 8192 in 3D is the shared state of LAMMPS_DECKS.
@@ -17,7 +17,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 gf=${1:-$root/build/granflow}
-decks=${LAMMPS_DECKS:-$root/../shared/peers/lammps}
+decks=${LAMMPS_DECKS:?set LAMMPS_DECKS to the folder of the LAMMPS reference decks (in.md_bench.lmp, in.make_state.lmp, settings.lmp, ...)}
 reps=${REPS:-3}
 dim=${DIM:-3}
 sizes=${SIZES:-8192 65536}

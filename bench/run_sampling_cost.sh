@@ -4,13 +4,13 @@
 # Writes a Markdown table of medians and their ratio.
 #
 # usage: bench/run_sampling_cost.sh [GRANFLOW_BINARY] > table.md
-# env:   LAMMPS_DECKS (states; default ../shared/peers/lammps), REPS (default 3),
+# env:   LAMMPS_DECKS (required: the folder of the LAMMPS reference decks, with states/), REPS (default 3),
 #        STEPS_8192 (default 20000), STEPS_65536 (default 4000),
 #        SIZES (default "8192 65536"), THREADS (default "1 2")
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 gf=${1:-$root/build/granflow}
-decks=${LAMMPS_DECKS:-$root/../shared/peers/lammps}
+decks=${LAMMPS_DECKS:?set LAMMPS_DECKS to the folder of the LAMMPS reference decks (in.md_bench.lmp, in.make_state.lmp, settings.lmp, ...)}
 reps=${REPS:-3}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT

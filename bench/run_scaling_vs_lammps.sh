@@ -5,7 +5,7 @@
 #
 # usage: bench/run_scaling_vs_lammps.sh [GRANFLOW_BINARY] > table.md
 # env:   ATOM_STEPS (6.55e7 at every N), REPS (3 interleaved pairs; the
-#        medians are shown), LAMMPS_DECKS (../shared/peers/lammps),
+#        medians are shown), LAMMPS_DECKS (required: the folder of the LAMMPS reference decks),
 #        STATES (a folder kept between runs: LAMMPS makes each N's state there
 #        on first use, ~20 min in all, most of it N = 131072 and 262144)
 # Every state is made at its own N, not replicated: a replica is periodic
@@ -16,7 +16,7 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 gf=${1:-$root/build/granflow}
-decks=${LAMMPS_DECKS:-$root/../shared/peers/lammps}
+decks=${LAMMPS_DECKS:?set LAMMPS_DECKS to the folder of the LAMMPS reference decks (in.md_bench.lmp, in.make_state.lmp, settings.lmp, ...)}
 atom_steps=${ATOM_STEPS:-65536000}
 reps=${REPS:-3}
 sizes=${SIZES:-1024 4096 8192 16384 65536 131072 262144}

@@ -6,12 +6,12 @@
 # steps, scaled to the same number of steps.
 #
 # usage: bench/run_seed_3d.sh [GRANFLOW_BINARY] > table.md
-# env:   LAMMPS_DECKS (default ../shared/peers/lammps), STRAIN (default 5),
+# env:   LAMMPS_DECKS (required: the folder of the LAMMPS reference decks), STRAIN (default 5),
 #        LAMMPS_STEPS (default 20000), KEEP (a folder to keep the run file in)
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 gf=${1:-$root/build/granflow}
-decks=${LAMMPS_DECKS:-$root/../shared/peers/lammps}
+decks=${LAMMPS_DECKS:?set LAMMPS_DECKS to the folder of the LAMMPS reference decks (in.md_bench.lmp, in.make_state.lmp, settings.lmp, ...)}
 strain=${STRAIN:-5}
 lsteps=${LAMMPS_STEPS:-20000}
 work=$(mktemp -d)

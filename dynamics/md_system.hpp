@@ -1,5 +1,5 @@
 // The MD shear driver's state and its velocity-Verlet step, in peculiar
-// velocities (SCIENCE.md section 3):
+// velocities (docs/physics.md section 3):
 //   sllod:        dr/dt = du + gammadot y e_x,  m d(du)/dt = F - m gammadot du_y e_x
 //   affine-remap: x += dgamma y every step, then m d(du)/dt = F (the seed's scheme)
 #pragma once

@@ -1,4 +1,4 @@
-// The contact laws (SCIENCE.md section 2) as small evaluators: parameters in
+// The contact laws (docs/physics.md section 2) as small evaluators: parameters in
 // a plain struct, one pair's geometry in, force and energy out. Every place
 // that evaluates a contact (the scalar and the SIMD pair kernels, the
 // observables, the minimisers' energy) calls these, so the law is written
@@ -79,7 +79,7 @@ struct SpringDashpot {
 };
 
 // The velocity-free case: the harmonic energy U = k zeta^2 / 2 and its
-// force, what the minimisers see (SCIENCE.md section 3, AQS).
+// force, what the minimisers see (docs/physics.md section 3, AQS).
 struct Harmonic {
   static constexpr bool uses_velocity = false;
   static constexpr bool virials = true;

@@ -1,5 +1,5 @@
 // Cell list + half pair list for the Lees-Edwards box, with the co-moving
-// rebuild test of SCIENCE.md section 3.
+// rebuild test of docs/physics.md section 3.
 //
 // Cells are slabs in fractional coordinates of the sheared lattice, sized
 // from the face distances, so the plain 3^d stencil (with periodic wrap in

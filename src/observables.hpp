@@ -1,4 +1,4 @@
-// Observables of a state (SCIENCE.md section 4) from the contact sums of a
+// Observables of a state (docs/physics.md section 4) from the contact sums of a
 // force evaluation and the nonaffine velocities.
 #pragma once
 #include <cstdint>

@@ -10,7 +10,7 @@
 
 namespace granflow {
 
-constexpr double kSmallRadius = 0.5;  // R_S, the length unit of SCIENCE.md
+constexpr double kSmallRadius = 0.5;  // R_S, the length unit of docs/physics.md
 
 template <int D>
 double particle_volume(double r) {

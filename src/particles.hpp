@@ -19,7 +19,7 @@ struct Particles {
   std::vector<double> radius;
   std::vector<std::uint8_t> species;  // 0 = small, 1 = large
   std::vector<std::uint32_t> tag;
-  double mass = 1.0;             // equal masses (SCIENCE.md section 1)
+  double mass = 1.0;             // equal masses (docs/physics.md section 1)
 
   std::size_t size() const { return position.size(); }
 

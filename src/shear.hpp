@@ -1,4 +1,4 @@
-// The affine simple-shear map of SCIENCE.md section 3: x -> x + dgamma y for
+// The affine simple-shear map of docs/physics.md section 3: x -> x + dgamma y for
 // every position, delta -> delta + dgamma L for the Lees-Edwards offset. The
 // AQS strain step and the MD affine remap both use it.
 #pragma once

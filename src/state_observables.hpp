@@ -1,4 +1,4 @@
-// The observables of one state (SCIENCE.md section 4) as a plain record:
+// The observables of one state (docs/physics.md section 4) as a plain record:
 // what the drivers sample and the run files store. Pressure tensors are flat
 // d*d, row-major P[a*d+b], in code units.
 #pragma once

@@ -1,4 +1,4 @@
-# The seed's 2D runs (SCIENCE.md section 7): the 3D parameters at volume
+# The seed's 2D runs (docs/physics.md section 7): the 3D parameters at volume
 # fractions around 2D jamming (~0.84), scanned from 0.82 to 0.90 in steps of
 # 0.01, because the exponent of E(k) changes quickly with phi there; the
 # report shows where it meets the seed's -2/5. A cluster-sized study:
@@ -20,6 +20,6 @@ md_set:
   output.snapshot_every: 0.02
 aqs_set:
   aqs.strain_step: 1.0e-4
-  aqs.refine: true             # one event = one instability (SCIENCE.md 6); the step grows back after it
+  aqs.refine: true             # one event = one instability (docs/physics.md 6); the step grows back after it
   aqs.min_strain_step: 1.0e-6
   aqs.snapshot_every: 200

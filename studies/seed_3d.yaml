@@ -1,4 +1,4 @@
-# The seed's 3D runs (SCIENCE.md section 7): N up to 65536 with the
+# The seed's 3D runs (docs/physics.md section 7): N up to 65536 with the
 # finite-size checks, phi = 0.60 ... 0.66 across jamming (phi_c ~ 0.64),
 # gammadot t0 = 2.5e-5 for the avalanche statistics and the spectra, flow
 # curves up to 1e-3, steady state gamma > 1, theta_c = pi/6 (analyze's
@@ -21,6 +21,6 @@ md_set:
   output.snapshot_every: 0.02
 aqs_set:
   aqs.strain_step: 1.0e-4
-  aqs.refine: true             # one event = one instability (SCIENCE.md 6); the step grows back after it
+  aqs.refine: true             # one event = one instability (docs/physics.md 6); the step grows back after it
   aqs.min_strain_step: 1.0e-6
   aqs.snapshot_every: 200

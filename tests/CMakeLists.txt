@@ -60,3 +60,8 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
     endif()
   endif()
 endif()
+
+# The repository stands on its own: no file points into the developers'
+# shared folder outside it (issue 24).
+add_test(NAME repository_stands_alone
+  COMMAND bash -c "! grep -rIn --exclude-dir='build*' --exclude-dir=.git -e '[.][.]/shared/' -e '/work/[s]hared' ${CMAKE_SOURCE_DIR}")

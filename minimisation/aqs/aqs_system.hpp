@@ -1,4 +1,4 @@
-// The AQS state and its two moves (SCIENCE.md section 3): the affine strain
+// The AQS state and its two moves (docs/physics.md section 3): the affine strain
 // step (positions and offset) and the minimisation of U at fixed strain.
 // Velocities are zero throughout; the pair list keeps its displacement
 // rebuild test for the nonaffine moves of the minimiser.

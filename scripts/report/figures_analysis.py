@@ -1,4 +1,4 @@
-"""Figures and fitted numbers from `granflow analyze` outputs (SCIENCE.md
+"""Figures and fitted numbers from `granflow analyze` outputs (docs/physics.md
 section 5): velocity and vorticity PDFs, C(r) and xi_S, E(k), vortex
 clusters and psi(N_C)."""
 import math

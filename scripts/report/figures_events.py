@@ -1,4 +1,4 @@
-"""Figures and fitted numbers from `granflow fssa` outputs (SCIENCE.md
+"""Figures and fitted numbers from `granflow fssa` outputs (docs/physics.md
 section 6): raw and collapsed energy-drop CCDFs per size, per route. The fssa
 file already holds report units (its datasets carry a `unit` attribute)."""
 import math

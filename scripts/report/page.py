@@ -85,7 +85,7 @@ def write(outdir, sections, fit_rows, notes, runs, analyses, fssas, answer=None)
     body = [f"<h1>granflow report{f' ({d}D)' if d else ''}</h1>",
             f"<p>Made {datetime.datetime.now().astimezone().isoformat(timespec='seconds')} from "
             f"{len(runs)} run file(s), {len(analyses)} analysis output(s) and {len(fssas)} fssa output(s); "
-            f"{made} figure(s), {len(missing)} not available. Units (SCIENCE.md section 1): lengths in "
+            f"{made} figure(s), {len(missing)} not available. Units (docs/physics.md section 1): lengths in "
             "d_m = 1.2 (2 R_S), stresses in k_s/d_m^(d-2), energies in k_s d_m^2, times in t0 = eta/k_s.</p>"]
     if answer is not None:
         body.append("<h2>The answer: E(k) ~ k^beta against d - 1 - d_f</h2>")

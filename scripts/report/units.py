@@ -1,4 +1,4 @@
-"""Code units of the run files -> report units (SCIENCE.md section 1).
+"""Code units of the run files -> report units (docs/physics.md section 1).
 
 Code: m = 1, k_s = 1, R_S = 0.5 (lengths in 2 R_S), times in t0 = eta/k_s.
 Report: lengths in d_m = R_S + R_L = 1.2 code lengths, stresses in

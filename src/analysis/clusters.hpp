@@ -1,4 +1,4 @@
-// Vortex clusters (SCIENCE.md 5): particles in contact (zeta_ij > 0) join
+// Vortex clusters (docs/physics.md 5): particles in contact (zeta_ij > 0) join
 // one cluster when the angle between omega_i and omega_j is below theta_c;
 // clusters are the connected components over all periodic images (union-
 // find over contact pairs found with minimum images). Polar order psi_k =

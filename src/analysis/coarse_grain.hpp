@@ -1,6 +1,6 @@
 // Coarse-grained density, velocity and vorticity at the particle positions
 // with the unscaled Gaussian Psi(r) = exp(-|r|^2 / w^2), truncated at `cut`
-// (SCIENCE.md 5). The vorticity's double sum factorises:
+// (docs/physics.md 5). The vorticity's double sum factorises:
 //   omega = rho^-2 [ rho sum_i grad Psi_i x du_i - (sum_i grad Psi_i) x (sum_j Psi_j du_j) ],
 // so one pass over the neighbours within the cut gives it (O(N)).
 #pragma once

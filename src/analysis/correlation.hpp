@@ -1,4 +1,4 @@
-// Velocity correlations (SCIENCE.md 5): the seed's density-weighted C(r) and
+// Velocity correlations (docs/physics.md 5): the seed's density-weighted C(r) and
 // C_pair(r) by pair counting with a cell list, C_field(r) as the isotropic
 // inverse transform of the spectrum (Wiener-Khinchin), and the exponential
 // fits of a tail for xi_S.

@@ -1,4 +1,4 @@
-// Energy spectrum on the Lees-Edwards reciprocal lattice (SCIENCE.md 5):
+// Energy spectrum on the Lees-Edwards reciprocal lattice (docs/physics.md 5):
 // du_hat(k) = sum_i du_i exp(-I k . r_i) for k = sum_m n_m b_m, where
 // k . r = 2 pi n . s with s the fractional coordinates; e(k) =
 // (rho_0 / 2) |du_hat(k)|^2; shell m >= 1 holds (m - 1/2) dk <= |k| <

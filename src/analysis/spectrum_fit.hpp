@@ -1,4 +1,4 @@
-// Exponents of E(k) ~ k^beta from shell sums (SCIENCE.md 5). The primary
+// Exponents of E(k) ~ k^beta from shell sums (docs/physics.md 5). The primary
 // estimator fits the shell-averaged power law
 //   ln e_m = ln A + ln mean_{k in shell m} |k|^(beta - (d-1)),
 // exact for a power law at any number of shells and any offset (a shell's

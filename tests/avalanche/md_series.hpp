@@ -2,7 +2,7 @@
 // loading step per sample, falls by avalanches of known tau and d_f
 // (synthetic.hpp's law, spread over 1-3 samples) at random samples, and
 // carries white noise whose amplitude grows like sqrt N = (L/L0)^(d/2), as
-// the measured median |dU| does (SCIENCE.md section 6).
+// the measured median |dU| does (docs/physics.md section 6).
 #pragma once
 #include <random>
 #include <string>

@@ -1,5 +1,5 @@
 // One MD drop threshold for every run of a collapse against per-run noise
-// thresholds (SCIENCE.md section 6, issue 23), on synthetic MD-like series
+// thresholds (docs/physics.md section 6, issue 23), on synthetic MD-like series
 // (md_series.hpp): avalanches of known tau and d_f under white noise whose
 // median |dU| grows like sqrt N = (L/8)^1.5, L = 8, 10, 13, 16 in 3D.
 //

@@ -8,7 +8,7 @@
 . "$(dirname "$0")/lib.sh" "$@"
 
 SMALL_TOML=$DATA/cli/small_3d.toml
-LAMMPS_STATE=/work/shared/peers/lammps/states/state_N8192_phi0.66.data
+LAMMPS_STATE=$DATA/lammps/state_N256_phi0.66.data  # written by LAMMPS (tests/data/lammps/in.small_state.lmp)
 
 nframes() { /usr/bin/python3 -c 'import h5py, sys; print(h5py.File(sys.argv[1])["/particles/all/position/value"].shape[0])' "$1"; }
 
@@ -89,14 +89,10 @@ if expect_ok from-checkpoint md -c "$SMALL_TOML" --set 'system.initial="../src/r
   check "run from a checkpoint: layout" $CHECK layout from_ckpt.h5 --particles 512 --last-step 40
   check "run from a checkpoint: starts from its state" $CHECK initial from_ckpt.h5 ../src/run.checkpoint.h5 checkpoint
 fi
-if [ -f "$LAMMPS_STATE" ]; then
-  if expect_ok from-lammps md --set "system.initial=\"$LAMMPS_STATE\"" --set md.steps=20 --set shear.rate=0.01 --set output.sample_every=5 \
+if expect_ok from-lammps md --set "system.initial=\"$LAMMPS_STATE\"" --set md.steps=20 --set shear.rate=0.01 --set output.sample_every=5 \
     -o from_lammps.h5 --threads 2 --quiet; then
-    check "run from a LAMMPS data file: layout (N = 8192, 20 steps)" $CHECK layout from_lammps.h5 --particles 8192 --last-step 20
+    check "run from a LAMMPS data file: layout (N = 256, 20 steps)" $CHECK layout from_lammps.h5 --particles 256 --last-step 20
     check "run from a LAMMPS data file: its N and box" $CHECK initial from_lammps.h5 "$LAMMPS_STATE" lammps
-  fi
-else
-  note "skipped the LAMMPS data round trip: $LAMMPS_STATE is absent"
 fi
 cd "$WORK" || exit 1
 

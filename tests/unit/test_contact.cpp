@@ -1,4 +1,4 @@
-// Physics tests of the contact law (SCIENCE.md section 2): two-body force and
+// Physics tests of the contact law (docs/physics.md section 2): two-body force and
 // energy against hand-worked numbers, the dashpot, the restitution -> eta map
 // and the collision time, Newton's third law, and the elastic force as minus
 // the gradient of U (central finite differences) in dense random states.
@@ -172,7 +172,7 @@ TYPED_TEST(ContactTest, SeparatedPairFeelsExactlyZero) {
 
 // A separating pair still in contact: zeta = 0.01, vn = +0.5, eta = 0.5,
 // k = 1 -> k zeta - eta vn = 0.01 - 0.25 = -0.24: attractive, and the model
-// says it must NOT be clipped to zero (SCIENCE.md section 2). Tolerance
+// says it must NOT be clipped to zero (docs/physics.md section 2). Tolerance
 // 1e-13 absolute (round-off of O(1) quantities; clipping would give an O(0.2)
 // error).
 TYPED_TEST(ContactTest, SeparatingPairIsSlightlyAttractiveNotClipped) {
@@ -198,9 +198,9 @@ TYPED_TEST(ContactTest, SeparatingPairIsSlightlyAttractiveNotClipped) {
 }
 
 // eta and t_c for the seed's e = 0.7 (m = k = 1), against values worked out
-// independently (30-digit arithmetic of the formulas of SCIENCE.md section 2):
+// independently (30-digit arithmetic of the formulas of docs/physics.md section 2):
 // eta = 0.159535240921159, t_c = pi / sqrt(2 - eta^2) = 2.235712572841493.
-// (SCIENCE.md prints t_c = 2.2359...; its own formula gives 2.23571..., which
+// (docs/physics.md prints t_c = 2.2359...; its own formula gives 2.23571..., which
 // is also the only value consistent with e = exp(-eta t_c / m) = 0.7.)
 // Tolerance 1e-13 relative: a handful of libm operations (log, sqrt),
 // each correct to ~1 ulp.

@@ -1,4 +1,4 @@
-// Physics tests of the MD driver (dynamics/md_system.hpp, SCIENCE.md
+// Physics tests of the MD driver (dynamics/md_system.hpp, docs/physics.md
 // sections 2-3): restitution of a binary collision and its convergence in
 // dt, energy conservation of the elastic system at second order in dt,
 // momentum conservation (and the exact SLLOD momentum balance under shear),

@@ -1,4 +1,4 @@
-// Physics tests of the state observables (SCIENCE.md section 4): the
+// Physics tests of the state observables (docs/physics.md section 4): the
 // pressure tensor (kinetic, elastic, damping parts) against a brute-force sum
 // over all pairs and lattice images in a sheared state, pressure, shear
 // stress, energies, the coordination number, and the rattler-free
@@ -260,7 +260,7 @@ TEST(Observables, OnlyRattlersGiveZeroCoordination) {
   EXPECT_EQ(o.coordination_no_rattlers, 0.0);
 }
 
-// Reciprocal lattice of the sheared cell (SCIENCE.md section 5: k . a_m =
+// Reciprocal lattice of the sheared cell (docs/physics.md section 5: k . a_m =
 // 2 pi n_m for the lattice vectors a_1 = (L,0,0), a_2 = (delta,L,0),
 // a_3 = (0,0,L)): a_m . b_n = 2 pi delta_mn, so that exp(-i k . r) is
 // periodic on the sheared lattice for every k = sum n_m b_m. Tolerance

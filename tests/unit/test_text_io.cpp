@@ -306,25 +306,26 @@ TEST(LammpsData, NoVelocitiesMeansZero) {
   EXPECT_EQ(r.species, (std::vector<int>{0, 1}));
 }
 
-TEST(LammpsData, RealSheared8192State) {
-  const fs::path file = "/work/shared/peers/lammps/states/state_N8192_phi0.66.data";
-  if (!fs::exists(file)) GTEST_SKIP() << file << " not present";
+// A state LAMMPS wrote (tests/data/lammps/in.small_state.lmp): ids out of
+// order, a tilt, the density column, a Velocities section.
+TEST(LammpsData, RealShearedState) {
+  const fs::path file = fs::path(GRANFLOW_TEST_DATA) / "lammps" / "state_N256_phi0.66.data";
   const InitialState r = read_lammps_data(file, 3);
-  ASSERT_EQ(r.radius.size(), 8192u);
-  EXPECT_EQ(r.position.size(), 3u * 8192);
-  EXPECT_EQ(r.box_length, 22.999416866391);
-  EXPECT_EQ(r.lees_edwards_offset, -11.498904467199935);
-  EXPECT_EQ(r.strain, -11.498904467199935 / 22.999416866391);
-  EXPECT_EQ(std::count(r.radius.begin(), r.radius.end(), 0.5), 4096);
-  EXPECT_EQ(std::count(r.radius.begin(), r.radius.end(), 0.7), 4096);
-  EXPECT_EQ(std::count(r.species.begin(), r.species.end(), 1), 4096);
+  ASSERT_EQ(r.radius.size(), 256u);
+  EXPECT_EQ(r.position.size(), 3u * 256);
+  EXPECT_EQ(r.box_length, 7.2443623613183);
+  EXPECT_EQ(r.lees_edwards_offset, 2.174597921589519);
+  EXPECT_EQ(r.strain, 2.174597921589519 / 7.2443623613183);
+  EXPECT_EQ(std::count(r.radius.begin(), r.radius.end(), 0.5), 128);
+  EXPECT_EQ(std::count(r.radius.begin(), r.radius.end(), 0.7), 128);
+  EXPECT_EQ(std::count(r.species.begin(), r.species.end(), 1), 128);
   for (std::size_t i = 0; i < r.radius.size(); ++i)
     ASSERT_EQ(r.species[i], r.radius[i] == 0.7 ? 1 : 0) << i;
-  // Atom id 1 (first Atoms line) and its Velocities line.
-  EXPECT_EQ(r.position[0], -8.628085806683314);
-  EXPECT_EQ(r.position[1], 17.502045151385712);
-  EXPECT_EQ(r.velocity[0], 9.57689974526694e-05);
-  EXPECT_EQ(r.velocity[2], -0.0009542268807779389);
+  // Atom id 1 (line 225 of the Atoms section) and its Velocities line.
+  EXPECT_EQ(r.position[0], 4.669459809282596);
+  EXPECT_EQ(r.position[1], 6.658725947874685);
+  EXPECT_EQ(r.velocity[0], 0.014151552908869637);
+  EXPECT_EQ(r.velocity[2], 0.009852807022065287);
 }
 
 namespace {
