@@ -27,7 +27,14 @@ MdSetup derive_md_setup(const Config& c) {
   if (c.md.steps > 0) {
     s.steps = c.md.steps;
   } else if (s.gammadot > 0) {
-    s.steps = std::int64_t(std::ceil(c.shear.strain / (s.gammadot * s.dt) - 1e-9));
+    const double steps = std::ceil(c.shear.strain / (s.gammadot * s.dt) - 1e-9);
+    // Beyond 2^53 steps a run would outlast any machine (and the count no longer fits the step counters).
+    constexpr double kMaxSteps = 9007199254740992.0;
+    if (!(steps <= kMaxSteps))
+      throw ConfigError(fmt::format("shear.strain = {:g} at shear.rate = {:g} and md.dt = {:g} needs {:.3g} steps, "
+                                    "more than {:.3g}: lower shear.strain or raise shear.rate",
+                                    c.shear.strain, c.shear.rate, s.dt, steps, kMaxSteps));
+    s.steps = std::int64_t(steps);
     if (s.steps <= 0) throw ConfigError(fmt::format("shear.strain = {}: gives a run of zero steps; must be > 0", c.shear.strain));
   } else {
     throw ConfigError("md.steps = 0 with shear.rate = 0: an unsheared run needs its length in md.steps (> 0)");

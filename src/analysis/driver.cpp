@@ -192,9 +192,9 @@ int run_analyze(AnalyzeRequest q) {
   for (const fs::path& p : {q.output, q.summary_json})
     if (!p.empty() && fs::exists(p) && !q.overwrite)
       throw IoError(fmt::format("'{}' exists; pass --overwrite to replace it", p.string()));
-  for (const fs::path& in : q.inputs)
-    if (fs::exists(in) && fs::exists(q.output) && fs::equivalent(in, q.output))
-      throw IoError(fmt::format("'{}' is an input; the analysis never writes over its input", q.output.string()));
+  std::vector<NamedPath> inputs_named;
+  for (const fs::path& in : q.inputs) inputs_named.push_back({in, "an input"});
+  refuse_clashes({{q.output, "-o"}, {q.summary_json, "--summary-json"}}, inputs_named);
   if (q.options.from_strain > q.options.to_strain)
     throw ConfigError(fmt::format("--from-strain {:g} is above --to-strain {:g}", q.options.from_strain,
                                   q.options.to_strain));

@@ -45,6 +45,11 @@ Analysis::Analysis(const AnalysisOptions& o, int dimension, double box_length, s
   require(o.cluster_bootstrap >= 0, "--cluster-bootstrap must be >= 0");
   r_max_ = std::isnan(o.r_max) ? L_ / 2 : o.r_max;
   require(r_max_ > 0 && r_max_ <= L_, fmt::format("--r-max must be in (0, L = {:g}], got {:g}", L_, r_max_));
+  constexpr double kMaxBins = 1e7;  // C(r) bins: beyond this --dr is a typo, not a resolution
+  require(r_max_ / o.dr <= kMaxBins,
+          fmt::format("--dr {:g} gives {:.3g} bins of C(r) up to r = {:g}; use at most {:g}", o.dr, r_max_ / o.dr,
+                      r_max_, kMaxBins));
+  require(o.cg_cut <= L_, fmt::format("--cg-cut {:g} exceeds the box length L = {:g}", o.cg_cut, L_));
   shells_ = shell_count(std::max(o.k_max, o.fit_k_max), L_);
   require(shells_ >= 1, fmt::format("--k-max {:g} is below the first shell 2 pi / L = {:g}", o.k_max, 2 * M_PI / L_));
   if (o.wants("spectrum")) {

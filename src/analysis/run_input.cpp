@@ -37,8 +37,12 @@ RunInput open_run_input(const std::filesystem::path& path, double from_strain, d
   if (header.radius.size() != header.species.size())
     throw IoError(fmt::format("'{}': {}/radius and {}/species differ in length", name, kParticles, kParticles));
   const auto [small, large] = std::minmax_element(header.radius.begin(), header.radius.end());
-  if (header.radius.empty() || !(*small > 0) || !std::isfinite(*large))
-    throw IoError(fmt::format("'{}': {}/radius must hold positive finite radii", name, kParticles));
+  if (!(std::isfinite(in.box_length) && in.box_length > 0))
+    throw IoError(fmt::format("'{}': /granflow@box_length {} is not a positive length", name, in.box_length));
+  if (header.radius.empty() || !(*small > 0) || !(*large < in.box_length / 2))
+    throw IoError(fmt::format("'{}': {}/radius must hold positive radii below half the box length {:g} (found {:g} to "
+                              "{:g})",
+                              name, kParticles, in.box_length, *small, *large));
   in.mean_diameter = *small + *large;
   const h5::File file = h5::open_file(path, false);
   in.field_path = pick_field_path(file, name);
@@ -84,6 +88,14 @@ Snapshot<D> read_snapshot(const RunInput& input, std::size_t which) {
       s.position[i][a] = pos[i * D + a];
       s.field[i][a] = field[i * D + a];
     }
+  // What the kernels assume, checked here: a finite offset and field (the
+  // NUFFT's spreading indexes by them) and positions inside the cell.
+  if (!std::isfinite(s.box.offset))
+    throw IoError(fmt::format("'{}': frame {} has a non-finite /observables/lees_edwards_offset ({})", name, row,
+                              s.box.offset));
+  for (const auto& u : s.field)
+    for (int a = 0; a < D; ++a)
+      if (!std::isfinite(u[a])) throw IoError(fmt::format("'{}': frame {} has a non-finite {}", name, row, input.field_path));
   // Positions are stored wrapped; wrap again so round-off at a face cannot
   // put one outside [0, 1) in fractional coordinates.
   for (auto& r : s.position) {

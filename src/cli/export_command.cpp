@@ -21,6 +21,7 @@ struct ExportOptions {
 };
 
 int export_frame(const ExportOptions& o) {
+  refuse_clashes({{o.output, "-o"}}, {{o.run_file, "the run file"}});
   if (std::filesystem::exists(o.output) && !o.overwrite)
     throw IoError(fmt::format("'{}' exists; pass --overwrite to replace it", o.output.string()));
   RunFileReader reader(o.run_file);

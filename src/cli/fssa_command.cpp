@@ -58,8 +58,12 @@ void check_options(const FssaCliOptions& o) {
           o.fssa.fit.fit_min_size, "finite and >= 0");
   for (double m : o.fssa.threshold.scan) require(m > 0 && std::isfinite(m), "--scan", m, "finite and > 0");
   if (o.fssa.blocks < 1) throw ConfigError(fmt::format("--bootstrap-blocks {} must be >= 1", o.fssa.blocks));
-  if (o.fssa.fit.bins_per_decade < 1)
-    throw ConfigError(fmt::format("--bins-per-decade {} must be >= 1", o.fssa.fit.bins_per_decade));
+  if (o.fssa.fit.bins_per_decade < 1 || o.fssa.fit.bins_per_decade > 1000)
+    throw ConfigError(fmt::format("--bins-per-decade {} must be in [1, 1000]", o.fssa.fit.bins_per_decade));
+  std::vector<NamedPath> inputs;
+  for (const auto& p : o.runs) inputs.push_back({p, "an input"});
+  for (const auto& p : o.analysis) inputs.push_back({p, "an --analysis input"});
+  refuse_clashes({{o.output, "-o"}, {o.summary_json, "--summary-json"}}, inputs);
   std::error_code ec;
   if (!o.overwrite && std::filesystem::exists(o.output, ec))
     throw IoError(fmt::format("'{}' exists; pass --overwrite to replace it", o.output.string()));

@@ -11,6 +11,7 @@
 
 #include "cli/child_process.hpp"
 #include "cli/commands.hpp"
+#include "io/atomic_write.hpp"
 #include "config/config.hpp"
 #include "io/h5.hpp"
 #include "io/io_error.hpp"
@@ -69,6 +70,11 @@ int run_report(const ReportOptions& o) {
   const std::filesystem::path index = o.output / "index.html";
   if (!o.overwrite && std::filesystem::exists(index, ec))
     throw IoError(fmt::format("'{}' exists; pass --overwrite to replace the report", index.string()));
+  // The page and its PNG figures replace what is there: never an input.
+  for (const auto& p : o.inputs) {
+    const std::string ext = p.extension().string();
+    if (p.filename() == "index.html" || ext == ".png") refuse_clashes({{o.output / p.filename(), "the report's page or figure"}}, {{p, "an input"}});
+  }
   std::vector<std::pair<std::string, std::string>> inputs;
   for (const auto& p : o.inputs) inputs.emplace_back(input_kind(p), p.string());
   if (access(python.c_str(), X_OK) != 0)

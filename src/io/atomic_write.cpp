@@ -51,6 +51,24 @@ void write_atomically(const std::filesystem::path& target,
   fsync_path(folder_of(target), O_RDONLY | O_DIRECTORY, "folder");
 }
 
+void refuse_clashes(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs) {
+  const auto same = [](const std::filesystem::path& a, const std::filesystem::path& b) {
+    std::error_code ec;
+    return !a.empty() && !b.empty() &&
+           std::filesystem::weakly_canonical(a, ec) == std::filesystem::weakly_canonical(b, ec);
+  };
+  for (std::size_t i = 0; i < outputs.size(); ++i) {
+    for (const NamedPath& in : inputs)
+      if (same(outputs[i].path, in.path))
+        throw IoError(fmt::format("{} '{}' is {} '{}' too: writing it would destroy it; choose another file",
+                                  outputs[i].what, outputs[i].path.string(), in.what, in.path.string()));
+    for (std::size_t j = i + 1; j < outputs.size(); ++j)
+      if (same(outputs[i].path, outputs[j].path))
+        throw IoError(fmt::format("{} '{}' is also {}; choose another file", outputs[j].what,
+                                  outputs[j].path.string(), outputs[i].what));
+  }
+}
+
 void write_text_atomically(const std::filesystem::path& target, const std::string& text) {
   write_atomically(target, [&](const std::filesystem::path& temporary) {
     std::ofstream out(temporary);

@@ -8,6 +8,7 @@
 #include <filesystem>
 #include <functional>
 #include <string>
+#include <vector>
 
 namespace granflow {
 
@@ -16,5 +17,16 @@ void write_atomically(const std::filesystem::path& target,
                       const std::function<void(const std::filesystem::path& temporary)>& write);
 
 void write_text_atomically(const std::filesystem::path& target, const std::string& text);
+
+// An output or input file and what the command line calls it ("-o", "--summary-json", "input").
+struct NamedPath {
+  std::filesystem::path path;
+  std::string what;
+};
+
+// Refuses, whatever --overwrite says, an output that is another output or
+// one of the inputs (writing it would destroy the user's data). Empty
+// paths are ignored; the paths need not exist.
+void refuse_clashes(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs);
 
 }  // namespace granflow

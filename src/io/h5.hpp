@@ -11,6 +11,7 @@
 #include <filesystem>
 #include <span>
 #include <stdexcept>
+#include <limits>
 #include <string>
 #include <string_view>
 #include <system_error>
@@ -211,9 +212,13 @@ inline std::vector<hsize_t> extent(hid_t space) {
   return dims;
 }
 
+// Saturates instead of wrapping, so a forged shape cannot look small.
 inline hsize_t element_count(const std::vector<hsize_t>& dims) {
   hsize_t n = 1;
-  for (hsize_t d : dims) n *= d;
+  for (hsize_t d : dims) {
+    if (d != 0 && n > std::numeric_limits<hsize_t>::max() / d) return std::numeric_limits<hsize_t>::max();
+    n *= d;
+  }
   return n;
 }
 
@@ -376,15 +381,43 @@ std::string read_string_value(hid_t file_t, ReadFn read) {
   return value;
 }
 
-// T is a Number or std::string; the stored type is converted by HDF5.
+// The size in bytes of the file holding `object`: no dataset or attribute of
+// an uncompressed file holds more, so a declared shape beyond it is forged
+// or damaged, and is refused before anything is allocated for it.
+inline hsize_t file_size_of(hid_t object) {
+  const File file(H5Iget_file_id(object));
+  hsize_t size = 0;
+  if (!file || H5Fget_filesize(file, &size) < 0) fail(object, "cannot get the size of the file");
+  return size;
+}
+
+inline void require_fits_in_file(hid_t object, hsize_t count, std::size_t element_bytes, const std::string& what) {
+  const hsize_t size = file_size_of(object);
+  if (element_bytes > 0 && count > size / element_bytes)
+    fail(object, fmt::format("{} declares {} values of {} bytes, more than the file ({} bytes) holds: the file "
+                             "is damaged",
+                             what, count, element_bytes, size));
+}
+
+// T is a Number or std::string; the stored type is converted by HDF5. The
+// attribute must hold exactly one value (an array where one is read would
+// overflow the value read into).
 template <class T>
 T read_attribute(hid_t loc, const std::string& name) {
   Attribute attr(H5Aopen(loc, name.c_str(), H5P_DEFAULT));
   if (!attr) fail(loc, fmt::format("{} has no attribute '{}'", object_name(loc), name));
+  {
+    const Dataspace space(H5Aget_space(attr));
+    const hssize_t points = space ? H5Sget_simple_extent_npoints(space) : -1;
+    if (points != 1)
+      fail(loc, fmt::format("attribute '{}' of {} holds {} values; one is expected", name, object_name(loc),
+                            points < 0 ? std::string("unreadable") : std::to_string(points)));
+  }
   if constexpr (std::is_same_v<T, std::string>) {
     const Datatype type(H5Aget_type(attr));
     if (H5Tget_class(type) != H5T_STRING)
       fail(loc, fmt::format("attribute '{}' of {} is not a string", name, object_name(loc)));
+    require_fits_in_file(loc, H5Tget_size(type), 1, fmt::format("attribute '{}'", name));
     bool ok = true;
     std::string value = read_string_value(type, [&](hid_t mem, void* buf) {
       ok = H5Aread(attr, mem, buf) >= 0;
@@ -408,8 +441,11 @@ inline std::vector<std::string> read_string_array_attribute(hid_t loc, const std
   if (H5Tget_class(type) != H5T_STRING || H5Tis_variable_str(type) > 0)
     fail(loc, fmt::format("attribute '{}' of {} is not a fixed-length string array", name, object_name(loc)));
   const Dataspace space(H5Aget_space(attr));
-  const auto count = static_cast<std::size_t>(H5Sget_simple_extent_npoints(space));
+  const hssize_t points = H5Sget_simple_extent_npoints(space);
+  if (points < 0) fail(loc, fmt::format("cannot read the shape of attribute '{}'", name));
+  const auto count = static_cast<std::size_t>(points);
   const std::size_t width = H5Tget_size(type);
+  require_fits_in_file(loc, hsize_t(count) * width, 1, fmt::format("attribute '{}'", name));
   std::string packed(width * count, '\0');
   check(H5Aread(attr, type, packed.data()), loc, fmt::format("cannot read attribute '{}'", name));
   std::vector<std::string> values;
@@ -520,9 +556,16 @@ void append_rows(hid_t dset, const T* data, hsize_t count) {
   write_rows(dset, first, data, count);
 }
 
+// A dataset's stored element size, for require_fits_in_file.
+inline std::size_t stored_element_bytes(hid_t dset) {
+  const Datatype type(H5Dget_type(dset));
+  return type ? H5Tget_size(type) : 0;
+}
+
 template <Number T>
 std::vector<T> read_rows(hid_t dset, hsize_t first, hsize_t count) {
   const auto [file_space, mem_space] = row_selection(dset, first, count);
+  require_fits_in_file(dset, element_count(extent(mem_space)), stored_element_bytes(dset), "a row selection");
   std::vector<T> values(element_count(extent(mem_space)));
   if (values.empty()) return values;
   if (H5Dread(dset, memory_type<T>(), mem_space, file_space, H5P_DEFAULT, values.data()) < 0)
@@ -532,6 +575,7 @@ std::vector<T> read_rows(hid_t dset, hsize_t first, hsize_t count) {
 
 template <Number T>
 std::vector<T> read_all(hid_t dset) {
+  require_fits_in_file(dset, element_count(shape(dset)), stored_element_bytes(dset), "the dataset");
   std::vector<T> values(element_count(shape(dset)));
   if (values.empty()) return values;
   if (H5Dread(dset, memory_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)

@@ -1,5 +1,8 @@
 #include "io/initial_state.hpp"
 
+#include <fmt/format.h>
+
+#include <cmath>
 #include <fstream>
 #include <string>
 
@@ -80,6 +83,43 @@ InitialState from_run_file(const std::filesystem::path& file, int dimension) {
   return s;
 }
 
+// What the engine will assume of a state, checked where it is read: one
+// radius, species, position and velocity per particle, finite numbers,
+// positive radii, species 0 or 1, a positive box. Names the file and the
+// first bad value.
+InitialState checked(InitialState s, const std::filesystem::path& file) {
+  const auto bad = [&](const std::string& what) {
+    throw IoError(fmt::format("system.initial = '{}': {}", file.string(), what));
+  };
+  const std::size_t n = s.radius.size(), d = std::size_t(s.dimension);
+  if (n == 0) bad("holds no particles");
+  if (s.species.size() != n)
+    bad(fmt::format("{} radii but {} species: every particle needs one of each", n, s.species.size()));
+  if (s.position.size() != n * d || s.velocity.size() != n * d)
+    bad(fmt::format("{} particles but {} position and {} velocity values (expected {} each)", n, s.position.size(),
+                    s.velocity.size(), n * d));
+  if (!(std::isfinite(s.box_length) && s.box_length > 0)) bad(fmt::format("box length {} is not positive", s.box_length));
+  if (!std::isfinite(s.lees_edwards_offset)) bad(fmt::format("Lees-Edwards offset {} is not finite", s.lees_edwards_offset));
+  if (!std::isfinite(s.strain)) bad(fmt::format("strain {} is not finite", s.strain));
+  for (std::size_t i = 0; i < n; ++i) {
+    if (!(std::isfinite(s.radius[i]) && s.radius[i] > 0 && s.radius[i] < s.box_length))
+      bad(fmt::format("particle {} has radius {}; radii must be positive and below the box length {}", i, s.radius[i],
+                      s.box_length));
+    if (s.species[i] != 0 && s.species[i] != 1) bad(fmt::format("particle {} has species {}; it must be 0 or 1", i, s.species[i]));
+    for (std::size_t a = 0; a < d; ++a) {
+      if (!std::isfinite(s.position[i * d + a])) bad(fmt::format("particle {} has a non-finite position", i));
+      if (!std::isfinite(s.velocity[i * d + a])) bad(fmt::format("particle {} has a non-finite velocity", i));
+    }
+  }
+  return s;
+}
+
+InitialState read_any(const std::filesystem::path& file, int dimension) {
+  if (is_hdf5(file)) return is_checkpoint_file(file) ? from_checkpoint(file, dimension) : from_run_file(file, dimension);
+  if (looks_like_xyz(file)) return read_xyz(file, dimension);
+  return read_lammps_data(file, dimension);
+}
+
 }  // namespace
 
 InitialState read_initial_state(const std::filesystem::path& file, int dimension) {
@@ -90,9 +130,7 @@ InitialState read_initial_state(const std::filesystem::path& file, int dimension
     throw IoError("system.initial = '" + file.string() + "': is a directory, not a state file");
   std::ifstream probe(file);
   if (!probe) throw IoError("system.initial = '" + file.string() + "': cannot be read");
-  if (is_hdf5(file)) return is_checkpoint_file(file) ? from_checkpoint(file, dimension) : from_run_file(file, dimension);
-  if (looks_like_xyz(file)) return read_xyz(file, dimension);
-  return read_lammps_data(file, dimension);
+  return checked(read_any(file, dimension), file);
 }
 
 }  // namespace granflow

@@ -130,6 +130,11 @@ void parse_header_line(const fs::path& file, const Line& line, Header& header) {
       fail(file, line.number, fmt::format("'{}' value '{}' is not a {}", name, tokens[k],
                                           keyword->integer ? "non-negative integer"
                                                            : "finite number"));
+    // Counts beyond 32 bits are typos or damage; they would overflow the section lengths.
+    constexpr long long kMaxCount = 2147483647;
+    if (keyword->integer && *integer > kMaxCount)
+      fail(file, line.number, fmt::format("'{}' value {} is larger than granflow reads (at most {})", name,
+                                          tokens[k], kMaxCount));
     entry.values.push_back(keyword->integer ? static_cast<double>(*integer) : *real);
   }
   header.emplace(name, std::move(entry));

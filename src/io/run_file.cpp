@@ -676,6 +676,9 @@ RunHeader RunFileReader::header() const {
   h.contents = contents_;
   h.species = h5::read_all<int>(file_, kParticles + "/species");
   h.radius = h5::read_all<double>(file_, kParticles + "/radius");
+  if (h.species.size() != std::size_t(particles_) || h.radius.size() != std::size_t(particles_))
+    throw IoError(fmt::format("'{}': {}/species has {} entries and {}/radius {}; both must have one per particle ({})",
+                              name_, kParticles, h.species.size(), kParticles, h.radius.size(), particles_));
   const h5::Group provenance = h5::open_group(file_, kProvenance);
   h.config_toml = h5::read_string_dataset(provenance, "config");
   h.mode = h5::read_attribute<std::string>(provenance, "mode");

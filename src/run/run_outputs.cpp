@@ -27,12 +27,34 @@ void apply_thread_option(const DriverOptions& o) {
   if (o.threads > 0) omp_set_num_threads(o.threads);
 }
 
+namespace {
+
+void require_folder(const fs::path& file, const char* what) {
+  const fs::path parent = fs::absolute(file).parent_path();
+  if (!fs::is_directory(parent))
+    throw IoError(fmt::format("cannot create {} '{}': directory '{}' does not exist", what, file.string(),
+                              parent.string()));
+}
+
+// No output may be another output or the input, whatever --overwrite says:
+// that would destroy the user's data.
+void refuse_clashing_outputs(const DriverOptions& o, const Config& config, const fs::path& checkpoint) {
+  if (o.output.empty() || o.output.filename().empty())
+    throw ConfigError(fmt::format("-o '{}': give the run file's name", o.output.string()));
+  const fs::path initial = config.system.initial == "random" ? fs::path() : fs::path(config.system.initial);
+  std::vector<NamedPath> inputs;
+  if (!initial.empty()) inputs = {{initial, "system.initial"}, {checkpoint_path_for(initial), "the checkpoint of system.initial"}};
+  refuse_clashes({{o.output, "-o"}, {checkpoint, "the checkpoint"}, {o.summary_json, "--summary-json"}}, inputs);
+}
+
+}  // namespace
+
 std::optional<Checkpoint> prepare_outputs(const DriverOptions& o, const Config& config,
                                           const std::vector<std::string>& ignored) {
-  const fs::path parent = fs::absolute(o.output).parent_path();
-  if (!fs::is_directory(parent))
-    throw IoError(fmt::format("cannot create '{}': directory '{}' does not exist", o.output.string(), parent.string()));
   const fs::path checkpoint = checkpoint_path_for(o.output);
+  refuse_clashing_outputs(o, config, checkpoint);
+  require_folder(o.output, "the run file");
+  if (!o.summary_json.empty()) require_folder(o.summary_json, "the summary");
   if (o.resume) {
     if (!fs::exists(checkpoint))
       throw IoError(fmt::format("--resume: no checkpoint '{}' next to '{}'", checkpoint.string(), o.output.string()));

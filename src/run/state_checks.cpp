@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <unistd.h>
+
 #include <cmath>
 
 namespace granflow {
@@ -26,8 +28,22 @@ void check_box_size(const Config& c, double box_length, double large_radius) {
 
 namespace granflow {
 
+// The engine takes about 230 bytes a particle at large N (bench/RESULTS.md);
+// a run that cannot fit in this machine's memory is refused before it
+// allocates, naming the key.
+void check_memory(std::int64_t particles) {
+  constexpr double kBytesPerParticle = 230;
+  const double page = double(::sysconf(_SC_PAGESIZE)), pages = double(::sysconf(_SC_PHYS_PAGES));
+  if (page <= 0 || pages <= 0) return;  // unknown: let the allocation decide
+  const double needed = kBytesPerParticle * double(particles), have = page * pages;
+  if (needed > have)
+    throw ConfigError(fmt::format("system.particles = {} needs about {:.3g} GB of memory; this machine has {:.3g} GB",
+                                  particles, needed / 1e9, have / 1e9));
+}
+
 void check_initial_state(const Config& c, const InitialState* from_file) {
   const auto& sc = c.system;
+  check_memory(from_file ? std::int64_t(from_file->radius.size()) : sc.particles);
   if (from_file) {
     double rmax = 0;
     for (double r : from_file->radius) rmax = std::max(rmax, r);

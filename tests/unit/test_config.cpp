@@ -270,7 +270,7 @@ TEST_F(ConfigFiles, RejectionsNameTheKey) {
 
 TEST(Config, ValueMessageShowsKeyValueAndAllowed) {
   std::string message = error_of([] { config_from_toml("[system]\nparticles = 7\n", "stored"); });
-  EXPECT_NE(message.find("system.particles = 7: must be an even integer >= 4"), std::string::npos)
+  EXPECT_NE(message.find("system.particles = 7: must be an even integer in [4, 2147483646]"), std::string::npos)
       << message;
   EXPECT_NE(message.find("stored"), std::string::npos) << message;
 }
