@@ -6,9 +6,10 @@
 
 #include <fmt/format.h>
 
-#include "io/atomic_write.hpp"
 #include "avalanche/drop_thresholds.hpp"
 #include "avalanche/units.hpp"
+#include "io/atomic_write.hpp"
+#include "io/format_version.hpp"
 #include "io/h5.hpp"
 
 namespace granflow::avalanche {
@@ -249,7 +250,7 @@ void write_all(hid_t file, const FssaReport& rep) {
   const h5::Group top = h5::create_group(file, "/fssa", /*track_attribute_order=*/true);
   std::vector<std::string> routes;
   for (const auto& r : rep.routes) routes.push_back(r.route);
-  h5::write_attribute(top, "format_version", std::string("1"));
+  h5::write_attribute(top, "format_version", fmt::format("{}.{}", kFormatMajor, kFormatMinor));  // io/format_version.hpp
   strings(top, "routes", routes);
   h5::write_attribute(top, "primary_route", routes.front());
   h5::write_attribute(top, "dimension", rep.routes.front().dimension);

@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "io/format_version.hpp"
 #include "io/h5.hpp"
 
 namespace granflow::avalanche {
@@ -33,6 +34,7 @@ MeasuredSpectrum read_measured_spectrum(const std::filesystem::path& path) {
   MeasuredSpectrum m;
   m.path = path;
   const h5::File file = h5::open_file(path, /*writable=*/false);
+  check_format_version(file, path.string(), "granflow analyze output");
   if (!h5::exists(file, "/analysis/spectrum"))
     throw IoError(fmt::format("'{}' has no /analysis/spectrum: not a granflow analyze output", path.string()));
   const h5::Group spectrum = h5::open_group(file, "/analysis/spectrum");

@@ -12,6 +12,7 @@
 #include "dynamics/md_state.hpp"
 #include "dynamics/md_system.hpp"
 #include "io/run_file.hpp"
+#include "minimisation/library_versions.hpp"
 #include "minimisation/minimise_energy.hpp"
 #include "packing.hpp"
 #include "run/progress.hpp"
@@ -25,6 +26,12 @@
 
 namespace granflow {
 namespace {
+
+// The header with the minimisers' library versions in its provenance.
+RunHeader with_library_versions(RunHeader h) {
+  for (auto& v : minimisation::library_versions()) h.provenance.push_back(std::move(v));
+  return h;
+}
 
 namespace fs = std::filesystem;
 using Clock = WallClock;
@@ -136,8 +143,8 @@ RunStats run_dimension(Context& ctx) {
   RunFileWriter writer = ctx.resume_from
       ? RunFileWriter::reopen(ctx.options.output, *ctx.resume_from, resume_record(ctx.options))
       : RunFileWriter::create(ctx.options.output,
-                              run_header(sys.particles(), sys.box().L, ctx.config_toml, "md", RunContents::md(),
-                                         ctx.options.command_line),
+                              with_library_versions(run_header(sys.particles(), sys.box().L, ctx.config_toml, "md",
+                                                               RunContents::md(), ctx.options.command_line)),
                               ctx.options.overwrite);
   if (!ctx.resume_from) {
     if (ctx.options.overwrite && fs::exists(ctx.checkpoint)) fs::remove(ctx.checkpoint);
@@ -164,7 +171,7 @@ RunStats run_dimension(Context& ctx) {
     std::optional<ContactSums<D>> sums;
     try {
       sums = sys.advance(sample || frame);
-    } catch (const std::domain_error& e) {  // found by the pair-list rebuild
+    } catch (const NonFiniteError& e) {  // found by the pair-list rebuild
       throw NonFiniteError(fmt::format("the run went non-finite at step {}: {}; {}", next, e.what(),
                                        kept_checkpoint_note(ctx.checkpoint)));
     }

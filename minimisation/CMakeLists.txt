@@ -5,7 +5,7 @@ find_package(NLopt CONFIG REQUIRED)
 find_package(SUNDIALS CONFIG REQUIRED)
 
 add_library(granflow_minimisation STATIC
-  fire.cpp lbfgs.cpp gradient_flow.cpp minimiser.cpp settings.cpp)
+  fire.cpp lbfgs.cpp gradient_flow.cpp minimiser.cpp settings.cpp library_versions.cpp)
 target_include_directories(granflow_minimisation PUBLIC ${CMAKE_CURRENT_SOURCE_DIR})
 target_link_libraries(granflow_minimisation
   PUBLIC granflow_engine_portable  # team.hpp; OpenMP

@@ -17,6 +17,7 @@
 #include <vector>
 
 #include "box.hpp"
+#include "errors.hpp"
 #include "particles.hpp"
 #include "pair_candidates.hpp"
 #include "pair_kernel_types.hpp"
@@ -113,12 +114,12 @@ class PairList {
     for (std::size_t i = 0; i < p.size(); ++i) {
       for (int m = 0; m < D; ++m)  // before the wrap, which would put a NaN on a face
         if (!std::isfinite(p.position[i][m]))
-          throw std::domain_error("particle " + std::to_string(p.tag[i]) + " (tag) has a non-finite position");
+          throw NonFiniteError("particle " + std::to_string(p.tag[i]) + " (tag) has a non-finite position");
       p.position[i] = box.wrap(p.position[i]);
       const Vec<D> s = box.fractional(p.position[i]);
       for (int m = 0; m < D; ++m)  // false for NaN too
         if (!(s[m] >= 0.0 && s[m] < 1.0))
-          throw std::domain_error("particle " + std::to_string(p.tag[i]) + " (tag) has a non-finite or runaway position");
+          throw NonFiniteError("particle " + std::to_string(p.tag[i]) + " (tag) has a non-finite or runaway position");
     }
     assign_cells(p, box);
     destinations_by_cell();

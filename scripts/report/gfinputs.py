@@ -179,8 +179,21 @@ def _read_group(g):
     return out
 
 
+FORMAT_MAJOR = 2  # io/format_version.hpp
+
+
+def _check_format(path, group, what):
+    """The file's format_version must have this granflow's major version, as every C++ reader checks."""
+    version = _text(group.attrs["format_version"]) if "format_version" in group.attrs else None
+    major = version.split(".")[0] if version else None
+    if major != str(FORMAT_MAJOR):
+        raise InputError(f"'{path}': {what} format version {version or 'missing'}; this report reads format "
+                         f"{FORMAT_MAJOR}.x: rerun it with this granflow")
+
+
 def read_analysis(path):
     with h5py.File(path, "r") as f:
+        _check_format(path, f["granflow"] if "granflow" in f else f, "analysis")
         a = f["analysis"]
         d = int(_attr(a, "dimension", 0))
         if d not in (2, 3):
@@ -233,6 +246,7 @@ class Fssa:
 def read_fssa(path):
     with h5py.File(path, "r") as f:
         top = f["fssa"]
+        _check_format(path, top, "fssa")
         d = int(_attr(top, "dimension", 0))
         if d not in (2, 3):
             raise InputError(f"'{path}': /fssa dimension {d} is not 2 or 3")

@@ -9,10 +9,11 @@
 #include <fstream>
 #include <nlohmann/json.hpp>
 
-#include "io/atomic_write.hpp"
+#include "analysis/library_versions.hpp"
 #include "analysis/output.hpp"
 #include "analysis/run_input.hpp"
 #include "config/config.hpp"
+#include "io/atomic_write.hpp"
 #include "io/io_error.hpp"
 #include "io/provenance.hpp"
 
@@ -227,9 +228,7 @@ int run_analyze(AnalyzeRequest q) {
   }
   meta.options_json = options_json(q, an.r_max()).dump(2);
   meta.provenance = provenance(q.command_line, omp_get_max_threads());
-  meta.provenance.emplace_back("fftw", "3 (libfftw3 + libfftw3_threads)");
-  meta.provenance.emplace_back("nlopt", "2 (libnlopt)");
-  meta.provenance.emplace_back("eigen", "3 (libeigen3)");
+  for (auto& v : library_versions()) meta.provenance.push_back(std::move(v));
   const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_analysis_file(q.output, an, r, meta);
   if (!q.summary_json.empty()) write_summary(q.summary_json, an, r, seconds);

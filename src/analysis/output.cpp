@@ -5,8 +5,9 @@
 #include <cmath>
 #include <system_error>
 
-#include "io/atomic_write.hpp"
 #include "analysis/spectrum_fit.hpp"
+#include "io/atomic_write.hpp"
+#include "io/format_version.hpp"
 #include "io/h5.hpp"
 
 namespace granflow::analysis {
@@ -60,6 +61,7 @@ void write_analysis_file(const std::filesystem::path& path, const Analysis& an, 
                          const OutputMeta& meta) {
   write_atomically(path, [&](const std::filesystem::path& tmp) {
     h5::File file = h5::create_file(tmp, true);
+    write_format_version(file);
     const AnalysisOptions& o = an.options();
     const int d = an.dimension();
     {

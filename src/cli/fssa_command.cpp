@@ -9,13 +9,13 @@
 #include <system_error>
 
 #include "avalanche/drop_thresholds.hpp"
-#include "io/atomic_write.hpp"
 #include "avalanche/fssa.hpp"
 #include "avalanche/fssa_output.hpp"
 #include "avalanche/measured_spectrum.hpp"
 #include "avalanche/run_events.hpp"
 #include "cli/commands.hpp"
 #include "config/config.hpp"
+#include "io/atomic_write.hpp"
 #include "io/io_error.hpp"
 #include "io/provenance.hpp"
 

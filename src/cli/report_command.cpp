@@ -11,8 +11,8 @@
 
 #include "cli/child_process.hpp"
 #include "cli/commands.hpp"
-#include "io/atomic_write.hpp"
 #include "config/config.hpp"
+#include "io/atomic_write.hpp"
 #include "io/h5.hpp"
 #include "io/io_error.hpp"
 

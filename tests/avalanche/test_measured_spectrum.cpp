@@ -7,6 +7,7 @@
 #include <filesystem>
 
 #include "avalanche/measured_spectrum.hpp"
+#include "io/format_version.hpp"
 #include "io/h5.hpp"
 
 namespace granflow::avalanche {
@@ -55,6 +56,16 @@ TEST(MeasuredSpectrum, ReadsTheAnalyzeAttribute) {
                         std::vector<std::string>{"md", "aqs"});
     h5::File e = h5::create_file(dir / "noexp.h5", false);
     h5::create_group(e, "/analysis/spectrum");
+    h5::File old = h5::create_file(dir / "old.h5", false);
+    h5::write_attribute(h5::create_group(old, "/analysis/spectrum"), "exponent", 0.4);
+    for (hid_t file : {f.get(), mixed.get(), e.get()}) write_format_version(file);  // as analyze writes it
+  }
+  // A file without this build's format version is refused by name.
+  try {
+    read_measured_spectrum(dir / "old.h5");
+    FAIL() << "no exception";
+  } catch (const IoError& err) {
+    EXPECT_NE(std::string(err.what()).find("format_version"), std::string::npos) << err.what();
   }
   const MeasuredSpectrum m = read_measured_spectrum(dir / "ana.h5");
   EXPECT_EQ(m.exponent, 0.47);

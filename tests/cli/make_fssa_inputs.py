@@ -141,6 +141,7 @@ def write_analysis(args):
         # (a fixed-length string array, comma-separated here) as the route.
         prov = f.create_group("granflow/provenance")
         prov.attrs.create("mode", "analyze", dtype=VLEN)
+        f["granflow"].attrs.create("format_version", "2.0", dtype=VLEN)  # io/format_version.hpp
         if args.mode:
             modes = args.mode.split(",")
             prov.attrs.create("input_modes", np.array(modes, dtype="S%d" % max(map(len, modes))))

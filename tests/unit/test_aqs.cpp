@@ -13,6 +13,7 @@
 #include <gtest/gtest.h>
 
 #include <cmath>
+#include <limits>
 #include <vector>
 
 #include "minimisation/aqs/aqs_system.hpp"
@@ -184,6 +185,16 @@ void minimisers_agree(int n, double phi) {
 
 TEST(Aqs, ThreeMinimisersReachTheSameMinimum2D) { minimisers_agree<2>(64, 0.88); }
 TEST(Aqs, ThreeMinimisersReachTheSameMinimum3D) { minimisers_agree<3>(64, 0.68); }
+
+// A non-finite position found at a pair-list rebuild is the engine's
+// NonFiniteError (exit code 4 at the CLI), not a generic exception.
+TEST(Aqs, NonFinitePositionAtARebuildIsNonFiniteError) {
+  Box<3> box{box_length_for<3>(64, 1.4, 0.66), 0.0};
+  Particles<3> p = random_mixture<3>(64, 1.4, box, 3);
+  p.position[5][1] = std::numeric_limits<double>::quiet_NaN();
+  AqsSystem<3> s(p, box, 0.2, Harmonic{1.0});
+  EXPECT_THROW(s.start(), NonFiniteError);
+}
 
 }  // namespace
 }  // namespace granflow

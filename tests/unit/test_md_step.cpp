@@ -32,7 +32,7 @@ void nan_is_caught_in_its_own_step() {
   try {
     s.advance(false);
     FAIL() << "a NaN velocity went through a step unnoticed";
-  } catch (const std::domain_error& e) {
+  } catch (const NonFiniteError& e) {  // the engine's own error: the CLI exits 4
     EXPECT_NE(std::string(e.what()).find("particle " + std::to_string(tag) + " (tag)"), std::string::npos) << e.what();
   }
   EXPECT_EQ(s.step(), before + 1) << "caught in the step that made it";
