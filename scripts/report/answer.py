@@ -33,9 +33,9 @@ def rows(analyses, fssas):
         at = a.groups["spectrum"]["attrs"]
         beta, err = at.get("exponent", math.nan), at.get("exponent_stderr", math.nan)
         fit = None
-        for f in fssas:
+        for f in fssas:  # the fssa of this route at this phi (any, when its phi is unknown)
             r = f.routes.get(a.route)
-            phi = f.attrs.get("volume_fraction", math.nan)
+            phi = f.volume_fraction
             if r is not None and (not math.isfinite(phi) or abs(phi - a.volume_fraction) < 1e-6):
                 fit = r["attrs"]
                 break

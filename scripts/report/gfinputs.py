@@ -241,6 +241,7 @@ class Fssa:
     dimension: int
     attrs: dict
     routes: dict               # route -> {"attrs": ..., "sizes": [ {attrs, ccdf...} ]}
+    volume_fraction: float = math.nan  # of its first readable run file; NaN if unknown
 
 
 def read_fssa(path):
@@ -270,7 +271,11 @@ def read_fssa(path):
                 k += 1
             scan = {c: g["threshold_scan"][c][()] for c in g["threshold_scan"]} if "threshold_scan" in g else {}
             routes[name] = {"attrs": {a: _attr(g, a) for a in g.attrs}, "sizes": sizes, "scan": scan}
-        return Fssa(path=path, dimension=d, attrs={a: _attr(top, a) for a in top.attrs}, routes=routes)
+        runs = _string_list(f["fssa/inputs"].attrs["run_files"]) if "fssa/inputs" in f and \
+            "run_files" in f["fssa/inputs"].attrs else []
+        phi, _ = _inputs_config(runs, path)
+        return Fssa(path=path, dimension=d, attrs={a: _attr(top, a) for a in top.attrs}, routes=routes,
+                    volume_fraction=phi)
 
 
 def read_inputs(pairs):
