@@ -75,7 +75,7 @@ RunEvents load_run_events(const std::filesystem::path& path, const LoadOptions& 
     run.route = h5::read_attribute<std::string>(h5::open_group(file, "/granflow/provenance"), "mode");
     run.dimension = h5::read_attribute<int>(h5::open_group(file, "/particles/all/box"), "dimension");
     run.box_length = h5::read_attribute<double>(h5::open_group(file, "/granflow"), "box_length");
-    run.particles = static_cast<std::int64_t>(h5::shape(h5::open_dataset(file, "/particles/all/radius")).at(0));
+    run.particles = static_cast<std::int64_t>(h5::rows(h5::open_dataset(file, "/particles/all/radius")));
     if (run.dimension != 2 && run.dimension != 3)
       throw IoError(fmt::format("'{}': box dimension is {}, must be 2 or 3", name, run.dimension));
     if (!(run.box_length > 0))

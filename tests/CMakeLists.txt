@@ -65,3 +65,10 @@ endif()
 # shared folder outside it (issue 24).
 add_test(NAME repository_stands_alone
   COMMAND bash -c "! grep -rIn --exclude-dir='build*' --exclude-dir=.git -e '[.][.]/shared/' -e '/work/[s]hared' ${CMAKE_SOURCE_DIR}")
+
+# Hostile inputs generated from fixed seeds at test time (tests/fuzz): byte
+# flips, truncations, structured edits of run files, text edits, bad values.
+add_test(NAME fuzz_corpus
+  COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/fuzz/fuzz_corpus.py $<TARGET_FILE:granflow>
+          ${CMAKE_CURRENT_SOURCE_DIR}/data --timeout 120)
+set_tests_properties(fuzz_corpus PROPERTIES TIMEOUT 1200)

@@ -48,7 +48,7 @@ RunInput open_run_input(const std::filesystem::path& path, double from_strain, d
   in.field_path = pick_field_path(file, name);
   const std::int64_t count = reader.frame_count();
   const auto strain = h5::read_all<double>(file, "/observables/strain/value");
-  const auto field_rows = static_cast<std::int64_t>(h5::shape(h5::open_dataset(file, in.field_path)).at(0));
+  const auto field_rows = static_cast<std::int64_t>(h5::rows(h5::open_dataset(file, in.field_path)));
   const std::int64_t usable = std::min({count, static_cast<std::int64_t>(strain.size()), field_rows});
   for (std::int64_t f = 0; f < usable; ++f)
     if (strain[f] >= from_strain && strain[f] <= to_strain) {

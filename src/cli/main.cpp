@@ -45,7 +45,11 @@ int main(int argc, char** argv) {
   try {
     app.parse(argc, argv);
   } catch (const CLI::ParseError& e) {
-    return app.exit(e);
+    // --help and --version print and succeed; every other parse error is bad
+    // usage, exit code 2 like a config error (CLI11's own codes are its
+    // internals: "Could not convert" is 104).
+    const int code = app.exit(e);
+    return code == 0 ? 0 : 2;
   }
   const std::string mode = app.get_subcommands().front()->get_name();
   try {

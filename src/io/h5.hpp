@@ -192,8 +192,15 @@ inline Datatype string_type(std::size_t size) {
   return type;
 }
 
-// Variable-length strings: no size limit, and h5py/h5dump show them as text.
-inline Datatype vlen_string_type() { return string_type(H5T_VARIABLE); }
+// A fixed-length string type of exactly the text's bytes. granflow writes
+// no variable-length strings: reading one goes through HDF5's global heap,
+// whose reader loops forever on some damaged files (HDF5 1.10.8), where a
+// fixed-length string is read in place.
+inline Datatype fixed_string_type(const std::string& text) {
+  Datatype type = string_type(std::max<std::size_t>(1, text.size()));
+  H5Tset_strpad(type, H5T_STR_NULLPAD);
+  return type;
+}
 
 // ---- dataspaces ----------------------------------------------------------
 
@@ -338,9 +345,9 @@ void write_attribute(hid_t loc, const std::string& name, const std::vector<T>& v
 }
 
 inline void write_attribute(hid_t loc, const std::string& name, const std::string& value) {
-  const Datatype type = vlen_string_type();
-  const char* text = value.c_str();
-  write_attribute_raw(loc, name, type, scalar_space(), type, &text);
+  const Datatype type = fixed_string_type(value);
+  const std::string text = value.empty() ? std::string(1, '\0') : value;
+  write_attribute_raw(loc, name, type, scalar_space(), type, text.data());
 }
 
 // A fixed-length string array (H5MD's "boundary" is one).
@@ -485,6 +492,14 @@ inline std::vector<hsize_t> shape(hid_t dset) {
   return extent(space);
 }
 
+// The length along the first axis; a scalar dataset, where an array is
+// expected, is refused by name.
+inline hsize_t rows(hid_t dset) {
+  const std::vector<hsize_t> dims = shape(dset);
+  if (dims.empty()) fail(dset, fmt::format("{} holds a single value; an array is expected", object_name(dset)));
+  return dims.front();
+}
+
 // An empty dataset of shape [0, row...] that grows along the first axis,
 // stored in chunks of chunk_rows rows.
 template <Number T>
@@ -525,6 +540,8 @@ inline std::pair<Dataspace, Dataspace> row_selection(hid_t dset, hsize_t first, 
   Dataspace file_space(H5Dget_space(dset));
   if (!file_space) fail_on(dset, "get the shape of");
   std::vector<hsize_t> start(extent(file_space).size(), 0), size = extent(file_space);
+  if (size.empty() || (part_count > 0 && size.size() < 2))
+    fail(dset, fmt::format("{} holds a single value or too few axes; rows of an array are expected", object_name(dset)));
   start.at(0) = first;
   size.at(0) = count;
   if (part_count > 0) {
@@ -623,21 +640,22 @@ void write_dataset(hid_t loc, const std::string& path, const std::vector<hsize_t
   write_dataset(loc, path, dims, std::span<const T>(values));
 }
 
-// A scalar variable-length string dataset (for text too long for comfort
-// in an attribute, such as the full config).
+// A scalar fixed-length string dataset (for text too long for comfort in an
+// attribute, such as the full config).
 inline void write_string_dataset(hid_t loc, const std::string& path, const std::string& value) {
-  const Datatype type = vlen_string_type();
+  const Datatype type = fixed_string_type(value);
   Dataset dset(H5Dcreate2(loc, path.c_str(), type, scalar_space(), H5P_DEFAULT, H5P_DEFAULT,
                           H5P_DEFAULT));
   if (!dset) fail(loc, fmt::format("cannot create dataset {}", path));
-  const char* text = value.c_str();
-  if (H5Dwrite(dset, type, H5S_ALL, H5S_ALL, small_transfer(), &text) < 0) fail_on(dset, "write");
+  const std::string text = value.empty() ? std::string(1, '\0') : value;
+  if (H5Dwrite(dset, type, H5S_ALL, H5S_ALL, small_transfer(), text.data()) < 0) fail_on(dset, "write");
 }
 
 inline std::string read_string_dataset(hid_t loc, const std::string& path) {
   const Dataset dset = open_dataset(loc, path);
   const Datatype type(H5Dget_type(dset));
   if (H5Tget_class(type) != H5T_STRING) fail_on(dset, "read as text");
+  require_fits_in_file(dset, H5Tget_size(type), 1, fmt::format("the text of {}", path));
   bool ok = true;
   std::string value = read_string_value(type, [&](hid_t mem, void* buf) {
     ok = H5Dread(dset, mem, H5S_ALL, H5S_ALL, small_transfer(), buf) >= 0;

@@ -315,13 +315,13 @@ RunShape read_shape(hid_t file, const std::string& name) {
   if (s.dimension != 2 && s.dimension != 3)
     throw IoError(fmt::format("'{}': box dimension is {}, must be 2 or 3", name, s.dimension));
   s.particles = static_cast<std::int64_t>(
-      h5::shape(h5::open_dataset(file, kParticles + "/species")).at(0));
+      h5::rows(h5::open_dataset(file, kParticles + "/species")));
   s.box_length = h5::read_attribute<double>(h5::open_group(file, "/granflow"), "box_length");
   return s;
 }
 
 hsize_t rows(hid_t file, const std::string& path) {
-  return h5::shape(h5::open_dataset(file, path)).at(0);
+  return h5::rows(h5::open_dataset(file, path));
 }
 
 // Frames fully present: the shortest of every element's value/step/time.

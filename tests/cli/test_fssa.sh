@@ -76,7 +76,7 @@ need = ["tau", "tau_ci_low", "tau_ci_high", "d_f", "d_f_ci_low", "d_f_ci_high", 
         "predicted_spectrum_exponent", "measured_spectrum_exponent", "fit_status"]
 missing = [a for a in need if a not in r.attrs]
 assert not missing, missing
-assert r.attrs["fit_status"] == "ok"
+assert r.attrs["fit_status"] in ("ok", b"ok")  # fixed-length strings read as bytes
 for k in range(3):
     g = r["L_%d" % k]
     for d in ["catalogue/energy_drop", "ccdf_energy_drop/probability", "ccdf_stress_drop/stress_drop",
