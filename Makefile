@@ -2,7 +2,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: setup build run test test-cluster reference-data bench clean
+.PHONY: setup build run test test-sanitize test-cluster reference-data bench clean
 setup:
 	./scripts/setup.sh
 
@@ -18,6 +18,22 @@ test: setup
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DGRANFLOW_TESTS=ON -DGRANFLOW_WERROR=ON
 	cmake --build $(BUILD) -j $(JOBS)
 	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+
+# The unit tests, the CLI tests and the fuzz corpus again, built with
+# AddressSanitizer and UBSan (any report fails the test). Left out: the long
+# runs (the default run, the study, the signal and SIGKILL tests, about 10x
+# slower here) and the regression reference (its hashes are those of the
+# optimised build's bits).
+SANITIZE_FLAGS = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
+SANITIZE_SKIP = cli_test_default_run|cli_test_study|cli_test_checkpoint|cli_test_kill|regression_reference
+test-sanitize: setup
+	cmake -S . -B $(BUILD)-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRANFLOW_TESTS=ON \
+	  -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)"
+	cmake --build $(BUILD)-sanitize -j $(JOBS)
+	cd $(BUILD)-sanitize && ASAN_OPTIONS=detect_leaks=1:halt_on_error=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitize/lsan.supp:print_suppressions=0 \
+	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
+	  ctest --output-on-failure -j $(JOBS) --timeout 900 -E "$(SANITIZE_SKIP)"
 
 # A one-node Slurm cluster started by the script (needs root, slurmctld,
 # slurmd, slurm-client, munge): the small study through sbatch. Not in `test`.
