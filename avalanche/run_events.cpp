@@ -17,6 +17,10 @@ EnergySeries md_series(const std::filesystem::path& path) {
   const RunFileReader reader(path);
   EnergySeries s;
   for (const Sample& sample : reader.samples()) {
+    // What the drop detection assumes: finite energies and strains.
+    if (!std::isfinite(sample.observables.potential_energy) || !std::isfinite(sample.strain))
+      throw IoError(fmt::format("'{}': /granflow/series at step {} has a non-finite potential_energy or strain",
+                                path.string(), sample.step));
     s.step.push_back(sample.step);
     s.time.push_back(sample.time);
     s.strain.push_back(sample.strain);
@@ -24,6 +28,16 @@ EnergySeries md_series(const std::filesystem::path& path) {
     s.shear_stress.push_back(sample.observables.shear_stress);
   }
   return s;
+}
+
+// AQS events are drops: finite and positive energy drops at finite strains.
+EventCatalogue checked_drops(EventCatalogue c, const std::string& name) {
+  for (std::size_t i = 0; i < c.size(); ++i)
+    if (!(std::isfinite(c.energy_drop[i]) && c.energy_drop[i] > 0) || !std::isfinite(c.strain[i]))
+      throw IoError(fmt::format("'{}': /granflow/events row {} has energy_drop {} at strain {}; drops must be positive "
+                                "and finite",
+                                name, i, c.energy_drop[i], c.strain[i]));
+  return c;
 }
 
 }  // namespace
@@ -78,13 +92,13 @@ RunEvents load_run_events(const std::filesystem::path& path, const LoadOptions& 
     run.particles = static_cast<std::int64_t>(h5::rows(h5::open_dataset(file, "/particles/all/radius")));
     if (run.dimension != 2 && run.dimension != 3)
       throw IoError(fmt::format("'{}': box dimension is {}, must be 2 or 3", name, run.dimension));
-    if (!(run.box_length > 0))
+    if (!(std::isfinite(run.box_length) && run.box_length > 0))
       throw IoError(fmt::format("'{}': box_length {} is not positive", name, run.box_length));
     if (run.route == "aqs") {
       // The AQS writer creates /granflow/events with its first event: a run
       // file with its per-step table and no events table has no events.
       if (h5::exists(file, "/granflow/events"))
-        run.events = steady_events(read_catalogue(file, "/granflow/events"), options.steady_strain);
+        run.events = steady_events(checked_drops(read_catalogue(file, "/granflow/events"), name), options.steady_strain);
       else if (!h5::exists(file, "/granflow/aqs"))
         throw IoError(fmt::format("'{}' is an AQS run file without /granflow/events and /granflow/aqs", name));
       run.drops = run.events;

@@ -46,6 +46,12 @@ RunInput open_run_input(const std::filesystem::path& path, double from_strain, d
   in.mean_diameter = *small + *large;
   const h5::File file = h5::open_file(path, false);
   in.field_path = pick_field_path(file, name);
+  // The route decides how the field is read (velocity or displacement): the
+  // provenance must agree with what the frames hold.
+  const bool displacement = in.field_path.find("/displacement") != std::string::npos;
+  if ((in.mode == "md" && displacement) || (in.mode == "aqs" && !displacement))
+    throw IoError(fmt::format("'{}': its provenance says mode '{}' but its frames hold {}; the file is inconsistent",
+                              name, in.mode, in.field_path));
   const std::int64_t count = reader.frame_count();
   const auto strain = h5::read_all<double>(file, "/observables/strain/value");
   const auto field_rows = static_cast<std::int64_t>(h5::rows(h5::open_dataset(file, in.field_path)));

@@ -115,9 +115,12 @@ TEST(RunInput, ReadsDisplacementWhenThereIsNoVelocity) {
   const auto s = test::random_snapshot<3>(50, 6.0, 1.0, 2);
   write_run<3>(dir / "aqs.h5", {s}, 0);
   {
-    // Turn it into the AQS layout: the field becomes /particles/all/displacement.
+    // Turn it into the AQS layout: the field becomes /particles/all/displacement, the mode aqs.
     h5::File f = h5::open_file(dir / "aqs.h5", true);
     ASSERT_GE(H5Lmove(f, "/particles/all/velocity", f, "/particles/all/displacement", H5P_DEFAULT, H5P_DEFAULT), 0);
+    const h5::Group prov = h5::open_group(f, "/granflow/provenance");
+    ASSERT_GE(H5Adelete(prov, "mode"), 0);
+    h5::write_attribute(prov, "mode", std::string("aqs"));
   }
   const RunInput in = open_run_input(dir / "aqs.h5", -1, 1);
   EXPECT_EQ(in.field_path, "/particles/all/displacement/value");

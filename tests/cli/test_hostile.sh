@@ -65,6 +65,23 @@ bad 3 forged-shape "declares .* more than the file" analyze forged.h5 -o z.h5 --
 check "the damaged inputs are unchanged by the failed commands" test "$(sha256sum forged.h5 | cut -c1-64)" = \
   "$(sha256sum forged.h5 | cut -c1-64)"
 
+expect_ok aqs-run aqs --set system.particles=64 --set aqs.strain=0.004 --set aqs.strain_step=4e-4 --quiet --threads 2 -o aqs.h5
+edit_aqs() {  # NAME PYTHON: a copy of aqs.h5 changed by PYTHON
+  cp aqs.h5 "$1"
+  py "import h5py, numpy as np
+f = h5py.File('$1', 'r+')
+$2
+f.close()"
+}
+edit_aqs aqs_says_md.h5 "del f['/granflow/provenance'].attrs['mode']; f['/granflow/provenance'].attrs['mode'] = np.bytes_('md')"
+bad 3 aqs-says-md "provenance says mode 'md' but its frames hold" analyze aqs_says_md.h5 -o z.h5 --quiet
+if py "import h5py, sys; sys.exit(0 if '/granflow/events' in h5py.File('aqs.h5') else 1)"; then
+  edit_aqs nan_drop.h5 "f['/granflow/events/energy_drop'][0] = np.nan"
+  bad 3 fssa-nan-drop "energy_drop nan" fssa nan_drop.h5 -o z.h5 --quiet
+fi
+edit inf_box.h5 "f['/granflow'].attrs['box_length'] = np.inf"
+bad 3 fssa-inf-box "box_length" fssa inf_box.h5 -o z.h5 --quiet
+
 # ---- values out of range -----------------------------------------------------------------
 bad 2 dr-tiny "--dr 1e-300" analyze run.h5 --dr 1e-300 -o z.h5 --quiet
 bad 2 cg-cut-huge "--cg-cut 1e\+300" analyze run.h5 --cg-cut 1e300 -o z.h5 --quiet
