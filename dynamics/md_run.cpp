@@ -27,12 +27,6 @@
 namespace granflow {
 namespace {
 
-// The header with the minimisers' library versions in its provenance.
-RunHeader with_library_versions(RunHeader h) {
-  for (auto& v : minimisation::library_versions()) h.provenance.push_back(std::move(v));
-  return h;
-}
-
 namespace fs = std::filesystem;
 using Clock = WallClock;
 
@@ -143,8 +137,8 @@ RunStats run_dimension(Context& ctx) {
   RunFileWriter writer = ctx.resume_from
       ? RunFileWriter::reopen(ctx.options.output, *ctx.resume_from, resume_record(ctx.options))
       : RunFileWriter::create(ctx.options.output,
-                              with_library_versions(run_header(sys.particles(), sys.box().L, ctx.config_toml, "md",
-                                                               RunContents::md(), ctx.options.command_line)),
+                              run_header(sys.particles(), sys.box().L, ctx.config_toml, "md", RunContents::md(),
+                                         ctx.options.command_line, minimisation::library_versions()),
                               ctx.options.overwrite);
   if (!ctx.resume_from) {
     if (ctx.options.overwrite && fs::exists(ctx.checkpoint)) fs::remove(ctx.checkpoint);

@@ -29,12 +29,6 @@
 namespace granflow {
 namespace {
 
-// The header with the minimisers' library versions in its provenance.
-RunHeader with_library_versions(RunHeader h) {
-  for (auto& v : minimisation::library_versions()) h.provenance.push_back(std::move(v));
-  return h;
-}
-
 namespace fs = std::filesystem;
 using Clock = WallClock;
 using minimisation::MinimiserResult;
@@ -257,8 +251,8 @@ Totals run_dimension(Context& ctx) {
   RunFileWriter writer = ctx.resume_from
       ? RunFileWriter::reopen(ctx.options.output, *ctx.resume_from, resume_record(ctx.options))
       : RunFileWriter::create(ctx.options.output,
-                              with_library_versions(run_header(sys.particles(), sys.box().L, ctx.config_toml, "aqs",
-                                                               RunContents::aqs(), ctx.options.command_line)),
+                              run_header(sys.particles(), sys.box().L, ctx.config_toml, "aqs", RunContents::aqs(),
+                                         ctx.options.command_line, minimisation::library_versions()),
                               ctx.options.overwrite);
   Runner<D> runner{ctx, std::move(sys), std::move(writer), {}, 0, {}, 0};
   runner.totals.particles = std::int64_t(runner.sys.particles().size());

@@ -8,6 +8,7 @@
 #include <memory>
 #include <span>
 #include <string>
+#include <utility>
 #include <vector>
 
 #include "box.hpp"
@@ -42,8 +43,10 @@ std::vector<Vec<D>> unflatten(const std::vector<double>& v) {
 }
 
 template <int D>
+// `libraries`: the driver's own library versions, added to the provenance.
 RunHeader run_header(const Particles<D>& p, double box_length, const std::string& config_toml, const std::string& mode,
-                     const RunContents& contents, const std::string& command_line) {
+                     const RunContents& contents, const std::string& command_line,
+                     const std::vector<std::pair<std::string, std::string>>& libraries = {}) {
   RunHeader h;
   h.dimension = D;
   h.contents = contents;
@@ -57,6 +60,7 @@ RunHeader run_header(const Particles<D>& p, double box_length, const std::string
   h.config_toml = config_toml;
   h.mode = mode;
   h.provenance = provenance(command_line, omp_get_max_threads());
+  h.provenance.insert(h.provenance.end(), libraries.begin(), libraries.end());
   return h;
 }
 
