@@ -22,9 +22,9 @@ std::string file_list(const std::vector<RunEvents>& runs, std::size_t max_names 
   return out;
 }
 
-std::vector<double> energies_dm(const EventCatalogue& e) {
+std::vector<double> energies_dm(const EventCatalogue& e, const Units& units) {
   std::vector<double> v;
-  for (double x : e.energy_drop) v.push_back(energy_in_dm(x));
+  for (double x : e.energy_drop) v.push_back(units.energy(x));
   return v;
 }
 
@@ -54,6 +54,12 @@ std::vector<std::vector<RunEvents>> split_by_route(std::vector<RunEvents> runs) 
       throw ConfigError(fmt::format("mixed dimensions: '{}' is {}D but '{}' is {}D; give runs of one dimension",
                                     runs.front().path.string(), runs.front().dimension, r.path.string(),
                                     r.dimension));
+  for (const RunEvents& r : runs)
+    if (std::abs(r.mean_diameter - runs.front().mean_diameter) > 1e-9 * runs.front().mean_diameter)
+      throw ConfigError(fmt::format("mixed particle sizes: '{}' has mean diameter d_m = {:g} but '{}' has {:g}; the "
+                                    "report's lengths and energies are in d_m, so give runs of one size ratio",
+                                    runs.front().path.string(), runs.front().mean_diameter, r.path.string(),
+                                    r.mean_diameter));
   std::vector<std::vector<RunEvents>> routes;
   for (const char* route : {"md", "aqs"}) {
     std::vector<RunEvents> of_route;
@@ -68,6 +74,7 @@ RouteResult analyse_route(std::vector<RunEvents> runs, const FssaOptions& option
   RouteResult result;
   result.route = runs.front().route;
   result.dimension = runs.front().dimension;
+  result.units = Units{runs.front().mean_diameter};
   result.predicted = result.predicted_ccdf = {kNaN, kNaN, kNaN};
   result.drop_threshold = result.threshold_multiple = result.largest_noise = kNaN;
   std::stable_sort(runs.begin(), runs.end(),
@@ -91,7 +98,7 @@ RouteResult analyse_route(std::vector<RunEvents> runs, const FssaOptions& option
     if (result.sizes.empty() || !same_length(result.sizes.back().box_length, r.box_length)) {
       SizeGroup g;
       g.box_length = r.box_length;
-      g.box_length_dm = length_in_dm(r.box_length);
+      g.box_length_dm = result.units.length(r.box_length);
       result.sizes.push_back(std::move(g));
     }
     SizeGroup& g = result.sizes.back();
@@ -107,9 +114,9 @@ RouteResult analyse_route(std::vector<RunEvents> runs, const FssaOptions& option
 
   result.edges = common_edges(fitted, options.fit.bins_per_decade);
   for (SizeGroup& g : result.sizes) {
-    const std::vector<double> e = energies_dm(g.events);
+    const std::vector<double> e = energies_dm(g.events, result.units);
     std::vector<double> s;
-    for (double x : g.events.stress_drop) s.push_back(stress_in_dm(x, d));
+    for (double x : g.events.stress_drop) s.push_back(result.units.stress(x, d));
     g.energy = ccdf(e);
     g.stress = ccdf(s);
     if (!result.edges.empty()) g.density = log_binned_density(e, result.edges, options.fit.min_count);

@@ -5,7 +5,7 @@
 // (ccdf_collapse.hpp), both with bootstrap intervals by strain blocks, the
 // threshold scan, the collapsed curves, and the predicted spectrum exponent
 // d - 1 - d_f from each (docs/physics.md section 6). All results are in the units
-// of units.hpp (d_m); the catalogues stay in code units.
+// of units.hpp (the runs' d_m); the catalogues stay in code units.
 #pragma once
 #include <cstdint>
 #include <filesystem>
@@ -21,6 +21,7 @@
 #include "avalanche/drop_thresholds.hpp"
 #include "avalanche/run_events.hpp"
 #include "avalanche/threshold_scan.hpp"
+#include "avalanche/units.hpp"
 
 namespace granflow::avalanche {
 
@@ -62,6 +63,7 @@ struct Predicted {
 struct RouteResult {
   std::string route;
   int dimension = 3;
+  Units units;                    // of every result below: the runs' common d_m
   std::vector<RunEvents> runs;
   std::vector<SizeGroup> sizes;   // ascending L
   std::vector<double> edges;      // common Delta E bin edges [k_s d_m^2]
@@ -79,7 +81,8 @@ struct RouteResult {
 RouteResult analyse_route(std::vector<RunEvents> runs, const FssaOptions& options);
 
 // Splits loaded runs by route ("md" first, then "aqs"). Throws ConfigError
-// when dimensions differ, naming a file of each.
+// when dimensions or mean diameters differ, naming a file of each: one
+// report has one length unit.
 std::vector<std::vector<RunEvents>> split_by_route(std::vector<RunEvents> runs);
 
 }  // namespace granflow::avalanche

@@ -145,7 +145,7 @@ void write_size(hid_t route_group, std::size_t k, const SizeGroup& g, const Rout
   write_seed_collapse(group, g, r.dimension);
 }
 
-void write_scan(hid_t route_group, const std::vector<ScanPoint>& scan) {
+void write_scan(hid_t route_group, const std::vector<ScanPoint>& scan, const Units& units) {
   const h5::Group g = h5::create_group(route_group, "threshold_scan");
   h5::write_attribute(g, "description", std::string(
       "point fits (no bootstrap) at common cuts multiple x the largest steady noise; d_f_ccdf_own: the seed's "
@@ -161,7 +161,7 @@ void write_scan(hid_t route_group, const std::vector<ScanPoint>& scan) {
     int_column(g, name, v, "events", what);
   };
   col("multiple", [](const ScanPoint& p) { return p.multiple; }, "1", "of the largest steady noise");
-  col("threshold", [](const ScanPoint& p) { return energy_in_dm(p.threshold); }, energy_unit(), "the common cut");
+  col("threshold", [&](const ScanPoint& p) { return units.energy(p.threshold); }, energy_unit(), "the common cut");
   col("merge_rise", [](const ScanPoint& p) { return p.merge_rise; }, "1",
       "drops joined across rises below this x each run's noise; 0: not merged");
   icol("events", [](const ScanPoint& p) { return p.events; }, "events above the common cut");
@@ -179,6 +179,7 @@ void write_route(hid_t file, const RouteResult& r, const std::vector<MeasuredSpe
   const FitNumbers f = fit_numbers(r);
   const CombinedExponent m = combine_measured(measured, r.route);
   h5::write_attribute(group, "dimension", r.dimension);
+  h5::write_attribute(group, "mean_diameter", r.units.d_m);
   h5::write_attribute(group, "sizes", static_cast<std::int64_t>(r.sizes.size()));
   h5::write_attribute(group, "runs", static_cast<std::int64_t>(r.runs.size()));
   h5::write_attribute(group, "events", static_cast<std::int64_t>(event_count(r)));
@@ -206,13 +207,13 @@ void write_route(hid_t file, const RouteResult& r, const std::vector<MeasuredSpe
   h5::write_attribute(group, "predicted_spectrum_exponent_ccdf", r.predicted_ccdf.value);
   h5::write_attribute(group, "predicted_spectrum_exponent_ccdf_ci_low", r.predicted_ccdf.low);
   h5::write_attribute(group, "predicted_spectrum_exponent_ccdf_ci_high", r.predicted_ccdf.high);
-  h5::write_attribute(group, "drop_threshold", energy_in_dm(r.drop_threshold));
+  h5::write_attribute(group, "drop_threshold", r.units.energy(r.drop_threshold));
   h5::write_attribute(group, "drop_threshold_multiple", r.threshold_multiple);
-  h5::write_attribute(group, "largest_noise", energy_in_dm(r.largest_noise));
+  h5::write_attribute(group, "largest_noise", r.units.energy(r.largest_noise));
   h5::write_attribute(group, "measured_spectrum_exponent", m.value);
   h5::write_attribute(group, "measured_spectrum_exponent_stderr", m.stderr_);
   h5::write_attribute(group, "measured_spectrum_files", static_cast<std::int64_t>(m.files));
-  h5::write_attribute(group, "measured_spectrum_box_length", length_in_dm(m.box_length));
+  h5::write_attribute(group, "measured_spectrum_box_length", r.units.length(m.box_length));
   h5::write_attribute(group, "units", std::string("tau, d_f, exponents, quality: 1 (dimensionless)"));
 
   const h5::Group runs = h5::create_group(group, "runs");
@@ -221,10 +222,10 @@ void write_route(hid_t file, const RouteResult& r, const std::vector<MeasuredSpe
   std::vector<std::int64_t> events, own_events;
   for (const RunEvents& run : r.runs) {
     files.push_back(run.path.string());
-    lengths.push_back(length_in_dm(run.box_length));
-    thresholds.push_back(energy_in_dm(run.threshold));
-    noise.push_back(energy_in_dm(run.noise));
-    own.push_back(energy_in_dm(run.own_threshold));
+    lengths.push_back(r.units.length(run.box_length));
+    thresholds.push_back(r.units.energy(run.threshold));
+    noise.push_back(r.units.energy(run.noise));
+    own.push_back(r.units.energy(run.own_threshold));
     events.push_back(static_cast<std::int64_t>(run.events.size()));
     own_events.push_back(static_cast<std::int64_t>(own_threshold_events(run).size()));
   }
@@ -242,7 +243,7 @@ void write_route(hid_t file, const RouteResult& r, const std::vector<MeasuredSpe
   column(boot, "d_f", r.fit ? r.fit->bootstrap.d_f : std::vector<double>{}, "1", "d_f of each bootstrap refit");
   column(boot, "d_f_ccdf", r.ccdf_fit ? r.ccdf_fit->bootstrap.d_f : std::vector<double>{}, "1",
          "d_f of each bootstrap refit of the seed's CCDF collapse");
-  if (!r.scan.empty()) write_scan(group, r.scan);
+  if (!r.scan.empty()) write_scan(group, r.scan, r.units);
   for (std::size_t k = 0; k < r.sizes.size(); ++k) write_size(group, k, r.sizes[k], r, f);
 }
 
@@ -254,6 +255,7 @@ void write_all(hid_t file, const FssaReport& rep) {
   strings(top, "routes", routes);
   h5::write_attribute(top, "primary_route", routes.front());
   h5::write_attribute(top, "dimension", rep.routes.front().dimension);
+  h5::write_attribute(top, "mean_diameter", rep.routes.front().units.d_m);  // d_m in code lengths: the length unit
   h5::write_attribute(top, "confidence", rep.options.confidence);
   h5::write_attribute(top, "bootstrap_replicates", rep.options.bootstrap);
   h5::write_attribute(top, "bootstrap_seed", static_cast<std::int64_t>(rep.options.seed));
@@ -306,21 +308,21 @@ void put_route(nlohmann::json& j, const std::string& prefix, const RouteResult& 
   j[prefix + "predicted_spectrum_exponent_ccdf"] = number(r.predicted_ccdf.value);
   j[prefix + "predicted_spectrum_exponent_ccdf_ci_low"] = number(r.predicted_ccdf.low);
   j[prefix + "predicted_spectrum_exponent_ccdf_ci_high"] = number(r.predicted_ccdf.high);
-  j[prefix + "drop_threshold"] = number(energy_in_dm(r.drop_threshold));
+  j[prefix + "drop_threshold"] = number(r.units.energy(r.drop_threshold));
   j[prefix + "drop_threshold_multiple"] = number(r.threshold_multiple);
   nlohmann::json scan = nlohmann::json::array();
   for (const ScanPoint& p : r.scan)
-    scan.push_back({{"threshold", number(energy_in_dm(p.threshold))}, {"multiple", p.multiple},
+    scan.push_back({{"threshold", number(r.units.energy(p.threshold))}, {"multiple", p.multiple},
                     {"merge_rise", p.merge_rise}, {"events", p.events}, {"own_events", p.own_events},
                     {"tau", number(p.tau)}, {"d_f", number(p.d_f)}, {"collapse_quality", number(p.quality)},
                     {"d_f_ccdf", number(p.d_f_ccdf)}, {"d_f_ccdf_own", number(p.d_f_ccdf_own)}});
   j[prefix + "threshold_scan"] = scan;
   j[prefix + "measured_spectrum_exponent"] = number(m.value);
   j[prefix + "measured_spectrum_exponent_stderr"] = number(m.stderr_);
-  j[prefix + "measured_spectrum_box_length"] = number(length_in_dm(m.box_length));
+  j[prefix + "measured_spectrum_box_length"] = number(r.units.length(m.box_length));
   nlohmann::json trend = nlohmann::json::array();
   for (const CombinedExponent& e : measured_by_size(measured, r.route))
-    trend.push_back({{"box_length", number(length_in_dm(e.box_length))}, {"exponent", number(e.value)},
+    trend.push_back({{"box_length", number(r.units.length(e.box_length))}, {"exponent", number(e.value)},
                      {"exponent_stderr", number(e.stderr_)}, {"files", e.files}});
   j[prefix + "measured_spectrum_by_size"] = trend;
   j[prefix + "fit_status"] = r.fit ? std::string("ok") : r.fit_message;
@@ -360,6 +362,7 @@ nlohmann::json fssa_summary(const FssaReport& report) {
   j["bootstrap_blocks"] = report.options.blocks;
   j["relative_threshold"] = report.load.relative_threshold;
   j["merge_rise"] = report.load.merge_rise;
+  j["mean_diameter"] = primary.units.d_m;
   j["units"] = {{"box_length", length_unit()}, {"energy_drop", energy_unit()}, {"exponents", "1"}};
   return j;
 }
@@ -373,9 +376,9 @@ std::string fssa_table(const FssaReport& report) {
     for (const auto& g : r.sizes) {
       double mean_e = 0, max_e = 0, mean_s = 0;
       for (std::size_t i = 0; i < g.events.size(); ++i) {
-        mean_e += energy_in_dm(g.events.energy_drop[i]);
-        max_e = std::max(max_e, energy_in_dm(g.events.energy_drop[i]));
-        mean_s += stress_in_dm(g.events.stress_drop[i], r.dimension);
+        mean_e += r.units.energy(g.events.energy_drop[i]);
+        max_e = std::max(max_e, r.units.energy(g.events.energy_drop[i]));
+        mean_s += r.units.stress(g.events.stress_drop[i], r.dimension);
       }
       const double n = static_cast<double>(g.events.size());
       out += fmt::format("  {:>10.4g} {:>5} {:>8} {:>14} {:>14} {:>14}\n", g.box_length_dm, g.runs.size(),
@@ -394,7 +397,7 @@ std::string fssa_table(const FssaReport& report) {
       out += fmt::format("  no collapse fit: {}\n", r.fit_message);
     }
     if (std::isfinite(r.drop_threshold))
-      out += fmt::format("  (joint fit over one drop threshold {} k_s d_m^2{})\n", cell(energy_in_dm(r.drop_threshold)),
+      out += fmt::format("  (joint fit over one drop threshold {} k_s d_m^2{})\n", cell(r.units.energy(r.drop_threshold)),
                          std::isfinite(r.threshold_multiple)
                              ? fmt::format(" = {:g} x the largest steady median |dU|", r.threshold_multiple)
                              : std::string());
@@ -407,7 +410,7 @@ std::string fssa_table(const FssaReport& report) {
       for (const ScanPoint& p : r.scan)
         out += fmt::format("  {:>14} {:>8g} {:>12} {:>8} {:>7} {:>7} {:>8} {:>9} {:>9}\n",
                            p.merge_rise > 0 ? fmt::format("merged {:g}", p.merge_rise) : std::string(), p.multiple,
-                           cell(energy_in_dm(p.threshold)), p.events, cell(p.tau, "{:.3f}"), cell(p.d_f, "{:.3f}"),
+                           cell(r.units.energy(p.threshold)), p.events, cell(p.tau, "{:.3f}"), cell(p.d_f, "{:.3f}"),
                            cell(p.quality, "{:.3g}"), cell(p.d_f_ccdf, "{:.3f}"), cell(p.d_f_ccdf_own, "{:.3f}"));
     }
     out += fmt::format("  E(k) exponent: predicted d - 1 - d_f = {} [{}, {}]   seed's (CCDF) {} [{}, {}]   measured = {}{}\n",

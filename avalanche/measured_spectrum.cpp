@@ -7,6 +7,7 @@
 
 #include <fmt/format.h>
 
+#include "config/config.hpp"
 #include "io/format_version.hpp"
 #include "io/h5.hpp"
 
@@ -46,7 +47,18 @@ MeasuredSpectrum read_measured_spectrum(const std::filesystem::path& path) {
   m.route = route_of_inputs(file);
   const h5::Group analysis = h5::open_group(file, "/analysis");
   m.box_length = h5::has_attribute(analysis, "box_length") ? h5::read_attribute<double>(analysis, "box_length") : 0;
+  m.mean_diameter =
+      h5::has_attribute(analysis, "mean_diameter") ? h5::read_attribute<double>(analysis, "mean_diameter") : 0;
   return m;
+}
+
+void check_mean_diameter(const std::vector<MeasuredSpectrum>& files, double mean_diameter,
+                         const std::filesystem::path& run_file) {
+  for (const MeasuredSpectrum& f : files)
+    if (f.mean_diameter != 0 && !(std::abs(f.mean_diameter - mean_diameter) <= 1e-9 * mean_diameter))
+      throw ConfigError(fmt::format("mixed particle sizes: '{}' analysed runs of mean diameter d_m = {:g} but '{}' has "
+                                    "{:g}; give the analysis files of the same runs",
+                                    f.path.string(), f.mean_diameter, run_file.string(), mean_diameter));
 }
 
 CombinedExponent combine_measured(const std::vector<MeasuredSpectrum>& files, const std::string& route) {

@@ -17,10 +17,16 @@ struct MeasuredSpectrum {
   double exponent = 0;
   double stderr_ = 0;  // NaN when the file has none
   double box_length = 0;  // code units; exponents of different sizes are never pooled
+  double mean_diameter = 0;  // d_m of the analysed runs in code lengths; 0 when not recorded
 };
 
 // Throws IoError naming the file when /analysis/spectrum or `exponent` is missing.
 MeasuredSpectrum read_measured_spectrum(const std::filesystem::path& path);
+
+// Throws ConfigError naming both files when an analysis file's recorded d_m
+// differs from the runs' `mean_diameter` (`run_file`): one report, one unit.
+void check_mean_diameter(const std::vector<MeasuredSpectrum>& files, double mean_diameter,
+                         const std::filesystem::path& run_file);
 
 struct CombinedExponent {
   double value, stderr_;  // NaN when no file applies

@@ -40,6 +40,16 @@ EventCatalogue checked_drops(EventCatalogue c, const std::string& name) {
   return c;
 }
 
+// d_m = R_S + R_L, the report's length unit (units.hpp).
+double mean_diameter(const std::vector<double>& radius, const std::string& name) {
+  if (radius.empty()) throw IoError(fmt::format("'{}': /particles/all/radius is empty", name));
+  const auto [small, large] = std::minmax_element(radius.begin(), radius.end());
+  if (!(std::isfinite(*large) && *small > 0))
+    throw IoError(fmt::format("'{}': /particles/all/radius must hold positive finite radii (found {:g} to {:g})", name,
+                              *small, *large));
+  return *small + *large;
+}
+
 }  // namespace
 
 EventCatalogue steady_events(const EventCatalogue& all, double steady_strain) {
@@ -90,6 +100,7 @@ RunEvents load_run_events(const std::filesystem::path& path, const LoadOptions& 
     run.dimension = h5::read_attribute<int>(h5::open_group(file, "/particles/all/box"), "dimension");
     run.box_length = h5::read_attribute<double>(h5::open_group(file, "/granflow"), "box_length");
     run.particles = static_cast<std::int64_t>(h5::rows(h5::open_dataset(file, "/particles/all/radius")));
+    run.mean_diameter = mean_diameter(h5::read_all<double>(file, "/particles/all/radius"), name);
     if (run.dimension != 2 && run.dimension != 3)
       throw IoError(fmt::format("'{}': box dimension is {}, must be 2 or 3", name, run.dimension));
     if (!(std::isfinite(run.box_length) && run.box_length > 0))

@@ -21,6 +21,7 @@ struct RunEvents {
   std::string route;       // "md" or "aqs"
   int dimension = 3;
   double box_length = 0;   // L [2 R_S]
+  double mean_diameter = 0;  // d_m = R_S + R_L [2 R_S], from the file's radii
   std::int64_t particles = 0;
   double threshold = 0;    // MD: the drop threshold of `events` [k_s (2R_S)^2]; AQS: 0
   EventCatalogue events;   // the events counted (MD: above `threshold`)

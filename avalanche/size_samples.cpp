@@ -15,12 +15,12 @@ std::vector<SizeRuns> size_samples(const std::vector<RunEvents>& runs, const Cat
   double last = 0;
   for (const RunEvents& r : runs) {
     if (out.empty() || !same_length(last, r.box_length)) {
-      out.push_back(SizeRuns{length_in_dm(r.box_length), {}, {}, {}});
+      out.push_back(SizeRuns{Units{r.mean_diameter}.length(r.box_length), {}, {}, {}});
       last = r.box_length;
     }
     const EventCatalogue events = catalogue(r);
     std::vector<double> sizes;
-    for (double e : events.energy_drop) sizes.push_back(energy_in_dm(e));
+    for (double e : events.energy_drop) sizes.push_back(Units{r.mean_diameter}.energy(e));
     out.back().runs.push_back(std::move(sizes));
     out.back().block.push_back(strain_blocks(events.strain, r.strain_start, r.strain_end, blocks));
     out.back().blocks.push_back(blocks);

@@ -1,17 +1,20 @@
 // Run files are in code units (k_s = 1, lengths in 2 R_S = 1); fssa reports
-// in the units of docs/physics.md section 1: lengths in d_m = 1.2 (2 R_S),
-// energies in k_s d_m^2, stresses in k_s / d_m^(d-2).
+// in the units of docs/physics.md section 1: lengths in the run's mean
+// diameter d_m = R_S + R_L (1.2 at the default size ratio 1.4, but taken from
+// each file's radii), energies in k_s d_m^2, stresses in k_s / d_m^(d-2).
 #pragma once
 #include <cmath>
 #include <string>
 
 namespace granflow::avalanche {
 
-inline constexpr double kMeanDiameter = 1.2;  // d_m in code lengths
+struct Units {
+  double d_m = 0;  // mean diameter in code lengths
 
-inline double length_in_dm(double code) { return code / kMeanDiameter; }
-inline double energy_in_dm(double code) { return code / (kMeanDiameter * kMeanDiameter); }
-inline double stress_in_dm(double code, int d) { return code * std::pow(kMeanDiameter, d - 2); }
+  double length(double code) const { return code / d_m; }
+  double energy(double code) const { return code / (d_m * d_m); }
+  double stress(double code, int d) const { return code * std::pow(d_m, d - 2); }
+};
 
 inline std::string length_unit() { return "d_m"; }
 inline std::string energy_unit() { return "k_s d_m^2"; }

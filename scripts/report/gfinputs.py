@@ -84,6 +84,7 @@ class Run:
     rate: float                # gammadot t0 (md); nan for aqs
     steady_strain: float
     box_length: float          # code lengths
+    mean_diameter: float       # d_m = R_S + R_L from the radii, code lengths
     strain: np.ndarray         # the series (md) or per-step table (aqs)
     shear_stress: np.ndarray   # code units
     pressure: np.ndarray
@@ -105,6 +106,24 @@ def _column(f, group, name, path):
         return None
     v = np.asarray(f[key][()], dtype=float)
     return v
+
+
+def _run_mean_diameter(f, path):
+    """d_m = smallest + largest radius of a run file's particles."""
+    if "particles/all/radius" not in f:
+        raise InputError(f"'{path}' has no /particles/all/radius")
+    r = np.asarray(f["particles/all/radius"][()], dtype=float).reshape(-1)
+    if r.size == 0 or not np.all(np.isfinite(r)) or r.min() <= 0:
+        raise InputError(f"'{path}': /particles/all/radius must hold positive finite radii")
+    return float(r.min() + r.max())
+
+
+def _recorded_mean_diameter(group, path, what):
+    """The d_m an analyze or fssa output recorded; older outputs lack it."""
+    d_m = _attr(group, "mean_diameter")
+    if not isinstance(d_m, (int, float)) or not math.isfinite(d_m) or d_m <= 0:
+        raise InputError(f"'{path}': {what} records no positive mean_diameter; rerun it with this granflow")
+    return float(d_m)
 
 
 def read_run(path, route):
@@ -141,6 +160,7 @@ def read_run(path, route):
         return Run(path=path, route=route, dimension=d, particles=n_particles, volume_fraction=float(phi),
                    rate=float(_get(cfg, "shear.rate", math.nan)) if route == "md" else math.nan,
                    steady_strain=float(_get(cfg, "output.steady_strain", 1.0)), box_length=box,
+                   mean_diameter=_run_mean_diameter(f, path),
                    strain=strain[:n], shear_stress=stress[:n], pressure=cut(pressure),
                    potential_energy=cut(energy), events=events, finished=finished)
 
@@ -152,6 +172,7 @@ class Analysis:
     dimension: int
     particles: int
     box_length: float
+    mean_diameter: float       # d_m of the analysed runs, code lengths
     volume_fraction: float
     rate: float                # md rate of the analysed runs when their files can be read, else NaN
     snapshots: int
@@ -209,12 +230,14 @@ def read_analysis(path):
                 options = {}
         n = int(_attr(a, "particles", 0))
         box = float(_attr(a, "box_length"))
+        d_m = _recorded_mean_diameter(a, path, "/analysis")
         phi, rate = _inputs_config(inputs, path)
         if math.isnan(phi):
-            phi = units.volume_fraction(n, box, d)
+            phi = units.volume_fraction(n, box, d, d_m)
         groups = {k: _read_group(v) for k, v in a.items() if isinstance(v, h5py.Group)}
         route = "+".join(sorted(set(modes))) if modes else "unknown"
-        return Analysis(path=path, route=route, dimension=d, particles=n, box_length=box, volume_fraction=phi, rate=rate,
+        return Analysis(path=path, route=route, dimension=d, particles=n, box_length=box, mean_diameter=d_m,
+                        volume_fraction=phi, rate=rate,
                         snapshots=int(_attr(a, "snapshots", 0)), inputs=inputs, groups=groups, options=options)
 
 
@@ -239,6 +262,7 @@ def _inputs_config(inputs, analysis_path):
 class Fssa:
     path: str
     dimension: int
+    mean_diameter: float       # d_m of its runs, code lengths
     attrs: dict
     routes: dict               # route -> {"attrs": ..., "sizes": [ {attrs, ccdf...} ]}
     volume_fraction: float = math.nan  # of its first readable run file; NaN if unknown
@@ -274,7 +298,7 @@ def read_fssa(path):
         runs = _string_list(f["fssa/inputs"].attrs["run_files"]) if "fssa/inputs" in f and \
             "run_files" in f["fssa/inputs"].attrs else []
         phi, _ = _inputs_config(runs, path)
-        return Fssa(path=path, dimension=d, attrs={a: _attr(top, a) for a in top.attrs}, routes=routes,
+        return Fssa(path=path, dimension=d, mean_diameter=_recorded_mean_diameter(top, path, "/fssa"), attrs={a: _attr(top, a) for a in top.attrs}, routes=routes,
                     volume_fraction=phi)
 
 
@@ -299,4 +323,13 @@ def read_inputs(pairs):
     if len(dims) > 1:
         parts = "; ".join(f"{d}D: {', '.join(p[:3])}{' ...' if len(p) > 3 else ''}" for d, p in sorted(dims.items()))
         raise InputError(f"mixed dimensions ({parts}); a report covers one dimension")
+    items = runs + analyses + fssas
+    if items:
+        first = items[0]
+        for item in items:
+            if abs(item.mean_diameter - first.mean_diameter) > 1e-9 * first.mean_diameter:
+                raise InputError(f"mixed particle sizes: '{first.path}' has mean diameter d_m = {first.mean_diameter:g} "
+                                 f"but '{item.path}' has {item.mean_diameter:g}; a report's lengths and energies are "
+                                 f"in d_m, so give inputs of one size ratio")
+        units.set_mean_diameter(first.mean_diameter)
     return runs, analyses, fssas

@@ -5,6 +5,8 @@ import html
 import math
 import os
 
+import units
+
 STYLE = """
 body { font-family: sans-serif; max-width: 1100px; margin: 2em auto; color: #222; }
 h1 { font-size: 1.6em; } h2 { border-bottom: 1px solid #ccc; padding-bottom: .2em; margin-top: 2em; }
@@ -86,7 +88,8 @@ def write(outdir, sections, fit_rows, notes, runs, analyses, fssas, answer=None)
             f"<p>Made {datetime.datetime.now().astimezone().isoformat(timespec='seconds')} from "
             f"{len(runs)} run file(s), {len(analyses)} analysis output(s) and {len(fssas)} fssa output(s); "
             f"{made} figure(s), {len(missing)} not available. Units (docs/physics.md section 1): lengths in "
-            "d_m = 1.2 (2 R_S), stresses in k_s/d_m^(d-2), energies in k_s d_m^2, times in t0 = eta/k_s.</p>"]
+            f"d_m = {units.D_M:.6g} (2 R_S), the inputs' mean diameter; stresses in k_s/d_m^(d-2), energies in "
+            "k_s d_m^2, times in t0 = eta/k_s.</p>"]
     if answer is not None:
         body.append("<h2>The answer: E(k) ~ k^beta against d - 1 - d_f</h2>")
         body.append(_answer_table(*answer))

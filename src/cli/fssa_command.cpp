@@ -92,7 +92,8 @@ int run_fssa(FssaCliOptions o) {
   report.measured = measured;
   report.provenance = provenance(o.command_line, 1);
   std::vector<std::string> notes;
-  auto by_route = av::split_by_route(std::move(runs));
+  auto by_route = av::split_by_route(std::move(runs));  // one dimension, one d_m
+  av::check_mean_diameter(measured, by_route.front().front().mean_diameter, by_route.front().front().path);
   // Each MD run's events are those above the route's one common cut.
   for (auto& route_runs : by_route)
     av::apply_common_threshold(route_runs, av::common_threshold(route_runs, o.fssa.threshold));

@@ -15,6 +15,8 @@
 
 namespace granflow::avalanche::testing {
 
+inline constexpr double kTestMeanDiameter = 1.2;  // d_m of the default mixture, R_S = 0.5 and R_L = 0.7
+
 struct SeriesSpec {
   Truth truth;
   int dimension = 3;
@@ -66,7 +68,8 @@ inline std::vector<RunEvents> md_like_runs(const std::vector<double>& sizes, int
       r.path = "synthetic_L" + std::to_string(static_cast<int>(L)) + "_" + std::to_string(k) + ".h5";
       r.route = "md";
       r.dimension = spec.dimension;
-      r.box_length = L * kMeanDiameter;
+      r.mean_diameter = kTestMeanDiameter;
+      r.box_length = L * kTestMeanDiameter;
       detect_md_events(r, md_like_series(L, spec, rng), load);
       out.push_back(std::move(r));
     }

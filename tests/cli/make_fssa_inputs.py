@@ -1,12 +1,12 @@
 """Small fake-but-valid inputs for the fssa CLI test (tests/cli/test_fssa.sh).
 
-  md   OUT.h5 --box L --seed S [--dim D] [--events N]   an MD run file laid out
+  md   OUT.h5 --box L --seed S [--dim D] [--events N] [--large-radius R]   an MD run file laid out
        as src/io/run_file.cpp writes it; U(t) is a ramp (0.01 per sample)
        with a one-sample drop every 3rd sample whose sizes follow
        P(S) ~ S^-tau f(S/L^d_f); the ramp steps are the median |dU| (0.01)
   aqs  OUT.h5 --box L --seed S [--dim D] [--events N]   a run file with the
        AQS events group /granflow/events (the AQS driver's schema)
-  analysis OUT.h5 --exponent X [--stderr E] [--mode M]  an analyze output
+  analysis OUT.h5 --exponent X [--stderr E] [--mode M] [--mean-diameter D]  an analyze output
   truth FILE.h5   prints the events the test expects fssa to count (strain > 1)
 
 Drop sizes: tau = 1.3, d_f = 1.5, f(x) = (1 + x/(tau-1)) exp(-x), S >= 1 in
@@ -46,7 +46,7 @@ def frame_element(f, path, row):
     extendible(g, "time", np.zeros(0))
 
 
-def run_layout(path, mode, dim, box, n_particles=8):
+def run_layout(path, mode, dim, box, large_radius, n_particles=8):
     """The layout of src/io/run_file.cpp (write_layout) with no frames."""
     f = h5py.File(path, "w")
     h5md = f.create_group("h5md")
@@ -59,7 +59,7 @@ def run_layout(path, mode, dim, box, n_particles=8):
     b.attrs["dimension"] = np.int32(dim)
     b.attrs["boundary"] = np.array([b"periodic"] * dim, dtype="S8")
     f["particles/all/species"] = np.array([i % 2 for i in range(n_particles)], dtype="<i4")
-    f["particles/all/radius"] = np.array([0.7 if i % 2 else 0.5 for i in range(n_particles)])
+    f["particles/all/radius"] = np.array([large_radius if i % 2 else 0.5 for i in range(n_particles)])
     frame_element(f, "particles/all/box/edges", (dim, dim))
     frame_element(f, "particles/all/position", (n_particles, dim))
     frame_element(f, "particles/all/velocity", (n_particles, dim))
@@ -94,7 +94,7 @@ def write_md(args):
         u[i] = u[i - 1] - sizes[k] if drop else u[i - 1] + 0.01
         sigma[i] = sigma[i - 1] - (1e-3 * sizes[k] if drop else -1e-5)
     strain = 0.5 + 1e-3 * np.arange(n)
-    f = run_layout(args.out, "md", args.dim, args.box)
+    f = run_layout(args.out, "md", args.dim, args.box, args.large_radius)
     s = f.create_group("granflow/series")
     extendible(s, "step", 10 * np.arange(n, dtype="<i8"))
     extendible(s, "time", 0.05 * np.arange(n))
@@ -112,7 +112,7 @@ def write_md(args):
 def write_aqs(args):
     rng = np.random.default_rng(args.seed)
     n = args.events
-    f = run_layout(args.out, "aqs", args.dim, args.box)
+    f = run_layout(args.out, "aqs", args.dim, args.box, args.large_radius)
     a = f.create_group("granflow/aqs")
     steps = 3 * n
     a["strain"] = 1e-3 * np.arange(steps) + 0.5
@@ -135,6 +135,8 @@ def write_analysis(args):
     with h5py.File(args.out, "w") as f:
         g = f.create_group("analysis/spectrum")
         g.attrs["exponent"] = args.exponent
+        if args.mean_diameter is not None:
+            f["analysis"].attrs["mean_diameter"] = args.mean_diameter
         if args.stderr is not None:
             g.attrs["exponent_stderr"] = args.stderr
         # As `granflow analyze` writes it: its own mode, and its inputs' drivers
@@ -170,6 +172,8 @@ def main():
     p.add_argument("--events", type=int, default=1000)
     p.add_argument("--exponent", type=float, default=0.5)
     p.add_argument("--stderr", type=float, default=None)
+    p.add_argument("--large-radius", type=float, default=0.7, help="R_L (R_S = 0.5): d_m = 0.5 + R_L")
+    p.add_argument("--mean-diameter", type=float, default=None, help="analysis: the /analysis@mean_diameter to record")
     p.add_argument("--mode", default="", help="the inputs' drivers, comma-separated")
     args = p.parse_args()
     {"md": write_md, "aqs": write_aqs, "analysis": write_analysis, "truth": truth}[args.kind](args)

@@ -21,6 +21,10 @@ for L in 16 24 36; do
   done
 done
 $MAKE md md2d.h5 --box 16 --dim 2 --seed 3 --events 200
+# Size ratio 2 (R_L = 1.0): d_m = 1.5, the unit of these runs' results.
+for L in 16 24; do $MAKE md "md_ratio2_L$L.h5" --box $L --seed $((L * 10 + 1)) --events 1500 --large-radius 1.0; done
+$MAKE analysis ana_ratio2.h5 --exponent 0.45 --stderr 0.05 --mode md --mean-diameter 1.5
+$MAKE analysis ana_ratio14.h5 --exponent 0.45 --stderr 0.05 --mode md --mean-diameter 1.2
 $MAKE aqs aqs_empty.h5 --box 16 --seed 9 --events 0
 $MAKE analysis ana_md.h5 --exponent 0.45 --stderr 0.05 --mode md
 $MAKE analysis ana_md2.h5 --exponent 0.55 --stderr 0.05 --mode md
@@ -159,6 +163,15 @@ if expect_ok one-empty fssa $IN/aqs_L16_1.h5 $IN/aqs_empty.h5 $IN/aqs_L24_1.h5 -
 fi
 expect_clean_error all-empty 'no aqs events.*aqs_empty\.h5' fssa $IN/aqs_empty.h5 -o x.h5
 expect_clean_error mixed-dims 'mixed dimensions.*md_L16_1\.h5.*md2d\.h5' fssa $IN/md_L16_1.h5 $IN/md2d.h5 -o x.h5
+# ---- units from each run's radii (issue 23, section 6) ---------------------------------
+if expect_ok ratio2 fssa $IN/md_ratio2_L*.h5 -o ratio2.h5 --summary-json ratio2.json --bootstrap 5 --analysis $IN/ana_ratio2.h5 --quiet; then
+  check "ratio 2: d_m = 1.5 recorded" json_check ratio2.json "j['mean_diameter'] == 1.5"
+  check "ratio 2: sizes in d_m (16 / 1.5)" json_check ratio2.json "abs(j['events_per_size'][0]['box_length'] - 16 / 1.5) < 1e-9"
+  check "ratio 2: threshold in k_s d_m^2 (0.04 / 2.25)" json_check ratio2.json "abs(j['drop_threshold'] - 0.04 / 2.25) < 1e-9"
+  check "ratio 2: the file's d_m" $PY -c "import h5py,sys; f=h5py.File('ratio2.h5'); sys.exit(0 if f['fssa'].attrs['mean_diameter'] == 1.5 and f['fssa/md'].attrs['mean_diameter'] == 1.5 else 1)"
+fi
+expect_clean_error mixed-ratio 'mixed particle sizes.*md_L16_1\.h5.*1\.2.*md_ratio2_L16\.h5.*1\.5' fssa $IN/md_L16_1.h5 $IN/md_ratio2_L16.h5 -o x.h5
+expect_clean_error mixed-ratio-analysis 'mixed particle sizes.*ana_ratio14\.h5' fssa $IN/md_ratio2_L*.h5 -o x.h5 --analysis $IN/ana_ratio14.h5
 expect_clean_error exists 'md\.h5.*exists' fssa $IN/md_L16_1.h5 -o md.h5
 expect_clean_error json-exists 'md\.json.*exists' fssa $IN/md_L16_1.h5 -o new.h5 --summary-json md.json
 expect_clean_error missing 'nope\.h5' fssa nope.h5 -o x.h5

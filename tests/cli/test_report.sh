@@ -30,6 +30,7 @@ expect_ok aqs1 aqs -o aqs_256.h5 --set aqs.strain=0.05 "${AQS[@]}" || ok=0
 expect_ok aqs0 aqs -o aqs_quiet.h5 --set aqs.strain=2e-4 --set aqs.strain_step=1e-4 "${AQS[@]}" || ok=0
 expect_ok md2d md -o md_2d.h5 --set system.dimension=2 --set system.volume_fraction=0.84 --set system.particles=256 \
   --set shear.rate=1e-3 "${MD[@]}" || ok=0
+expect_ok md-ratio2 md -o md_256_ratio2.h5 --set system.particles=256 --set system.size_ratio=2 --set shear.rate=1e-3 "${MD[@]}" || ok=0
 expect_ok ana1 analyze md_256_066.h5 -o ana_066.h5 --from-strain 0.5 "${ANA[@]}" || ok=0
 expect_ok ana2 analyze md_256_062.h5 -o ana_062.h5 --from-strain 0.5 "${ANA[@]}" || ok=0
 expect_ok ana3 analyze aqs_256.h5 -o ana_aqs.h5 "${ANA[@]}" || ok=0
@@ -74,6 +75,22 @@ if expect_ok overwrite report "${ALL[@]}" -o rep --overwrite --quiet; then
   check "overwrite: quiet prints nothing" test ! -s "$OUT"
   check "overwrite: the report is whole again" $CHECK_REPORT rep --figures $FIGS
 fi
+
+# ---- units from the inputs' radii (issue 23, section 6): size ratio 2, d_m = 0.5 + 1.0 ----------
+if expect_ok ratio2 report $IN/md_256_ratio2.h5 -o ratio2 --quiet; then
+  check "ratio 2: the page's unit is d_m = 1.5" grep -q 'd_m = 1.5 (2 R_S)' ratio2/index.html
+  check "ratio 2: steady stress converted with d_m = 1.5" $PY - ratio2/index.html $IN/md_256_ratio2.h5 <<'PYEOF'
+import re, sys, h5py
+page = open(sys.argv[1]).read()
+f = h5py.File(sys.argv[2])
+s, g = f["granflow/series/shear_stress"][()], f["granflow/series/strain"][()]
+want = s[g > 0.5].mean() * 1.5
+row = re.search(r"steady shear stress \(md N=256[^)]*\)</td><td class=\"num\">([^<]+)</td>", page)
+assert row, "no steady-stress row"
+assert abs(float(row.group(1)) - want) <= 1e-3 * abs(want), (row.group(1), want)
+PYEOF
+fi
+expect_clean_error mixed-ratio "mixed particle sizes.*md_256_066.h5.*1.2.*md_256_ratio2.h5.*1.5" report $IN/md_256_066.h5 $IN/md_256_ratio2.h5 -o bad
 
 # ---- partial inputs: what cannot be drawn says why ----------------------------------------
 if expect_ok partial report $IN/md_256_066.h5 $IN/aqs_quiet.h5 -o partial; then
