@@ -1,26 +1,29 @@
-// Options of `granflow analyze`; lengths in code units (2 R_S = 1).
+// Options of `granflow analyze`, lengths in code units (2 R_S = 1), and
+// their registry: each numeric option's flag, summary key, help, check and
+// how its default follows the mean diameter, declared once. The command
+// line, the stored options JSON and the checks all read the registry.
 #pragma once
 #include <cmath>
 #include <limits>
 #include <set>
 #include <string>
+#include <variant>
+#include <vector>
+
+#include <nlohmann/json.hpp>
+
+#include "analysis/part.hpp"
 
 namespace granflow::analysis {
 
-constexpr double kMeanDiameter = 1.2;  // d_m = R_S + R_L in code units
-
-// The parts of the pipeline, in the order they run.
-inline const std::set<std::string>& all_parts() {
-  static const std::set<std::string> parts{"pdf", "spectrum", "correlation", "vorticity", "clusters"};
-  return parts;
-}
+constexpr double kMeanDiameter = 1.2;  // d_m = R_S + R_L in code units at the default size ratio
 
 struct AnalysisOptions {
   static constexpr double kDefault = std::numeric_limits<double>::quiet_NaN();  // "from the box"
 
   double from_strain = -std::numeric_limits<double>::infinity();
   double to_strain = std::numeric_limits<double>::infinity();
-  std::set<std::string> parts = all_parts();
+  Parts parts = all_parts();
   bool keep_fields = false;
   // spectrum
   double k_max = 2 * M_PI / kMeanDiameter;      // largest shell centre
@@ -41,23 +44,37 @@ struct AnalysisOptions {
   int cluster_min_size = 0;                     // smallest size in the likelihood fit; 0: by the KS distance
   int cluster_bootstrap = 50;                   // bootstrap replicates over snapshots for the fit's errors
 
-  bool wants(const std::string& part) const { return parts.count(part) > 0; }
+  bool wants(Part part) const { return parts.count(part) > 0; }
 };
+
+// How a default follows the run's mean diameter (with_mean_diameter).
+enum class Scaling { none, length, wavenumber };
+
+struct NumericOption {
+  const char* flag;   // command-line flag, also the name in error messages
+  const char* key;    // key of the stored options JSON
+  const char* help;
+  std::variant<double AnalysisOptions::*, int AnalysisOptions::*> member;
+  bool show_default;  // a default that does not depend on the box
+  Scaling scaling;
+  bool (*valid)(double);     // nullptr: any value
+  const char* requirement;   // what `valid` asks, for the message: "{flag} must be {requirement}"
+
+  double value(const AnalysisOptions& o) const;
+};
+
+// Every numeric option of analyze that has a flag, in --help order.
+const std::vector<NumericOption>& numeric_options();
+
+// Throws ConfigError naming the flag for an option that fails its check.
+void check_options(const AnalysisOptions& o);
 
 // The length options not given on the command line (`given` holds their
 // flag names) rescaled from d_m = kMeanDiameter to the run's own d_m, so
 // every default stays the same multiple of the mean diameter.
-inline AnalysisOptions with_mean_diameter(AnalysisOptions o, double d_m, const std::set<std::string>& given) {
-  const double scale = d_m / kMeanDiameter;
-  const auto rescale = [&](const char* flag, double& value, bool is_wavenumber) {
-    if (!given.count(flag)) value = is_wavenumber ? value / scale : value * scale;
-  };
-  rescale("--k-max", o.k_max, true);
-  rescale("--fit-k-max", o.fit_k_max, true);
-  rescale("--xi-r-min", o.xi_r_min, false);
-  rescale("--cg-cut", o.cg_cut, false);
-  o.cg_width *= scale;  // the kernel's width is d_m itself, never an option
-  return o;
-}
+AnalysisOptions with_mean_diameter(AnalysisOptions o, double d_m, const std::set<std::string>& given);
+
+// The options as stored in an analysis file's provenance; r_max resolved.
+nlohmann::json options_json(const AnalysisOptions& o, double r_max);
 
 }  // namespace granflow::analysis

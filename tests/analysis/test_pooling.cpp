@@ -6,7 +6,11 @@
 
 #include <filesystem>
 
+#include "analysis/cluster_accumulator.hpp"
+#include "analysis/correlation_accumulator.hpp"
+#include "analysis/pdf_accumulator.hpp"
 #include "analysis/pipeline.hpp"
+#include "analysis/spectrum_accumulator.hpp"
 #include "analysis/run_input.hpp"
 #include "io/run_file.hpp"
 #include "synthetic.hpp"
@@ -50,11 +54,11 @@ void write_run(const fs::path& path, const std::vector<Snapshot<D>>& snaps, int 
 }
 
 template <int D>
-Analysis analyse(const std::vector<fs::path>& files, const AnalysisOptions& o) {
-  std::unique_ptr<Analysis> an;
+Pipeline analyse(const std::vector<fs::path>& files, const AnalysisOptions& o) {
+  std::unique_ptr<Pipeline> an;
   for (std::size_t f = 0; f < files.size(); ++f) {
     const RunInput in = open_run_input(files[f], -1e9, 1e9);
-    if (!an) an = std::make_unique<Analysis>(o, in.dimension, in.box_length, in.particles);
+    if (!an) an = std::make_unique<Pipeline>(o, in.dimension, in.box_length, in.particles);
     for (std::size_t s = 0; s < in.frames.size(); ++s) {
       const Snapshot<D> snap = read_snapshot<D>(in, s);
       an->add(snap, {int(f), in.frames[s], snap.step, snap.strain, snap.box.offset});
@@ -63,21 +67,30 @@ Analysis analyse(const std::vector<fs::path>& files, const AnalysisOptions& o) {
   return std::move(*an);
 }
 
-void expect_same(const Results& a, const Results& b) {
-  EXPECT_EQ(a.e, b.e);
-  EXPECT_EQ(a.beta, b.beta);
-  EXPECT_EQ(a.beta_stderr, b.beta_stderr);
-  EXPECT_EQ(a.c_pair, b.c_pair);
-  EXPECT_EQ(a.c_field, b.c_field);
-  ASSERT_EQ(a.du_pdf.size(), b.du_pdf.size());
-  for (std::size_t c = 0; c < a.du_pdf.size(); ++c) {
-    EXPECT_EQ(a.du_pdf[c].density, b.du_pdf[c].density);
-    EXPECT_EQ(a.du_pdf[c].kurtosis, b.du_pdf[c].kurtosis);
+// Every accumulator's results of two finished pipelines are equal.
+void expect_same(const Pipeline& pa, const Pipeline& pb) {
+  const SpectrumResults& sa = pa.find<SpectrumAccumulator>()->results();
+  const SpectrumResults& sb = pb.find<SpectrumAccumulator>()->results();
+  EXPECT_EQ(sa.e, sb.e);
+  EXPECT_EQ(sa.beta, sb.beta);
+  EXPECT_EQ(sa.beta_stderr, sb.beta_stderr);
+  const CorrelationResults& ca = pa.find<CorrelationAccumulator>()->results();
+  const CorrelationResults& cb = pb.find<CorrelationAccumulator>()->results();
+  EXPECT_EQ(ca.c_pair, cb.c_pair);
+  EXPECT_EQ(ca.c_field, cb.c_field);
+  const PdfResults& a = pa.find<PdfAccumulator>()->results();
+  const PdfResults& b = pb.find<PdfAccumulator>()->results();
+  ASSERT_EQ(a.du.size(), b.du.size());
+  for (std::size_t c = 0; c < a.du.size(); ++c) {
+    EXPECT_EQ(a.du[c].density, b.du[c].density);
+    EXPECT_EQ(a.du[c].kurtosis, b.du[c].kurtosis);
   }
-  for (std::size_t c = 0; c < a.omega_pdf.size(); ++c) EXPECT_EQ(a.omega_pdf[c].density, b.omega_pdf[c].density);
-  EXPECT_EQ(a.size_pdf, b.size_pdf);
-  EXPECT_EQ(a.cluster_fit.alpha, b.cluster_fit.alpha);
-  EXPECT_EQ(a.multiaxial_fraction, b.multiaxial_fraction);
+  for (std::size_t c = 0; c < a.omega.size(); ++c) EXPECT_EQ(a.omega[c].density, b.omega[c].density);
+  const ClusterResults& ka = pa.find<ClusterAccumulator>()->results();
+  const ClusterResults& kb = pb.find<ClusterAccumulator>()->results();
+  EXPECT_EQ(ka.size_pdf, kb.size_pdf);
+  EXPECT_EQ(ka.clusters.fit.alpha, kb.clusters.fit.alpha);
+  EXPECT_EQ(ka.multiaxial_fraction, kb.multiaxial_fraction);
 }
 
 template <int D>
@@ -92,13 +105,16 @@ void expect_pooling_exact() {
   write_run<D>(dir / "both.h5", snaps, 0);
   AnalysisOptions o;
   o.fit_k_max = 2 * M_PI / kMeanDiameter;
-  const Results two = analyse<D>({dir / "a.h5", dir / "b.h5"}, o).results();
-  const Results one = analyse<D>({dir / "both.h5"}, o).results();
+  Pipeline two = analyse<D>({dir / "a.h5", dir / "b.h5"}, o);
+  Pipeline one = analyse<D>({dir / "both.h5"}, o);
+  two.finish();
+  one.finish();
   expect_same(two, one);
-  Analysis merged = analyse<D>({dir / "a.h5"}, o);
+  Pipeline merged = analyse<D>({dir / "a.h5"}, o);
   merged.merge(analyse<D>({dir / "b.h5"}, o));
   EXPECT_EQ(merged.records().size(), 4u);
-  expect_same(merged.results(), one);
+  merged.finish();
+  expect_same(merged, one);
   // Only a strain window: frames 1..2 of both.h5.
   const RunInput window = open_run_input(dir / "both.h5", 0.05, 0.25);
   EXPECT_EQ(window.frames, (std::vector<std::int64_t>{1, 2}));

@@ -11,6 +11,7 @@
 #include <stdexcept>
 
 #include "analysis/pipeline.hpp"
+#include "analysis/spectrum_accumulator.hpp"
 #include "synthetic.hpp"
 
 namespace granflow::analysis {
@@ -57,16 +58,17 @@ Snapshot<D> power_law_snapshot(double beta, double offset, int shells, int per_s
 }
 
 template <int D>
-Results analyse(const std::vector<Snapshot<D>>& snapshots, int fit_shells) {
+SpectrumResults analyse(const std::vector<Snapshot<D>>& snapshots, int fit_shells) {
   AnalysisOptions o;
-  o.parts = {"spectrum"};
+  o.parts = {Part::spectrum};
   const double dk = 2 * M_PI / kL;
   o.k_max = 12 * dk;
   o.fit_k_max = fit_shells * dk;
-  Analysis an(o, D, kL, std::int64_t(snapshots.front().size()));
+  Pipeline an(o, D, kL, std::int64_t(snapshots.front().size()));
   for (std::size_t i = 0; i < snapshots.size(); ++i)
     an.add(snapshots[i], SnapshotRecord{0, std::int64_t(i), std::int64_t(i), 0, snapshots[i].box.offset});
-  return an.results();
+  an.finish();
+  return an.find<SpectrumAccumulator>()->results();
 }
 
 template <int D>
@@ -74,7 +76,7 @@ void expect_exact_at_any_offset_and_window(double beta, int per_side, double cen
   for (double offset : {0.0, kL / 4, -kL / 2}) {
     const Snapshot<D> s = power_law_snapshot<D>(beta, offset, 12, per_side, 7);
     for (int shells : {3, 6, 12}) {
-      const Results r = analyse<D>({s, s}, shells);
+      const SpectrumResults r = analyse<D>({s, s}, shells);
       SCOPED_TRACE(testing::Message() << D << "D, offset " << offset << ", " << shells << " shells");
       ASSERT_EQ(r.fit_shells, shells);
       EXPECT_NEAR(r.beta, beta, 0.01) << "the shell-averaged fit";
@@ -114,7 +116,7 @@ TEST(SpectrumExponent, JackknifeErrorFollowsTheScatter) {
     betas.push_back(-0.4 + 0.05 * ((i * 7) % 5 - 2));
     snapshots.push_back(power_law_snapshot<2>(betas.back(), 0, 12, 40, 3 + i));
   }
-  const Results r = analyse<2>(snapshots, 6);
+  const SpectrumResults r = analyse<2>(snapshots, 6);
   double mean = 0, var = 0;
   for (double b : betas) mean += b / 20;
   for (double b : betas) var += (b - mean) * (b - mean) / 19;
