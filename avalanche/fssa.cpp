@@ -9,7 +9,7 @@
 
 #include "avalanche/size_samples.hpp"
 #include "avalanche/units.hpp"
-#include "config/config.hpp"
+#include "errors.hpp"
 
 namespace granflow::avalanche {
 namespace {
@@ -51,12 +51,12 @@ void fit_seed_estimator(RouteResult& result, const FssaOptions& options) {
 std::vector<std::vector<RunEvents>> split_by_route(std::vector<RunEvents> runs) {
   for (const RunEvents& r : runs)
     if (r.dimension != runs.front().dimension)
-      throw ConfigError(fmt::format("mixed dimensions: '{}' is {}D but '{}' is {}D; give runs of one dimension",
+      throw UsageError(fmt::format("mixed dimensions: '{}' is {}D but '{}' is {}D; give runs of one dimension",
                                     runs.front().path.string(), runs.front().dimension, r.path.string(),
                                     r.dimension));
   for (const RunEvents& r : runs)
     if (std::abs(r.mean_diameter - runs.front().mean_diameter) > 1e-9 * runs.front().mean_diameter)
-      throw ConfigError(fmt::format("mixed particle sizes: '{}' has mean diameter d_m = {:g} but '{}' has {:g}; the "
+      throw UsageError(fmt::format("mixed particle sizes: '{}' has mean diameter d_m = {:g} but '{}' has {:g}; the "
                                     "report's lengths and energies are in d_m, so give runs of one size ratio",
                                     runs.front().path.string(), runs.front().mean_diameter, r.path.string(),
                                     r.mean_diameter));
@@ -88,7 +88,7 @@ RouteResult analyse_route(std::vector<RunEvents> runs, const FssaOptions& option
   std::size_t total_events = 0;
   for (const RunEvents& r : runs) total_events += r.events.size();
   if (total_events == 0)
-    throw ConfigError(fmt::format("no {} events in the steady state of any run ({}); check --steady-strain and, for MD, the drop thresholds",
+    throw UsageError(fmt::format("no {} events in the steady state of any run ({}); check --steady-strain and, for MD, the drop thresholds",
                                   result.route, file_list(runs)));
   result.runs = std::move(runs);
   const int d = result.dimension;

@@ -76,11 +76,11 @@ struct RouteResult {
   std::vector<ScanPoint> scan;    // MD only
 };
 
-// The runs of one route (same dimension) into a result. Throws ConfigError
+// The runs of one route (same dimension) into a result. Throws UsageError
 // when no run has an event (naming the files).
 RouteResult analyse_route(std::vector<RunEvents> runs, const FssaOptions& options);
 
-// Splits loaded runs by route ("md" first, then "aqs"). Throws ConfigError
+// Splits loaded runs by route ("md" first, then "aqs"). Throws UsageError
 // when dimensions or mean diameters differ, naming a file of each: one
 // report has one length unit.
 std::vector<std::vector<RunEvents>> split_by_route(std::vector<RunEvents> runs);

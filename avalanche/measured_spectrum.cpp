@@ -7,7 +7,7 @@
 
 #include <fmt/format.h>
 
-#include "config/config.hpp"
+#include "errors.hpp"
 #include "io/format_version.hpp"
 #include "io/h5.hpp"
 
@@ -56,7 +56,7 @@ void check_mean_diameter(const std::vector<MeasuredSpectrum>& files, double mean
                          const std::filesystem::path& run_file) {
   for (const MeasuredSpectrum& f : files)
     if (f.mean_diameter != 0 && !(std::abs(f.mean_diameter - mean_diameter) <= 1e-9 * mean_diameter))
-      throw ConfigError(fmt::format("mixed particle sizes: '{}' analysed runs of mean diameter d_m = {:g} but '{}' has "
+      throw UsageError(fmt::format("mixed particle sizes: '{}' analysed runs of mean diameter d_m = {:g} but '{}' has "
                                     "{:g}; give the analysis files of the same runs",
                                     f.path.string(), f.mean_diameter, run_file.string(), mean_diameter));
 }

@@ -23,7 +23,7 @@ struct MeasuredSpectrum {
 // Throws IoError naming the file when /analysis/spectrum or `exponent` is missing.
 MeasuredSpectrum read_measured_spectrum(const std::filesystem::path& path);
 
-// Throws ConfigError naming both files when an analysis file's recorded d_m
+// Throws UsageError naming both files when an analysis file's recorded d_m
 // differs from the runs' `mean_diameter` (`run_file`): one report, one unit.
 void check_mean_diameter(const std::vector<MeasuredSpectrum>& files, double mean_diameter,
                          const std::filesystem::path& run_file);

@@ -5,7 +5,7 @@
 
 namespace granflow::analysis {
 
-// The accumulators `setup.options` asks for. Throws ConfigError for options
+// The accumulators `setup.options` asks for. Throws UsageError for options
 // an accumulator refuses.
 Accumulators make_accumulators(const AnalysisSetup& setup);
 

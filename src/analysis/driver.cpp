@@ -8,7 +8,7 @@
 #include "analysis/library_versions.hpp"
 #include "analysis/output.hpp"
 #include "analysis/run_input.hpp"
-#include "config/config.hpp"
+#include "errors.hpp"
 #include "io/atomic_write.hpp"
 #include "io/io_error.hpp"
 #include "io/provenance.hpp"
@@ -57,7 +57,7 @@ std::vector<RunInput> open_inputs(const AnalyzeRequest& q) {
 
 AnalyzeOutcome run_analyze(AnalyzeRequest q, const SnapshotProgress& progress) {
   const auto t0 = std::chrono::steady_clock::now();
-  if (q.inputs.empty()) throw ConfigError("give at least one run file");
+  if (q.inputs.empty()) throw UsageError("give at least one run file");
   if (q.output.empty()) q.output = default_output(q.inputs.front());
   for (const fs::path& p : {q.output, q.summary_json})
     if (!p.empty() && fs::exists(p) && !q.overwrite)

@@ -4,7 +4,7 @@
 
 #include <algorithm>
 
-#include "config/config.hpp"
+#include "errors.hpp"
 
 namespace granflow::analysis {
 
@@ -54,9 +54,9 @@ const std::vector<NumericOption>& numeric_options() {
 void check_options(const AnalysisOptions& o) {
   for (const NumericOption& opt : numeric_options())
     if (opt.valid && !opt.valid(opt.value(o)))
-      throw ConfigError(fmt::format("{} must be {}, got {:g}", opt.flag, opt.requirement, opt.value(o)));
-  if (!(o.cg_width > 0)) throw ConfigError(fmt::format("the coarse-graining width must be positive, got {:g}", o.cg_width));
-  if (o.pdf_bins < 2) throw ConfigError("the PDF needs at least 2 bins");
+      throw UsageError(fmt::format("{} must be {}, got {:g}", opt.flag, opt.requirement, opt.value(o)));
+  if (!(o.cg_width > 0)) throw UsageError(fmt::format("the coarse-graining width must be positive, got {:g}", o.cg_width));
+  if (o.pdf_bins < 2) throw UsageError("the PDF needs at least 2 bins");
 }
 
 AnalysisOptions with_mean_diameter(AnalysisOptions o, double d_m, const std::set<std::string>& given) {

@@ -66,7 +66,7 @@ struct NumericOption {
 // Every numeric option of analyze that has a flag, in --help order.
 const std::vector<NumericOption>& numeric_options();
 
-// Throws ConfigError naming the flag for an option that fails its check.
+// Throws UsageError naming the flag for an option that fails its check.
 void check_options(const AnalysisOptions& o);
 
 // The length options not given on the command line (`given` holds their

@@ -9,14 +9,14 @@
 
 #include "analysis/accumulators.hpp"
 #include "analysis/spectrum.hpp"
-#include "config/config.hpp"
+#include "errors.hpp"
 
 namespace granflow::analysis {
 
 namespace {
 
 void require(bool ok, const std::string& message) {
-  if (!ok) throw ConfigError(message);
+  if (!ok) throw UsageError(message);
 }
 
 // The checks that need the box; check_options holds the others.

@@ -20,7 +20,7 @@ struct SnapshotRecord {
 
 class Pipeline {
  public:
-  // Checks the options against the box (ConfigError naming the option).
+  // Checks the options against the box (UsageError naming the option).
   Pipeline(const AnalysisOptions& options, int dimension, double box_length, std::int64_t particles,
            double mean_diameter = kMeanDiameter);
 

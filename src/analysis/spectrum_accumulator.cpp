@@ -6,7 +6,7 @@
 #include <cmath>
 
 #include "analysis/spectrum_fit.hpp"
-#include "config/config.hpp"
+#include "errors.hpp"
 #include "io/h5.hpp"
 
 namespace granflow::analysis {
@@ -42,7 +42,7 @@ SpectrumAccumulator::SpectrumAccumulator(const AnalysisSetup& setup) : setup_(se
   const double lo = std::isnan(setup.options.fit_k_min) ? dk : setup.options.fit_k_min;
   fit_ = shells_in(dk, setup.shells, lo, setup.options.fit_k_max);
   if (fit_.size() < 3)
-    throw ConfigError(fmt::format("--fit-k-min/--fit-k-max: the fit range [{:g}, {:g}] holds {} shell(s) of width 2 pi "
+    throw UsageError(fmt::format("--fit-k-min/--fit-k-max: the fit range [{:g}, {:g}] holds {} shell(s) of width 2 pi "
                                   "/ L = {:g}; it needs at least 3",
                                   lo, setup.options.fit_k_max, fit_.size(), dk));
 }

@@ -31,7 +31,7 @@ struct SpectrumResults {
 
 class SpectrumAccumulator : public AccumulatorOf<SpectrumAccumulator> {
  public:
-  // Throws ConfigError when the fit range holds fewer than 3 shells.
+  // Throws UsageError when the fit range holds fewer than 3 shells.
   explicit SpectrumAccumulator(const AnalysisSetup& setup);
 
   template <int D>

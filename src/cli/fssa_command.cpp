@@ -1,23 +1,17 @@
-// granflow fssa: avalanche statistics and finite-size scaling of many runs.
+// granflow fssa: the flags, their checks, the output files and the table
+// around avalanche::run_fssa (avalanche/fssa_run.hpp).
 #include <fmt/format.h>
 
-#include <algorithm>
 #include <cmath>
 #include <filesystem>
-#include <fstream>
 #include <memory>
 #include <system_error>
 
-#include "avalanche/drop_thresholds.hpp"
-#include "avalanche/fssa.hpp"
-#include "avalanche/fssa_output.hpp"
-#include "avalanche/measured_spectrum.hpp"
-#include "avalanche/run_events.hpp"
+#include "avalanche/fssa_run.hpp"
 #include "cli/commands.hpp"
 #include "config/config.hpp"
 #include "io/atomic_write.hpp"
 #include "io/io_error.hpp"
-#include "io/provenance.hpp"
 
 namespace granflow::cli {
 
@@ -77,54 +71,15 @@ void write_json(const std::filesystem::path& path, const nlohmann::json& j) {
 
 int run_fssa(FssaCliOptions o) {
   check_options(o);
-  if (o.threshold_given) o.fssa.threshold.absolute = o.threshold;
-  o.fssa.merge_rise = o.load.merge_rise;
-  std::vector<av::RunEvents> runs;
-  for (const auto& path : o.runs) runs.push_back(av::load_run_events(path, o.load));
-  std::vector<av::MeasuredSpectrum> measured;
-  for (const auto& path : o.analysis) measured.push_back(av::read_measured_spectrum(path));
-
-  av::FssaReport report;
-  report.options = o.fssa;
-  report.load = o.load;
-  report.run_files = o.runs;
-  report.analysis_files = o.analysis;
-  report.measured = measured;
-  report.provenance = provenance(o.command_line, 1);
-  std::vector<std::string> notes;
-  auto by_route = av::split_by_route(std::move(runs));  // one dimension, one d_m
-  av::check_mean_diameter(measured, by_route.front().front().mean_diameter, by_route.front().front().path);
-  // Each MD run's events are those above the route's one common cut.
-  for (auto& route_runs : by_route)
-    av::apply_common_threshold(route_runs, av::common_threshold(route_runs, o.fssa.threshold));
-  for (const auto& route_runs : by_route)
-    for (const auto& r : route_runs)
-      if (r.events.size() == 0)
-        notes.push_back(fmt::format("'{}' has no {} events in the steady state (strain > {}){}", r.path.string(),
-                                    r.route, r.strain_start, r.route == "md" ? " above the drop threshold" : ""));
-  auto events_of = [](const std::vector<av::RunEvents>& rr) {
-    std::size_t n = 0;
-    for (const auto& r : rr) n += r.events.size();
-    return n;
-  };
-  const bool some_events = std::any_of(by_route.begin(), by_route.end(), [&](const auto& rr) { return events_of(rr) > 0; });
-  for (auto& route_runs : by_route) {
-    // A route without any event is left out when another route has events
-    // (e.g. AQS below jamming); with no events at all analyse_route says so.
-    if (some_events && events_of(route_runs) == 0) {
-      notes.push_back(fmt::format("{}: no events in any run; the route is left out", route_runs.front().route));
-      continue;
-    }
-    report.routes.push_back(av::analyse_route(std::move(route_runs), o.fssa));
-  }
-  for (const auto& r : report.routes)
-    if (!r.fit) notes.push_back(fmt::format("{}: {}; the CCDFs are still written", r.route, r.fit_message));
-
-  av::write_fssa_file(o.output, report, o.overwrite);
-  if (!o.summary_json.empty()) write_json(o.summary_json, av::fssa_summary(report));
-  for (const auto& n : notes) fmt::print(stderr, "granflow fssa: note: {}\n", n);
+  av::FssaRequest q{o.runs, o.analysis, o.load, o.fssa, o.command_line};
+  if (o.threshold_given) q.fssa.threshold.absolute = o.threshold;
+  q.fssa.merge_rise = o.load.merge_rise;
+  const av::FssaOutcome out = av::run_fssa(q);
+  av::write_fssa_file(o.output, out.report, o.overwrite);
+  if (!o.summary_json.empty()) write_json(o.summary_json, av::fssa_summary(out.report));
+  for (const auto& n : out.notes) fmt::print(stderr, "granflow fssa: note: {}\n", n);
   if (!o.quiet) {
-    fmt::print("{}", av::fssa_table(report));
+    fmt::print("{}", av::fssa_table(out.report));
     fmt::print("wrote '{}'{}\n", o.output.string(),
                o.summary_json.empty() ? "" : fmt::format(" and '{}'", o.summary_json.string()));
   }

@@ -7,13 +7,13 @@
 #include <string>
 #include <vector>
 
+#include "errors.hpp"
+
 namespace granflow {
 
 // Thrown for any bad configuration input; the message names the key (or
 // file) and says what is allowed.
-struct ConfigError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
+using ConfigError = UsageError;
 
 struct SystemConfig {
   int dimension = 3;              // 2 (disks) or 3 (spheres)

@@ -7,7 +7,7 @@
 #include <cmath>
 
 #include "avalanche/fssa.hpp"
-#include "config/config.hpp"
+#include "errors.hpp"
 #include "md_series.hpp"
 
 namespace granflow::avalanche {
@@ -61,7 +61,7 @@ TEST(FssaUnits, RunsOfDifferentMeanDiametersAreRefused) {
   try {
     split_by_route(runs);
     FAIL() << "mixed d_m accepted";
-  } catch (const ConfigError& e) {
+  } catch (const UsageError& e) {
     const std::string what = e.what();
     EXPECT_NE(what.find(runs.front().path.string()), std::string::npos) << what;
     EXPECT_NE(what.find(runs.back().path.string()), std::string::npos) << what;
