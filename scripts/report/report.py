@@ -8,7 +8,10 @@ with KIND one of md, aqs, analysis, fssa. Errors are one line on stderr:
 exit 3 for a bad input, 1 otherwise."""
 import argparse
 import os
+import shutil
+import signal
 import sys
+import tempfile
 import traceback
 
 sys.dont_write_bytecode = True  # nothing written into the source tree
@@ -43,12 +46,7 @@ def parse(argv):
 
 
 def build(args):
-    import figure as fg
-    import figures_analysis as fa
-    import figures_events as fe
-    import figures_runs as fr
     import gfinputs
-    import page
 
     try:
         runs, analyses, fssas = gfinputs.read_inputs([tuple(x) for x in args.input])
@@ -57,23 +55,66 @@ def build(args):
     index = os.path.join(args.output, "index.html")
     if os.path.exists(index) and not args.overwrite:
         die(f"file error: '{index}' exists; pass --overwrite to replace the report", 3)
+    # Everything is drawn into a staging folder beside the output and moved
+    # into it only when every figure was drawn: a failure or an interrupt
+    # leaves the output as it was.
+    parent = os.path.dirname(os.path.abspath(args.output))
     try:
-        os.makedirs(args.output, exist_ok=True)
+        os.makedirs(parent, exist_ok=True)
+        staging = tempfile.mkdtemp(prefix=f".{os.path.basename(os.path.abspath(args.output))}.staging-", dir=parent)
     except OSError as e:
         die(f"file error: cannot create '{args.output}': {e.strerror}", 3)
+    try:
+        return _build_into(args, staging, runs, analyses, fssas)
+    finally:
+        shutil.rmtree(staging, ignore_errors=True)
 
-    out = args.output
+
+def _inputs_of(args):
+    """The paths among a figure's arguments (lists of run, analysis or fssa records)."""
+    paths = []
+    for a in args:
+        for item in a if isinstance(a, list) else []:
+            if hasattr(item, "path"):
+                paths.append(item.path)
+    return paths
+
+
+def _publish(staging, output):
+    """Moves the staged files into output, the page last; fsyncs them and the folder."""
+    os.makedirs(output, exist_ok=True)
+    names = sorted(n for n in os.listdir(staging) if n != "index.html") + ["index.html"]
+    for name in names:
+        with open(os.path.join(staging, name), "rb") as f:
+            os.fsync(f.fileno())
+        os.replace(os.path.join(staging, name), os.path.join(output, name))
+    fd = os.open(output, os.O_RDONLY)
+    try:
+        os.fsync(fd)
+    finally:
+        os.close(fd)
+
+
+def _build_into(args, out, runs, analyses, fssas):
+    import figure as fg
+    import figures_analysis as fa
+    import figures_events as fe
+    import figures_runs as fr
+    import page
+
     failures = []
 
     def make(fn, *a):
         try:
             return fn(*a, out)
-        except Exception as e:  # a figure that fails is reported, the others are still made
+        except Exception as e:  # a figure that fails is reported by name and inputs, the others are still tried
             import matplotlib.pyplot as plt
             plt.close("all")
             where = traceback.extract_tb(e.__traceback__)[-1]
             msg = f"{type(e).__name__}: {e} ({os.path.basename(where.filename)}:{where.lineno})"
-            failures.append(f"{fn.__module__}.{fn.__name__}: {msg}")
+            inputs = _inputs_of(a)
+            shown = ", ".join(f"'{p}'" for p in inputs[:4]) + (f" and {len(inputs) - 4} more" if len(inputs) > 4 else "")
+            failures.append(f"{fn.__name__} from {shown or 'no inputs'}: {msg}")
             return fg.missing(fn.__name__, fn.__name__.replace("_", " "), f"failed while drawing: {msg}")
 
     sections = [
@@ -95,12 +136,15 @@ def build(args):
             if r["attrs"].get("fit_status", "ok") != "ok":
                 notes.append(f"'{f.path}' ({route}): no FSSA fit: {r['attrs'].get('fit_status')}")
     import answer
-    path, made, missing = page.write(out, sections, rows, notes, runs, analyses, fssas,
-                                     (answer.rows(analyses, fssas), answer.HEADER))
-    for f in failures:
-        print(f"{PREFIX}: figure failed: {f}", file=sys.stderr)
+    _, made, missing = page.write(out, sections, rows, notes, runs, analyses, fssas,
+                                  (answer.rows(analyses, fssas), answer.HEADER))
     if failures:
+        for f in failures:
+            print(f"{PREFIX}: figure failed: {f}", file=sys.stderr)
+        print(f"{PREFIX}: nothing written to '{args.output}'", file=sys.stderr)
         return 1
+    _publish(out, args.output)
+    path = os.path.join(args.output, "index.html")
     if not args.quiet:
         print(f"wrote '{path}': {made} figures, {missing} not available (reasons on the page), {len(rows)} fitted "
               "numbers")
@@ -108,6 +152,8 @@ def build(args):
 
 
 def main(argv):
+    # SIGTERM unwinds like SIGINT, so the staging folder is removed.
+    signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
     check_modules()
     args = parse(argv)
     sys.path.insert(0, os.path.dirname(os.path.abspath(__file__)))

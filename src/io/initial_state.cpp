@@ -2,6 +2,7 @@
 
 #include <fmt/format.h>
 
+#include <cctype>
 #include <cmath>
 #include <fstream>
 #include <string>
@@ -23,11 +24,18 @@ bool is_hdf5(const std::filesystem::path& file) {
   return in && std::string(sig, 8) == "\x89HDF\r\n\x1a\n";
 }
 
-// An extended XYZ file starts with a bare particle count.
+// An extended XYZ file starts with a bare particle count, or says so by its
+// name or its Lattice/Properties line (then a bad count gets the XYZ
+// reader's message, not the LAMMPS reader's).
 bool looks_like_xyz(const std::filesystem::path& file) {
+  std::string ext = file.extension().string();
+  for (char& c : ext) c = char(std::tolower(static_cast<unsigned char>(c)));
+  if (ext == ".xyz" || ext == ".extxyz") return true;
   std::ifstream in(file);
-  std::string first;
+  std::string first, second;
   std::getline(in, first);
+  std::getline(in, second);
+  if (second.find("Lattice=") != std::string::npos || second.find("Properties=") != std::string::npos) return true;
   const auto b = first.find_first_not_of(" \t");
   if (b == std::string::npos) return false;
   const auto e = first.find_last_not_of(" \t\r");

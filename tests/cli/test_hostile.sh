@@ -35,6 +35,13 @@ expect_ok export-bystander export run.h5 -o frame.xyz
 check "export leaves a file named like its temporary alone" grep -q "a user's file" frame.xyz.tmp
 rm -f frame.xyz frame.xyz.tmp
 
+# An XYZ file with a count that is not a number gets the XYZ reader's message.
+printf 'abc\nLattice="4 0 0 0 4 0 0 0 4" Properties=species:S:1:pos:R:3:radius:R:1\nA 0 0 0 0.5\n' >bad_count.xyz
+bad 3 xyz-bad-count "bad_count\.xyz:1: particle count 'abc' is not an integer" md "${S[@]}" \
+  --set 'system.initial="bad_count.xyz"' -o z.h5
+cp bad_count.xyz bad_count.state
+bad 3 xyz-by-its-header "bad_count\.state:1: particle count" md "${S[@]}" --set 'system.initial="bad_count.state"' -o z.h5
+
 # ---- damaged or forged run files ------------------------------------------------------
 edit() {  # NAME PYTHON: a copy of run.h5 as NAME, changed by PYTHON (f is the open file)
   cp run.h5 "$1"

@@ -92,6 +92,24 @@ PYEOF
 fi
 expect_clean_error mixed-ratio "mixed particle sizes.*md_256_066.h5.*1.2.*md_256_ratio2.h5.*1.5" report $IN/md_256_066.h5 $IN/md_256_ratio2.h5 -o bad
 
+# ---- a figure that fails leaves nothing: the page stays as it was -------------------------
+cp $IN/ana_066.h5 ana_broken.h5
+$PY -c "import h5py, sys; f = h5py.File('ana_broken.h5', 'a'); del f['analysis/correlation/r']"
+expect_fail_clean() {  # NAME REGEX ARGS...: exit 1, the regex on stderr, one line per failure
+  local name=$1 regex=$2
+  shift 2
+  "$GRANFLOW" "$@" >"$name.out" 2>"$name.err"
+  local code=$?
+  check "$name: exit 1 (was $code)" test "$code" -eq 1
+  check "$name: names the figure and its input" grep -Eq "$regex" "$name.err"
+}
+expect_fail_clean broken-new 'figure failed: correlation from .*ana_broken\.h5' report ana_broken.h5 -o broken
+check "broken: no output folder" test ! -e broken
+check "broken: no staging folder left" test -z "$(find . -maxdepth 1 -name '.*staging*')"
+before=$(sha256sum rep/index.html)
+expect_fail_clean broken-over 'figure failed: correlation' report ana_broken.h5 -o rep --overwrite
+check "broken: the existing report is untouched" test "$before" = "$(sha256sum rep/index.html)"
+
 # ---- partial inputs: what cannot be drawn says why ----------------------------------------
 if expect_ok partial report $IN/md_256_066.h5 $IN/aqs_quiet.h5 -o partial; then
   check "partial: only the run figures; the rest are not available with reasons" $CHECK_REPORT partial \
