@@ -10,7 +10,12 @@ build: setup
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DGRANFLOW_TESTS=ON
 	cmake --build $(BUILD) -j $(JOBS)
 
-run: build
+# `run` builds the granflow binary only: the tests are `make test`'s. Its
+# configure names no option, so it keeps what `make test` set in the same
+# folder (GRANFLOW_TESTS, GRANFLOW_WERROR) and neither undoes the other.
+run: setup
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release
+	cmake --build $(BUILD) -j $(JOBS) --target granflow
 	./$(BUILD)/granflow md --overwrite -o $(BUILD)/default_run.h5 --summary-json $(BUILD)/default_run.json
 
 # The tests build with -Werror, so a new warning fails the test command.
