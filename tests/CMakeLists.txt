@@ -61,6 +61,20 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
   endif()
 endif()
 
+# The report's readers and unit conversions (scripts/report/gfinputs.py,
+# units.py) on small HDF5 files each test writes itself.
+file(GLOB REPORT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/report/test_*.py)
+foreach(script ${REPORT_TESTS})
+  get_filename_component(name ${script} NAME_WE)
+  add_test(NAME report_${name} COMMAND /usr/bin/python3 ${script})
+  set_tests_properties(report_${name} PROPERTIES TIMEOUT 120)
+endforeach()
+# The Python is checked by pyflakes (Debian's python3-pyflakes; ruff is not
+# in Debian): unused or undefined names, imports, redefinitions.
+add_test(NAME python_pyflakes COMMAND /usr/bin/python3 -m pyflakes scripts workflow bench tests
+  WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
+set_tests_properties(python_pyflakes PROPERTIES TIMEOUT 120)
+
 # The repository stands on its own: no file points into the developers'
 # shared folder outside it (issue 24).
 add_test(NAME repository_stands_alone
