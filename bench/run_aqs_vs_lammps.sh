@@ -1,18 +1,19 @@
 #!/usr/bin/env bash
 # AQS seconds and force evaluations per step, granflow against LAMMPS, from
-# the same jammed state (LAMMPS's in.aqs.lmp makes it and writes it; granflow
-# reads that data file), phi = 0.66, dgamma = 1e-4, both held to the 2-norm
+# the same jammed state (bench/lammps/in.aqs.lmp makes it and writes it;
+# granflow reads that data file), phi = 0.66, dgamma = 1e-4, both held to the 2-norm
 # of the whole force vector <= 1e-10 (LAMMPS's ftol), interleaved.
 #
 # usage: bench/run_aqs_vs_lammps.sh [GRANFLOW_BINARY] > table.md
-# env:   LAMMPS_DECKS (required: the folder of the LAMMPS reference decks), SIZES (default "1024 4096"),
+# env:   SIZES (default "1024 4096"),
 #        STEPS (AQS steps per run, default 20), CORES (default "1 2"),
 #        WAIT (OMP_WAIT_POLICY of granflow: active (default) or passive),
-#        REPS (interleaved repetitions of each cell, median taken; default 1)
+#        REPS (interleaved repetitions of each cell, median taken; default 1),
+#        LAMMPS_DECKS (default bench/lammps)
+# Needs: lmp and mpirun (apt-get install lammps openmpi-bin).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 gf=${1:-$root/build/granflow}
-decks=${LAMMPS_DECKS:?set LAMMPS_DECKS to the folder of the LAMMPS reference decks (in.md_bench.lmp, in.make_state.lmp, settings.lmp, ...)}
 steps=${STEPS:-20}
 # OpenMP's wait policy for granflow: "active" (threads spin at barriers, as
 # on a dedicated node) or "passive" (they sleep: fair on a shared machine,
@@ -20,8 +21,8 @@ steps=${STEPS:-20}
 wait=${WAIT:-active}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-cp -r "$decks"/. "$work"/
-mkdir -p "$work/aqs"
+source "$root/bench/common.sh"
+(cd "$work" && python3 harmonic_table.py harmonic.table)
 
 lammps() {  # N STYLE NP -> "seconds_per_step evaluations_per_step"
   local tag=N$1_$2_np$3 cmd=(lmp -in in.aqs.lmp -var N "$1" -var minstyle "$2" -var nstep "$steps" -var tag "N$1_$2_np$3"

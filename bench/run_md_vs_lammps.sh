@@ -3,12 +3,14 @@
 # same states, same cores, one run at a time. Writes a Markdown table.
 #
 # usage: bench/run_md_vs_lammps.sh [GRANFLOW_BINARY] > table.md
-# env:   DIM (3, or 2 for disks with the decks of bench/lammps_2d), REPS (3),
+# env:   DIM (3, or 2 for disks), REPS (3),
 #        SIZES ("8192 65536"), PHIS ("0.64 0.66" in 3D, "0.84" in 2D),
-#        STEPS_8192 (5000), STEPS_65536 (1000), LAMMPS_DECKS (required: the folder of the LAMMPS reference decks),
-#        STATES (a folder kept between runs, where LAMMPS makes the states
-#        on first use: ~3 min for each 3D N = 65536 state, ~1 min for each
-#        2D state). N = 8192 in 3D is the shared state of LAMMPS_DECKS.
+#        STEPS_8192 (5000), STEPS_65536 (1000),
+#        STATES (a folder kept between runs, default build/bench_states, where
+#        LAMMPS makes the states with bench/lammps/in.state.lmp on first use:
+#        ~3 min for each 3D N = 65536 state, ~1 min for each 2D state),
+#        STATE_ARGS (extra lmp arguments for making states), LAMMPS_DECKS
+#        (default bench/lammps; bench/common.sh says what it must hold).
 # Every state is made at its own N: a replica of a small state is periodic,
 # which both engines run faster than a state made at that N (at N = 65536,
 # phi = 0.66, granflow 4.0e7 against 3.6e7 atom-steps/s, LAMMPS 5.3e6
@@ -17,7 +19,6 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 gf=${1:-$root/build/granflow}
-decks=${LAMMPS_DECKS:?set LAMMPS_DECKS to the folder of the LAMMPS reference decks (in.md_bench.lmp, in.make_state.lmp, settings.lmp, ...)}
 reps=${REPS:-3}
 dim=${DIM:-3}
 sizes=${SIZES:-8192 65536}
@@ -25,21 +26,12 @@ states=${STATES:-$root/build/bench_states}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 source "$root/bench/common.sh"
-cp -r "$decks"/. "$work"/
-cp "$root"/bench/lammps_2d/*.lmp "$work"/
-mkdir -p "$work/bench" "$states"
-if [ "$dim" = 3 ]; then
-  phis=${PHIS:-0.64 0.66}
-  deck=in.md_bench.lmp; prefix=state; maker=in.make_state.lmp
-else
-  phis=${PHIS:-0.84}
-  deck=in.md_bench_2d.lmp; prefix=state2d; maker=in.make_state_2d.lmp
-fi
+if [ "$dim" = 3 ]; then phis=${PHIS:-0.64 0.66}; else phis=${PHIS:-0.84}; fi
+prefix=state_d$dim
 for phi in $phis; do
   for n in $sizes; do
     s=$states/${prefix}_N${n}_phi$phi.data
-    if [ "$dim" = 3 ] && [ "$n" = 8192 ]; then s=$decks/states/state_N8192_phi$phi.data; fi
-    lammps_state $maker $n "$phi" "$s"
+    lammps_state "$dim" "$n" "$phi" "$s"
     cp "$s" "$work/states/${prefix}_N${n}_phi$phi.data"
   done
 done
@@ -47,8 +39,8 @@ done
 # LAMMPS: timesteps/s of the timed run (its "Performance" line) times N.
 lammps_rate() {  # N PHI NP STEPS
   local log="$work/bench/lmp_$1_$2_$3.log"
-  local cmd=(lmp -in "$deck" -var data "states/${prefix}_N$1_phi$2.data" -var skin 0.2 -var nsteps "$4"
-             -var nwarm 200 -log "$log" -screen none)
+  local cmd=(lmp -in in.shear.lmp -var dim "$dim" -var data "states/${prefix}_N$1_phi$2.data" -var skin 0.2
+             -var nsteps "$4" -var warm_steps 200 -log "$log" -screen none)
   if [ "$3" = 1 ]; then (cd "$work" && "${cmd[@]}" >/dev/null)
   else (cd "$work" && mpirun -np "$3" --allow-run-as-root --oversubscribe "${cmd[@]}" >/dev/null); fi
   lammps_atom_steps_per_second "$log" "$1"

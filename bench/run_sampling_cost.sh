@@ -4,18 +4,23 @@
 # Writes a Markdown table of medians and their ratio.
 #
 # usage: bench/run_sampling_cost.sh [GRANFLOW_BINARY] > table.md
-# env:   LAMMPS_DECKS (required: the folder of the LAMMPS reference decks, with states/), REPS (default 3),
-#        STEPS_8192 (default 20000), STEPS_65536 (default 4000),
-#        SIZES (default "8192 65536"), THREADS (default "1 2")
+# env:   REPS (default 3), STEPS_8192 (default 20000), STEPS_65536 (default 4000),
+#        SIZES (default "8192 65536"), THREADS (default "1 2"),
+#        STATES (default build/bench_states: LAMMPS makes the N = 8192 state
+#        there with bench/lammps/in.state.lmp on first use; N = 65536 is its
+#        2x2x2 replica), STATE_ARGS (extra lmp arguments for making it),
+#        LAMMPS_DECKS (default bench/lammps)
+# Needs: lmp (apt-get install lammps).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 gf=${1:-$root/build/granflow}
-decks=${LAMMPS_DECKS:?set LAMMPS_DECKS to the folder of the LAMMPS reference decks (in.md_bench.lmp, in.make_state.lmp, settings.lmp, ...)}
 reps=${REPS:-3}
+states=${STATES:-$root/build/bench_states}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 source "$root/bench/common.sh"
-cp "$decks/states/state_N8192_phi0.66.data" "$work/"
+lammps_state 3 8192 0.66 "$states/state_d3_N8192_phi0.66.data"
+cp "$states/state_d3_N8192_phi0.66.data" "$work/state_N8192_phi0.66.data"
 python3 "$root/bench/replicate_data.py" "$work/state_N8192_phi0.66.data" "$work/state_N65536_phi0.66.data" 2
 
 rate() {  # N THREADS STEPS SAMPLE_EVERY

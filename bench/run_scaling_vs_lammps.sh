@@ -4,10 +4,12 @@
 # how much of the rise with N the reference engine shares. Writes Markdown.
 #
 # usage: bench/run_scaling_vs_lammps.sh [GRANFLOW_BINARY] > table.md
-# env:   ATOM_STEPS (6.55e7 at every N), REPS (3 interleaved pairs; the
-#        medians are shown), LAMMPS_DECKS (required: the folder of the LAMMPS reference decks),
-#        STATES (a folder kept between runs: LAMMPS makes each N's state there
-#        on first use, ~20 min in all, most of it N = 131072 and 262144)
+# env:   SIZES (1024 ... 262144), ATOM_STEPS (6.55e7 at every N), REPS (3
+#        interleaved pairs; the medians are shown), STATES (a folder kept
+#        between runs, default build/bench_states_scaling: LAMMPS makes each N's
+#        state there with bench/lammps/in.state.lmp on first use, ~20 min in
+#        all, most of it N = 131072 and 262144), STATE_ARGS (extra lmp
+#        arguments for making states), LAMMPS_DECKS (default bench/lammps)
 # Every state is made at its own N, not replicated: a replica is periodic
 # with the small cell's period, and both engines then run it as fast as the
 # small state (granflow at N = 16384: 19.7 ns per atom-step for 8 copies of
@@ -16,7 +18,6 @@
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 gf=${1:-$root/build/granflow}
-decks=${LAMMPS_DECKS:?set LAMMPS_DECKS to the folder of the LAMMPS reference decks (in.md_bench.lmp, in.make_state.lmp, settings.lmp, ...)}
 atom_steps=${ATOM_STEPS:-65536000}
 reps=${REPS:-3}
 sizes=${SIZES:-1024 4096 8192 16384 65536 131072 262144}
@@ -24,16 +25,14 @@ states=${STATES:-$root/build/bench_states_scaling}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
 source "$root/bench/common.sh"
-cp -r "$decks"/. "$work"/
-mkdir -p "$states" "$work/bench"
 phi=0.66
-state() { echo "$states/state_N$1_phi$phi.data"; }
-for n in $sizes; do lammps_state in.make_state.lmp $n $phi "$(state $n)"; done
+state() { echo "$states/state_d3_N$1_phi$phi.data"; }
+for n in $sizes; do lammps_state 3 "$n" $phi "$(state "$n")"; done
 
 # ns per atom-step of LAMMPS's timed run.
 lammps_ns() {  # N STEPS
   local log="$work/bench/lmp_$1.log"
-  (cd "$work" && lmp -in in.md_bench.lmp -var data "$(state $1)" -var skin 0.2 -var nsteps "$2" -var nwarm 200 \
+  (cd "$work" && lmp -in in.shear.lmp -var data "$(state $1)" -var skin 0.2 -var nsteps "$2" -var warm_steps 200 \
       -log "$log" -screen none >/dev/null)
   local rate
   rate=$(lammps_atom_steps_per_second "$log" "$1")

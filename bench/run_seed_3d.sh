@@ -6,19 +6,23 @@
 # steps, scaled to the same number of steps.
 #
 # usage: bench/run_seed_3d.sh [GRANFLOW_BINARY] > table.md
-# env:   LAMMPS_DECKS (required: the folder of the LAMMPS reference decks), STRAIN (default 5),
-#        LAMMPS_STEPS (default 20000), KEEP (a folder to keep the run file in)
+# env:   STRAIN (default 5), LAMMPS_STEPS (default 20000), KEEP (a folder to
+#        keep the run file in), STATES (default build/bench_states: LAMMPS makes
+#        the N = 8192 state there with bench/lammps/in.state.lmp on first use;
+#        the run's N = 65536 state is its 2x2x2 replica), STATE_ARGS (extra lmp
+#        arguments for making it), LAMMPS_DECKS (default bench/lammps)
+# Needs: lmp and mpirun (apt-get install lammps openmpi-bin).
 set -euo pipefail
 root=$(cd "$(dirname "$0")/.." && pwd)
 gf=${1:-$root/build/granflow}
-decks=${LAMMPS_DECKS:?set LAMMPS_DECKS to the folder of the LAMMPS reference decks (in.md_bench.lmp, in.make_state.lmp, settings.lmp, ...)}
 strain=${STRAIN:-5}
 lsteps=${LAMMPS_STEPS:-20000}
+states=${STATES:-$root/build/bench_states}
 work=$(mktemp -d)
 trap 'rm -rf "$work"' EXIT
-cp "$decks"/settings.lmp "$decks"/forcefield_granular.lmp "$root"/bench/lammps_seed/in.seed_3d.lmp "$work"/
-mkdir -p "$work/states"
-python3 "$root/bench/replicate_data.py" "$decks/states/state_N8192_phi0.66.data" "$work/states/state_N65536_phi0.66.data" 2
+source "$root/bench/common.sh"
+lammps_state 3 8192 0.66 "$states/state_d3_N8192_phi0.66.data"
+python3 "$root/bench/replicate_data.py" "$states/state_d3_N8192_phi0.66.data" "$work/states/state_N65536_phi0.66.data" 2
 
 out=${KEEP:-$work}/seed_3d
 /usr/bin/time -f "%e %M" -o "$work/gf.time" "$gf" md --quiet --overwrite \
