@@ -60,7 +60,8 @@ Particles<D> minimised_random_mixture(const Context& ctx, Box<D>& box) {
   settings.max_iterations = ctx.config.aqs.max_iterations;
   settings.interrupt = stop_requested;
   const auto fire = minimisation::make_minimiser("fire");
-  const auto r = minimise_energy(p, box, list, Harmonic{ctx.config.contact.stiffness}, 0.0, *fire, settings);
+  const auto r = with_law(ctx.setup.contact_law, Harmonic{ctx.config.contact.stiffness},
+                          [&](const auto& law) { return minimise_energy(p, box, list, law, 0.0, *fire, settings); });
   if (r.status == minimisation::Status::interrupted) throw Interrupted{};
   if (r.status != minimisation::Status::converged)
     throw MinimisationError(fmt::format("the energy minimisation of the random start ended {} with max|F_i| = {:.3g} "

@@ -13,7 +13,8 @@
 namespace granflow {
 
 struct MdSetup {
-  SpringDashpot law;
+  SpringDashpot law;          // k and eta, of either law (contact_law)
+  ContactLawKind contact_law = ContactLawKind::linear;
   double collision_time = 0;  // t_c
   double time_unit = 0;       // t0 = eta / k_s
   double dt = 0;
@@ -23,7 +24,7 @@ struct MdSetup {
   std::int64_t snapshot_interval = 0;  // steps between frames; 0 = last only
   std::vector<std::string> warnings;
 
-  MdParameters parameters(double skin) const { return {law, dt, gammadot, scheme, skin}; }
+  MdParameters parameters(double skin) const { return {law, dt, gammadot, scheme, skin, contact_law}; }
 };
 
 MdSetup derive_md_setup(const Config& config);

@@ -26,11 +26,12 @@ namespace granflow {
 enum class ShearScheme { sllod, affine_remap };
 
 struct MdParameters {
-  SpringDashpot law;
+  SpringDashpot law;  // k and eta; the law itself is contact_law's form of them
   double dt = 0.01;
   double gammadot = 0;  // in 1/time (not scaled by t0)
   ShearScheme scheme = ShearScheme::sllod;
   double skin = 0.2;
+  ContactLawKind contact_law = ContactLawKind::linear;  // contact.law
 };
 
 template <int D>
@@ -44,7 +45,9 @@ class MdSystem {
   ContactSums<D> start() {
     list_.rebuild(p_, box_, strain_);
     ContactSums<D> sums;
-    compute_forces(p_, box_, list_, par_.law, par_.gammadot, NoFollowUp{}, false, &sums);
+    with_law(par_.contact_law, par_.law, [&](const auto& law) {
+      compute_forces(p_, box_, list_, law, par_.gammadot, NoFollowUp{}, false, &sums);
+    });
     return sums;
   }
 
@@ -94,12 +97,16 @@ class MdSystem {
       // A non-finite position forces the rebuild, whose check names the particle.
       const bool rebuild_now = non_finite || list_.needs_rebuild_given(max_d2, strain_);
       if (team.leader()) rebuild = rebuild_now;
-      if (!rebuild_now) forces_in_team(team, p_, box_, list_, par_.law, gd, kick, true, with_sums);
+      if (!rebuild_now)
+        with_law(par_.contact_law, par_.law,
+                 [&](const auto& law) { forces_in_team(team, p_, box_, list_, law, gd, kick, true, with_sums); });
     });
     if (rebuild) {
       list_.rebuild(p_, box_, strain_);
       ContactSums<D> sums;
-      compute_forces(p_, box_, list_, par_.law, gd, kick, false, with_sums ? &sums : nullptr);
+      with_law(par_.contact_law, par_.law, [&](const auto& law) {
+        compute_forces(p_, box_, list_, law, gd, kick, false, with_sums ? &sums : nullptr);
+      });
       if (with_sums) return sums;
       return std::nullopt;
     }
@@ -109,7 +116,10 @@ class MdSystem {
 
   // Observables of the current state (full-step velocities), computed afresh.
   StateObservables observe() const {
-    return make_observables(p_, box_, list_, contact_sums(p_, box_, list_, par_.law, par_.gammadot));
+    const ContactSums<D> sums = with_law(par_.contact_law, par_.law, [&](const auto& law) {
+      return contact_sums(p_, box_, list_, law, par_.gammadot);
+    });
+    return make_observables(p_, box_, list_, sums);
   }
 
   // Observables from the sums of a force evaluation of this state.

@@ -1,5 +1,6 @@
-// The engine as a minimiser's Objective: U = sum k zeta^2 / 2 and its force
-// at fixed strain, from the pair list and the harmonic law (forces.hpp).
+// The engine as a minimiser's Objective: U (sum k zeta^2 / 2 for the harmonic
+// law, the Hertz energy for Hertz) and its force at fixed strain, from the
+// pair list and a velocity-free ContactLaw (forces.hpp).
 //
 // The minimiser's x holds the continuous positions in tag order. The engine
 // keeps its own order, re-sorted at pair-list rebuilds, with positions
@@ -24,10 +25,12 @@
 
 namespace granflow {
 
-template <int D>
+template <int D, ContactLaw Law = Harmonic>
 class EngineObjective final : public minimisation::Objective {
+  static_assert(!Law::uses_velocity, "a minimiser's law is velocity-free");
+
  public:
-  EngineObjective(Particles<D>& p, Box<D>& box, PairList<D>& list, Harmonic law, double strain)
+  EngineObjective(Particles<D>& p, Box<D>& box, PairList<D>& list, Law law, double strain)
       : p_(p), box_(box), list_(list), law_(law), strain_(strain), index_(p.index_of_tag()), image_(p.size()) {}
 
   std::size_t particles() const override { return p_.size(); }
@@ -45,7 +48,7 @@ class EngineObjective final : public minimisation::Objective {
     for (std::size_t t = 0; t < p_.size(); ++t)
       for (int a = 0; a < D; ++a) p_.position[index_[t]][a] = x[t * D + a] - image_[t][a];
     if (needs_rebuild()) rebuild(x);
-    sums_ = energy_and_forces(p_, box_, list_, HarmonicEnergyOnly{law_});
+    sums_ = energy_and_forces(p_, box_, list_, energy_only(law_));
     for (std::size_t t = 0; t < p_.size(); ++t)
       for (int a = 0; a < D; ++a) force[t * D + a] = p_.force[index_[t]][a];
     return sums_.energy;
@@ -93,7 +96,7 @@ class EngineObjective final : public minimisation::Objective {
       team.barrier();
       return std::numeric_limits<double>::quiet_NaN();
     }
-    forces_in_team(team, p_, box_, list_, HarmonicEnergyOnly{law_}, 0.0, NoFollowUp{}, false, true);
+    forces_in_team(team, p_, box_, list_, energy_only(law_), 0.0, NoFollowUp{}, false, true);
     team.barrier();
     if (team.leader()) sums_ = block_sums_total<D>(list_.force_scratch());
     team.barrier();
@@ -101,7 +104,7 @@ class EngineObjective final : public minimisation::Objective {
   }
 
   double energy_of_arrays() override {
-    sums_ = contact_sums(p_, box_, list_, HarmonicEnergyOnly{law_}, 0.0);
+    sums_ = contact_sums(p_, box_, list_, energy_only(law_), 0.0);
     return sums_.energy;
   }
 
@@ -174,7 +177,7 @@ class EngineObjective final : public minimisation::Objective {
   Particles<D>& p_;
   Box<D>& box_;
   PairList<D>& list_;
-  Harmonic law_;
+  Law law_;
   double strain_;
   std::vector<std::uint32_t> index_;  // tag -> engine index
   std::vector<Vec<D>> image_;         // x_t - engine position of t

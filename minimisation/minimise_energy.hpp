@@ -1,4 +1,4 @@
-// Minimises the engine's harmonic energy in place: the particles, box and
+// Minimises the engine's energy (of a velocity-free law: Harmonic, Hertz) in place: the particles, box and
 // pair list end at the minimum (with its forces and, on request, its sums
 // with the virials), ready to be sheared or
 // integrated. Both drivers use it: AQS after every strain step, and the
@@ -12,12 +12,12 @@
 
 namespace granflow {
 
-template <int D>
-minimisation::MinimiserResult minimise_energy(Particles<D>& p, Box<D>& box, PairList<D>& list, const Harmonic& law,
+template <int D, ContactLaw Law>
+minimisation::MinimiserResult minimise_energy(Particles<D>& p, Box<D>& box, PairList<D>& list, const Law& law,
                                               double strain, minimisation::Minimiser& minimiser,
                                               const minimisation::MinimiserSettings& settings,
                                               ContactSums<D>* sums = nullptr) {
-  EngineObjective<D> objective(p, box, list, law, strain);
+  EngineObjective<D, Law> objective(p, box, list, law, strain);
   std::vector<double> x = objective.positions();
   const auto r = minimiser.minimise(objective, x, settings);
   // The minimum's full sums (virials too): one more evaluation at the same positions.

@@ -43,7 +43,7 @@ struct ContactSums {
   double energy = 0;
   std::array<double, D * D> virial_elastic{};
   std::array<double, D * D> virial_damping{};
-  double elastic_force = 0;  // sum over contacts of k zeta
+  double elastic_force = 0;  // sum over contacts of the spring force (k zeta for the linear law)
   std::int64_t contacts = 0;
 
   void add(const PairSums& s) {
@@ -120,7 +120,7 @@ inline void prefetch_line(const void* at) {
 }
 
 // The records law Law reads hold the particles' current state.
-template <class Law, int D>
+template <ContactLaw Law, int D>
 bool records_match(const Particles<D>& p, const ForceScratch& scratch) {
   const auto& packed = scratch.records_for<Law>();
   if (packed.size() != p.size()) return false;
@@ -248,7 +248,7 @@ struct OwnedForces {
 // at a time (so the lists are small beside the particles' arrays).
 constexpr std::size_t kFromBelowChunk = 1024;
 
-template <int D, class Law>
+template <int D, ContactLaw Law>
 void subtract_pairs_from_below(const Law& law, const PairKernelInput& in, const PairList<D>& list, Vec<D>* f,
                                std::int64_t lo, std::int64_t hi) {
   // Per thread, kept between calls.
@@ -327,7 +327,7 @@ inline double seconds_since(std::chrono::steady_clock::time_point start) {
 // pair forces of whole blocks of particles into the per-pair buffer, with
 // with_sums the blocks' sums; a barrier; pass 2 the gather. Each pass is
 // split by the threads' measured speeds.
-template <int D, class Law, class FollowUp>
+template <int D, ContactLaw Law, class FollowUp>
 void two_pass_forces(const Team& team, Particles<D>& p, PairList<D>& list, const Law& law,
                      const PairKernelInput& in, const FollowUp& follow_up, bool with_sums) {
   ForceScratch& scratch = list.force_scratch();
@@ -366,7 +366,7 @@ void two_pass_forces(const Team& team, Particles<D>& p, PairList<D>& list, const
 // contact sums. follow_up(i) runs on each of its particles once the forces
 // are final: after each block. It ends without a barrier: one must follow
 // before anyone reads other threads' forces or the sums.
-template <int D, class Law, class FollowUp>
+template <int D, ContactLaw Law, class FollowUp>
 void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairList<D>& list, const Law& law,
                     double gammadot, const FollowUp& follow_up, bool records_packed, bool with_sums) {
   ForceScratch& scratch = list.force_scratch();
@@ -428,15 +428,15 @@ ContactSums<D> block_sums_total(const ForceScratch& scratch) {
   return sums;
 }
 
-// Forces on every particle from contact law `law` (SpringDashpot or
-// Harmonic) at shear rate gammadot (which enters the dashpot's relative
+// Forces on every particle from contact law `law` (any ContactLaw:
+// SpringDashpot, HertzSpringDashpot, Harmonic, Hertz, ...) at shear rate gammadot (which enters the dashpot's relative
 // velocity), by forces_in_team on a team of its own. follow_up(i) runs as
 // soon as particle i's force is final (the integrator's half kick).
 // records_packed says the caller already packed the records of the current
 // positions and velocities (forces_in_team checks it in debug builds). With
 // `sums`, the contact sums of this evaluation are written there, from the
 // velocities the forces were made of.
-template <int D, class Law, class FollowUp = NoFollowUp>
+template <int D, ContactLaw Law, class FollowUp = NoFollowUp>
 void compute_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const Law& law, double gammadot,
                     FollowUp&& follow_up = {}, bool records_packed = false, ContactSums<D>* sums = nullptr) {
   run_team([&](const Team& team) {
@@ -445,10 +445,10 @@ void compute_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const
   if (sums) *sums = block_sums_total<D>(list.force_scratch());
 }
 
-// The harmonic energy U = sum k zeta^2 / 2 and the forces -grad U of the
-// positions alone (velocities ignored), with the virial: what a minimiser
-// evaluates. No allocation; thread-count invariant like compute_forces.
-template <int D, class Law = Harmonic>
+// The energy U of a velocity-free law (Harmonic: sum k zeta^2 / 2; Hertz)
+// and the forces -grad U of the positions alone (velocities ignored), with
+// the virial: what a minimiser evaluates. No allocation; thread-count invariant like compute_forces.
+template <int D, ContactLaw Law = Harmonic>
 ContactSums<D> energy_and_forces(Particles<D>& p, const Box<D>& box, PairList<D>& list, const Law& law) {
   static_assert(!Law::uses_velocity, "energy_and_forces is for the velocity-free law");
   ContactSums<D> sums;
@@ -458,7 +458,7 @@ ContactSums<D> energy_and_forces(Particles<D>& p, const Box<D>& box, PairList<D>
 
 // Energy, virials and contacts of the current state (velocities as they are
 // now), leaving the particles' forces and the list's work arrays untouched.
-template <int D, class Law>
+template <int D, ContactLaw Law>
 ContactSums<D> contact_sums(const Particles<D>& p, const Box<D>& box, const PairList<D>& list, const Law& law,
                             double gammadot) {
   ForceScratch scratch;

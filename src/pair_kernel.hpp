@@ -6,8 +6,9 @@
 // radius into 32 bytes for a law without velocities), so a SIMD build loads
 // one record per particle and transposes 8 (AVX-512) or 4 (AVX2) of them
 // into lanes instead of gathering. The scalar loop is the reference and the
-// fallback; all evaluate the law of contact.hpp, and every path gives a pair
-// the same force bits.
+// fallback; all evaluate a ContactLaw of contact.hpp (a template parameter:
+// each law gets its own loops, no branch per pair), and every path gives a
+// pair the same force bits.
 //
 // One call makes one sum over its whole range, added in lanes and then
 // across them in a fixed order; the caller picks the ranges (forces.hpp:
@@ -56,7 +57,7 @@ inline void first_members(const PairKernelInput& in, std::int64_t q0, std::int64
 }
 
 // The records law `Law` reads.
-template <class Law>
+template <ContactLaw Law>
 const auto* records_of(const PairKernelInput& in) {
   if constexpr (Law::uses_velocity) return in.particles;
   else return in.positions;
@@ -69,7 +70,7 @@ struct SumLanes {
   SumLanes() { elastic.fill(T(0.0)); damping.fill(T(0.0)); }
 };
 
-template <class Law, class T>
+template <ContactLaw Law, class T>
 [[gnu::always_inline]] inline void accumulate_contact(SumLanes<T>& s, const Law& law, const PairGeometry<T>& g, T vn) {
   const T el = where_touching(g.zeta, law.elastic_over_r(g));
   const T dm = where_touching(g.zeta, law.damping_over_r(g, vn));
@@ -80,7 +81,7 @@ template <class Law, class T>
       if constexpr (Law::uses_velocity) s.damping[k] += rr[k] * dm;
     }
   }
-  s.energy += where_touching(g.zeta, law.energy(g.zeta));
+  s.energy += where_touching(g.zeta, law.energy(g));
   s.elastic_force += el * g.r;
   s.contacts += where_touching(g.zeta, T(1.0));
 }
@@ -104,7 +105,7 @@ template <int D, class Record>
   const double dx = a.x - b.x - (n0 * L + n1 * offset);
   const double dy = a.y - b.y - n1 * L;
   const double dz = D == 3 ? a.z - b.z - PairEntry::image(code, 2) * L : 0.0;
-  return pair_geometry(dx, dy, dz, a.radius + b.radius);
+  return pair_geometry(dx, dy, dz, a.radius + b.radius, a.radius, b.radius);
 }
 
 // Geometry of stored pair q, whose first member is i, from the records
@@ -122,7 +123,7 @@ template <int D, class Record>
 // Pairs [in.begin, in.end): sink(q, i, f) for each in order, i its first
 // member, f pointing to fx fy fz 0 (32-byte aligned; z = 0 in 2D), and
 // with kSums their sum in *sum.
-template <int D, bool kSums, class Law, class Sink>
+template <int D, bool kSums, ContactLaw Law, class Sink>
 inline void pair_forces_scalar(const Law& law, const PairKernelInput& in, Sink&& sink, PairSums* sum = nullptr) {
   SumLanes<double> acc;
   const auto* records = records_of<Law>(in);
@@ -175,7 +176,7 @@ inline PairSums reduce_lanes(const SumLanes<V>& s) {
 // Pairs q0 .. q0 + lanes - 1, one per lane of V (V8 or V4), with first
 // members first[0 .. lanes - 1]. Their forces go to xyz[4k .. 4k + 3] for
 // lane k (fx fy fz 0).
-template <int D, bool kSums, class Law, class V>
+template <int D, bool kSums, ContactLaw Law, class V>
 [[gnu::always_inline]] inline void pair_forces_block(const Law& law, const PairKernelInput& in,
                                                      const std::uint32_t* first, double* xyz, std::int64_t q0,
                                                      int lanes, SumLanes<V>& acc) {
@@ -212,7 +213,7 @@ template <int D, bool kSums, class Law, class V>
   const V dz = D == 3 ? (ci[2] - cj[2]) - n2 * L : V(0.0);
   // Idle lanes get no overlap, so they add nothing to the sums.
   const V contact_distance = first_lanes(lanes, ci[3] + cj[3], V(-1.0));
-  const PairGeometry<V> g = pair_geometry(dx, dy, dz, contact_distance);
+  const PairGeometry<V> g = pair_geometry(dx, dy, dz, contact_distance, ci[3], cj[3]);
   V vn(0.0);
   if constexpr (Law::uses_velocity) vn = normal_velocity(g, ci[4] - cj[4], ci[5] - cj[5], ci[6] - cj[6], V(in.gammadot));
   const V fmag = where_touching(g.zeta, law.force_over_r(g, vn));
@@ -226,7 +227,7 @@ template <int D, bool kSums, class Law, class V>
 // Forces (and with kSums their sum) of the pairs [in.begin, in.end), by
 // the SIMD path of this build, else the scalar loop. The sink is taken and
 // returned by value, so its state can live in registers through the loop.
-template <int D, bool kSums, class Law, class Sink>
+template <int D, bool kSums, ContactLaw Law, class Sink>
 inline Sink pair_forces(const Law& law, const PairKernelInput& in, Sink sink, PairSums* sum = nullptr) {
 #if defined(__AVX512F__) || defined(__AVX2__)
   constexpr int W = KernelLanes::kLanes;
@@ -252,7 +253,7 @@ inline Sink pair_forces(const Law& law, const PairKernelInput& in, Sink sink, Pa
 // of [in.begin, in.end), straight from the lanes: the per-pair buffer of
 // forces.hpp's two-pass form. A short last chunk goes through the stack, so
 // nothing past in.end is written (those slots may be another thread's).
-template <int D, bool kSums, class Law>
+template <int D, bool kSums, ContactLaw Law>
 inline void pair_forces_to(const Law& law, const PairKernelInput& in, double* out, PairSums* sum = nullptr) {
 #if defined(__AVX512F__) || defined(__AVX2__)
   constexpr int W = KernelLanes::kLanes;

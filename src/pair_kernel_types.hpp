@@ -32,7 +32,7 @@ struct PairSums {
   double energy = 0;
   std::array<double, kSymmetric> virial_elastic{};  // sum r_a f_b of the spring part
   std::array<double, kSymmetric> virial_damping{};  // and of the dashpot part
-  double elastic_force = 0;  // sum of k zeta: the mean contact force is this / contacts
+  double elastic_force = 0;  // sum of the spring force (k zeta linear): the mean contact force is this / contacts
   std::int64_t contacts = 0;
 };
 

@@ -72,7 +72,8 @@ AqsSystem<D> initial_system(const Context& ctx) {
   const double skin = ctx.config.md.skin;
   if (ctx.resume_from) {
     const Checkpoint& c = *ctx.resume_from;
-    AqsSystem<D> s(particles_from<D>(c), Box<D>{c.box_length, c.continuous_offset}, skin, ctx.setup.law, c.strain);
+    AqsSystem<D> s(particles_from<D>(c), Box<D>{c.box_length, c.continuous_offset}, skin, ctx.setup.law, c.strain,
+                   ctx.setup.contact_law);
     s.restore(c.strain, unflatten<D>(c.build_position), c.build_offset, c.build_strain);
     return s;
   }
@@ -80,10 +81,11 @@ AqsSystem<D> initial_system(const Context& ctx) {
   if (ctx.initial) {
     const double strain = sc.initial_strain == "continue" ? ctx.initial->strain : 0.0;
     s.emplace(particles_from<D>(*ctx.initial), Box<D>{ctx.initial->box_length, ctx.initial->lees_edwards_offset}, skin,
-              ctx.setup.law, strain);
+              ctx.setup.law, strain, ctx.setup.contact_law);
   } else {
     Box<D> box{box_length_for<D>(sc.particles, sc.size_ratio, sc.volume_fraction), 0.0};
-    s.emplace(random_mixture<D>(sc.particles, sc.size_ratio, box, sc.seed), box, skin, ctx.setup.law, 0.0);
+    s.emplace(random_mixture<D>(sc.particles, sc.size_ratio, box, sc.seed), box, skin, ctx.setup.law, 0.0,
+              ctx.setup.contact_law);
   }
   s->start();
   // AQS starts from an energy minimum at the initial strain; a stop request

@@ -15,6 +15,7 @@ AqsSetup derive_aqs_setup(const Config& c, double max_radius) {
   const AqsConfig& a = c.aqs;
   AqsSetup s;
   s.law = Harmonic{c.contact.stiffness};
+  s.contact_law = contact_law_kind(c.contact.law);
   if (a.refine && a.min_strain_step >= a.strain_step)
     throw ConfigError(fmt::format("aqs.min_strain_step = {} must be smaller than aqs.strain_step = {} when aqs.refine "
                                   "= true (the refinement bisects the step down to it)",

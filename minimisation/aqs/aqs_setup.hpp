@@ -11,7 +11,8 @@
 namespace granflow {
 
 struct AqsSetup {
-  Harmonic law;
+  Harmonic law;  // k; contact_law picks its form
+  ContactLawKind contact_law = ContactLawKind::linear;
   minimisation::MinimiserSettings settings;       // the initial minimum (FIRE's random-start defaults)
   minimisation::MinimiserSettings step_settings;  // each strain step: the same test, FIRE tuned for near-minimum starts
   std::int64_t steps = 0;  // full strain steps of the run

@@ -29,15 +29,17 @@ class AqsSystem {
     ContactSums<D> sums;
   };
 
-  AqsSystem(Particles<D> particles, Box<D> box, double skin, Harmonic law, double strain = 0)
-      : p_(std::move(particles)), box_(box), law_(law), list_(skin, 2.0 * max_radius(p_)), strain_(strain) {
+  // `law` holds k; `kind` picks its form (contact.law: Harmonic or Hertz).
+  AqsSystem(Particles<D> particles, Box<D> box, double skin, Harmonic law, double strain = 0,
+            ContactLawKind kind = ContactLawKind::linear)
+      : p_(std::move(particles)), box_(box), law_(law), kind_(kind), list_(skin, 2.0 * max_radius(p_)), strain_(strain) {
     for (auto& v : p_.velocity) v = Vec<D>{};
   }
 
   // Builds the pair list and evaluates the state.
   void start() {
     list_.rebuild(p_, box_, strain_);
-    sums_ = energy_and_forces(p_, box_, list_, law_);
+    sums_ = evaluate();
   }
 
   // Continues a checkpoint: the list as it was built, the forces re-evaluated
@@ -45,7 +47,7 @@ class AqsSystem {
   void restore(double strain, const std::vector<Vec<D>>& build_position, double build_offset, double build_strain) {
     strain_ = strain;
     list_.restore(p_, build_position, build_offset, build_strain, box_);
-    sums_ = energy_and_forces(p_, box_, list_, law_);
+    sums_ = evaluate();
   }
 
   void apply_strain(double dgamma) {
@@ -59,14 +61,15 @@ class AqsSystem {
   // starts from the same list and gives the same bits).
   double energy() {
     if (list_.needs_rebuild(p_, strain_)) list_.rebuild(p_, box_, strain_);
-    sums_ = energy_and_forces(p_, box_, list_, law_);
+    sums_ = evaluate();
     return sums_.energy;
   }
 
   // Minimises U at the current strain; on return the forces and sums are
   // those of the returned state (the minimisers' contract).
   minimisation::MinimiserResult minimise(minimisation::Minimiser& m, const minimisation::MinimiserSettings& s) {
-    return minimise_energy(p_, box_, list_, law_, strain_, m, s, &sums_);
+    return with_law(kind_, law_,
+                    [&](const auto& law) { return minimise_energy(p_, box_, list_, law, strain_, m, s, &sums_); });
   }
 
   Saved save() const {
@@ -107,9 +110,14 @@ class AqsSystem {
   double strain() const { return strain_; }
 
  private:
+  ContactSums<D> evaluate() {
+    return with_law(kind_, law_, [&](const auto& law) { return energy_and_forces(p_, box_, list_, law); });
+  }
+
   Particles<D> p_;
   Box<D> box_;
   Harmonic law_;
+  ContactLawKind kind_;
   PairList<D> list_;
   double strain_;
   ContactSums<D> sums_;

@@ -101,6 +101,14 @@ const std::vector<Key>& registry() {
        .valid = [](const Value& v) { return as_float(v) > 0 && as_float(v) <= 1; },
        .get = [](const Config& c) -> Value { return c.contact.restitution; },
        .set = [](Config& c, const Value& v) { c.contact.restitution = as_float(v); }},
+      {.name = "contact.law", .type = Type::string,
+       .doc = "normal contact law: \"linear\" spring-dashpot (k_s zeta - eta v_n) or \"hertz\", the same spring "
+              "and dashpot times sqrt(zeta R_eff), R_eff = R_i R_j/(R_i + R_j) (LAMMPS's gran/hertz/history without "
+              "friction; energy 2/5 k_s sqrt(R_eff) zeta^(5/2)); used by md and by the minimisers",
+       .allowed = "\"linear\" or \"hertz\"",
+       .valid = [](const Value& v) { return as_string(v) == "linear" || as_string(v) == "hertz"; },
+       .get = [](const Config& c) -> Value { return c.contact.law; },
+       .set = [](Config& c, const Value& v) { c.contact.law = as_string(v); }},
 
       {.name = "shear.rate", .type = Type::floating,
        .doc = "shear rate gammadot*t0, with time unit t0 = eta/k_s; 0 = no shear",

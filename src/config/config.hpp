@@ -28,6 +28,7 @@ struct SystemConfig {
 struct ContactConfig {
   double stiffness = 1.0;    // k_s
   double restitution = 0.7;  // e in (0, 1]; sets eta
+  std::string law = "linear";  // "linear" (spring-dashpot) | "hertz" (both times sqrt(zeta R_eff))
 };
 
 struct ShearConfig {

@@ -1,12 +1,15 @@
 // Physics tests of the contact law (docs/physics.md section 2): two-body force and
 // energy against hand-worked numbers, the dashpot, the restitution -> eta map
 // and the collision time, Newton's third law, and the elastic force as minus
-// the gradient of U (central finite differences) in dense random states.
+// the gradient of U (central finite differences) in dense random states;
+// the same for the Hertzian law (hand values, gradient in MD and minimiser
+// forms, and contact.law's dispatch).
 #include <gtest/gtest.h>
 #include <omp.h>
 
 #include <cmath>
 #include <random>
+#include <type_traits>
 #include <vector>
 
 #include "box.hpp"
@@ -359,6 +362,133 @@ void check_force_sum(int n, double phi) {
 
 TEST(Contact, ForcesSumToZeroInShearedState2D) { check_force_sum<2>(64, 0.9); }
 TEST(Contact, ForcesSumToZeroInShearedState3D) { check_force_sum<3>(64, 0.7); }
+
+// ---------------------------------------------------------------------------
+// The Hertzian law (HertzSpringDashpot, Hertz): the linear spring and
+// dashpot times sqrt(zeta R_eff), R_eff = R_i R_j / (R_i + R_j).
+
+// Radii 0.5 and 0.7 at distance 1.1 approaching at vn = -0.3: zeta = 0.1,
+// R_eff = 0.35/1.2, s = sqrt(zeta R_eff); |f| = s (k zeta - eta vn) along n,
+// spring part s k zeta, dashpot part -s eta vn, U = (2/5) k sqrt(R_eff)
+// zeta^(5/2). Tolerances as in the linear hand-value tests (1e-13: round-off
+// of O(1) numbers; a missing factor is O(1) relative).
+TYPED_TEST(ContactTest, HertzPairMatchesHandValues) {
+  constexpr int D = TypeParam::value;
+  const double k = 1.3, eta = 0.4, vn = -0.3;
+  const Vec<D> n = oblique_normal<D>();
+  Particles<D> p = pair_state<D>(0.5, 0.7, 1.1, n, 0.5 * vn * n, -0.5 * vn * n, 10.0);
+  Box<D> box{10.0, 0.0};
+  PairList<D> list(0.3, 2 * max_radius(p));
+  list.build(p, box, 0.0);
+  ASSERT_EQ(list.pair_count(), 1u);
+  const HertzSpringDashpot law{k, eta};
+  compute_forces(p, box, list, law, 0.0);
+  const double reff = 0.5 * 0.7 / 1.2, s = std::sqrt(0.1 * reff);
+  const double fel = s * k * 0.1, fdm = -s * eta * vn;
+  const double tol = 1e-13;
+  for (int a = 0; a < D; ++a) {
+    EXPECT_NEAR(p.force[0][a], (fel + fdm) * n[a], tol) << "component " << a;
+    EXPECT_NEAR(p.force[1][a], -(fel + fdm) * n[a], tol) << "component " << a;
+  }
+  const ContactSums<D> sums = contact_sums(p, box, list, law, 0.0);
+  EXPECT_NEAR(sums.energy, 0.4 * k * std::sqrt(reff) * std::pow(0.1, 2.5), 1e-14);
+  EXPECT_NEAR(sums.elastic_force, fel, tol);
+  EXPECT_EQ(sums.contacts, 1);
+  for (int a = 0; a < D; ++a)
+    for (int b = 0; b < D; ++b) {
+      EXPECT_NEAR(sums.virial_elastic[a * D + b], 1.1 * n[a] * fel * n[b], tol);
+      EXPECT_NEAR(sums.virial_damping[a * D + b], 1.1 * n[a] * fdm * n[b], tol);
+    }
+  // The velocity-free form: the spring part alone, the same energy.
+  const ContactSums<D> still = energy_and_forces(p, box, list, Hertz{k});
+  for (int a = 0; a < D; ++a) EXPECT_NEAR(p.force[0][a], fel * n[a], tol) << "component " << a;
+  EXPECT_EQ(still.energy, sums.energy);
+  // Apart (zeta < 0) exactly nothing, and no NaN from the root.
+  Particles<D> q = pair_state<D>(0.5, 0.7, 1.25, n, 0.5 * vn * n, -0.5 * vn * n, 10.0);
+  PairList<D> qlist(0.3, 2 * max_radius(q));
+  qlist.build(q, box, 0.0);
+  ASSERT_EQ(qlist.pair_count(), 1u);
+  compute_forces(q, box, qlist, law, 0.0);
+  for (int a = 0; a < D; ++a) EXPECT_EQ(q.force[0][a], 0.0);
+  const ContactSums<D> apart = contact_sums(q, box, qlist, law, 0.0);
+  EXPECT_EQ(apart.energy, 0.0);
+  EXPECT_EQ(apart.contacts, 0);
+}
+
+// The Hertz elastic force is minus the gradient of U = sum (2/5) k
+// sqrt(R_eff) zeta^(5/2), by central differences as check_gradient, for the
+// MD law (HertzSpringDashpot at zero velocities) and the minimisers' law
+// (Hertz through energy_and_forces). Tolerance as there: truncation
+// h^2 |U'''| / 6 with |U'''| = (3/4) k sqrt(R_eff / zeta), large only for a
+// tiny overlap (~1e-10 even at zeta = 1e-6, h = 1e-6), round-off
+// ~ eps |U| / h; 1e-7 max(1, |U|), while a wrong exponent or factor gives
+// errors ~|F| > 0.02.
+template <int D, class Law>
+void check_hertz_gradient(const Law& law, int n, double phi, std::uint64_t seed) {
+  Box<D> box;
+  Particles<D> p = dense_state<D>(n, phi, 0.31, seed, box);
+  PairList<D> list(0.3, 2 * max_radius(p));
+  list.build(p, box, 0.0);
+  const auto energy = [&] {
+    if constexpr (Law::uses_velocity) return contact_sums(p, box, list, law, 0.0).energy;
+    else return energy_and_forces(p, box, list, law).energy;
+  };
+  compute_forces(p, box, list, law, 0.0);
+  const std::vector<Vec<D>> force = p.force;
+  const double u0 = energy();
+  ASSERT_GT(u0, 0.0);
+  const double h = 1e-6, tol = 1e-7 * std::max(1.0, u0);
+  double fmax = 0;
+  for (std::size_t i = 0; i < p.size(); ++i)
+    for (int a = 0; a < D; ++a) {
+      const double x0 = p.position[i][a];
+      p.position[i][a] = x0 + h;
+      const double up = energy();
+      p.position[i][a] = x0 - h;
+      const double um = energy();
+      p.position[i][a] = x0;
+      const double fd = -(up - um) / (2 * h);
+      EXPECT_NEAR(force[i][a], fd, tol) << "particle " << i << " component " << a;
+      fmax = std::max(fmax, std::abs(fd));
+    }
+  EXPECT_GT(fmax, 0.02) << "the state should be dense enough for the test to mean something";
+}
+
+TEST(Contact, HertzForceIsMinusGradientOfEnergy2D) { check_hertz_gradient<2>(HertzSpringDashpot{1.3, 0.7}, 24, 0.9, 11); }
+TEST(Contact, HertzForceIsMinusGradientOfEnergy3D) { check_hertz_gradient<3>(HertzSpringDashpot{1.3, 0.7}, 32, 0.7, 12); }
+TEST(Contact, HertzMinimiserForceIsMinusGradientOfEnergy2D) { check_hertz_gradient<2>(Hertz{0.8}, 24, 0.9, 13); }
+TEST(Contact, HertzMinimiserForceIsMinusGradientOfEnergy3D) { check_hertz_gradient<3>(Hertz{0.8}, 32, 0.7, 14); }
+
+// contact.law's choice: with_law hands the callee the linear law's k and eta
+// in the chosen form.
+TEST(Contact, WithLawPicksTheConfiguredForm) {
+  const SpringDashpot lin{1.3, 0.4};
+  EXPECT_EQ(contact_law_kind("hertz"), ContactLawKind::hertz);
+  EXPECT_EQ(contact_law_kind("linear"), ContactLawKind::linear);
+  int calls = 0;
+  with_law(ContactLawKind::hertz, lin, [&](const auto& law) {
+    using L = std::remove_cvref_t<decltype(law)>;
+    EXPECT_TRUE((std::is_same_v<L, HertzSpringDashpot>));
+    if constexpr (std::is_same_v<L, HertzSpringDashpot>) {
+      EXPECT_EQ(law.stiffness, 1.3);
+      EXPECT_EQ(law.damping, 0.4);
+    }
+    ++calls;
+  });
+  with_law(ContactLawKind::linear, lin, [&](const auto& law) {
+    EXPECT_TRUE((std::is_same_v<std::remove_cvref_t<decltype(law)>, SpringDashpot>));
+    ++calls;
+  });
+  with_law(ContactLawKind::hertz, Harmonic{0.9}, [&](const auto& law) {
+    using L = std::remove_cvref_t<decltype(law)>;
+    EXPECT_TRUE((std::is_same_v<L, Hertz>));
+    EXPECT_EQ(law.stiffness, 0.9);
+    EXPECT_TRUE((std::is_same_v<decltype(energy_only(law)), std::conditional_t<std::is_same_v<L, Hertz>, HertzEnergyOnly,
+                                                                                HarmonicEnergyOnly>>));
+    ++calls;
+  });
+  EXPECT_EQ(calls, 3);
+}
 
 }  // namespace
 }  // namespace granflow

@@ -3,7 +3,9 @@
 // dt, energy conservation of the elastic system at second order in dt,
 // momentum conservation (and the exact SLLOD momentum balance under shear),
 // the dashpot of a pair across the Lees-Edwards boundary against a hand
-// computation, and SLLOD vs affine-remap differing at O(gammadot).
+// computation, and SLLOD vs affine-remap differing at O(gammadot); for the
+// Hertzian law the undamped collision time and peak overlap against the
+// analytic Hertz values, and energy conservation at second order.
 #include <gtest/gtest.h>
 #include <omp.h>
 
@@ -194,11 +196,13 @@ Particles<D> relaxed_state(int n, double phi, double vs, std::uint64_t seed, Box
 // k (R - r)^2 / 2, ~k R / r, diverges and no dt is small enough (measured:
 // error ratios between 0.6 and 20 for halving dt over 20 such states).
 template <int D>
-double energy_error(int n, double phi, int divisions, std::uint64_t seed) {
+double energy_error(int n, double phi, int divisions, std::uint64_t seed,
+                    ContactLawKind kind = ContactLawKind::linear) {
   Box<D> box;
   Particles<D> p = relaxed_state<D>(n, phi, 1.0, seed, box, 500);
   MdParameters par;
   par.law = SpringDashpot::from_restitution(1.0, 1.0);
+  par.contact_law = kind;
   EXPECT_EQ(par.law.damping, 0.0);
   par.dt = par.law.collision_time() / divisions;
   MdSystem<D> s(p, box, par);
@@ -581,6 +585,132 @@ void check_one_step_difference() {
 
 TEST(Dynamics, SllodTermOverOneStep2D) { check_one_step_difference<2>(); }
 TEST(Dynamics, SllodTermOverOneStep3D) { check_one_step_difference<3>(); }
+
+// ---------------------------------------------------------------------------
+// The Hertzian law in MD (contact.law = "hertz").
+
+// Undamped head-on collision of R = 0.5 and R = 0.7 (m = 1 each, reduced
+// mass mu = 1/2) at relative speed v0 along an oblique n, with the Hertz
+// force F = K zeta^(3/2), K = k sqrt(R_eff). From mu zeta'' = -K zeta^(3/2)
+// and energy conservation, mu v0^2 / 2 = (2/5) K zeta_max^(5/2), so
+//   zeta_max = (5 mu v0^2 / (4 K))^(2/5),
+//   t_c = 2 (zeta_max / v0) int_0^1 du / sqrt(1 - u^(5/2))
+//       = (4/5) B(2/5, 1/2) zeta_max / v0 = 2.94320 zeta_max / v0
+//       = 3.21825 (mu^2 / (K^2 v0))^(1/5)
+// (the 2.94 of the Hertz contact time is the factor of zeta_max / v0).
+// Measured: the contact duration, from the two times the overlap crosses
+// zero (linear interpolation between steps), and the maximum overlap. With
+// velocity Verlet at dt = t_c / 2000 the trajectory error is O(dt^2) and the
+// interpolated crossings O(dt^2) too (~1e-6 relative); the onset of the
+// force, zeta^(3/2), is smooth enough that no O(dt) jump arises (unlike the
+// dashpot's). Tolerance 1e-4 relative; a wrong exponent or R_eff gives
+// O(10%) and a missing sqrt(R_eff) 70%.
+struct HertzCollision {
+  double contact_time, max_overlap, speed_after;
+};
+
+template <int D>
+HertzCollision hertz_collision(double v0, double dt_over_tc) {
+  const double k = 1.0, reff = 0.5 * 0.7 / 1.2, mu = 0.5, K = k * std::sqrt(reff);
+  const double zmax = std::pow(5.0 * mu * v0 * v0 / (4.0 * K), 0.4);
+  const double tc = 0.8 * std::tgamma(0.4) * std::tgamma(0.5) / std::tgamma(0.9) * zmax / v0;
+  MdParameters par;
+  par.law = SpringDashpot::from_restitution(k, 1.0);
+  EXPECT_EQ(par.law.damping, 0.0);
+  par.contact_law = ContactLawKind::hertz;
+  par.dt = dt_over_tc * tc;
+  const Vec<D> n = oblique_normal<D>();
+  Particles<D> p;
+  p.resize(2);
+  Vec<D> c;
+  for (int a = 0; a < D; ++a) c[a] = 10.0;
+  const double gap = 0.37 * v0 * par.dt;  // onset between two steps
+  const double half = 0.5 * (1.2 + gap);
+  p.position[0] = c - half * n;
+  p.position[1] = c + half * n;
+  p.radius = {0.5, 0.7};
+  p.species = {0, 1};
+  p.tag = {0, 1};
+  p.velocity[0] = 0.5 * v0 * n;
+  p.velocity[1] = -0.5 * v0 * n;
+  MdSystem<D> s(p, Box<D>{20.0, 0.0}, par);
+  s.start();
+  const auto overlap = [&] {
+    const auto& q = s.particles();
+    const auto idx = q.index_of_tag();
+    return 1.2 - std::sqrt(norm2(q.position[idx[1]] - q.position[idx[0]]));
+  };
+  double z_prev = overlap(), t_prev = s.time(), onset = -1, end = -1, zpeak = 0;
+  const std::int64_t steps = std::int64_t(std::ceil((gap / v0 + 1.5 * tc) / par.dt));
+  for (std::int64_t k_step = 0; k_step < steps && end < 0; ++k_step) {
+    s.advance(false);
+    const double z = overlap(), t = s.time();
+    if (z_prev <= 0 && z > 0) onset = t_prev + (t - t_prev) * (-z_prev) / (z - z_prev);
+    if (z_prev > 0 && z <= 0) end = t_prev + (t - t_prev) * z_prev / (z_prev - z);
+    zpeak = std::max(zpeak, z);
+    z_prev = z;
+    t_prev = t;
+  }
+  EXPECT_GE(onset, 0.0) << "the pair never touched";
+  EXPECT_GT(end, onset) << "the pair never separated";
+  const auto& q = s.particles();
+  const auto idx = q.index_of_tag();
+  const double after = dot(q.velocity[idx[1]] - q.velocity[idx[0]], n);
+  return {(end - onset) / tc, zpeak / zmax, after / v0};
+}
+
+template <int D>
+void check_hertz_collision() {
+  for (const double v0 : {0.01, 0.1}) {  // t_c scales as v0^(-1/5): both against the formula
+    const HertzCollision h = hertz_collision<D>(v0, 1.0 / 2000);
+    EXPECT_NEAR(h.contact_time, 1.0, 1e-4) << "v0 = " << v0;
+    // The peak overlap is sampled at steps: within (v dt)^2-level of zeta_max
+    // (its relative error is O((dt/t_c)^2) ~ 1e-6 at the peak).
+    EXPECT_NEAR(h.max_overlap, 1.0, 1e-4) << "v0 = " << v0;
+    // Elastic: the pair leaves at the speed it came (velocity Verlet's energy
+    // error of one collision, O((dt/t_c)^2)).
+    EXPECT_NEAR(h.speed_after, 1.0, 1e-4) << "v0 = " << v0;
+    ::testing::Test::RecordProperty("hertz_contact_time_over_tc_v" + std::to_string(v0), std::to_string(h.contact_time));
+  }
+  // Convergence in dt: at t_c / 200 the duration is already within 1e-3, and
+  // closer at t_c / 2000.
+  const HertzCollision coarse = hertz_collision<D>(0.1, 1.0 / 200), fine = hertz_collision<D>(0.1, 1.0 / 2000);
+  EXPECT_NEAR(coarse.contact_time, 1.0, 1e-3);
+  EXPECT_LE(std::abs(fine.contact_time - 1.0), std::abs(coarse.contact_time - 1.0));
+}
+
+TEST(Dynamics, HertzCollisionTimeMatchesAnalytic2D) { check_hertz_collision<2>(); }
+TEST(Dynamics, HertzCollisionTimeMatchesAnalytic3D) { check_hertz_collision<3>(); }
+
+// Energy conservation without damping under the Hertzian law: E = K + U with
+// U = sum (2/5) k sqrt(R_eff) zeta^(5/2) (observe()), in the dense elastic
+// states of energy_error, over 10 linear t_c at dt = t_c/50, /100 and /200 of
+// the linear law (the Hertz contacts are softer there: zeta R_eff < 1).
+// Velocity Verlet is second order for this force too (it is C^1 in zeta;
+// its second derivative is continuous and its third is singular only at
+// onset, zeta^(-1/2)), so the same bounds as the linear law's apply: below
+// 5 (dt/t_c)^2 and a ratio of 4 within [2.5, 6.5] for halving dt (first
+// order would give 2).
+template <int D>
+void check_hertz_energy(int n, double phi, std::uint64_t seed) {
+  const double e50 = energy_error<D>(n, phi, 50, seed, ContactLawKind::hertz);
+  const double e100 = energy_error<D>(n, phi, 100, seed, ContactLawKind::hertz);
+  const double e200 = energy_error<D>(n, phi, 200, seed, ContactLawKind::hertz);
+  ::testing::Test::RecordProperty("hertz_energy_error_tc50", std::to_string(e50));
+  ::testing::Test::RecordProperty("hertz_energy_error_tc100", std::to_string(e100));
+  ::testing::Test::RecordProperty("hertz_energy_error_tc200", std::to_string(e200));
+  const double C = 5.0;
+  EXPECT_LT(e50, C / (50.0 * 50.0));
+  EXPECT_LT(e100, C / (100.0 * 100.0));
+  EXPECT_LT(e200, C / (200.0 * 200.0));
+  EXPECT_GT(e50 / e100, 2.5);
+  EXPECT_LT(e50 / e100, 6.5);
+  EXPECT_GT(e100 / e200, 2.5);
+  EXPECT_LT(e100 / e200, 6.5);
+}
+
+TEST(Dynamics, HertzElasticEnergyConservedAtSecondOrder2D) { check_hertz_energy<2>(64, 0.86, 5); }
+TEST(Dynamics, HertzElasticEnergyConservedAtSecondOrder3D) { check_hertz_energy<3>(64, 0.66, 5); }
 
 }  // namespace
 }  // namespace granflow

@@ -15,7 +15,8 @@ using namespace granflow;
 
 namespace {
 
-// Law: SpringDashpot reads the 64-byte records, Harmonic the 32-byte ones.
+// Law: SpringDashpot and HertzSpringDashpot read the 64-byte records,
+// Harmonic and Hertz the 32-byte ones.
 template <int D, class Law>
 void compare_kernels(const Law& law, double phi, double offset_fraction) {
   if (std::string(kKernelPath) == "scalar")
@@ -78,6 +79,18 @@ TEST(PairKernel, VectorisedMatchesScalar3D) { compare_kernels<3>(SpringDashpot::
 TEST(PairKernel, VectorisedMatchesScalar2D) { compare_kernels<2>(SpringDashpot::from_restitution(1.0, 0.7), 0.84, -0.45); }
 TEST(PairKernel, VectorisedMatchesScalarHarmonic3D) { compare_kernels<3>(Harmonic{1.0}, 0.64, 0.37); }
 TEST(PairKernel, VectorisedMatchesScalarHarmonic2D) { compare_kernels<2>(Harmonic{1.0}, 0.84, -0.45); }
+// The Hertzian law reads the radii of both records (R_eff) and takes a root:
+// the same bits by every path too.
+TEST(PairKernel, VectorisedMatchesScalarHertz3D) {
+  const SpringDashpot lin = SpringDashpot::from_restitution(1.0, 0.7);
+  compare_kernels<3>(HertzSpringDashpot{lin.stiffness, lin.damping}, 0.64, 0.37);
+}
+TEST(PairKernel, VectorisedMatchesScalarHertz2D) {
+  const SpringDashpot lin = SpringDashpot::from_restitution(1.0, 0.7);
+  compare_kernels<2>(HertzSpringDashpot{lin.stiffness, lin.damping}, 0.84, -0.45);
+}
+TEST(PairKernel, VectorisedMatchesScalarHertzEnergy3D) { compare_kernels<3>(Hertz{1.0}, 0.64, 0.37); }
+TEST(PairKernel, VectorisedMatchesScalarHertzEnergy2D) { compare_kernels<2>(Hertz{1.0}, 0.84, -0.45); }
 
 // The build picked the path its target was meant to get (flags that reach
 // the compiler in another order would silently test something else).
