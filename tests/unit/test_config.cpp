@@ -22,6 +22,7 @@ void expect_same(const Config& a, const Config& b) {
   EXPECT_EQ(a.system.initial, b.system.initial);
   EXPECT_EQ(a.contact.stiffness, b.contact.stiffness);
   EXPECT_EQ(a.contact.restitution, b.contact.restitution);
+  EXPECT_EQ(a.contact.law, b.contact.law);
   EXPECT_EQ(a.shear.rate, b.shear.rate);
   EXPECT_EQ(a.shear.strain, b.shear.strain);
   EXPECT_EQ(a.shear.scheme, b.shear.scheme);
@@ -54,8 +55,8 @@ void expect_same(const Config& a, const Config& b) {
 
 const std::vector<std::string> kAllKeys = {
     "system.dimension", "system.particles", "system.volume_fraction", "system.size_ratio",
-    "system.seed", "system.initial", "system.initial_strain", "contact.stiffness", "contact.restitution", "shear.rate",
-    "shear.strain", "shear.scheme", "md.dt", "md.skin", "md.steps",
+    "system.seed", "system.initial", "system.initial_strain", "contact.stiffness", "contact.restitution",
+    "contact.law", "shear.rate", "shear.strain", "shear.scheme", "md.dt", "md.skin", "md.steps",
     "packing.relax", "packing.relax_kinetic_energy", "packing.relax_max_steps",
     "aqs.strain_step", "aqs.strain", "aqs.minimiser", "aqs.force_tolerance", "aqs.tolerance_kind", "aqs.force_norm",
     "aqs.max_iterations", "aqs.refine", "aqs.min_strain_step", "aqs.event_threshold", "aqs.moved_threshold",
@@ -74,6 +75,7 @@ Config non_default() {
   c.system.initial_strain = "zero";
   c.contact.stiffness = 1.0 / 3.0;
   c.contact.restitution = 1.0;
+  c.contact.law = "hertz";
   c.shear.rate = 1e-300;
   c.shear.strain = 12.0;
   c.shear.scheme = "affine-remap";
@@ -156,6 +158,7 @@ TEST(Config, DefaultsMatchStruct) {
   Config c = load_config({}, {});
   EXPECT_EQ(c.system.particles, 4096);
   EXPECT_EQ(c.shear.scheme, "sllod");
+  EXPECT_EQ(c.contact.law, "linear");  // today's law, so no result moves
   EXPECT_EQ(c.output.checkpoint_every, 600.0);
 }
 
@@ -243,6 +246,7 @@ TEST_F(ConfigFiles, RejectionsNameTheKey) {
       {"system.initial", "\"\""}, {"system.initial", "3"}, {"system.initial", "true"},
       {"contact.stiffness", "0"}, {"contact.stiffness", "-inf"}, {"contact.stiffness", "[1.0]"},
       {"contact.restitution", "0"}, {"contact.restitution", "1.01"},
+      {"contact.law", "\"hooke\""}, {"contact.law", "\"Hertz\""}, {"contact.law", "1"},
       {"shear.rate", "-1e-5"}, {"shear.rate", "+inf"}, {"shear.strain", "-1"},
       {"shear.scheme", "\"SLLOD\""}, {"shear.scheme", "\"lees-edwards\""}, {"shear.scheme", "1"},
       {"md.dt", "-0.001"}, {"md.dt", "nan"}, {"md.skin", "0"}, {"md.skin", "{ a = 1 }"},

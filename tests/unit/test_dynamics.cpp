@@ -10,6 +10,7 @@
 #include <omp.h>
 
 #include <cmath>
+#include <cstdio>
 #include <random>
 #include <vector>
 
@@ -595,15 +596,17 @@ TEST(Dynamics, SllodTermOverOneStep3D) { check_one_step_difference<3>(); }
 // and energy conservation, mu v0^2 / 2 = (2/5) K zeta_max^(5/2), so
 //   zeta_max = (5 mu v0^2 / (4 K))^(2/5),
 //   t_c = 2 (zeta_max / v0) int_0^1 du / sqrt(1 - u^(5/2))
-//       = (4/5) B(2/5, 1/2) zeta_max / v0 = 2.94320 zeta_max / v0
-//       = 3.21825 (mu^2 / (K^2 v0))^(1/5)
+//       = (4/5) B(2/5, 1/2) zeta_max / v0 = 2.94328 zeta_max / v0
+//       = 3.21807 (mu^2 / (K^2 v0))^(1/5)
 // (the 2.94 of the Hertz contact time is the factor of zeta_max / v0).
 // Measured: the contact duration, from the two times the overlap crosses
 // zero (linear interpolation between steps), and the maximum overlap. With
 // velocity Verlet at dt = t_c / 2000 the trajectory error is O(dt^2) and the
-// interpolated crossings O(dt^2) too (~1e-6 relative); the onset of the
-// force, zeta^(3/2), is smooth enough that no O(dt) jump arises (unlike the
-// dashpot's). Tolerance 1e-4 relative; a wrong exponent or R_eff gives
+// interpolated crossings O(dt^2) too; the onset of the force, zeta^(3/2),
+// is smooth enough that no O(dt) jump arises (unlike the dashpot's).
+// Measured at t_c/2000: duration -1.3e-7, peak overlap -7.4e-8, outgoing
+// speed -2.3e-9 relative, at both speeds and in 2D and 3D. Tolerances 1e-5
+// (1e-6 for the speed), ~10x the measured; a wrong exponent or R_eff gives
 // O(10%) and a missing sqrt(R_eff) 70%.
 struct HertzCollision {
   double contact_time, max_overlap, speed_after;
@@ -663,19 +666,21 @@ template <int D>
 void check_hertz_collision() {
   for (const double v0 : {0.01, 0.1}) {  // t_c scales as v0^(-1/5): both against the formula
     const HertzCollision h = hertz_collision<D>(v0, 1.0 / 2000);
-    EXPECT_NEAR(h.contact_time, 1.0, 1e-4) << "v0 = " << v0;
+    EXPECT_NEAR(h.contact_time, 1.0, 1e-5) << "v0 = " << v0;
     // The peak overlap is sampled at steps: within (v dt)^2-level of zeta_max
     // (its relative error is O((dt/t_c)^2) ~ 1e-6 at the peak).
-    EXPECT_NEAR(h.max_overlap, 1.0, 1e-4) << "v0 = " << v0;
+    EXPECT_NEAR(h.max_overlap, 1.0, 1e-5) << "v0 = " << v0;
     // Elastic: the pair leaves at the speed it came (velocity Verlet's energy
     // error of one collision, O((dt/t_c)^2)).
-    EXPECT_NEAR(h.speed_after, 1.0, 1e-4) << "v0 = " << v0;
-    ::testing::Test::RecordProperty("hertz_contact_time_over_tc_v" + std::to_string(v0), std::to_string(h.contact_time));
+    EXPECT_NEAR(h.speed_after, 1.0, 1e-6) << "v0 = " << v0;
+    char text[64];
+    std::snprintf(text, sizeof text, "%.3e %.3e %.3e", h.contact_time - 1.0, h.max_overlap - 1.0, h.speed_after - 1.0);
+    ::testing::Test::RecordProperty("hertz_deviations_time_overlap_speed_v" + std::to_string(v0), text);
   }
-  // Convergence in dt: at t_c / 200 the duration is already within 1e-3, and
-  // closer at t_c / 2000.
+  // Convergence in dt: at t_c / 200 (O(dt^2): ~100x the error at t_c / 2000)
+  // the duration is within 1e-4, and closer at t_c / 2000.
   const HertzCollision coarse = hertz_collision<D>(0.1, 1.0 / 200), fine = hertz_collision<D>(0.1, 1.0 / 2000);
-  EXPECT_NEAR(coarse.contact_time, 1.0, 1e-3);
+  EXPECT_NEAR(coarse.contact_time, 1.0, 1e-4);
   EXPECT_LE(std::abs(fine.contact_time - 1.0), std::abs(coarse.contact_time - 1.0));
 }
 
@@ -690,7 +695,8 @@ TEST(Dynamics, HertzCollisionTimeMatchesAnalytic3D) { check_hertz_collision<3>()
 // its second derivative is continuous and its third is singular only at
 // onset, zeta^(-1/2)), so the same bounds as the linear law's apply: below
 // 5 (dt/t_c)^2 and a ratio of 4 within [2.5, 6.5] for halving dt (first
-// order would give 2).
+// order would give 2). Measured: 1.4e-4, 3.5e-5, 9e-6 (2D) and 1.5e-4,
+// 3.3e-5, 9e-6 (3D), i.e. C ~ 0.35 and ratios 3.7-4.5.
 template <int D>
 void check_hertz_energy(int n, double phi, std::uint64_t seed) {
   const double e50 = energy_error<D>(n, phi, 50, seed, ContactLawKind::hertz);
