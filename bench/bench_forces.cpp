@@ -46,6 +46,30 @@ void BM_HarmonicForces(benchmark::State& state) {
   state.counters["pairs_per_particle"] = double(list.pair_count()) / double(state.range(0));
 }
 
+// The same two evaluations with the Hertzian law (contact.law = "hertz"):
+// the linear law's k and eta times sqrt(zeta R_eff), on the same state.
+void BM_HertzForces(benchmark::State& state) {
+  auto s = sheared_state(state.range(0));
+  auto p = s.particles();
+  auto box = s.box();
+  auto list = s.pair_list();
+  const HertzSpringDashpot law{s.parameters().law.stiffness, s.parameters().law.damping};
+  for (auto _ : state) compute_forces(p, box, list, law, s.parameters().gammadot);
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+  state.counters["pairs_per_particle"] = double(list.pair_count()) / double(state.range(0));
+}
+
+void BM_HertzEnergyForces(benchmark::State& state) {
+  auto s = sheared_state(state.range(0));
+  auto p = s.particles();
+  auto box = s.box();
+  auto list = s.pair_list();
+  const Hertz law{s.parameters().law.stiffness};
+  for (auto _ : state) compute_forces(p, box, list, law, 0.0);
+  state.SetItemsProcessed(state.iterations() * state.range(0));
+  state.counters["pairs_per_particle"] = double(list.pair_count()) / double(state.range(0));
+}
+
 void BM_PairListBuild(benchmark::State& state) {
   auto s = sheared_state(state.range(0));
   auto p = s.particles();
@@ -65,6 +89,8 @@ void BM_Step(benchmark::State& state) {
 
 BENCHMARK(BM_Forces)->Arg(4096)->Arg(8192)->Arg(65536)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_HarmonicForces)->Arg(4096)->Arg(65536)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_HertzForces)->Arg(4096)->Arg(8192)->Arg(65536)->Unit(benchmark::kMicrosecond);
+BENCHMARK(BM_HertzEnergyForces)->Arg(4096)->Arg(65536)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_PairListBuild)->Arg(8192)->Arg(65536)->Unit(benchmark::kMicrosecond);
 BENCHMARK(BM_Step)->Arg(8192)->Arg(65536)->Unit(benchmark::kMicrosecond);
 BENCHMARK_MAIN();
