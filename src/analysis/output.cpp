@@ -2,6 +2,8 @@
 
 #include <fmt/format.h>
 
+#include <algorithm>
+
 #include "io/atomic_write.hpp"
 #include "io/format_version.hpp"
 #include "io/h5.hpp"
@@ -69,8 +71,15 @@ nlohmann::json analysis_summary(const Pipeline& pipeline, double seconds) {
   for (const auto& a : pipeline.accumulators()) a->summarise(j);
   j["snapshots"] = pipeline.records().size();
   j["seconds"] = seconds;
-  for (const char* part : {"spectrum", "correlation", "vorticity", "clusters"})
-    j[fmt::format("seconds_{}", part)] = pipeline.seconds(part);
+  // Totals over the snapshots, and per snapshot: a target per frame must be
+  // read against the latter (a run file holds its first frame too).
+  const double snapshots = double(std::max<std::size_t>(pipeline.records().size(), 1));
+  nlohmann::json per;
+  for (const char* part : {"spectrum", "correlation", "vorticity", "clusters", "pdf"}) {
+    if (std::string(part) != "pdf") j[fmt::format("seconds_{}", part)] = pipeline.seconds(part);
+    per[part] = pipeline.seconds(part) / snapshots;
+  }
+  j["seconds_per_snapshot"] = per;
   return j;
 }
 

@@ -3,6 +3,7 @@
 #include <fmt/format.h>
 #include <unistd.h>
 
+#include <algorithm>
 #include <cmath>
 #include <cstdio>
 
@@ -35,6 +36,10 @@ void print_analysis_table(const analysis::Pipeline& p, double seconds) {
   const auto& s = p.setup();
   fmt::print("granflow analyze: {} snapshot(s), d = {}, N = {}, L = {:.6g} ({:.2f} s)\n", p.records().size(),
              s.dimension, s.particles, s.box_length, seconds);
+  const double n = double(std::max<std::size_t>(p.records().size(), 1));
+  fmt::print("  seconds per snapshot: spectrum {:.3f}, correlation {:.3f}, vorticity {:.3f}, clusters {:.3f}\n",
+             p.seconds("spectrum") / n, p.seconds("correlation") / n, p.seconds("vorticity") / n,
+             p.seconds("clusters") / n);
   fmt::print("  {:<34} {}\n", "quantity", "value");
   for (const auto& a : p.accumulators())
     for (const analysis::TableRow& row : a->table())

@@ -34,10 +34,13 @@ keys = ["spectrum_exponent", "spectrum_exponent_stderr", "spectrum_exponent_shel
         "xi_s", "xi_s_stderr", "xi_s_r_min", "xi_s_r_max", "xi_s_pair", "xi_s_field",
         "kurtosis_x", "kurtosis_y", "kurtosis_z", "cluster_alpha", "cluster_nu", "cluster_alpha_stderr",
         "cluster_nu_stderr", "cluster_fit_min_size", "cluster_ks_distance", "xi_c", "multiaxial_fraction",
-        "snapshots", "seconds", "seconds_spectrum", "seconds_correlation", "seconds_vorticity", "seconds_clusters"]
+        "snapshots", "seconds", "seconds_spectrum", "seconds_correlation", "seconds_vorticity", "seconds_clusters",
+        "seconds_per_snapshot"]
 assert sorted(keys) == sorted(s), sorted(s)
 n = f["/analysis"].attrs["snapshots"]
 assert s["snapshots"] == n == f["/analysis/spectrum/shell_count"].shape[0]
+for part in ("spectrum", "correlation", "vorticity", "clusters"):  # the per-frame targets read these
+    assert abs(s["seconds_per_snapshot"][part] - s["seconds_" + part] / n) <= 1e-12, part
 assert np.isfinite(s["spectrum_exponent"]) and np.isfinite(s["kurtosis_x"])
 assert np.isfinite(s["spectrum_exponent_shell_centre"]) and len(s["spectrum_windows"]) >= 1
 assert f["/analysis"].attrs["mean_diameter"] == 1.2
