@@ -15,6 +15,7 @@
 #include "minimisation/library_versions.hpp"
 #include "minimisation/minimise_energy.hpp"
 #include "packing.hpp"
+#include "run/driver_loop.hpp"
 #include "run/progress.hpp"
 #include "run/run_guard.hpp"
 #include "run/run_outputs.hpp"
@@ -22,22 +23,13 @@
 #include "run/state_records.hpp"
 #include "run/steady_state.hpp"
 #include "run/stop_signal.hpp"
-#include "run/wall_clock.hpp"
 
 namespace granflow {
 namespace {
 
-namespace fs = std::filesystem;
-using Clock = WallClock;
-
-struct Context {
-  const DriverOptions& options;
-  Config config;
+struct Context : DriverContext {
+  using DriverContext::DriverContext;
   MdSetup setup;
-  std::string config_toml;
-  fs::path checkpoint;
-  std::optional<Checkpoint> resume_from;
-  std::optional<InitialState> initial;  // from a file
 };
 
 struct RunStats {
@@ -122,42 +114,20 @@ void save(const Context& ctx, const MdSystem<D>& sys, RunFileWriter& writer) {
                   ctx.config_toml);
 }
 
+// One MD step with its samples and frames, for run_steps.
 template <int D>
-RunStats run_dimension(Context& ctx) {
-  MdSystem<D> sys = initial_system<D>(ctx);
-  // The system holds its own copy now: the input's arrays would stay beside it for the whole run.
-  ctx.initial.reset();
-  if (ctx.resume_from) drop_arrays(*ctx.resume_from);
-  const auto& out = ctx.config.output;
-  const std::int64_t total = ctx.setup.steps, snap = ctx.setup.snapshot_interval;
-  RunStats stats;
-  stats.particles = std::int64_t(sys.particles().size());
-  stats.volume_fraction = volume_fraction(sys.particles(), sys.box());
+struct MdStepper {
+  const Context& ctx;
+  MdSystem<D>& sys;
+  RunFileWriter& writer;
 
-  RunFileWriter writer = ctx.resume_from
-      ? RunFileWriter::reopen(ctx.options.output, *ctx.resume_from, resume_record(ctx.options))
-      : RunFileWriter::create(ctx.options.output,
-                              run_header(sys.particles(), sys.box().L, ctx.config_toml, "md", RunContents::md(),
-                                         ctx.options.command_line, minimisation::library_versions()),
-                              ctx.options.overwrite);
-  if (!ctx.resume_from) {
-    if (ctx.options.overwrite && fs::exists(ctx.checkpoint)) fs::remove(ctx.checkpoint);
-    // The first frame's sums come from the force evaluation of its state,
-    // as every sampled step's do.
-    const ContactSums<D> sums = sys.start();
-    Frame first = md_frame(sys);
-    first.observables = sys.observables_from(sums, true);
-    check_finite_state(sys.particles(), sys.step(), ctx.checkpoint);
-    check_finite_sums(sys.particles(), sys.step(), ctx.checkpoint, first.observables);
-    writer.write_frame(first);
-  }
+  std::int64_t step() const { return sys.step(); }
+  double strain() const { return sys.strain(); }
+  void save() { granflow::save(ctx, sys, writer); }
 
-  Progress progress("md", total, stats.particles, ctx.options.quiet);
-  const auto start = Clock::now();
-  auto last_checkpoint = start;
-  const std::int64_t first_step = sys.step();
-  const std::int64_t builds_before = sys.pair_list().builds();
-  while (sys.step() < total) {
+  void advance() {
+    const auto& out = ctx.config.output;
+    const std::int64_t total = ctx.setup.steps, snap = ctx.setup.snapshot_interval;
     const std::int64_t next = sys.step() + 1;
     const bool sample = next % out.sample_every == 0;
     const bool frame = (snap > 0 && next % snap == 0) || next == total;
@@ -182,31 +152,47 @@ RunStats run_dimension(Context& ctx) {
       }
     }
     if (next % 1000 == 0 || next == total) check_finite_state(sys.particles(), sys.step(), ctx.checkpoint);
-    progress.update(next, sys.strain());
-    if (StopSignals::requested()) {
-      save(ctx, sys, writer);
-      progress.finish();
-      log_line(ctx.options, fmt::format("stopped by signal {} at step {}: checkpoint '{}' written; continue with --resume",
-                                        StopSignals::requested(), sys.step(), ctx.checkpoint.string()));
-      stats.exit_code = kStoppedExitCode;
-      break;
-    }
-    if (out.checkpoint_every > 0 && seconds_since(last_checkpoint) >= out.checkpoint_every) {
-      save(ctx, sys, writer);
-      last_checkpoint = Clock::now();
-    }
   }
-  stats.wall_seconds = seconds_since(start);
-  stats.steps_run = sys.step() - first_step;
+};
+
+template <int D>
+RunStats run_dimension(Context& ctx) {
+  MdSystem<D> sys = initial_system<D>(ctx);
+  // The system holds its own copy now: the input's arrays would stay beside it for the whole run.
+  ctx.initial.reset();
+  if (ctx.resume_from) drop_arrays(*ctx.resume_from);
+  RunStats stats;
+  stats.particles = std::int64_t(sys.particles().size());
+  stats.volume_fraction = volume_fraction(sys.particles(), sys.box());
+
+  RunFileWriter writer = open_run_file(ctx, [&] {
+    return run_header(sys.particles(), sys.box().L, ctx.config_toml, "md", RunContents::md(), ctx.options.command_line,
+                      minimisation::library_versions());
+  });
+  if (!ctx.resume_from) {
+    // The first frame's sums come from the force evaluation of its state,
+    // as every sampled step's do.
+    const ContactSums<D> sums = sys.start();
+    Frame first = md_frame(sys);
+    first.observables = sys.observables_from(sums, true);
+    check_finite_state(sys.particles(), sys.step(), ctx.checkpoint);
+    check_finite_sums(sys.particles(), sys.step(), ctx.checkpoint, first.observables);
+    writer.write_frame(first);
+  }
+
+  const std::int64_t builds_before = sys.pair_list().builds();
+  MdStepper<D> stepper{ctx, sys, writer};
+  const LoopTotals loop = run_steps(stepper, ctx, "md", ctx.setup.steps, stats.particles);
+  stats.wall_seconds = loop.wall_seconds;
+  stats.steps_run = loop.steps_run;
+  stats.exit_code = loop.exit_code;
   stats.builds = sys.pair_list().builds() - builds_before;
   stats.engine_bytes = sys.particles().memory_bytes() + sys.pair_list().memory_bytes();
-  progress.finish();
-  if (stats.exit_code == 0) save(ctx, sys, writer);
   return stats;
 }
 
 // Steady-state statistics from the run file's series, printed and written.
-void summarise(const Context& ctx, const RunStats& stats) {
+nlohmann::json summarise(const Context& ctx, const RunStats& stats) {
   const SteadyState ss = steady_state(RunFileReader(ctx.options.output).samples(), ctx.config.output.steady_strain);
   const double rate = stats.wall_seconds > 0 ? double(stats.steps_run) * double(stats.particles) / stats.wall_seconds : 0;
   const int d = ctx.config.system.dimension;
@@ -216,7 +202,6 @@ void summarise(const Context& ctx, const RunStats& stats) {
              rate, stats.builds);
   print_steady_state(ss, ctx.config.output.steady_strain);
   fmt::print("  run file: {}\n", ctx.options.output.string());
-  if (ctx.options.summary_json.empty()) return;
   nlohmann::json j;
   j["dimension"] = d;
   j["particles"] = stats.particles;
@@ -232,39 +217,25 @@ void summarise(const Context& ctx, const RunStats& stats) {
   put_estimate(j, "pressure", ss.pressure);
   put_estimate(j, "coordination", ss.coordination);
   j["run_file"] = ctx.options.output.string();
-  write_text_atomically(ctx.options.summary_json, j.dump(2) + "\n");
+  return j;
 }
 
 }  // namespace
 
 int run_md(const DriverOptions& options) {
-  apply_thread_option(options);
-  Context ctx{options, load_config(options.config_file, options.overrides), {}, {}, checkpoint_path_for(options.output),
-              {}, {}};
+  Context ctx(options);
   ctx.setup = derive_md_setup(ctx.config);
-  ctx.config_toml = to_toml(ctx.config, false);
-  ctx.resume_from = prepare_outputs(options, ctx.config);
+  ctx.prepare_outputs();
   const auto& sc = ctx.config.system;
-  if (!ctx.resume_from) {
-    ctx.initial = load_initial_state(ctx.config);
-    if (ctx.initial)
-      log_line(options, fmt::format("initial state '{}': N = {}, L = {:.6g}, offset = {:.6g}, strain = {:.6g}{}",
-                                    sc.initial, ctx.initial->radius.size(), ctx.initial->box_length,
-                                    ctx.initial->lees_edwards_offset, ctx.initial->strain,
-                                    sc.initial_strain == "zero" ? " (counted from zero: system.initial_strain)" : ""));
-  }
+  if (ctx.initial)
+    log_line(options, fmt::format("initial state '{}': N = {}, L = {:.6g}, offset = {:.6g}, strain = {:.6g}{}",
+                                  sc.initial, ctx.initial->radius.size(), ctx.initial->box_length,
+                                  ctx.initial->lees_edwards_offset, ctx.initial->strain,
+                                  sc.initial_strain == "zero" ? " (counted from zero: system.initial_strain)" : ""));
   for (const auto& w : ctx.setup.warnings) log_line(options, "warning: " + w);
-
-  const StopSignals signals;
-  RunStats stats;
-  try {
-    stats = sc.dimension == 3 ? run_dimension<3>(ctx) : run_dimension<2>(ctx);
-  } catch (const Interrupted&) {
-    log_line(options, "stopped by a signal during the initial relaxation; nothing was written");
-    return kStoppedExitCode;
-  }
-  if (stats.exit_code == 0) summarise(ctx, stats);
-  return stats.exit_code;
+  return guarded_run(
+      options, "initial relaxation", [&] { return sc.dimension == 3 ? run_dimension<3>(ctx) : run_dimension<2>(ctx); },
+      [&](const RunStats& stats) { return summarise(ctx, stats); });
 }
 
 }  // namespace granflow

@@ -16,32 +16,24 @@
 #include "minimisation/library_versions.hpp"
 #include "minimisation/minimiser.hpp"
 #include "packing.hpp"
-#include "run/progress.hpp"
+#include "run/driver_loop.hpp"
 #include "run/run_guard.hpp"
 #include "run/run_outputs.hpp"
 #include "run/state_checks.hpp"
 #include "run/state_records.hpp"
 #include "run/steady_state.hpp"
 #include "run/stop_signal.hpp"
-#include "run/wall_clock.hpp"
 #include "statistics.hpp"
 
 namespace granflow {
 namespace {
 
-namespace fs = std::filesystem;
-using Clock = WallClock;
 using minimisation::MinimiserResult;
 using minimisation::Status;
 
-struct Context {
-  const DriverOptions& options;
-  Config config;
+struct Context : DriverContext {
+  using DriverContext::DriverContext;
   AqsSetup setup;
-  std::string config_toml;
-  fs::path checkpoint;
-  std::optional<Checkpoint> resume_from;
-  std::optional<InitialState> initial;
   std::unique_ptr<minimisation::Minimiser> minimiser;
 };
 
@@ -118,13 +110,12 @@ struct Runner {
   const Context& ctx;
   AqsSystem<D> sys;
   RunFileWriter writer;
-  Totals totals;
-  std::int64_t step = 0;              // full strain steps done
+  std::int64_t steps_done = 0;         // full strain steps done
   std::vector<Vec<D>> frame_position;  // at the last frame (tag order), for its displacement
   double frame_strain = 0;
 
   Frame frame(bool with_rattlers) const {
-    Frame f = frame_of(sys.particles(), sys.box(), step, std::numeric_limits<double>::quiet_NaN(), sys.strain());
+    Frame f = frame_of(sys.particles(), sys.box(), steps_done, std::numeric_limits<double>::quiet_NaN(), sys.strain());
     f.displacement = flatten(sys.nonaffine_displacement(frame_position, frame_strain));
     f.observables = sys.observe(with_rattlers);
     return f;
@@ -137,10 +128,10 @@ struct Runner {
   }
 
   void save() {
-    check_finite_state(sys.particles(), step, ctx.checkpoint);
+    check_finite_state(sys.particles(), steps_done, ctx.checkpoint);
     Checkpoint c;
     put_engine_state(c, sys.box(), sys.pair_list());
-    c.step = step;
+    c.step = steps_done;
     c.strain = sys.strain();
     c.reference_strain = frame_strain;
     CheckpointArrays arrays = engine_arrays(sys.particles(), sys.pair_list());
@@ -162,7 +153,7 @@ struct Runner {
     const EventMeasures m = measure_event(du, sys.positions_by_tag(), sys.box(), ctx.config.aqs.moved_threshold);
     const std::int64_t index = writer.table_rows("events");  // continues across a resume
     TableRow row;
-    row.counts = {{"step", step + 1}, {"event", index}, {"moved_particles", m.moved_particles}};
+    row.counts = {{"step", steps_done + 1}, {"event", index}, {"moved_particles", m.moved_particles}};
     row.values = {{"strain", {sys.strain()}, {}, "1"},
                   {"strain_before", {before.strain}, {}, "1"},
                   {"energy_drop", {energy_drop}, {}, "k_s length^2 (code units)"},
@@ -194,7 +185,7 @@ struct Runner {
       if (r.status != Status::converged) {
         sys.revert(before);
         save();  // the last good state stays checkpointed
-        require_converged(r, ctx, fmt::format("AQS step {} (strain {:.8g} -> {:.8g})", step + 1, before.strain,
+        require_converged(r, ctx, fmt::format("AQS step {} (strain {:.8g} -> {:.8g})", steps_done + 1, before.strain,
                                               before.strain + dgamma));
       }
       const StateObservables o1 = sys.observe(false);
@@ -205,42 +196,22 @@ struct Runner {
         h = 0.5 * dgamma;
         continue;
       }
-      writer.append_table_row("aqs", step_row(sys, step + 1, o1, r));
+      writer.append_table_row("aqs", step_row(sys, steps_done + 1, o1, r));
       if (event)
         record_event(before, drop, affine_energy - o1.potential_energy, o0.shear_stress - o1.shear_stress);
       o0 = o1;
       h = std::min(2 * h, a.strain_step);  // after a refined event the step grows back
     }
-    ++step;
+    ++steps_done;
   }
 
-  void run() {
+  // For run_steps: a full strain step, then its frame when due.
+  std::int64_t step() const { return steps_done; }
+  double strain() const { return sys.strain(); }
+  void advance() {
     const std::int64_t total = ctx.setup.steps, snap = ctx.config.aqs.snapshot_every;
-    Progress progress("aqs", total, totals.particles, ctx.options.quiet);
-    const auto start = Clock::now();
-    auto last_checkpoint = start;
-    const std::int64_t first = step;
-    while (step < total) {
-      full_step();
-      if ((snap > 0 && step % snap == 0) || step == total) write_frame();
-      progress.update(step, sys.strain());
-      if (StopSignals::requested()) {
-        save();
-        progress.finish();
-        log_line(ctx.options, fmt::format("stopped by signal {} at step {}: checkpoint '{}' written; continue with --resume",
-                                          StopSignals::requested(), step, ctx.checkpoint.string()));
-        totals.exit_code = kStoppedExitCode;
-        break;
-      }
-      if (ctx.config.output.checkpoint_every > 0 && seconds_since(last_checkpoint) >= ctx.config.output.checkpoint_every) {
-        save();
-        last_checkpoint = Clock::now();
-      }
-    }
-    totals.steps = step - first;
-    totals.seconds = seconds_since(start);
-    progress.finish();
-    if (totals.exit_code == 0) save();
+    full_step();
+    if ((snap > 0 && steps_done % snap == 0) || steps_done == total) write_frame();
   }
 };
 
@@ -248,30 +219,31 @@ template <int D>
 Totals run_dimension(Context& ctx) {
   AqsSystem<D> sys = initial_system<D>(ctx);
   ctx.initial.reset();  // the system holds its own copy now
-  RunFileWriter writer = ctx.resume_from
-      ? RunFileWriter::reopen(ctx.options.output, *ctx.resume_from, resume_record(ctx.options))
-      : RunFileWriter::create(ctx.options.output,
-                              run_header(sys.particles(), sys.box().L, ctx.config_toml, "aqs", RunContents::aqs(),
-                                         ctx.options.command_line, minimisation::library_versions()),
-                              ctx.options.overwrite);
-  Runner<D> runner{ctx, std::move(sys), std::move(writer), {}, 0, {}, 0};
-  runner.totals.particles = std::int64_t(runner.sys.particles().size());
+  RunFileWriter writer = open_run_file(ctx, [&] {
+    return run_header(sys.particles(), sys.box().L, ctx.config_toml, "aqs", RunContents::aqs(), ctx.options.command_line,
+                      minimisation::library_versions());
+  });
+  Runner<D> runner{ctx, std::move(sys), std::move(writer), 0, {}, 0};
+  Totals totals;
+  totals.particles = std::int64_t(runner.sys.particles().size());
   if (ctx.resume_from) {
-    runner.step = ctx.resume_from->step;
+    runner.steps_done = ctx.resume_from->step;
     runner.frame_position = unflatten<D>(ctx.resume_from->reference_position);
     runner.frame_strain = ctx.resume_from->reference_strain;
     drop_arrays(*ctx.resume_from);  // all copied: the system's state and the reference positions
   } else {
-    if (ctx.options.overwrite && fs::exists(ctx.checkpoint)) fs::remove(ctx.checkpoint);
     runner.frame_position = runner.sys.positions_by_tag();
     runner.frame_strain = runner.sys.strain();
     runner.write_frame();  // the start: zero displacement
   }
-  runner.run();
-  return runner.totals;
+  const LoopTotals loop = run_steps(runner, ctx, "aqs", ctx.setup.steps, totals.particles);
+  totals.steps = loop.steps_run;
+  totals.seconds = loop.wall_seconds;
+  totals.exit_code = loop.exit_code;
+  return totals;
 }
 
-void summarise(const Context& ctx, const Totals& t) {
+nlohmann::json summarise(const Context& ctx, const Totals& t) {
   const RunFileReader reader(ctx.options.output);
   // Over the whole run file (a resumed run included), from its tables.
   const auto iterations = reader.table_counts("aqs", "iterations");
@@ -301,7 +273,6 @@ void summarise(const Context& ctx, const Totals& t) {
     fmt::print("  steady state (strain > {}): shear stress sigma = {:.6g} +- {:.2g}\n", ctx.config.output.steady_strain,
                es.mean, es.stderr_);
   fmt::print("  run file: {}\n", ctx.options.output.string());
-  if (ctx.options.summary_json.empty()) return;
   const auto value = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
   nlohmann::json j;
   j["dimension"] = ctx.config.system.dimension;
@@ -318,36 +289,23 @@ void summarise(const Context& ctx, const Totals& t) {
   j["mean_energy_drop"] = value(mean(drops));
   j["minimiser"] = ctx.config.aqs.minimiser;
   j["run_file"] = ctx.options.output.string();
-  write_text_atomically(ctx.options.summary_json, j.dump(2) + "\n");
+  return j;
 }
 
 }  // namespace
 
 int run_aqs(const DriverOptions& options) {
-  apply_thread_option(options);
-  Context ctx{options, load_config(options.config_file, options.overrides), {}, {}, checkpoint_path_for(options.output),
-              {}, {}, {}};
+  Context ctx(options);
   const auto& sc = ctx.config.system;
-  ctx.config_toml = to_toml(ctx.config, false);
-  ctx.resume_from = prepare_outputs(options, ctx.config);
-  if (!ctx.resume_from) {
-    ctx.initial = load_initial_state(ctx.config);
-  }
+  ctx.prepare_outputs();
   double max_radius = kSmallRadius * sc.size_ratio;
   if (ctx.initial)
     for (double r : ctx.initial->radius) max_radius = std::max(max_radius, r);
   ctx.setup = derive_aqs_setup(ctx.config, max_radius);
   ctx.minimiser = minimisation::make_minimiser(ctx.config.aqs.minimiser);
-  const StopSignals signals;
-  Totals t;
-  try {
-    t = sc.dimension == 3 ? run_dimension<3>(ctx) : run_dimension<2>(ctx);
-  } catch (const Interrupted&) {
-    log_line(options, "stopped by a signal during the initial minimisation; nothing was written");
-    return kStoppedExitCode;
-  }
-  if (t.exit_code == 0) summarise(ctx, t);
-  return t.exit_code;
+  return guarded_run(
+      options, "initial minimisation", [&] { return sc.dimension == 3 ? run_dimension<3>(ctx) : run_dimension<2>(ctx); },
+      [&](const Totals& t) { return summarise(ctx, t); });
 }
 
 }  // namespace granflow
