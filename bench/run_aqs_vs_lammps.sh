@@ -43,7 +43,7 @@ granflow() {  # N MINIMISER THREADS -> "seconds_per_step evaluations_per_step"
   local out="$work/gf_$1_$2_$3"
   OMP_WAIT_POLICY=$wait "$gf" aqs --quiet --overwrite -o "$out.h5" --summary-json "$out.json" --threads "$3" \
     --set "system.initial=\"$work/aqs/jammed_N$1_fire_np1.data\"" --set aqs.strain=$(python3 -c "print($steps * 1e-4)") \
-    --set aqs.strain_step=1e-4 --set aqs.force_norm='"two"' --set aqs.force_tolerance=1e-10 --set md.skin=0.2 \
+    --set aqs.strain_step=1e-4 --set aqs.force_norm='"two"' --set minimise.force_tolerance=1e-10 --set md.skin=0.2 \
     --set aqs.minimiser="\"$2\"" --set aqs.snapshot_every=0 >/dev/null
   python3 -c "import json,sys; j=json.load(open(sys.argv[1])); print('%.4g %.0f' % (j['seconds_per_step'], j['mean_force_evaluations_per_step']))" "$out.json"
 }

@@ -12,6 +12,7 @@
 #include "dynamics/md_state.hpp"
 #include "dynamics/md_system.hpp"
 #include "io/run_file.hpp"
+#include "minimisation/fire.hpp"
 #include "minimisation/library_versions.hpp"
 #include "minimisation/minimise_energy.hpp"
 #include "packing.hpp"
@@ -48,15 +49,15 @@ Particles<D> minimised_random_mixture(const Context& ctx, Box<D>& box) {
   PairList<D> list(ctx.config.md.skin, 2.0 * kSmallRadius * sc.size_ratio);
   list.rebuild(p, box, 0.0);
   minimisation::MinimiserSettings settings;
-  settings.convergence.tolerance = ctx.config.aqs.force_tolerance;
-  settings.max_iterations = ctx.config.aqs.max_iterations;
+  settings.convergence.tolerance = ctx.config.minimise.force_tolerance;
+  settings.max_iterations = ctx.config.minimise.max_iterations;
   settings.interrupt = stop_requested;
-  const auto fire = minimisation::make_minimiser("fire");
-  const auto r = minimise_energy(p, box, list, Harmonic{ctx.config.contact.stiffness}, 0.0, *fire, settings);
+  minimisation::Fire fire;
+  const auto r = minimise_energy(p, box, list, Harmonic{ctx.config.contact.stiffness}, 0.0, fire, settings);
   if (r.status == minimisation::Status::interrupted) throw Interrupted{};
   if (r.status != minimisation::Status::converged)
     throw MinimisationError(fmt::format("the energy minimisation of the random start ended {} with max|F_i| = {:.3g} "
-                                        "after {} iterations: raise aqs.max_iterations or loosen aqs.force_tolerance",
+                                        "after {} iterations: raise minimise.max_iterations or loosen minimise.force_tolerance",
                                         to_string(r.status), r.max_force, r.iterations));
   log_line(ctx.options, fmt::format("minimised the random start: U/N = {:.6g} after {} FIRE iterations", r.energy / double(p.size()),
                                     r.iterations));
@@ -70,7 +71,7 @@ MdSystem<D> relaxed_random_start(const Context& ctx) {
   const auto& sc = ctx.config.system;
   Box<D> box{box_length_for<D>(sc.particles, sc.size_ratio, sc.volume_fraction), 0.0};
   MdParameters par = ctx.setup.parameters(ctx.config.md.skin);
-  if (ctx.config.packing.relax == "minimise") return MdSystem<D>(minimised_random_mixture<D>(ctx, box), box, par);
+  if (ctx.config.packing.relax == RelaxMethod::minimise) return MdSystem<D>(minimised_random_mixture<D>(ctx, box), box, par);
   par.gammadot = 0;
   MdSystem<D> sys(random_mixture<D>(sc.particles, sc.size_ratio, box, sc.seed), box, par);
   sys.start();
@@ -103,7 +104,7 @@ MdSystem<D> initial_system(const Context& ctx) {
   if (!ctx.initial) return relaxed_random_start<D>(ctx);
   Box<D> box{ctx.initial->box_length, ctx.initial->lees_edwards_offset};
   MdSystem<D> sys(particles_from<D>(*ctx.initial), box, par);
-  if (ctx.config.system.initial_strain == "continue") sys.set_strain(ctx.initial->strain);
+  if (ctx.config.system.initial_strain == InitialStrain::continue_count) sys.set_strain(ctx.initial->strain);
   return sys;
 }
 
@@ -197,7 +198,7 @@ nlohmann::json summarise(const Context& ctx, const RunStats& stats) {
   const double rate = stats.wall_seconds > 0 ? double(stats.steps_run) * double(stats.particles) / stats.wall_seconds : 0;
   const int d = ctx.config.system.dimension;
   fmt::print("granflow md: {}D, N = {}, phi = {:.4f}, shear rate {:g}/t0 ({})\n", d, stats.particles,
-             stats.volume_fraction, ctx.config.shear.rate, ctx.config.shear.scheme);
+             stats.volume_fraction, ctx.config.shear.rate, choice_name(ctx.config.shear.scheme));
   fmt::print("  {} steps in {:.1f} s: {:.3g} atom-steps/s, {} pair-list builds\n", stats.steps_run, stats.wall_seconds,
              rate, stats.builds);
   print_steady_state(ss, ctx.config.output.steady_strain);
@@ -231,7 +232,7 @@ int run_md(const DriverOptions& options) {
     log_line(options, fmt::format("initial state '{}': N = {}, L = {:.6g}, offset = {:.6g}, strain = {:.6g}{}",
                                   sc.initial, ctx.initial->radius.size(), ctx.initial->box_length,
                                   ctx.initial->lees_edwards_offset, ctx.initial->strain,
-                                  sc.initial_strain == "zero" ? " (counted from zero: system.initial_strain)" : ""));
+                                  sc.initial_strain == InitialStrain::zero ? " (counted from zero: system.initial_strain)" : ""));
   for (const auto& w : ctx.setup.warnings) log_line(options, "warning: " + w);
   return guarded_run(
       options, "initial relaxation", [&] { return sc.dimension == 3 ? run_dimension<3>(ctx) : run_dimension<2>(ctx); },

@@ -23,7 +23,7 @@ MdSetup derive_md_setup(const Config& c) {
     throw ConfigError("shear.rate is in units of 1/t0 with t0 = eta/k_s, which is zero for contact.restitution = 1: "
                       "use restitution < 1 or shear.rate = 0");
   s.gammadot = s.time_unit > 0 ? c.shear.rate / s.time_unit : 0.0;
-  s.scheme = c.shear.scheme == "affine-remap" ? ShearScheme::affine_remap : ShearScheme::sllod;
+  s.scheme = c.shear.scheme;
   if (c.md.steps > 0) {
     s.steps = c.md.steps;
   } else if (s.gammadot > 0) {

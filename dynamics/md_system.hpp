@@ -20,10 +20,9 @@
 #include "observables.hpp"
 #include "particles.hpp"
 #include "shear.hpp"
+#include "shear_scheme.hpp"
 
 namespace granflow {
-
-enum class ShearScheme { sllod, affine_remap };
 
 struct MdParameters {
   SpringDashpot law;

@@ -49,13 +49,13 @@ struct Totals {
 void require_converged(const MinimiserResult& r, const Context& ctx, const std::string& where) {
   if (r.status == Status::converged) return;
   const std::string what = fmt::format("{}: the {} minimisation ended {} after {} iterations ({} force evaluations) "
-                                       "with max|F_i| = {:.3g} (residual {:.3g}, tolerance aqs.force_tolerance = {:g})",
-                                       where, ctx.config.aqs.minimiser, to_string(r.status), r.iterations,
-                                       r.force_evaluations, r.max_force, r.residual, ctx.config.aqs.force_tolerance);
+                                       "with max|F_i| = {:.3g} (residual {:.3g}, tolerance minimise.force_tolerance = {:g})",
+                                       where, choice_name(ctx.config.aqs.minimiser), to_string(r.status), r.iterations,
+                                       r.force_evaluations, r.max_force, r.residual, ctx.config.minimise.force_tolerance);
   if (r.status == Status::non_finite) throw NonFiniteError(what);
   throw MinimisationError(what + (r.status == Status::max_iterations
-                                      ? "; raise aqs.max_iterations or loosen aqs.force_tolerance"
-                                      : "; try another aqs.minimiser or a looser aqs.force_tolerance"));
+                                      ? "; raise minimise.max_iterations or loosen minimise.force_tolerance"
+                                      : "; try another aqs.minimiser or a looser minimise.force_tolerance"));
 }
 
 template <int D>
@@ -70,7 +70,7 @@ AqsSystem<D> initial_system(const Context& ctx) {
   }
   std::optional<AqsSystem<D>> s;
   if (ctx.initial) {
-    const double strain = sc.initial_strain == "continue" ? ctx.initial->strain : 0.0;
+    const double strain = sc.initial_strain == InitialStrain::continue_count ? ctx.initial->strain : 0.0;
     s.emplace(particles_from<D>(*ctx.initial), Box<D>{ctx.initial->box_length, ctx.initial->lees_edwards_offset}, skin,
               ctx.setup.law, strain);
   } else {
@@ -262,7 +262,7 @@ nlohmann::json summarise(const Context& ctx, const Totals& t) {
   const MeanEstimate es = block_average(steady);
   const double per_step = t.steps > 0 ? t.seconds / double(t.steps) : std::numeric_limits<double>::quiet_NaN();
   fmt::print("granflow aqs: {}D, N = {}, strain step {:g}, {} ({})\n", ctx.config.system.dimension, t.particles,
-             ctx.config.aqs.strain_step, ctx.config.aqs.minimiser,
+             ctx.config.aqs.strain_step, choice_name(ctx.config.aqs.minimiser),
              ctx.config.aqs.refine ? "events refined" : "events at step resolution");
   fmt::print("  {} steps in {:.1f} s ({:.3g} s per step), {:.1f} iterations and {:.1f} force evaluations per minimisation\n",
              t.steps, t.seconds, per_step, mean(iterations), mean(evaluations));
@@ -287,7 +287,7 @@ nlohmann::json summarise(const Context& ctx, const Totals& t) {
   j["threads"] = omp_get_max_threads();
   put_estimate(j, "shear_stress", es);
   j["mean_energy_drop"] = value(mean(drops));
-  j["minimiser"] = ctx.config.aqs.minimiser;
+  j["minimiser"] = choice_name(ctx.config.aqs.minimiser);
   j["run_file"] = ctx.options.output.string();
   return j;
 }
@@ -302,7 +302,7 @@ int run_aqs(const DriverOptions& options) {
   if (ctx.initial)
     for (double r : ctx.initial->radius) max_radius = std::max(max_radius, r);
   ctx.setup = derive_aqs_setup(ctx.config, max_radius);
-  ctx.minimiser = minimisation::make_minimiser(ctx.config.aqs.minimiser);
+  ctx.minimiser = make_minimiser(ctx.config.aqs.minimiser);
   return guarded_run(
       options, "initial minimisation", [&] { return sc.dimension == 3 ? run_dimension<3>(ctx) : run_dimension<2>(ctx); },
       [&](const Totals& t) { return summarise(ctx, t); });

@@ -4,6 +4,11 @@
 
 #include <cmath>
 #include <limits>
+#include <stdexcept>
+
+#include "minimisation/fire.hpp"
+#include "minimisation/gradient_flow.hpp"
+#include "minimisation/lbfgs.hpp"
 
 namespace granflow {
 
@@ -11,32 +16,42 @@ double reachable_force_tolerance(double stiffness, double max_radius) {
   return 16.0 * std::numeric_limits<double>::epsilon() * stiffness * 2.0 * max_radius;
 }
 
+std::unique_ptr<minimisation::Minimiser> make_minimiser(MinimiserKind kind) {
+  switch (kind) {
+    case MinimiserKind::fire: return std::make_unique<minimisation::Fire>();
+    case MinimiserKind::lbfgs: return std::make_unique<minimisation::Lbfgs>();
+    case MinimiserKind::gradient_flow: return std::make_unique<minimisation::GradientFlow>();
+  }
+  throw std::logic_error("unknown MinimiserKind");
+}
+
 AqsSetup derive_aqs_setup(const Config& c, double max_radius) {
   const AqsConfig& a = c.aqs;
+  const MinimiseConfig& m = c.minimise;
   AqsSetup s;
   s.law = Harmonic{c.contact.stiffness};
   if (a.refine && a.min_strain_step >= a.strain_step)
     throw ConfigError(fmt::format("aqs.min_strain_step = {} must be smaller than aqs.strain_step = {} when aqs.refine "
                                   "= true (the refinement bisects the step down to it)",
                                   a.min_strain_step, a.strain_step));
-  if (a.tolerance_kind == "absolute") {
+  if (a.tolerance_kind == ToleranceBasis::absolute) {
     const double reachable = reachable_force_tolerance(c.contact.stiffness, max_radius);
-    if (a.force_tolerance < reachable)
-      throw ConfigError(fmt::format("aqs.force_tolerance = {:g} is below what double precision can reach for this "
+    if (m.force_tolerance < reachable)
+      throw ConfigError(fmt::format("minimise.force_tolerance = {:g} is below what double precision can reach for this "
                                     "system (about {:.2g} = 16 eps k_s 2 R_max): use a value >= {:.2g}",
-                                    a.force_tolerance, reachable, reachable));
-  } else if (a.force_tolerance < 16.0 * std::numeric_limits<double>::epsilon()) {
-    throw ConfigError(fmt::format("aqs.force_tolerance = {:g} (relative) is below what double precision can reach "
+                                    m.force_tolerance, reachable, reachable));
+  } else if (m.force_tolerance < 16.0 * std::numeric_limits<double>::epsilon()) {
+    throw ConfigError(fmt::format("minimise.force_tolerance = {:g} (relative) is below what double precision can reach "
                                   "(about {:.2g} of the mean contact force): use a value >= that",
-                                  a.force_tolerance, 16.0 * std::numeric_limits<double>::epsilon()));
+                                  m.force_tolerance, 16.0 * std::numeric_limits<double>::epsilon()));
   }
-  s.settings.convergence.tolerance = a.force_tolerance;
+  s.settings.convergence.tolerance = m.force_tolerance;
   s.settings.convergence.kind =
-      a.tolerance_kind == "relative" ? minimisation::ToleranceKind::relative : minimisation::ToleranceKind::absolute;
+      a.tolerance_kind == ToleranceBasis::relative ? minimisation::ToleranceKind::relative : minimisation::ToleranceKind::absolute;
   s.settings.convergence.measure =
-      a.force_norm == "two" ? minimisation::ForceMeasure::two_norm : minimisation::ForceMeasure::max_particle;
-  s.settings.max_iterations = a.max_iterations;
-  s.settings.max_force_evaluations = std::max<std::int64_t>(a.max_iterations, 10 * a.max_iterations);
+      a.force_norm == ForceNorm::two_norm ? minimisation::ForceMeasure::two_norm : minimisation::ForceMeasure::max_particle;
+  s.settings.max_iterations = m.max_iterations;
+  s.settings.max_force_evaluations = std::max<std::int64_t>(m.max_iterations, 10 * m.max_iterations);
   // A strain step's minimisation starts one small affine step from a
   // minimum; there FIRE 2.0 pays with a larger dt_max and weaker initial
   // mixing than its random-start defaults: 15-16% fewer force evaluations

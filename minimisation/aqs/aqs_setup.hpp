@@ -2,10 +2,12 @@
 // that need derived quantities. Errors are ConfigErrors naming the key.
 #pragma once
 #include <cstdint>
+#include <memory>
 #include <string>
 
 #include "config/config.hpp"
 #include "contact.hpp"
+#include "minimisation/minimiser.hpp"
 #include "minimisation/settings.hpp"
 
 namespace granflow {
@@ -24,5 +26,8 @@ struct AqsSetup {
 double reachable_force_tolerance(double stiffness, double max_radius);
 
 AqsSetup derive_aqs_setup(const Config& config, double max_radius);
+
+// The minimiser aqs.minimiser names.
+std::unique_ptr<minimisation::Minimiser> make_minimiser(MinimiserKind kind);
 
 }  // namespace granflow

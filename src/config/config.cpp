@@ -6,6 +6,7 @@
 #include <toml++/toml.h>
 
 #include <algorithm>
+#include <array>
 #include <cerrno>
 #include <cmath>
 #include <cstring>
@@ -38,6 +39,47 @@ std::int64_t as_int(const Value& v) { return std::get<std::int64_t>(v); }
 double as_float(const Value& v) { return std::get<double>(v); }
 const std::string& as_string(const Value& v) { return std::get<std::string>(v); }
 bool as_bool(const Value& v) { return std::get<bool>(v); }
+
+// The TOML names of each choice enum, indexed by its value.
+template <class E>
+struct ChoiceNames;
+template <>
+struct ChoiceNames<ShearScheme> {
+  static constexpr std::array<std::string_view, 2> names = {"sllod", "affine-remap"};
+};
+template <>
+struct ChoiceNames<InitialStrain> {
+  static constexpr std::array<std::string_view, 2> names = {"continue", "zero"};
+};
+template <>
+struct ChoiceNames<RelaxMethod> {
+  static constexpr std::array<std::string_view, 2> names = {"dynamics", "minimise"};
+};
+template <>
+struct ChoiceNames<MinimiserKind> {
+  static constexpr std::array<std::string_view, 3> names = {"fire", "lbfgs", "gradient-flow"};
+};
+template <>
+struct ChoiceNames<ToleranceBasis> {
+  static constexpr std::array<std::string_view, 2> names = {"absolute", "relative"};
+};
+template <>
+struct ChoiceNames<ForceNorm> {
+  static constexpr std::array<std::string_view, 2> names = {"max", "two"};
+};
+
+template <class E>
+std::optional<E> parse_choice(const Value& v) {
+  const auto& names = ChoiceNames<E>::names;
+  for (std::size_t i = 0; i < names.size(); ++i)
+    if (names[i] == as_string(v)) return static_cast<E>(i);
+  return std::nullopt;
+}
+
+template <class E>
+Value choice_value(E choice) {
+  return std::string(ChoiceNames<E>::names[static_cast<std::size_t>(choice)]);
+}
 
 // The registry, in the order keys are printed.
 const std::vector<Key>& registry() {
@@ -86,9 +128,9 @@ const std::vector<Key>& registry() {
        .doc = "strain of a run started from a file: \"continue\" the file's (its offset and strain agree, and "
               "output.steady_strain counts from the file's start) or start the count from \"zero\" on purpose",
        .allowed = "\"continue\" or \"zero\"",
-       .valid = [](const Value& v) { return as_string(v) == "continue" || as_string(v) == "zero"; },
-       .get = [](const Config& c) -> Value { return c.system.initial_strain; },
-       .set = [](Config& c, const Value& v) { c.system.initial_strain = as_string(v); }},
+       .valid = [](const Value& v) { return parse_choice<InitialStrain>(v).has_value(); },
+       .get = [](const Config& c) { return choice_value(c.system.initial_strain); },
+       .set = [](Config& c, const Value& v) { c.system.initial_strain = *parse_choice<InitialStrain>(v); }},
       {.name = "contact.stiffness", .type = Type::floating,
        .doc = "contact spring stiffness k_s (reduced units use 1)",
        .allowed = "> 0",
@@ -118,9 +160,9 @@ const std::vector<Key>& registry() {
        .doc = "\"sllod\" = exact SLLOD equations of motion; \"affine-remap\" = the seed code's "
               "scheme: shift x by dgamma*y every step, no SLLOD term",
        .allowed = "\"sllod\" or \"affine-remap\"",
-       .valid = [](const Value& v) { return as_string(v) == "sllod" || as_string(v) == "affine-remap"; },
-       .get = [](const Config& c) -> Value { return c.shear.scheme; },
-       .set = [](Config& c, const Value& v) { c.shear.scheme = as_string(v); }},
+       .valid = [](const Value& v) { return parse_choice<ShearScheme>(v).has_value(); },
+       .get = [](const Config& c) { return choice_value(c.shear.scheme); },
+       .set = [](Config& c, const Value& v) { c.shear.scheme = *parse_choice<ShearScheme>(v); }},
 
       {.name = "md.dt", .type = Type::floating,
        .doc = "time step; 0 = t_c/50 (t_c = contact duration); the engine also requires dt <= t_c/10",
@@ -146,9 +188,9 @@ const std::vector<Key>& registry() {
        .doc = "how md relaxes a random start: \"dynamics\" (dissipative MD at zero strain until "
               "relax_kinetic_energy) or \"minimise\" (an energy minimum by FIRE); aqs always minimises",
        .allowed = "\"dynamics\" or \"minimise\"",
-       .valid = [](const Value& v) { return as_string(v) == "dynamics" || as_string(v) == "minimise"; },
-       .get = [](const Config& c) -> Value { return c.packing.relax; },
-       .set = [](Config& c, const Value& v) { c.packing.relax = as_string(v); }},
+       .valid = [](const Value& v) { return parse_choice<RelaxMethod>(v).has_value(); },
+       .get = [](const Config& c) { return choice_value(c.packing.relax); },
+       .set = [](Config& c, const Value& v) { c.packing.relax = *parse_choice<RelaxMethod>(v); }},
       {.name = "packing.relax_kinetic_energy", .type = Type::floating,
        .doc = "the initial relaxation stops when the kinetic energy per particle K/N falls below this",
        .allowed = "> 0",
@@ -161,6 +203,20 @@ const std::vector<Key>& registry() {
        .valid = [](const Value& v) { return as_int(v) > 0; },
        .get = [](const Config& c) -> Value { return c.packing.relax_max_steps; },
        .set = [](Config& c, const Value& v) { c.packing.relax_max_steps = as_int(v); }},
+
+      {.name = "minimise.force_tolerance", .type = Type::floating,
+       .doc = "an energy minimisation (md's minimised start, every AQS step) has converged when max_i |F_i| <= "
+              "this (code units k_s length); in AQS, aqs.tolerance_kind and aqs.force_norm can change the test",
+       .allowed = "> 0",
+       .valid = [](const Value& v) { return as_float(v) > 0 && std::isfinite(as_float(v)); },
+       .get = [](const Config& c) -> Value { return c.minimise.force_tolerance; },
+       .set = [](Config& c, const Value& v) { c.minimise.force_tolerance = as_float(v); }},
+      {.name = "minimise.max_iterations", .type = Type::integer,
+       .doc = "iteration budget of one minimisation (a step that needs more stops the run)",
+       .allowed = "an integer >= 1",
+       .valid = [](const Value& v) { return as_int(v) >= 1; },
+       .get = [](const Config& c) -> Value { return c.minimise.max_iterations; },
+       .set = [](Config& c, const Value& v) { c.minimise.max_iterations = as_int(v); }},
 
       {.name = "aqs.strain_step", .type = Type::floating,
        .doc = "strain increment dgamma of one AQS step (affine map, then energy minimisation)",
@@ -178,35 +234,22 @@ const std::vector<Key>& registry() {
        .doc = "energy minimiser: \"fire\" (FIRE 2.0, fast), \"lbfgs\" (NLopt L-BFGS, fewest force "
               "evaluations), \"gradient-flow\" (CVODE, the steepest-descent path: the reference for avalanches)",
        .allowed = "\"fire\", \"lbfgs\" or \"gradient-flow\"",
-       .valid = [](const Value& v) { return as_string(v) == "fire" || as_string(v) == "lbfgs" || as_string(v) == "gradient-flow"; },
-       .get = [](const Config& c) -> Value { return c.aqs.minimiser; },
-       .set = [](Config& c, const Value& v) { c.aqs.minimiser = as_string(v); }},
-      {.name = "aqs.force_tolerance", .type = Type::floating,
-       .doc = "a minimisation has converged when max_i |F_i| <= this (code units k_s length; "
-              "with tolerance_kind = \"relative\": this times the mean contact force)",
-       .allowed = "> 0",
-       .valid = [](const Value& v) { return as_float(v) > 0 && std::isfinite(as_float(v)); },
-       .get = [](const Config& c) -> Value { return c.aqs.force_tolerance; },
-       .set = [](Config& c, const Value& v) { c.aqs.force_tolerance = as_float(v); }},
+       .valid = [](const Value& v) { return parse_choice<MinimiserKind>(v).has_value(); },
+       .get = [](const Config& c) { return choice_value(c.aqs.minimiser); },
+       .set = [](Config& c, const Value& v) { c.aqs.minimiser = *parse_choice<MinimiserKind>(v); }},
       {.name = "aqs.tolerance_kind", .type = Type::string,
-       .doc = "force_tolerance is \"absolute\" or \"relative\" to the mean contact force",
+       .doc = "minimise.force_tolerance is \"absolute\" or \"relative\" to the mean contact force",
        .allowed = "\"absolute\" or \"relative\"",
-       .valid = [](const Value& v) { return as_string(v) == "absolute" || as_string(v) == "relative"; },
-       .get = [](const Config& c) -> Value { return c.aqs.tolerance_kind; },
-       .set = [](Config& c, const Value& v) { c.aqs.tolerance_kind = as_string(v); }},
+       .valid = [](const Value& v) { return parse_choice<ToleranceBasis>(v).has_value(); },
+       .get = [](const Config& c) { return choice_value(c.aqs.tolerance_kind); },
+       .set = [](Config& c, const Value& v) { c.aqs.tolerance_kind = *parse_choice<ToleranceBasis>(v); }},
       {.name = "aqs.force_norm", .type = Type::string,
-       .doc = "the norm force_tolerance bounds: \"max\" = max_i |F_i| (every particle balanced) or \"two\" = "
+       .doc = "the norm minimise.force_tolerance bounds: \"max\" = max_i |F_i| (every particle balanced) or \"two\" = "
               "|F|_2 of the whole force vector (LAMMPS's ftol)",
        .allowed = "\"max\" or \"two\"",
-       .valid = [](const Value& v) { return as_string(v) == "max" || as_string(v) == "two"; },
-       .get = [](const Config& c) -> Value { return c.aqs.force_norm; },
-       .set = [](Config& c, const Value& v) { c.aqs.force_norm = as_string(v); }},
-      {.name = "aqs.max_iterations", .type = Type::integer,
-       .doc = "iteration budget of one minimisation (a step that needs more stops the run)",
-       .allowed = "an integer >= 1",
-       .valid = [](const Value& v) { return as_int(v) >= 1; },
-       .get = [](const Config& c) -> Value { return c.aqs.max_iterations; },
-       .set = [](Config& c, const Value& v) { c.aqs.max_iterations = as_int(v); }},
+       .valid = [](const Value& v) { return parse_choice<ForceNorm>(v).has_value(); },
+       .get = [](const Config& c) { return choice_value(c.aqs.force_norm); },
+       .set = [](Config& c, const Value& v) { c.aqs.force_norm = *parse_choice<ForceNorm>(v); }},
       {.name = "aqs.refine", .type = Type::boolean,
        .doc = "true: bisect a step that holds an energy drop until the drop happens within "
               "min_strain_step (one instability per event); false: events at the step's resolution",
@@ -297,6 +340,27 @@ const Key* find_key(std::string_view name) {
   for (const Key& key : registry())
     if (key.name == name) return &key;
   return nullptr;
+}
+
+// Keys that moved to another name. User input with an old name is refused,
+// naming the new one; a stored config (a run file written before the move)
+// is read under the new name, so old run files still resume and analyse.
+struct Renamed {
+  std::string_view old_name, new_name;
+};
+constexpr Renamed kRenamed[] = {
+    {"aqs.force_tolerance", "minimise.force_tolerance"},
+    {"aqs.max_iterations", "minimise.max_iterations"},
+};
+
+const Renamed* find_renamed(std::string_view name) {
+  for (const Renamed& r : kRenamed)
+    if (r.old_name == name) return &r;
+  return nullptr;
+}
+
+std::string renamed_message(const Renamed& r) {
+  return fmt::format("{} is now {} ([minimise] is shared by md and aqs)", r.old_name, r.new_name);
 }
 
 // ---- messages -------------------------------------------------------------
@@ -465,7 +529,10 @@ std::string section_list() {
 
 // Applies every key of a parsed document; anything not in the registry is
 // an error rather than silently ignored (a typo would otherwise go unseen).
-void apply_document(Config& config, const toml::table& root, const std::string& origin) {
+// Renamed keys are read under their new names when `renamed` is given (a
+// stored config), else refused.
+void apply_document(Config& config, const toml::table& root, const std::string& origin,
+                    std::vector<std::string>* renamed = nullptr) {
   for (auto&& [section_name, section_node] : root) {
     std::string section(section_name.str());
     const toml::table* table = section_node.as_table();
@@ -483,6 +550,11 @@ void apply_document(Config& config, const toml::table& root, const std::string& 
     for (auto&& [key_name, node] : *table) {
       std::string dotted = section + "." + std::string(key_name.str());
       const Key* key = find_key(dotted);
+      if (const Renamed* r = key ? nullptr : find_renamed(dotted)) {
+        if (!renamed) throw ConfigError(fmt::format("{}: {}", where(origin, node), renamed_message(*r)));
+        renamed->push_back(fmt::format("{} -> {}", r->old_name, r->new_name));
+        key = find_key(r->new_name);
+      }
       if (!key)
         throw ConfigError(fmt::format("{}: unknown key '{}'{}", where(origin, node), dotted,
                                       key_hint(dotted)));
@@ -514,6 +586,8 @@ void apply_override(Config& config, const std::string& text) {
   std::string name = trim(std::string_view(text).substr(0, eq));
   std::string value_text = trim(std::string_view(text).substr(eq + 1));
   const Key* key = find_key(name);
+  if (const Renamed* r = key ? nullptr : find_renamed(name))
+    throw ConfigError(fmt::format("--set {}: {}", one_line(text), renamed_message(*r)));
   if (!key)
     throw ConfigError(fmt::format("--set {}: unknown key '{}'{}", one_line(text), one_line(name),
                                   key_hint(name)));
@@ -542,6 +616,13 @@ std::string read_file(const std::filesystem::path& file) {
 
 }  // namespace
 
+std::string_view choice_name(ShearScheme c) { return ChoiceNames<ShearScheme>::names[std::size_t(c)]; }
+std::string_view choice_name(InitialStrain c) { return ChoiceNames<InitialStrain>::names[std::size_t(c)]; }
+std::string_view choice_name(RelaxMethod c) { return ChoiceNames<RelaxMethod>::names[std::size_t(c)]; }
+std::string_view choice_name(MinimiserKind c) { return ChoiceNames<MinimiserKind>::names[std::size_t(c)]; }
+std::string_view choice_name(ToleranceBasis c) { return ChoiceNames<ToleranceBasis>::names[std::size_t(c)]; }
+std::string_view choice_name(ForceNorm c) { return ChoiceNames<ForceNorm>::names[std::size_t(c)]; }
+
 Config load_config(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
   Config config;
   if (!file.empty()) apply_document(config, parse(read_file(file), file.string()), file.string());
@@ -569,9 +650,10 @@ std::string to_toml(const Config& config, bool with_docs) {
   return out;
 }
 
-Config config_from_toml(const std::string& text, const std::string& origin) {
+Config config_from_toml(const std::string& text, const std::string& origin, std::vector<std::string>* renamed) {
+  std::vector<std::string> ignored;
   Config config;
-  apply_document(config, parse(text, origin), origin);
+  apply_document(config, parse(text, origin), origin, renamed ? renamed : &ignored);
   return config;
 }
 

@@ -5,7 +5,10 @@
 #include <filesystem>
 #include <stdexcept>
 #include <string>
+#include <string_view>
 #include <vector>
+
+#include "shear_scheme.hpp"
 
 namespace granflow {
 
@@ -15,6 +18,22 @@ struct ConfigError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
+// The choice keys, parsed once here: the rest of granflow compares these
+// enums; the TOML text keeps the names in choice_name.
+enum class InitialStrain { continue_count, zero };           // "continue" | "zero"
+enum class RelaxMethod { dynamics, minimise };                // "dynamics" | "minimise"
+enum class MinimiserKind { fire, lbfgs, gradient_flow };      // "fire" | "lbfgs" | "gradient-flow"
+enum class ToleranceBasis { absolute, relative };             // "absolute" | "relative"
+enum class ForceNorm { max_particle, two_norm };              // "max" | "two"
+
+// The TOML name of a choice ("affine-remap" for ShearScheme::affine_remap).
+std::string_view choice_name(ShearScheme choice);
+std::string_view choice_name(InitialStrain choice);
+std::string_view choice_name(RelaxMethod choice);
+std::string_view choice_name(MinimiserKind choice);
+std::string_view choice_name(ToleranceBasis choice);
+std::string_view choice_name(ForceNorm choice);
+
 struct SystemConfig {
   int dimension = 3;              // 2 (disks) or 3 (spheres)
   std::int64_t particles = 4096;  // N, even: N/2 small + N/2 large
@@ -22,7 +41,9 @@ struct SystemConfig {
   double size_ratio = 1.4;        // R_L / R_S (R_S = 0.5)
   std::uint64_t seed = 1;
   std::string initial = "random"; // "random" or a file (xyz, LAMMPS data, granflow .h5)
-  std::string initial_strain = "continue";  // "continue" the file's strain, or count from "zero"
+  InitialStrain initial_strain = InitialStrain::continue_count;  // continue the file's strain, or count from zero
+
+  bool random_start() const { return initial == "random"; }
 };
 
 struct ContactConfig {
@@ -33,7 +54,7 @@ struct ContactConfig {
 struct ShearConfig {
   double rate = 2.5e-5;         // gammadot * t0
   double strain = 2.0;          // total strain of the run
-  std::string scheme = "sllod"; // "sllod" | "affine-remap"
+  ShearScheme scheme = ShearScheme::sllod;
 };
 
 struct MdConfig {
@@ -43,19 +64,24 @@ struct MdConfig {
 };
 
 struct PackingConfig {
-  std::string relax = "dynamics";      // md's random start: "dynamics" (dissipative MD) or "minimise" (FIRE); aqs always minimises
+  RelaxMethod relax = RelaxMethod::dynamics;  // md's random start: dissipative MD or an energy minimum (FIRE); aqs always minimises
   double relax_kinetic_energy = 1e-7;  // stop relaxing when K/N falls below this
   std::int64_t relax_max_steps = 200000;
+};
+
+// The energy minimisations both drivers run: md's minimised random start
+// (packing.relax = "minimise") and every AQS minimisation.
+struct MinimiseConfig {
+  double force_tolerance = 1e-11;         // converged when max_i |F_i| <= this (absolute) or this * mean contact force (relative)
+  std::int64_t max_iterations = 1000000;  // iteration budget of one minimisation
 };
 
 struct AqsConfig {
   double strain_step = 1e-4;        // dgamma of one AQS step
   double strain = 0.1;              // total strain of the run
-  std::string minimiser = "fire";   // "fire" | "lbfgs" | "gradient-flow"
-  double force_tolerance = 1e-11;   // converged when max_i |F_i| <= this (absolute) or this * mean contact force (relative)
-  std::string tolerance_kind = "absolute";  // "absolute" | "relative"
-  std::string force_norm = "max";           // "max" (max_i |F_i|) | "two" (|F|_2 of the whole vector, LAMMPS's ftol)
-  std::int64_t max_iterations = 1000000;    // iteration budget of one minimisation
+  MinimiserKind minimiser = MinimiserKind::fire;
+  ToleranceBasis tolerance_kind = ToleranceBasis::absolute;  // minimise.force_tolerance absolute or relative
+  ForceNorm force_norm = ForceNorm::max_particle;  // max_i |F_i|, or |F|_2 of the whole vector (LAMMPS's ftol)
   bool refine = false;              // bisect a step holding an event down to min_strain_step
   double min_strain_step = 1e-7;
   double event_threshold = 1e-12;   // an energy drop counts as an event above this (code units)
@@ -78,6 +104,7 @@ struct Config {
   ShearConfig shear;
   MdConfig md;
   PackingConfig packing;
+  MinimiseConfig minimise;
   AqsConfig aqs;
   OutputConfig output;
 };
@@ -91,8 +118,11 @@ Config load_config(const std::filesystem::path& file, const std::vector<std::str
 // giving its meaning and allowed values.
 std::string to_toml(const Config& config, bool with_docs);
 
-// Parses TOML text produced by to_toml (e.g. stored in a run file).
-Config config_from_toml(const std::string& text, const std::string& origin);
+// Parses TOML text produced by to_toml (e.g. stored in a run file). A key
+// renamed since (aqs.force_tolerance, now minimise.force_tolerance) is read
+// under its new name, and "old -> new" appended to `renamed` when given;
+// user input (load_config) refuses old names, naming the new one.
+Config config_from_toml(const std::string& text, const std::string& origin, std::vector<std::string>* renamed = nullptr);
 
 // Dotted names of the keys whose values differ between a and b.
 std::vector<std::string> differing_keys(const Config& a, const Config& b);

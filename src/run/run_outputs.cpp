@@ -41,7 +41,7 @@ void require_folder(const fs::path& file, const char* what) {
 void refuse_clashing_outputs(const DriverOptions& o, const Config& config, const fs::path& checkpoint) {
   if (o.output.empty() || o.output.filename().empty())
     throw ConfigError(fmt::format("-o '{}': give the run file's name", o.output.string()));
-  const fs::path initial = config.system.initial == "random" ? fs::path() : fs::path(config.system.initial);
+  const fs::path initial = config.system.random_start() ? fs::path() : fs::path(config.system.initial);
   std::vector<NamedPath> inputs;
   if (!initial.empty()) inputs = {{initial, "system.initial"}, {checkpoint_path_for(initial), "the checkpoint of system.initial"}};
   refuse_clashes({{o.output, "-o"}, {checkpoint, "the checkpoint"}, {o.summary_json, "--summary-json"}}, inputs);
@@ -61,7 +61,11 @@ std::optional<Checkpoint> prepare_outputs(const DriverOptions& o, const Config& 
     if (!fs::exists(o.output))
       throw IoError(fmt::format("--resume: run file '{}' is missing (its checkpoint exists)", o.output.string()));
     Checkpoint c = read_checkpoint(checkpoint);
-    const Config stored = config_from_toml(c.config_toml, checkpoint.string());
+    std::vector<std::string> renamed;
+    const Config stored = config_from_toml(c.config_toml, checkpoint.string(), &renamed);
+    if (!renamed.empty())
+      log_line(o, fmt::format("note: '{}' was written before keys were renamed ({}); read under the new names",
+                              checkpoint.string(), fmt::join(renamed, ", ")));
     std::vector<std::string> diff;
     for (auto& k : differing_keys(stored, config))
       if (std::find(ignored.begin(), ignored.end(), k) == ignored.end()) diff.push_back(k);

@@ -61,7 +61,7 @@ void check_initial_state(const Config& c, const InitialState* from_file) {
 
 std::optional<InitialState> load_initial_state(const Config& c) {
   std::optional<InitialState> s;
-  if (c.system.initial != "random") s = read_initial_state(c.system.initial, c.system.dimension);
+  if (!c.system.random_start()) s = read_initial_state(c.system.initial, c.system.dimension);
   check_initial_state(c, s ? &*s : nullptr);
   return s;
 }

@@ -65,15 +65,45 @@ O=(-o bad.h5 --set system.particles=128 --quiet)
 bad step-zero 'aqs\.strain_step' aqs "${O[@]}" --set aqs.strain_step=0
 bad step-nan 'aqs\.strain_step' aqs "${O[@]}" --set aqs.strain_step=nan
 bad step-big 'aqs\.strain_step' aqs "${O[@]}" --set aqs.strain_step=0.02
-bad tolerance-unreachable 'aqs\.force_tolerance.*precision' aqs "${O[@]}" --set aqs.force_tolerance=1e-20
+bad tolerance-unreachable 'minimise\.force_tolerance.*precision' aqs "${O[@]}" --set minimise.force_tolerance=1e-20
 bad minimiser 'aqs\.minimiser' aqs "${O[@]}" --set 'aqs.minimiser="newton"'
 bad refine-steps 'aqs\.min_strain_step' aqs "${O[@]}" --set aqs.refine=true --set aqs.min_strain_step=1e-3
 bad refine-type 'aqs\.refine' aqs "${O[@]}" --set aqs.refine=1
+# The minimiser keys both drivers share moved to [minimise]: the old names say so.
+bad old-tolerance-key 'aqs\.force_tolerance is now minimise\.force_tolerance' aqs "${O[@]}" --set aqs.force_tolerance=1e-9
+printf '[aqs]\nmax_iterations = 10\n' >old_keys.toml
+bad old-budget-key 'old_keys\.toml:2: aqs\.max_iterations is now minimise\.max_iterations' aqs "${O[@]}" -c old_keys.toml
 bad output-exists 'run3\.h5' aqs --set system.particles=128 --quiet -o run3.h5
 
 # A minimisation over its budget: exit 5, names the step, the residual and the key; the state is checkpointed.
-run_gf budget aqs "${SMALL_AQS[@]}" --set aqs.max_iterations=3 -o budget.h5 --threads 2
+run_gf budget aqs "${SMALL_AQS[@]}" --set minimise.max_iterations=3 -o budget.h5 --threads 2
 check "budget: exit code 5 (got $RC)" test "$RC" -eq 5
-check "budget: the message names the residual and aqs.max_iterations" grep -q "max|F_i|.*aqs.max_iterations" "$ERR"
+check "budget: the message names the residual and minimise.max_iterations" grep -q "max|F_i|.*minimise.max_iterations" "$ERR"
 no_crash_in "$ERR" budget
+
+# A run file written before [minimise] stored aqs.force_tolerance and
+# aqs.max_iterations in its config: --resume reads them under the new names
+# (a note says so) instead of refusing the run.
+OLD=(--set system.particles=128 --set aqs.strain=1e-3 --set aqs.strain_step=2e-4 --threads 2 -o oldnames.h5)
+expect_ok oldnames-run aqs "${OLD[@]}" --quiet
+/usr/bin/python3 - oldnames.checkpoint.h5 <<'PY'
+import sys, h5py, numpy as np
+with h5py.File(sys.argv[1], "r+") as f:
+    g = f["/granflow/checkpoint"]
+    out, moved, section = [], [], None
+    for line in g["config"][()].decode().split("\n"):
+        section = line if line.startswith("[") else section
+        if section == "[minimise]":
+            moved += [line] if line.startswith(("force_tolerance", "max_iterations")) else []
+            continue
+        out.append(line)
+        if line == "[aqs]":
+            out += moved
+    del g["config"]
+    g.create_dataset("config", data=np.bytes_("\n".join(out)))
+PY
+check "oldnames: the checkpoint's config names aqs.force_tolerance" \
+  /usr/bin/python3 -c 'import h5py,sys; t=h5py.File("oldnames.checkpoint.h5")["/granflow/checkpoint/config"][()].decode(); sys.exit("[minimise]" in t or "\nforce_tolerance" not in t)'
+expect_ok oldnames-resume aqs "${OLD[@]}" --resume
+check "oldnames: the resume notes the renamed keys" grep -q "aqs.force_tolerance -> minimise.force_tolerance" "$ERR"
 finish

@@ -108,4 +108,17 @@ else
 fi
 cd "$WORK" || exit 1
 
+# 4. AQS from the coincident state: the engine's own NonFiniteError (from a
+#    pair-list rebuild or the minimiser) reaches main as itself: exit 4
+#    (non-finite), one line, not the generic exit 1.
+mkdir aqs && cd aqs || exit 1
+run_gf aqs aqs -c "$SMALL_TOML" --set 'system.initial="../prep/coincident.xyz"' --set aqs.strain=4e-4 \
+  --set aqs.strain_step=2e-4 --threads 2 -o nf.h5 --quiet
+echo "  aqs: exit $RC: $(tail -n 1 "$ERR")"
+check "aqs: exit code 4 (non-finite; got $RC)" test "$RC" -eq 4
+check "aqs: one line on stderr" test "$(grep -c . "$ERR")" -eq 1
+check "aqs: the message says non-finite" grep -Eqi 'non[-_]finite' "$ERR"
+no_crash_in "$ERR" aqs
+cd "$WORK" || exit 1
+
 finish

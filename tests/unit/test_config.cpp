@@ -36,10 +36,10 @@ void expect_same(const Config& a, const Config& b) {
   EXPECT_EQ(a.aqs.strain_step, b.aqs.strain_step);
   EXPECT_EQ(a.aqs.strain, b.aqs.strain);
   EXPECT_EQ(a.aqs.minimiser, b.aqs.minimiser);
-  EXPECT_EQ(a.aqs.force_tolerance, b.aqs.force_tolerance);
+  EXPECT_EQ(a.minimise.force_tolerance, b.minimise.force_tolerance);
   EXPECT_EQ(a.aqs.tolerance_kind, b.aqs.tolerance_kind);
   EXPECT_EQ(a.aqs.force_norm, b.aqs.force_norm);
-  EXPECT_EQ(a.aqs.max_iterations, b.aqs.max_iterations);
+  EXPECT_EQ(a.minimise.max_iterations, b.minimise.max_iterations);
   EXPECT_EQ(a.aqs.refine, b.aqs.refine);
   EXPECT_EQ(a.aqs.min_strain_step, b.aqs.min_strain_step);
   EXPECT_EQ(a.aqs.event_threshold, b.aqs.event_threshold);
@@ -57,8 +57,8 @@ const std::vector<std::string> kAllKeys = {
     "system.seed", "system.initial", "system.initial_strain", "contact.stiffness", "contact.restitution", "shear.rate",
     "shear.strain", "shear.scheme", "md.dt", "md.skin", "md.steps",
     "packing.relax", "packing.relax_kinetic_energy", "packing.relax_max_steps",
-    "aqs.strain_step", "aqs.strain", "aqs.minimiser", "aqs.force_tolerance", "aqs.tolerance_kind", "aqs.force_norm",
-    "aqs.max_iterations", "aqs.refine", "aqs.min_strain_step", "aqs.event_threshold", "aqs.moved_threshold",
+    "minimise.force_tolerance", "minimise.max_iterations",
+    "aqs.strain_step", "aqs.strain", "aqs.minimiser", "aqs.tolerance_kind", "aqs.force_norm", "aqs.refine", "aqs.min_strain_step", "aqs.event_threshold", "aqs.moved_threshold",
     "aqs.field_min_drop", "aqs.snapshot_every", "output.sample_every",
     "output.rattler_every", "output.snapshot_every", "output.checkpoint_every", "output.steady_strain"};
 
@@ -71,25 +71,25 @@ Config non_default() {
   c.system.size_ratio = 2.0;
   c.system.seed = (std::uint64_t{1} << 62) + 1;  // not representable as a double
   c.system.initial = "runs/dir with \"quotes\" \\ and\ttab/state.xyz";
-  c.system.initial_strain = "zero";
+  c.system.initial_strain = InitialStrain::zero;
   c.contact.stiffness = 1.0 / 3.0;
   c.contact.restitution = 1.0;
   c.shear.rate = 1e-300;
   c.shear.strain = 12.0;
-  c.shear.scheme = "affine-remap";
+  c.shear.scheme = ShearScheme::affine_remap;
   c.md.dt = 0.0123456789012345678;
   c.md.skin = 0.35;
   c.md.steps = 123456789012;
   c.packing.relax_kinetic_energy = 2.5e-16;
   c.packing.relax_max_steps = 7;
-  c.packing.relax = "minimise";
+  c.packing.relax = RelaxMethod::minimise;
   c.aqs.strain_step = 3e-5;
   c.aqs.strain = 0.25;
-  c.aqs.minimiser = "lbfgs";
-  c.aqs.force_tolerance = 1e-9;
-  c.aqs.tolerance_kind = "relative";
-  c.aqs.force_norm = "two";
-  c.aqs.max_iterations = 5000;
+  c.aqs.minimiser = MinimiserKind::lbfgs;
+  c.minimise.force_tolerance = 1e-9;
+  c.aqs.tolerance_kind = ToleranceBasis::relative;
+  c.aqs.force_norm = ForceNorm::two_norm;
+  c.minimise.max_iterations = 5000;
   c.aqs.refine = true;
   c.aqs.min_strain_step = 1e-8;
   c.aqs.event_threshold = 1e-9;
@@ -155,7 +155,7 @@ TEST(Config, DefaultsMatchStruct) {
   // Spot checks against the documented defaults, in case the struct changes.
   Config c = load_config({}, {});
   EXPECT_EQ(c.system.particles, 4096);
-  EXPECT_EQ(c.shear.scheme, "sllod");
+  EXPECT_EQ(c.shear.scheme, ShearScheme::sllod);
   EXPECT_EQ(c.output.checkpoint_every, 600.0);
 }
 
@@ -335,13 +335,44 @@ TEST(Config, DifferingKeysInTableOrder) {
   Config a, b;
   EXPECT_TRUE(differing_keys(a, b).empty());
   b.output.steady_strain = 0.5;
-  b.shear.scheme = "affine-remap";
+  b.shear.scheme = ShearScheme::affine_remap;
   b.system.seed = 2;
   b.system.particles = 8;
   std::vector<std::string> expected = {"system.particles", "system.seed", "shear.scheme",
                                        "output.steady_strain"};
   EXPECT_EQ(differing_keys(a, b), expected);
   EXPECT_EQ(differing_keys(b, a), expected);
+}
+
+// The keys both drivers' minimisations share moved from [aqs] to
+// [minimise]: user input with an old name is refused naming the new one; a
+// stored config (an old run file) is read under the new names.
+TEST(Config, RenamedKeysAreRefusedInInputNamingTheNewKey) {
+  std::string message = error_of([] { load_config({}, {"aqs.force_tolerance=1e-9"}); });
+  EXPECT_NE(message.find("aqs.force_tolerance is now minimise.force_tolerance"), std::string::npos) << message;
+  message = error_of([] { load_config({}, {"aqs.max_iterations=7"}); });
+  EXPECT_NE(message.find("aqs.max_iterations is now minimise.max_iterations"), std::string::npos) << message;
+}
+
+TEST(Config, StoredConfigWithOldNamesReadsUnderTheNewNames) {
+  std::vector<std::string> renamed;
+  const Config c = config_from_toml("[aqs]\nstrain = 0.2\nforce_tolerance = 1e-9\nmax_iterations = 7\n", "stored", &renamed);
+  EXPECT_EQ(c.aqs.strain, 0.2);
+  EXPECT_EQ(c.minimise.force_tolerance, 1e-9);
+  EXPECT_EQ(c.minimise.max_iterations, 7);
+  EXPECT_EQ(renamed, (std::vector<std::string>{"aqs.force_tolerance -> minimise.force_tolerance",
+                                               "aqs.max_iterations -> minimise.max_iterations"}));
+  EXPECT_EQ(config_from_toml("[aqs]\nforce_tolerance = 1e-9\n", "stored").minimise.force_tolerance, 1e-9);
+}
+
+TEST(Config, ChoiceNamesRoundTrip) {
+  EXPECT_EQ(choice_name(ShearScheme::affine_remap), "affine-remap");
+  EXPECT_EQ(choice_name(InitialStrain::continue_count), "continue");
+  EXPECT_EQ(choice_name(MinimiserKind::gradient_flow), "gradient-flow");
+  EXPECT_EQ(choice_name(ForceNorm::two_norm), "two");
+  const Config c = load_config({}, {"aqs.minimiser=\"gradient-flow\"", "system.initial_strain=\"zero\""});
+  EXPECT_EQ(c.aqs.minimiser, MinimiserKind::gradient_flow);
+  EXPECT_EQ(c.system.initial_strain, InitialStrain::zero);
 }
 
 }  // namespace
