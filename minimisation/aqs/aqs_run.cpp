@@ -16,32 +16,24 @@
 #include "minimisation/library_versions.hpp"
 #include "minimisation/minimiser.hpp"
 #include "packing.hpp"
-#include "run/progress.hpp"
+#include "run/driver_loop.hpp"
 #include "run/run_guard.hpp"
 #include "run/run_outputs.hpp"
 #include "run/state_checks.hpp"
 #include "run/state_records.hpp"
 #include "run/steady_state.hpp"
 #include "run/stop_signal.hpp"
-#include "run/wall_clock.hpp"
 #include "statistics.hpp"
 
 namespace granflow {
 namespace {
 
-namespace fs = std::filesystem;
-using Clock = WallClock;
 using minimisation::MinimiserResult;
 using minimisation::Status;
 
-struct Context {
-  const DriverOptions& options;
-  Config config;
+struct Context : DriverContext {
+  using DriverContext::DriverContext;
   AqsSetup setup;
-  std::string config_toml;
-  fs::path checkpoint;
-  std::optional<Checkpoint> resume_from;
-  std::optional<InitialState> initial;
   std::unique_ptr<minimisation::Minimiser> minimiser;
 };
 
@@ -57,13 +49,13 @@ struct Totals {
 void require_converged(const MinimiserResult& r, const Context& ctx, const std::string& where) {
   if (r.status == Status::converged) return;
   const std::string what = fmt::format("{}: the {} minimisation ended {} after {} iterations ({} force evaluations) "
-                                       "with max|F_i| = {:.3g} (residual {:.3g}, tolerance aqs.force_tolerance = {:g})",
-                                       where, ctx.config.aqs.minimiser, to_string(r.status), r.iterations,
-                                       r.force_evaluations, r.max_force, r.residual, ctx.config.aqs.force_tolerance);
+                                       "with max|F_i| = {:.3g} (residual {:.3g}, tolerance minimise.force_tolerance = {:g})",
+                                       where, choice_name(ctx.config.aqs.minimiser), to_string(r.status), r.iterations,
+                                       r.force_evaluations, r.max_force, r.residual, ctx.config.minimise.force_tolerance);
   if (r.status == Status::non_finite) throw NonFiniteError(what);
   throw MinimisationError(what + (r.status == Status::max_iterations
-                                      ? "; raise aqs.max_iterations or loosen aqs.force_tolerance"
-                                      : "; try another aqs.minimiser or a looser aqs.force_tolerance"));
+                                      ? "; raise minimise.max_iterations or loosen minimise.force_tolerance"
+                                      : "; try another aqs.minimiser or a looser minimise.force_tolerance"));
 }
 
 template <int D>
@@ -79,7 +71,7 @@ AqsSystem<D> initial_system(const Context& ctx) {
   }
   std::optional<AqsSystem<D>> s;
   if (ctx.initial) {
-    const double strain = sc.initial_strain == "continue" ? ctx.initial->strain : 0.0;
+    const double strain = sc.initial_strain == InitialStrain::continue_count ? ctx.initial->strain : 0.0;
     s.emplace(particles_from<D>(*ctx.initial), Box<D>{ctx.initial->box_length, ctx.initial->lees_edwards_offset}, skin,
               ctx.setup.law, strain, ctx.setup.contact_law);
   } else {
@@ -120,13 +112,12 @@ struct Runner {
   const Context& ctx;
   AqsSystem<D> sys;
   RunFileWriter writer;
-  Totals totals;
-  std::int64_t step = 0;              // full strain steps done
+  std::int64_t steps_done = 0;         // full strain steps done
   std::vector<Vec<D>> frame_position;  // at the last frame (tag order), for its displacement
   double frame_strain = 0;
 
   Frame frame(bool with_rattlers) const {
-    Frame f = frame_of(sys.particles(), sys.box(), step, std::numeric_limits<double>::quiet_NaN(), sys.strain());
+    Frame f = frame_of(sys.particles(), sys.box(), steps_done, std::numeric_limits<double>::quiet_NaN(), sys.strain());
     f.displacement = flatten(sys.nonaffine_displacement(frame_position, frame_strain));
     f.observables = sys.observe(with_rattlers);
     return f;
@@ -139,10 +130,10 @@ struct Runner {
   }
 
   void save() {
-    check_finite_state(sys.particles(), step, ctx.checkpoint);
+    check_finite_state(sys.particles(), steps_done, ctx.checkpoint);
     Checkpoint c;
     put_engine_state(c, sys.box(), sys.pair_list());
-    c.step = step;
+    c.step = steps_done;
     c.strain = sys.strain();
     c.reference_strain = frame_strain;
     CheckpointArrays arrays = engine_arrays(sys.particles(), sys.pair_list());
@@ -164,7 +155,7 @@ struct Runner {
     const EventMeasures m = measure_event(du, sys.positions_by_tag(), sys.box(), ctx.config.aqs.moved_threshold);
     const std::int64_t index = writer.table_rows("events");  // continues across a resume
     TableRow row;
-    row.counts = {{"step", step + 1}, {"event", index}, {"moved_particles", m.moved_particles}};
+    row.counts = {{"step", steps_done + 1}, {"event", index}, {"moved_particles", m.moved_particles}};
     row.values = {{"strain", {sys.strain()}, {}, "1"},
                   {"strain_before", {before.strain}, {}, "1"},
                   {"energy_drop", {energy_drop}, {}, "k_s length^2 (code units)"},
@@ -196,7 +187,7 @@ struct Runner {
       if (r.status != Status::converged) {
         sys.revert(before);
         save();  // the last good state stays checkpointed
-        require_converged(r, ctx, fmt::format("AQS step {} (strain {:.8g} -> {:.8g})", step + 1, before.strain,
+        require_converged(r, ctx, fmt::format("AQS step {} (strain {:.8g} -> {:.8g})", steps_done + 1, before.strain,
                                               before.strain + dgamma));
       }
       const StateObservables o1 = sys.observe(false);
@@ -207,42 +198,22 @@ struct Runner {
         h = 0.5 * dgamma;
         continue;
       }
-      writer.append_table_row("aqs", step_row(sys, step + 1, o1, r));
+      writer.append_table_row("aqs", step_row(sys, steps_done + 1, o1, r));
       if (event)
         record_event(before, drop, affine_energy - o1.potential_energy, o0.shear_stress - o1.shear_stress);
       o0 = o1;
       h = std::min(2 * h, a.strain_step);  // after a refined event the step grows back
     }
-    ++step;
+    ++steps_done;
   }
 
-  void run() {
+  // For run_steps: a full strain step, then its frame when due.
+  std::int64_t step() const { return steps_done; }
+  double strain() const { return sys.strain(); }
+  void advance() {
     const std::int64_t total = ctx.setup.steps, snap = ctx.config.aqs.snapshot_every;
-    Progress progress("aqs", total, totals.particles, ctx.options.quiet);
-    const auto start = Clock::now();
-    auto last_checkpoint = start;
-    const std::int64_t first = step;
-    while (step < total) {
-      full_step();
-      if ((snap > 0 && step % snap == 0) || step == total) write_frame();
-      progress.update(step, sys.strain());
-      if (StopSignals::requested()) {
-        save();
-        progress.finish();
-        log_line(ctx.options, fmt::format("stopped by signal {} at step {}: checkpoint '{}' written; continue with --resume",
-                                          StopSignals::requested(), step, ctx.checkpoint.string()));
-        totals.exit_code = kStoppedExitCode;
-        break;
-      }
-      if (ctx.config.output.checkpoint_every > 0 && seconds_since(last_checkpoint) >= ctx.config.output.checkpoint_every) {
-        save();
-        last_checkpoint = Clock::now();
-      }
-    }
-    totals.steps = step - first;
-    totals.seconds = seconds_since(start);
-    progress.finish();
-    if (totals.exit_code == 0) save();
+    full_step();
+    if ((snap > 0 && steps_done % snap == 0) || steps_done == total) write_frame();
   }
 };
 
@@ -250,30 +221,31 @@ template <int D>
 Totals run_dimension(Context& ctx) {
   AqsSystem<D> sys = initial_system<D>(ctx);
   ctx.initial.reset();  // the system holds its own copy now
-  RunFileWriter writer = ctx.resume_from
-      ? RunFileWriter::reopen(ctx.options.output, *ctx.resume_from, resume_record(ctx.options))
-      : RunFileWriter::create(ctx.options.output,
-                              run_header(sys.particles(), sys.box().L, ctx.config_toml, "aqs", RunContents::aqs(),
-                                         ctx.options.command_line, minimisation::library_versions()),
-                              ctx.options.overwrite);
-  Runner<D> runner{ctx, std::move(sys), std::move(writer), {}, 0, {}, 0};
-  runner.totals.particles = std::int64_t(runner.sys.particles().size());
+  RunFileWriter writer = open_run_file(ctx, [&] {
+    return run_header(sys.particles(), sys.box().L, ctx.config_toml, "aqs", RunContents::aqs(), ctx.options.command_line,
+                      minimisation::library_versions());
+  });
+  Runner<D> runner{ctx, std::move(sys), std::move(writer), 0, {}, 0};
+  Totals totals;
+  totals.particles = std::int64_t(runner.sys.particles().size());
   if (ctx.resume_from) {
-    runner.step = ctx.resume_from->step;
+    runner.steps_done = ctx.resume_from->step;
     runner.frame_position = unflatten<D>(ctx.resume_from->reference_position);
     runner.frame_strain = ctx.resume_from->reference_strain;
     drop_arrays(*ctx.resume_from);  // all copied: the system's state and the reference positions
   } else {
-    if (ctx.options.overwrite && fs::exists(ctx.checkpoint)) fs::remove(ctx.checkpoint);
     runner.frame_position = runner.sys.positions_by_tag();
     runner.frame_strain = runner.sys.strain();
     runner.write_frame();  // the start: zero displacement
   }
-  runner.run();
-  return runner.totals;
+  const LoopTotals loop = run_steps(runner, ctx, "aqs", ctx.setup.steps, totals.particles);
+  totals.steps = loop.steps_run;
+  totals.seconds = loop.wall_seconds;
+  totals.exit_code = loop.exit_code;
+  return totals;
 }
 
-void summarise(const Context& ctx, const Totals& t) {
+nlohmann::json summarise(const Context& ctx, const Totals& t) {
   const RunFileReader reader(ctx.options.output);
   // Over the whole run file (a resumed run included), from its tables.
   const auto iterations = reader.table_counts("aqs", "iterations");
@@ -292,7 +264,7 @@ void summarise(const Context& ctx, const Totals& t) {
   const MeanEstimate es = block_average(steady);
   const double per_step = t.steps > 0 ? t.seconds / double(t.steps) : std::numeric_limits<double>::quiet_NaN();
   fmt::print("granflow aqs: {}D, N = {}, strain step {:g}, {} ({})\n", ctx.config.system.dimension, t.particles,
-             ctx.config.aqs.strain_step, ctx.config.aqs.minimiser,
+             ctx.config.aqs.strain_step, choice_name(ctx.config.aqs.minimiser),
              ctx.config.aqs.refine ? "events refined" : "events at step resolution");
   fmt::print("  {} steps in {:.1f} s ({:.3g} s per step), {:.1f} iterations and {:.1f} force evaluations per minimisation\n",
              t.steps, t.seconds, per_step, mean(iterations), mean(evaluations));
@@ -303,7 +275,6 @@ void summarise(const Context& ctx, const Totals& t) {
     fmt::print("  steady state (strain > {}): shear stress sigma = {:.6g} +- {:.2g}\n", ctx.config.output.steady_strain,
                es.mean, es.stderr_);
   fmt::print("  run file: {}\n", ctx.options.output.string());
-  if (ctx.options.summary_json.empty()) return;
   const auto value = [](double x) { return std::isfinite(x) ? nlohmann::json(x) : nlohmann::json(); };
   nlohmann::json j;
   j["dimension"] = ctx.config.system.dimension;
@@ -318,38 +289,25 @@ void summarise(const Context& ctx, const Totals& t) {
   j["threads"] = omp_get_max_threads();
   put_estimate(j, "shear_stress", es);
   j["mean_energy_drop"] = value(mean(drops));
-  j["minimiser"] = ctx.config.aqs.minimiser;
+  j["minimiser"] = choice_name(ctx.config.aqs.minimiser);
   j["run_file"] = ctx.options.output.string();
-  write_text_atomically(ctx.options.summary_json, j.dump(2) + "\n");
+  return j;
 }
 
 }  // namespace
 
 int run_aqs(const DriverOptions& options) {
-  apply_thread_option(options);
-  Context ctx{options, load_config(options.config_file, options.overrides), {}, {}, checkpoint_path_for(options.output),
-              {}, {}, {}};
+  Context ctx(options);
   const auto& sc = ctx.config.system;
-  ctx.config_toml = to_toml(ctx.config, false);
-  ctx.resume_from = prepare_outputs(options, ctx.config);
-  if (!ctx.resume_from) {
-    ctx.initial = load_initial_state(ctx.config);
-  }
+  ctx.prepare_outputs();
   double max_radius = kSmallRadius * sc.size_ratio;
   if (ctx.initial)
     for (double r : ctx.initial->radius) max_radius = std::max(max_radius, r);
   ctx.setup = derive_aqs_setup(ctx.config, max_radius);
-  ctx.minimiser = minimisation::make_minimiser(ctx.config.aqs.minimiser);
-  const StopSignals signals;
-  Totals t;
-  try {
-    t = sc.dimension == 3 ? run_dimension<3>(ctx) : run_dimension<2>(ctx);
-  } catch (const Interrupted&) {
-    log_line(options, "stopped by a signal during the initial minimisation; nothing was written");
-    return kStoppedExitCode;
-  }
-  if (t.exit_code == 0) summarise(ctx, t);
-  return t.exit_code;
+  ctx.minimiser = make_minimiser(ctx.config.aqs.minimiser);
+  return guarded_run(
+      options, "initial minimisation", [&] { return sc.dimension == 3 ? run_dimension<3>(ctx) : run_dimension<2>(ctx); },
+      [&](const Totals& t) { return summarise(ctx, t); });
 }
 
 }  // namespace granflow
