@@ -15,5 +15,6 @@ void add_export_command(CLI::App& app, Action& action);
 void add_analyze_command(CLI::App& app, Action& action, const std::string& command_line);
 void add_fssa_command(CLI::App& app, Action& action, const std::string& command_line);
 void add_report_command(CLI::App& app, Action& action);
+void add_import_command(CLI::App& app, Action& action, const std::string& command_line);
 
 }  // namespace granflow::cli

@@ -36,6 +36,7 @@ int main(int argc, char** argv) {
   granflow::cli::add_analyze_command(app, action, command_line);
   granflow::cli::add_fssa_command(app, action, command_line);
   granflow::cli::add_report_command(app, action);
+  granflow::cli::add_import_command(app, action, command_line);
   std::vector<std::string> modes;
   for (const CLI::App* sub : app.get_subcommands({})) modes.push_back(sub->get_name());
   if (argc > 1 && argv[1][0] != '-' && std::find(modes.begin(), modes.end(), argv[1]) == modes.end()) {
