@@ -69,6 +69,7 @@ void add_import_command(CLI::App& app, Action& action, const std::string& comman
       ->capture_default_str();
   lmp->add_option("--steady-strain", l.steady_strain, "output.steady_strain stored in the config (fssa's steady state)")
       ->capture_default_str();
+  lmp->add_flag("--allow-gaps", l.allow_gaps, "accept frames that do not come at one step interval");
   lmp->add_flag("--overwrite", l.overwrite, "replace an existing output file");
   lmp->add_flag("-q,--quiet", opt->quiet, "print nothing on success");
   lmp->callback([&action, opt, rate, dt, strain] {

@@ -182,6 +182,8 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
     throw ConfigError(fmt::format("--velocities {}: must be remap-v, sllod, remap-x or nonaffine", o.velocities));
   if (o.energy_per_atom != "auto" && o.energy_per_atom != "yes" && o.energy_per_atom != "no")
     throw ConfigError(fmt::format("--energy-per-atom {}: must be auto, yes or no", o.energy_per_atom));
+  if (o.dimension != 0 && o.dimension != 2 && o.dimension != 3)
+    throw ConfigError(fmt::format("--dimension {}: must be 2 or 3", o.dimension));
   const double time_unit = positive(o.time_unit, "--time-unit");
   if (o.rate && !std::isfinite(*o.rate)) throw ConfigError(fmt::format("--rate {}: must be finite", *o.rate));
   if (o.timestep) positive(*o.timestep, "--timestep");
@@ -355,13 +357,13 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
       else s.strain = kNaN;
       s.observables.potential_energy = r.energy * (per_atom ? double(n) : 1.0) / energy_unit;
       s.observables.kinetic_energy = kNaN;
-      s.observables.pressure = r.press * stress_unit;
-      s.observables.shear_stress = -r.p[0][1] * stress_unit;
+      s.observables.pressure = r.press / stress_unit;
+      s.observables.shear_stress = -r.p[0][1] / stress_unit;
       s.observables.coordination = kNaN;
       s.observables.coordination_no_rattlers = kNaN;
       s.observables.pressure_tensor.assign(static_cast<std::size_t>(d * d), kNaN);
       for (int a = 0; a < d; ++a)
-        for (int c = 0; c < d; ++c) s.observables.pressure_tensor[static_cast<std::size_t>(a * d + c)] = r.p[a][c] * stress_unit;
+        for (int c = 0; c < d; ++c) s.observables.pressure_tensor[static_cast<std::size_t>(a * d + c)] = r.p[a][c] / stress_unit;
       samples.push_back(std::move(s));
     }
   }
@@ -375,7 +377,7 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
     DumpFrame g;
     check.next(g);  // the first frame, read above
     double prev_raw = g.xy, prev_cont = g.xy;
-    std::int64_t prev_step = g.step;
+    std::int64_t prev_step = g.step, interval = 0;
     frame_strain.push_back(g.xy / g.length[1] + strain_shift);
     while (check.next(g)) {
       check_box(g);
@@ -385,6 +387,16 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
                                                   check.frames_read(), g.step, prev_step));
       if (g.radius != dump_radius)
         text_io::fail(o.dump, g.line, fmt::format("the radii at step {} differ from the first frame's", g.step));
+      // Frames of one dump come every N steps: a gap of 2N, 3N, ... is a
+      // missing frame (another gap, such as a last frame written at the
+      // end of a run, is not).
+      const std::int64_t gap = g.step - prev_step;
+      if (check.frames_read() == 2) interval = gap;
+      else if (gap > interval && gap % interval == 0 && !o.allow_gaps)
+        text_io::fail(o.dump, g.line, fmt::format("frame {} is at step {}, {} steps after the previous frame, but the "
+                                                  "frames before came every {} steps: a frame is missing (pass "
+                                                  "--allow-gaps to import it anyway)",
+                                                  check.frames_read(), g.step, g.step - prev_step, interval));
       const double expected = rate && dt ? *rate * L_dump * *dt * double(g.step - prev_step) : 0.0;
       prev_cont = unwrap_tilt(prev_raw, prev_cont, g.xy, L_dump, expected);
       prev_raw = g.xy;

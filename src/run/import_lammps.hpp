@@ -14,6 +14,7 @@ namespace granflow {
 struct LammpsImportOptions {
   std::filesystem::path dump, log, series, output;
   bool overwrite = false;
+  bool allow_gaps = false;              // frames need not come at one step interval
   int dimension = 0;                    // 0: the log's dimension command, else 3 when the dump has z columns
   std::string length_unit = "1";        // the dump's length of granflow's unit 2 R_S, or "small-diameter"
   double time_unit = 1;                 // the dump's time of granflow's unit sqrt(m / k_s)

@@ -137,6 +137,20 @@ fi
 expect_clean_error exists 'imp3\.h5.*--overwrite' import lammps "$LMP/sheared_3d.dump" --log "$LMP/log.sheared_3d.lammps" -o imp3.h5
 expect_ok overwrite import lammps "$LMP/sheared_3d.dump" --log "$LMP/log.sheared_3d.lammps" -o imp3.h5 --overwrite --quiet
 check "--quiet prints nothing" test ! -s "$OUT"
+if expect_ok units import lammps "$LMP/sheared_3d.dump" --log "$LMP/log.sheared_3d.lammps" --length-unit 2 --time-unit 4 \
+  -o units.h5; then
+  check "--length-unit: a small radius other than 0.5 is reported" grep -q "small radius is 0.25" "$OUT"
+  check "--length-unit 2 --time-unit 4: lengths / 2, velocities and stresses x 2, energies and times / 4, the same strain" /usr/bin/python3 -c '
+import h5py, numpy as np, sys
+a, b = h5py.File(sys.argv[1]), h5py.File(sys.argv[2])
+assert b["granflow"].attrs["box_length"] == a["granflow"].attrs["box_length"] / 2
+assert np.array_equal(b["particles/all/radius"][()], a["particles/all/radius"][()] / 2)
+assert np.allclose(b["particles/all/velocity/value"][()], a["particles/all/velocity/value"][()] * 2, rtol=1e-13, atol=1e-15)
+assert np.allclose(b["granflow/series/potential_energy"][()], a["granflow/series/potential_energy"][()] / 4, rtol=1e-15)
+assert np.allclose(b["granflow/series/shear_stress"][()], a["granflow/series/shear_stress"][()] * 2, rtol=1e-14)
+assert np.array_equal(b["observables/strain/value"][()], a["observables/strain/value"][()])
+assert np.allclose(b["particles/all/position/time"][()], a["particles/all/position/time"][()] / 4, rtol=1e-15)' imp3.h5 units.h5
+fi
 
 # ---- the 2D dump (xs ys, diameter) with its fix print series and log ----------------------
 if expect_ok imp2 import lammps "$LMP/sheared_2d.dump" --series "$LMP/series_2d.txt" --log "$LMP/log.sheared_2d.lammps" \
@@ -164,6 +178,9 @@ sed '9s/ vx vy vz//' "$D3" >novel.dump
 expect_clean_error no-velocity 'novel\.dump:9:.*vx, vy, vz' import lammps novel.dump --rate 0.06 -o bad.h5
 head -n 700 "$D3" >cut.dump
 expect_clean_error cut-frame 'cut\.dump:700:.*incomplete' import lammps cut.dump --rate 0.06 -o bad.h5
+sed '532s/^240$/360/' "$D3" >gap.dump
+expect_clean_error missing-frame 'gap\.dump:531:.*every 120 steps: a frame is missing' import lammps gap.dump --rate 0.06 -o bad.h5
+expect_ok allow-gaps import lammps gap.dump --rate 0.06 --allow-gaps -o gap.h5 --quiet
 sed '269s/^256$/255/' "$D3" >count.dump
 expect_clean_error atom-count 'count\.dump:269:.*255 atoms.*must not change' import lammps count.dump --rate 0.06 -o bad.h5
 sed '270s/pp pp pp/pp fm pp/' "$D3" >wall.dump
