@@ -415,7 +415,7 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
   config.contact.restitution = o.restitution;
   const double t0 = restitution_damping(o.restitution);  // eta / k_s
   config.shear.rate = rate ? gammadot * t0 : 0.0;
-  config.shear.scheme = o.velocities == "remap-x" ? "affine-remap" : "sllod";
+  config.shear.scheme = o.velocities == "remap-x" ? ShearScheme::affine_remap : ShearScheme::sllod;
   config.md.dt = dt ? *dt / time_unit : 0.0;
   config.output.steady_strain = o.steady_strain;
   config.shear.strain = std::max(0.0, frame_strain.back());  // the strain the dump reaches
