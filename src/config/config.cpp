@@ -118,7 +118,9 @@ const std::vector<Key>& registry() {
       {.name = "system.initial", .type = Type::string,
        .doc = "initial state: \"random\" positions, or a file: extended XYZ (OVITO columns "
               "species,pos,velo,radius + Lattice), LAMMPS data (atom_style sphere, Velocities "
-              "section; xy tilt = Lees-Edwards offset) or a granflow run/checkpoint .h5 (last frame)",
+              "section; xy tilt = Lees-Edwards offset) or a granflow run/checkpoint .h5 (last frame); "
+              "a file decides system.dimension (a .h5 file), particles, volume_fraction and size_ratio: "
+              "left unset they take the file's values, given they must agree with it",
        .allowed = "\"random\" or a file path",
        .valid = [](const Value& v) { return !as_string(v).empty(); },
        .get = [](const Config& c) -> Value { return c.system.initial; },
@@ -540,7 +542,7 @@ std::string section_list() {
 // Renamed keys are read under their new names when `renamed` is given (a
 // stored config), else refused.
 void apply_document(Config& config, const toml::table& root, const std::string& origin,
-                    std::vector<std::string>* renamed = nullptr) {
+                    std::vector<std::string>* renamed = nullptr, std::set<std::string>* given = nullptr) {
   for (auto&& [section_name, section_node] : root) {
     std::string section(section_name.str());
     const toml::table* table = section_node.as_table();
@@ -567,6 +569,7 @@ void apply_document(Config& config, const toml::table& root, const std::string& 
         throw ConfigError(fmt::format("{}: unknown key '{}'{}", where(origin, node), dotted,
                                       key_hint(dotted)));
       apply(config, *key, node, where(origin, node));
+      if (given) given->insert(std::string(key->name));
     }
   }
 }
@@ -585,7 +588,7 @@ std::string one_line(std::string text) {
 }
 
 // One "section.key=value" override; the value is TOML, parsed on its own.
-void apply_override(Config& config, const std::string& text) {
+void apply_override(Config& config, const std::string& text, std::set<std::string>* given) {
   const std::string bad = fmt::format(
       "invalid override '{}': expected section.key=value with a TOML value "
       "(strings need quotes, e.g. system.initial=\"state.xyz\")", one_line(text));
@@ -609,6 +612,7 @@ void apply_override(Config& config, const std::string& text) {
   // More than one entry means the value smuggled in extra lines.
   if (parsed.size() != 1 || !parsed.contains("value")) throw ConfigError(bad);
   apply(config, *key, *parsed.get("value"), "--set");
+  if (given) given->insert(std::string(key->name));
 }
 
 std::string read_file(const std::filesystem::path& file) {
@@ -631,10 +635,11 @@ std::string_view choice_name(MinimiserKind c) { return ChoiceNames<MinimiserKind
 std::string_view choice_name(ToleranceBasis c) { return ChoiceNames<ToleranceBasis>::names[std::size_t(c)]; }
 std::string_view choice_name(ForceNorm c) { return ChoiceNames<ForceNorm>::names[std::size_t(c)]; }
 
-Config load_config(const std::filesystem::path& file, const std::vector<std::string>& overrides) {
+Config load_config(const std::filesystem::path& file, const std::vector<std::string>& overrides,
+                   std::set<std::string>* given) {
   Config config;
-  if (!file.empty()) apply_document(config, parse(read_file(file), file.string()), file.string());
-  for (const std::string& text : overrides) apply_override(config, text);
+  if (!file.empty()) apply_document(config, parse(read_file(file), file.string()), file.string(), nullptr, given);
+  for (const std::string& text : overrides) apply_override(config, text, given);
   return config;
 }
 

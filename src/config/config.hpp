@@ -3,6 +3,7 @@
 #pragma once
 #include <cstdint>
 #include <filesystem>
+#include <set>
 #include <stdexcept>
 #include <string>
 #include <string_view>
@@ -112,7 +113,10 @@ struct Config {
 // Defaults, then FILE (if given), then each "key=value" of `overrides`
 // (value in TOML syntax). Unknown keys, wrong types and out-of-range values
 // throw ConfigError naming the key. `file` may be empty.
-Config load_config(const std::filesystem::path& file, const std::vector<std::string>& overrides);
+// `given`, when not null, receives the dotted names of the keys the file and
+// the overrides set (what the user chose, as against the defaults).
+Config load_config(const std::filesystem::path& file, const std::vector<std::string>& overrides,
+                   std::set<std::string>* given = nullptr);
 
 // The full config as TOML; with_docs adds a comment line above every key
 // giving its meaning and allowed values.

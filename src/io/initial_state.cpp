@@ -8,6 +8,7 @@
 #include <string>
 
 #include "box.hpp"
+#include "errors.hpp"
 #include "io/checkpoint.hpp"
 #include "io/io_error.hpp"
 #include "io/lammps_data.hpp"
@@ -42,10 +43,12 @@ bool looks_like_xyz(const std::filesystem::path& file) {
   return first.substr(b, e - b + 1).find_first_not_of("0123456789") == std::string::npos;
 }
 
+// wanted 0: the file's own dimension (a granflow file records it).
 void check_dimension_of(const std::filesystem::path& file, int found, int wanted) {
-  if (found != wanted)
-    throw IoError("'" + file.string() + "' holds a " + std::to_string(found) + "D state but system.dimension = " +
-                  std::to_string(wanted));
+  if (wanted != 0 && found != wanted)
+    throw UsageError(fmt::format("system.dimension = {} but '{}' holds a {}D state; leave system.dimension unset to "
+                                  "take the file's",
+                                  wanted, file.string(), found));
 }
 
 InitialState from_checkpoint(const std::filesystem::path& file, int dimension) {
@@ -122,15 +125,15 @@ InitialState checked(InitialState s, const std::filesystem::path& file) {
   return s;
 }
 
-InitialState read_any(const std::filesystem::path& file, int dimension) {
+InitialState read_any(const std::filesystem::path& file, int dimension, int text_dimension) {
   if (is_hdf5(file)) return is_checkpoint_file(file) ? from_checkpoint(file, dimension) : from_run_file(file, dimension);
-  if (looks_like_xyz(file)) return read_xyz(file, dimension);
-  return read_lammps_data(file, dimension);
+  if (looks_like_xyz(file)) return read_xyz(file, text_dimension);
+  return read_lammps_data(file, text_dimension);
 }
 
 }  // namespace
 
-InitialState read_initial_state(const std::filesystem::path& file, int dimension) {
+InitialState read_initial_state(const std::filesystem::path& file, int dimension, int text_dimension) {
   std::error_code ec;
   if (!std::filesystem::exists(file, ec))
     throw IoError("system.initial = '" + file.string() + "': no such file");
@@ -138,7 +141,7 @@ InitialState read_initial_state(const std::filesystem::path& file, int dimension
     throw IoError("system.initial = '" + file.string() + "': is a directory, not a state file");
   std::ifstream probe(file);
   if (!probe) throw IoError("system.initial = '" + file.string() + "': cannot be read");
-  return checked(read_any(file, dimension), file);
+  return checked(read_any(file, dimension, text_dimension ? text_dimension : dimension), file);
 }
 
 }  // namespace granflow

@@ -4,6 +4,7 @@
 #pragma once
 #include <filesystem>
 #include <optional>
+#include <set>
 #include <string>
 
 #include "config/config.hpp"
@@ -16,6 +17,7 @@ namespace granflow {
 
 struct DriverContext {
   const DriverOptions& options;
+  std::set<std::string> given;  // the config keys the user set (file or --set)
   Config config;
   std::string config_toml;
   std::filesystem::path checkpoint;
@@ -27,6 +29,8 @@ struct DriverContext {
 
   // Refuses clashing or existing outputs and a resume of another config;
   // then reads the checkpoint (--resume) or the initial state (a fresh run).
+  // A start from a file decides the state keys the user left unset
+  // (run/state_file_config.hpp); config_toml is then remade.
   void prepare_outputs();
 };
 

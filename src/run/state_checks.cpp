@@ -1,5 +1,7 @@
 #include "run/state_checks.hpp"
 
+#include "run/state_file_config.hpp"
+
 #include <fmt/format.h>
 
 #include <unistd.h>
@@ -59,9 +61,14 @@ void check_initial_state(const Config& c, const InitialState* from_file) {
   check_box_size(c, l, kSmallRadius * sc.size_ratio);
 }
 
-std::optional<InitialState> load_initial_state(const Config& c) {
+std::optional<InitialState> load_initial_state(Config& c, const std::set<std::string>& given) {
   std::optional<InitialState> s;
-  if (!c.system.random_start()) s = read_initial_state(c.system.initial, c.system.dimension);
+  if (!c.system.random_start()) {
+    // A granflow file records its dimension; text formats are read in system.dimension.
+    s = read_initial_state(c.system.initial, given.count("system.dimension") ? c.system.dimension : 0,
+                           c.system.dimension);
+    adopt_state_file(c, given, *s);
+  }
   check_initial_state(c, s ? &*s : nullptr);
   return s;
 }

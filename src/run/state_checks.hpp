@@ -15,6 +15,8 @@ void check_box_size(const Config& config, double box_length, double large_radius
 }  // namespace granflow
 
 #include <optional>
+#include <set>
+#include <string>
 
 #include "io/records.hpp"
 
@@ -25,7 +27,8 @@ namespace granflow {
 void check_initial_state(const Config& config, const InitialState* from_file);
 
 // The start of a fresh run: the file of system.initial (nullopt for
-// "random"), after the checks above.
-std::optional<InitialState> load_initial_state(const Config& config);
+// "random"), after the checks above. The state keys not in `given` take the
+// file's values (state_file_config.hpp).
+std::optional<InitialState> load_initial_state(Config& config, const std::set<std::string>& given);
 
 }  // namespace granflow

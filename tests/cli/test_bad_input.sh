@@ -107,7 +107,9 @@ bad initial-no-pos 'nopos\.xyz' md "${O[@]}" --set "$(init nopos.xyz)"
 bad initial-negative-radius 'negradius\.xyz' md "${O[@]}" --set "$(init negradius.xyz)"
 bad initial-2d-in-3d 'good2d\.xyz' md "${O[@]}" --set "$(init good2d.xyz)"
 bad initial-3d-in-2d 'good\.xyz' md "${O[@]}" --set system.dimension=2 --set "$(init good.xyz)"
-bad initial-2d-run-in-3d 'run2d\.h5' md "${O[@]}" --set "$(init run2d.h5)"
+# A granflow file decides its dimension (issue 26): only a given, disagreeing system.dimension is refused.
+bad initial-2d-run-in-3d "system\.dimension = 3 but '.*run2d\.h5' holds a 2D state" md "${O[@]}" \
+  --set "$(init run2d.h5)" --set system.dimension=3
 bad initial-truncated-lammps 'truncated\.data' md "${O[@]}" --set "$(init truncated.data)"
 bad initial-foreign-h5 'foreign\.h5' md "${O[@]}" --set "$(init foreign.h5)"
 bad initial-truncated-h5 'truncated\.h5' md "${O[@]}" --set "$(init truncated.h5)"

@@ -233,13 +233,14 @@ double energy_error(int n, double phi, int divisions, std::uint64_t seed,
 // 3.1..5.8 over 20 seeds x 2 dimensions x 2 halvings; first order would
 // give 2, third order 8).
 template <int D>
-void check_energy(int n, double phi, std::uint64_t seed) {
-  const double e50 = energy_error<D>(n, phi, 50, seed);
-  const double e100 = energy_error<D>(n, phi, 100, seed);
-  const double e200 = energy_error<D>(n, phi, 200, seed);
-  ::testing::Test::RecordProperty("energy_error_tc50", std::to_string(e50));
-  ::testing::Test::RecordProperty("energy_error_tc100", std::to_string(e100));
-  ::testing::Test::RecordProperty("energy_error_tc200", std::to_string(e200));
+void check_energy(int n, double phi, std::uint64_t seed, ContactLawKind law = ContactLawKind::linear) {
+  const double e50 = energy_error<D>(n, phi, 50, seed, law);
+  const double e100 = energy_error<D>(n, phi, 100, seed, law);
+  const double e200 = energy_error<D>(n, phi, 200, seed, law);
+  const std::string prefix = law == ContactLawKind::hertz ? "hertz_" : "";
+  ::testing::Test::RecordProperty(prefix + "energy_error_tc50", std::to_string(e50));
+  ::testing::Test::RecordProperty(prefix + "energy_error_tc100", std::to_string(e100));
+  ::testing::Test::RecordProperty(prefix + "energy_error_tc200", std::to_string(e200));
   const double C = 5.0;
   EXPECT_LT(e50, C / (50.0 * 50.0));
   EXPECT_LT(e100, C / (100.0 * 100.0));
@@ -697,26 +698,8 @@ TEST(Dynamics, HertzCollisionTimeMatchesAnalytic3D) { check_hertz_collision<3>()
 // 5 (dt/t_c)^2 and a ratio of 4 within [2.5, 6.5] for halving dt (first
 // order would give 2). Measured: 1.4e-4, 3.5e-5, 9e-6 (2D) and 1.5e-4,
 // 3.3e-5, 9e-6 (3D), i.e. C ~ 0.35 and ratios 3.7-4.5.
-template <int D>
-void check_hertz_energy(int n, double phi, std::uint64_t seed) {
-  const double e50 = energy_error<D>(n, phi, 50, seed, ContactLawKind::hertz);
-  const double e100 = energy_error<D>(n, phi, 100, seed, ContactLawKind::hertz);
-  const double e200 = energy_error<D>(n, phi, 200, seed, ContactLawKind::hertz);
-  ::testing::Test::RecordProperty("hertz_energy_error_tc50", std::to_string(e50));
-  ::testing::Test::RecordProperty("hertz_energy_error_tc100", std::to_string(e100));
-  ::testing::Test::RecordProperty("hertz_energy_error_tc200", std::to_string(e200));
-  const double C = 5.0;
-  EXPECT_LT(e50, C / (50.0 * 50.0));
-  EXPECT_LT(e100, C / (100.0 * 100.0));
-  EXPECT_LT(e200, C / (200.0 * 200.0));
-  EXPECT_GT(e50 / e100, 2.5);
-  EXPECT_LT(e50 / e100, 6.5);
-  EXPECT_GT(e100 / e200, 2.5);
-  EXPECT_LT(e100 / e200, 6.5);
-}
-
-TEST(Dynamics, HertzElasticEnergyConservedAtSecondOrder2D) { check_hertz_energy<2>(64, 0.86, 5); }
-TEST(Dynamics, HertzElasticEnergyConservedAtSecondOrder3D) { check_hertz_energy<3>(64, 0.66, 5); }
+TEST(Dynamics, HertzElasticEnergyConservedAtSecondOrder2D) { check_energy<2>(64, 0.86, 5, ContactLawKind::hertz); }
+TEST(Dynamics, HertzElasticEnergyConservedAtSecondOrder3D) { check_energy<3>(64, 0.66, 5, ContactLawKind::hertz); }
 
 }  // namespace
 }  // namespace granflow
