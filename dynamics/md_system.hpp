@@ -80,6 +80,7 @@ class MdSystem {
     // build runs its own threads), the force pass: one region a step.
     slots_.resize(std::size_t(std::max(1, omp_get_max_threads())));  // a team is at most this large
     bool rebuild = false;
+    if (with_sums) kinetic_blocks_.resize(kinetic_blocks(p_.size()));
     run_team([&](const Team& team) {
       Slot mine;
       const auto [begin, end] = next_force_share(team, list_, n);
@@ -96,9 +97,15 @@ class MdSystem {
       // A non-finite position forces the rebuild, whose check names the particle.
       const bool rebuild_now = non_finite || list_.needs_rebuild_given(max_d2, strain_);
       if (team.leader()) rebuild = rebuild_now;
-      if (!rebuild_now)
+      if (!rebuild_now) {
         with_law(par_.contact_law, par_.law,
                  [&](const auto& law) { forces_in_team(team, p_, box_, list_, law, gd, kick, true, with_sums); });
+        if (with_sums) {  // the kinetic sums of the kicked velocities, in this region (no serial pass)
+          team.barrier();
+          for (std::size_t b = std::size_t(team.rank()); b < kinetic_blocks_.size(); b += std::size_t(team.size()))
+            kinetic_blocks_[b] = kinetic_block(p_, b);
+        }
+      }
     });
     if (rebuild) {
       list_.rebuild(p_, box_, strain_);
@@ -106,10 +113,15 @@ class MdSystem {
       with_law(par_.contact_law, par_.law, [&](const auto& law) {
         compute_forces(p_, box_, list_, law, gd, kick, false, with_sums ? &sums : nullptr);
       });
-      if (with_sums) return sums;
-      return std::nullopt;
+      if (!with_sums) return std::nullopt;
+      kinetic_ = kinetic_sums(p_);
+      kinetic_step_ = step_;
+      return sums;
     }
     if (!with_sums) return std::nullopt;
+    kinetic_ = KineticSums<D>{};
+    for (const KineticSums<D>& b : kinetic_blocks_) kinetic_.add(b);
+    kinetic_step_ = step_;
     return block_sums_total<D>(list_.force_scratch());
   }
 
@@ -123,7 +135,8 @@ class MdSystem {
 
   // Observables from the sums of a force evaluation of this state.
   StateObservables observables_from(const ContactSums<D>& sums, bool with_rattlers) const {
-    return make_observables(p_, box_, list_, sums, with_rattlers);
+    const KineticSums<D> kinetic = kinetic_step_ == step_ ? kinetic_ : kinetic_sums(p_);
+    return make_observables(p_, box_, list_, sums, with_rattlers, &kinetic);
   }
 
   // Internal index of the first particle with a non-finite coordinate,
@@ -208,6 +221,9 @@ class MdSystem {
   double time_ = 0;
   double strain_ = 0;
   std::vector<Slot> slots_;
+  std::vector<KineticSums<D>> kinetic_blocks_;  // made by the team of a step with sums
+  KineticSums<D> kinetic_;                      // their total, of the state at kinetic_step_
+  std::int64_t kinetic_step_ = -1;
 };
 
 }  // namespace granflow

@@ -1,6 +1,8 @@
 // Observables of a state (docs/physics.md section 4) from the contact sums of a
 // force evaluation and the nonaffine velocities.
 #pragma once
+#include <algorithm>
+#include <array>
 #include <cstdint>
 #include <vector>
 
@@ -10,6 +12,44 @@
 #include "particles.hpp"
 
 namespace granflow {
+
+// The kinetic sums of the observables: sum |v|^2 and sum m v_a v_b, made in
+// fixed blocks of particles added in block order, so that the value is the
+// same whichever threads made the blocks (md makes them in its step's team).
+inline constexpr std::size_t kKineticBlock = 512;
+
+template <int D>
+struct KineticSums {
+  double v2 = 0;
+  std::array<double, D * D> mvv{};
+
+  void add(const KineticSums& o) {
+    v2 += o.v2;
+    for (int k = 0; k < D * D; ++k) mvv[k] += o.mvv[k];
+  }
+};
+
+inline std::size_t kinetic_blocks(std::size_t n) { return (n + kKineticBlock - 1) / kKineticBlock; }
+
+template <int D>
+KineticSums<D> kinetic_block(const Particles<D>& p, std::size_t block) {
+  KineticSums<D> s;
+  const std::size_t end = std::min(p.size(), (block + 1) * kKineticBlock);
+  for (std::size_t i = block * kKineticBlock; i < end; ++i) {
+    const Vec<D>& v = p.velocity[i];
+    s.v2 += norm2(v);
+    for (int a = 0; a < D; ++a)
+      for (int b = 0; b < D; ++b) s.mvv[a * D + b] += p.mass * v[a] * v[b];
+  }
+  return s;
+}
+
+template <int D>
+KineticSums<D> kinetic_sums(const Particles<D>& p) {
+  KineticSums<D> total;
+  for (std::size_t b = 0; b < kinetic_blocks(p.size()); ++b) total.add(kinetic_block(p, b));
+  return total;
+}
 
 template <int D>
 double kinetic_energy(const Particles<D>& p) {
@@ -49,7 +89,8 @@ double coordination_without_rattlers(std::size_t n, const PairList<D>& list, con
 // without rattlers costs a pass of its own and is left NaN unless asked for.
 template <int D>
 StateObservables make_observables(const Particles<D>& p, const Box<D>& box, const PairList<D>& list,
-                                  const ContactSums<D>& sums, bool with_rattlers = true) {
+                                  const ContactSums<D>& sums, bool with_rattlers = true,
+                                  const KineticSums<D>* kinetic = nullptr) {
   StateObservables o;
   const double inv_v = 1.0 / box.volume();
   o.potential_energy = sums.energy;
@@ -57,15 +98,11 @@ StateObservables make_observables(const Particles<D>& p, const Box<D>& box, cons
   o.pressure_tensor_kinetic.assign(D * D, 0.0);
   o.pressure_tensor_elastic.assign(D * D, 0.0);
   o.pressure_tensor_damping.assign(D * D, 0.0);
-  double k = 0;  // one pass over the velocities for K and the kinetic tensor
-  for (const auto& v : p.velocity) {
-    k += norm2(v);
-    for (int a = 0; a < D; ++a)
-      for (int b = 0; b < D; ++b) o.pressure_tensor_kinetic[a * D + b] += p.mass * v[a] * v[b];
-  }
-  o.kinetic_energy = 0.5 * p.mass * k;
+  // K and the kinetic tensor: given (made in parallel by the caller) or made here.
+  const KineticSums<D> ks = kinetic ? *kinetic : kinetic_sums(p);
+  o.kinetic_energy = 0.5 * p.mass * ks.v2;
   for (int k = 0; k < D * D; ++k) {
-    o.pressure_tensor_kinetic[k] *= inv_v;
+    o.pressure_tensor_kinetic[k] = ks.mvv[k] * inv_v;
     o.pressure_tensor_elastic[k] = sums.virial_elastic[k] * inv_v;
     o.pressure_tensor_damping[k] = sums.virial_damping[k] * inv_v;
     o.pressure_tensor[k] = o.pressure_tensor_kinetic[k] + o.pressure_tensor_elastic[k] + o.pressure_tensor_damping[k];
