@@ -86,13 +86,10 @@ Particles<D> random_state(int n, double phi, double vs, std::uint64_t seed, Box<
 // box of side 20 (no other images in reach). Returns the measured
 // restitution -(v_rel,after . n) / (v_rel,before . n), read after the pair
 // has separated (free flight: the velocities are then constant).
+// Radii 0.5 and 0.7 at the centre of a box of side 20, `gap` apart along
+// oblique_normal, approaching each other at relative speed `speed`.
 template <int D>
-double measured_restitution(double dt_over_tc, double gap) {
-  MdParameters par;
-  par.law = SpringDashpot::from_restitution(1.0, 0.7);
-  const double tc = par.law.collision_time();
-  par.dt = dt_over_tc * tc;
-  par.gammadot = 0;
+Particles<D> head_on_pair(double gap, double speed) {
   const Vec<D> n = oblique_normal<D>();
   Particles<D> p;
   p.resize(2);
@@ -104,9 +101,20 @@ double measured_restitution(double dt_over_tc, double gap) {
   p.radius = {0.5, 0.7};
   p.species = {0, 1};
   p.tag = {0, 1};
-  p.velocity[0] = 0.5 * n;
-  p.velocity[1] = -0.5 * n;
-  MdSystem<D> s(p, Box<D>{20.0, 0.0}, par);
+  p.velocity[0] = 0.5 * speed * n;
+  p.velocity[1] = -0.5 * speed * n;
+  return p;
+}
+
+template <int D>
+double measured_restitution(double dt_over_tc, double gap) {
+  MdParameters par;
+  par.law = SpringDashpot::from_restitution(1.0, 0.7);
+  const double tc = par.law.collision_time();
+  par.dt = dt_over_tc * tc;
+  par.gammadot = 0;
+  const Vec<D> n = oblique_normal<D>();
+  MdSystem<D> s(head_on_pair<D>(gap, 1.0), Box<D>{20.0, 0.0}, par);
   s.start();
   const std::int64_t steps = std::int64_t(std::ceil((gap + tc + 1.0) / par.dt));
   for (std::int64_t k = 0; k < steps; ++k) s.advance(false);
@@ -624,20 +632,8 @@ HertzCollision hertz_collision(double v0, double dt_over_tc) {
   par.contact_law = ContactLawKind::hertz;
   par.dt = dt_over_tc * tc;
   const Vec<D> n = oblique_normal<D>();
-  Particles<D> p;
-  p.resize(2);
-  Vec<D> c;
-  for (int a = 0; a < D; ++a) c[a] = 10.0;
   const double gap = 0.37 * v0 * par.dt;  // onset between two steps
-  const double half = 0.5 * (1.2 + gap);
-  p.position[0] = c - half * n;
-  p.position[1] = c + half * n;
-  p.radius = {0.5, 0.7};
-  p.species = {0, 1};
-  p.tag = {0, 1};
-  p.velocity[0] = 0.5 * v0 * n;
-  p.velocity[1] = -0.5 * v0 * n;
-  MdSystem<D> s(p, Box<D>{20.0, 0.0}, par);
+  MdSystem<D> s(head_on_pair<D>(gap, v0), Box<D>{20.0, 0.0}, par);
   s.start();
   const auto overlap = [&] {
     const auto& q = s.particles();
