@@ -46,22 +46,22 @@ void timed(double& total, F&& f) {
 
 Pipeline::Pipeline(const AnalysisOptions& o, int dimension, double box_length, std::int64_t particles,
                    double mean_diameter)
-    : setup_(checked_setup(o, dimension, box_length, particles, mean_diameter)), list_(make_accumulators(setup_)) {}
+    : setup_(checked_setup(o, dimension, box_length, particles, mean_diameter)), list_(make_accumulators(setup_)) {
+  for (const auto& a : list_) {
+    need_fields_ = need_fields_ || a->needs_fields();
+    need_clusters_ = need_clusters_ || a->needs_clusters();
+  }
+}
 
 template <int D>
 void Pipeline::add(const Snapshot<D>& s, const SnapshotRecord& record) {
   if (D != setup_.dimension || std::int64_t(s.size()) != setup_.particles || s.box.L != setup_.box_length)
     throw std::invalid_argument("Pipeline::add: the snapshot's dimension, N or L differs from the pipeline's");
   records_.push_back(record);
-  bool need_fields = false, need_clusters = false;
-  for (const auto& a : list_) {
-    need_fields = need_fields || a->needs_fields();
-    need_clusters = need_clusters || a->needs_clusters();
-  }
   std::optional<CoarseFields<D>> fields;
   std::optional<Clusters> clusters;
-  if (need_fields) timed(seconds_["vorticity"], [&] { fields = coarse_grain(s, setup_.options.cg_width, setup_.options.cg_cut); });
-  if (need_clusters)
+  if (need_fields_) timed(seconds_["vorticity"], [&] { fields = coarse_grain(s, setup_.options.cg_width, setup_.options.cg_cut); });
+  if (need_clusters_)
     timed(seconds_["clusters"], [&] { clusters = vortex_clusters(s, fields->omega, setup_.options.theta_c); });
   const SnapshotView<D> view{s, fields ? &*fields : nullptr, clusters ? &*clusters : nullptr};
   for (const auto& a : list_) {

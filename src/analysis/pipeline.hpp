@@ -46,6 +46,7 @@ class Pipeline {
  private:
   AnalysisSetup setup_;
   Accumulators list_;
+  bool need_fields_ = false, need_clusters_ = false;  // what some accumulator of list_ reads
   std::vector<SnapshotRecord> records_;
   std::map<std::string, double> seconds_;
 };
