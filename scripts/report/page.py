@@ -8,13 +8,28 @@ import os
 import units
 
 STYLE = """
-body { font-family: sans-serif; max-width: 1100px; margin: 2em auto; color: #222; }
+* { box-sizing: border-box; }
+body { font-family: sans-serif; max-width: 1100px; margin: 2em auto; padding: 0 1em; color: #222; }
 h1 { font-size: 1.6em; } h2 { border-bottom: 1px solid #ccc; padding-bottom: .2em; margin-top: 2em; }
-figure { margin: 1.5em 0; } figure img { max-width: 100%; border: 1px solid #eee; }
+figure { margin: 1.5em 0; } figure img { max-width: 100%; height: auto; border: 1px solid #eee; }
 figcaption { font-size: .9em; color: #444; }
+/* A table wider than the page scrolls inside its own box, never the page. */
+.table-wrap { max-width: 100%; overflow-x: auto; }
 table { border-collapse: collapse; font-size: .85em; } td, th { border: 1px solid #ccc; padding: .2em .5em; }
-th { background: #f4f4f4; } td.num { text-align: right; font-family: monospace; }
+th { background: #f4f4f4; } td.num { text-align: right; font-family: monospace; white-space: nowrap; }
+td { overflow-wrap: break-word; }
 .missing { color: #8a4b00; } .note { color: #8a4b00; }
+@media print {
+  @page { margin: 1.5cm; }
+  body { max-width: none; margin: 0; padding: 0; font-size: 10pt; }
+  /* A scroll box would clip on paper: the table wraps to the page's width instead. */
+  .table-wrap { overflow: visible; }
+  table { width: 100%; font-size: 8pt; }
+  td.num { white-space: normal; }
+  figure, tr { break-inside: avoid; } h2 { break-after: avoid; }
+  figure img { border: none; }
+  a { color: inherit; text-decoration: none; }
+}
 """
 
 
@@ -38,19 +53,19 @@ def _figure(f):
 def _fit_table(rows):
     if not rows:
         return "<p class=\"missing\">No fitted numbers: the inputs hold no fits.</p>"
-    out = ["<table><tr><th>quantity</th><th>value</th><th>uncertainty</th><th>unit</th><th>input file</th>"
-           "<th>note</th></tr>"]
+    out = ["<div class=\"table-wrap\"><table id=\"fits\"><tr><th>quantity</th><th>value</th><th>uncertainty</th>"
+           "<th>unit</th><th>input file</th><th>note</th></tr>"]
     for r in rows:
         out.append(f"<tr><td>{_e(r.quantity)}</td><td class=\"num\">{_num(r.value)}</td>"
                    f"<td class=\"num\">{_e(r.uncertainty)}</td><td>{_e(r.unit)}</td><td>{_e(r.source)}</td>"
                    f"<td>{_e(r.note)}</td></tr>")
-    out.append("</table>")
+    out.append("</table></div>")
     return "\n".join(out)
 
 
 def _inputs_table(runs, analyses, fssas):
-    out = ["<table><tr><th>file</th><th>kind</th><th>d</th><th>N</th><th>phi [1]</th>"
-           "<th>gammadot t0 [1]</th><th>contents</th></tr>"]
+    out = ["<div class=\"table-wrap\"><table id=\"inputs\"><tr><th>file</th><th>kind</th><th>d</th><th>N</th>"
+           "<th>phi [1]</th><th>gammadot t0 [1]</th><th>contents</th></tr>"]
     for r in runs:
         what = (f"{len(r.strain)} rows to strain {r.strain[-1]:.3g}" if len(r.strain) else "no rows")
         if r.route == "aqs":
@@ -67,16 +82,17 @@ def _inputs_table(runs, analyses, fssas):
         routes = ", ".join(f"{k}: {len(v['sizes'])} sizes" for k, v in f.routes.items())
         out.append(f"<tr><td>{_e(f.path)}</td><td>fssa</td><td>{f.dimension}</td><td></td><td></td><td></td>"
                    f"<td>{_e(routes)}</td></tr>")
-    out.append("</table>")
+    out.append("</table></div>")
     return "\n".join(out)
 
 
 def _answer_table(rows, header):
     if not rows:
         return "<p class=\"missing\">No spectrum among the inputs: the answer needs a granflow analyze output.</p>"
-    out = ["<table><tr>" + "".join(f"<th>{_e(h)}</th>" for h in header) + "</tr>"]
+    head = "".join(f"<th>{_e(h)}</th>" for h in header)
+    out = [f"<div class=\"table-wrap\"><table id=\"answer\"><tr>{head}</tr>"]
     out.extend("<tr>" + "".join(f"<td>{_e(c)}</td>" for c in r) + "</tr>" for r in rows)
-    out.append("</table>")
+    out.append("</table></div>")
     return "\n".join(out)
 
 

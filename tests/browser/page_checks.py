@@ -84,15 +84,16 @@ const essential = Array.from(document.querySelectorAll('h1, h2, img, table, figc
 return {hidden: essential.filter(gone).map(e => e.tagName.toLowerCase() + (e.id ? '#' + e.id : '')
           + (e.getAttribute('src') ? " '" + e.getAttribute('src') + "'" : '')),
         count: essential.length,
-        wide: Array.from(document.images).filter(i => i.getBoundingClientRect().right
-              > document.documentElement.clientWidth + 0.5).map(i => i.getAttribute('src'))};
+        wide: Array.from(document.querySelectorAll('img, table')).filter(e => e.getBoundingClientRect().right
+              > document.documentElement.clientWidth + 0.5).map(e => e.tagName === 'IMG'
+              ? "image '" + e.getAttribute('src') + "'" : "table '" + (e.id || '?') + "'")};
 """
 
 
 def printable(driver, pdf):
-    """In print media every heading, figure, caption and table is still shown
-    and figures fit an A4 page (about 720 CSS px of text width); the PDF the
-    browser printed is one."""
+    """In print media every heading, figure, caption and table is still shown,
+    and figures and tables fit an A4 page (about 720 CSS px of text width);
+    the PDF the browser printed is one."""
     import browser
     out = []
     browser.set_viewport(driver, 720, 1000)
@@ -102,7 +103,7 @@ def printable(driver, pdf):
     finally:
         browser.set_media(driver, "")
     out += [f"print: {h} is hidden by the print stylesheet" for h in p["hidden"]]
-    out += [f"print: image '{s}' is wider than the printed page" for s in p["wide"]]
+    out += [f"print: {w} is wider than the printed page" for w in p["wide"]]
     if not pdf.startswith(b"%PDF-") or len(pdf) < 1000:
         out.append(f"print: the browser's print to PDF gave no PDF ({len(pdf)} bytes)")
     return out
