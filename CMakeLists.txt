@@ -3,6 +3,7 @@ project(granflow VERSION 0.1.0 LANGUAGES C CXX)
 
 option(GRANFLOW_TESTS "Build the test suite" ON)
 option(GRANFLOW_BENCH "Build the benchmarks" OFF)
+option(GRANFLOW_BROWSER_TESTS "Register the headless-Chromium tests of the report (make test-browser)" OFF)
 option(GRANFLOW_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
 option(GRANFLOW_WERROR "Turn compiler warnings into errors (the test command sets it)" OFF)
 

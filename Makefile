@@ -2,7 +2,7 @@
 BUILD ?= build
 JOBS ?= $(shell nproc)
 
-.PHONY: setup build run test test-sanitize test-cluster reference-data bench clean
+.PHONY: setup build run test test-sanitize test-browser test-cluster reference-data bench clean
 setup:
 	./scripts/setup.sh
 
@@ -22,7 +22,7 @@ run: setup
 test: setup
 	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DGRANFLOW_TESTS=ON -DGRANFLOW_WERROR=ON
 	cmake --build $(BUILD) -j $(JOBS)
-	cd $(BUILD) && ctest --output-on-failure -j $(JOBS)
+	cd $(BUILD) && ctest --output-on-failure -j $(JOBS) -LE browser
 
 # The unit tests, the CLI tests and the fuzz corpus again, built with
 # AddressSanitizer and UBSan (any report fails the test). Left out: the long
@@ -39,6 +39,15 @@ test-sanitize: setup
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/sanitize/lsan.supp:print_suppressions=0 \
 	  UBSAN_OPTIONS=halt_on_error=1:print_stacktrace=1 \
 	  ctest --output-on-failure -j $(JOBS) --timeout 900 -E "$(SANITIZE_SKIP)"
+
+# The report in headless Chromium (tests/browser): Debian's chromium,
+# chromium-driver and python3-selenium (scripts/setup_browser.sh), too heavy
+# for `test`. Keeps a screenshot and the printed PDF in $(BUILD)/artefacts.
+test-browser: setup
+	./scripts/setup_browser.sh
+	cmake -S . -B $(BUILD) -DCMAKE_BUILD_TYPE=Release -DGRANFLOW_TESTS=ON -DGRANFLOW_WERROR=ON -DGRANFLOW_BROWSER_TESTS=ON
+	cmake --build $(BUILD) -j $(JOBS) --target granflow
+	cd $(BUILD) && ctest --output-on-failure -L browser
 
 # A one-node Slurm cluster started by the script (needs root, slurmctld,
 # slurmd, slurm-client, munge): the small study through sbatch. Not in `test`.

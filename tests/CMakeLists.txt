@@ -69,6 +69,20 @@ foreach(script ${REPORT_TESTS})
   add_test(NAME report_${name} COMMAND /usr/bin/python3 ${script})
   set_tests_properties(report_${name} PROPERTIES TIMEOUT 120)
 endforeach()
+# The report in headless Chromium (tests/browser): heavy, so only with
+# GRANFLOW_BROWSER_TESTS=ON and labelled browser; `make test-browser` runs
+# them, `make test` leaves the label out. Artefacts go to build/artefacts.
+if(GRANFLOW_BROWSER_TESTS)
+  set(BROWSER_ARTEFACTS ${CMAKE_BINARY_DIR}/artefacts)
+  add_test(NAME browser_checker COMMAND /usr/bin/python3 ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_checker.py
+    ${BROWSER_ARTEFACTS}/checker)
+  add_test(NAME browser_report_page COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/browser/test_report_browser.sh
+    $<TARGET_FILE:granflow> ${CMAKE_CURRENT_SOURCE_DIR}/data ${BROWSER_ARTEFACTS})
+  set_tests_properties(browser_checker browser_report_page PROPERTIES LABELS browser RESOURCE_LOCK chromium
+    ENVIRONMENT OMP_WAIT_POLICY=PASSIVE)
+  set_tests_properties(browser_checker PROPERTIES TIMEOUT 300)
+  set_tests_properties(browser_report_page PROPERTIES TIMEOUT 1200)
+endif()
 # The Python is checked by pyflakes (Debian's python3-pyflakes; ruff is not
 # in Debian): unused or undefined names, imports, redefinitions.
 add_test(NAME python_pyflakes COMMAND /usr/bin/python3 -m pyflakes scripts workflow bench tests

@@ -64,7 +64,7 @@ class Checker(unittest.TestCase):
         path = os.path.join(self.dir.name, name + ".html")
         with open(path, "w", encoding="utf-8") as f:
             f.write(html)
-        out, _ = check_page.check(self.driver, path, tables=["answer"], artefacts=ARTEFACTS, name="checker_" + name)
+        out, _ = check_page.check(self.driver, path, tables=["answer"], artefacts=ARTEFACTS, name=name)
         for line in out:
             print(f"  {name}: FAIL: {line}")
         return out

@@ -11,31 +11,18 @@
 # python without matplotlib, a missing script; an aqs run without events
 # still gives a page that says so.
 . "$(dirname "$0")/lib.sh" "$@"
+. "$CLI_DIR/report_inputs.sh"
 
 PY=/usr/bin/python3
 CHECK_REPORT="$PY $CLI_DIR/check_report.py"
-MD=(--set output.steady_strain=0.5 --set output.sample_every=10 --set output.snapshot_every=0.1
-  --set shear.strain=1.2 --set packing.relax_kinetic_energy=1e-4 --threads 2 --quiet)
-AQS=(--set system.particles=256 --set aqs.strain_step=1e-3 --set output.steady_strain=0.01
-  --set packing.relax_kinetic_energy=1e-4 --threads 2 --quiet)
-ANA=(--fit-k-max 3 --threads 2 --quiet --xi-r-min 1.2)  # N = 256: its correlations are shorter than the default start, 2 d_m
 
-mkdir in && cd in || exit 1
 ok=1
-expect_ok md1 md -o md_256_066.h5 --set system.particles=256 --set shear.rate=1e-3 "${MD[@]}" || ok=0
-expect_ok md2 md -o md_256_062.h5 --set system.particles=256 --set system.volume_fraction=0.62 --set shear.rate=1e-3 "${MD[@]}" || ok=0
-expect_ok md3 md -o md_256_066_fast.h5 --set system.particles=256 --set shear.rate=3e-3 "${MD[@]}" || ok=0
-expect_ok md4 md -o md_512_066.h5 --set system.particles=512 --set shear.rate=1e-3 "${MD[@]}" || ok=0
-expect_ok aqs1 aqs -o aqs_256.h5 --set aqs.strain=0.05 "${AQS[@]}" || ok=0
-expect_ok aqs0 aqs -o aqs_quiet.h5 --set aqs.strain=2e-4 --set aqs.strain_step=1e-4 "${AQS[@]}" || ok=0
+make_report_inputs in || ok=0
+cd in || exit 1
+expect_ok aqs0 aqs -o aqs_quiet.h5 --set aqs.strain=2e-4 --set aqs.strain_step=1e-4 "${REPORT_AQS[@]}" || ok=0
 expect_ok md2d md -o md_2d.h5 --set system.dimension=2 --set system.volume_fraction=0.84 --set system.particles=256 \
-  --set shear.rate=1e-3 "${MD[@]}" || ok=0
-expect_ok md-ratio2 md -o md_256_ratio2.h5 --set system.particles=256 --set system.size_ratio=2 --set shear.rate=1e-3 "${MD[@]}" || ok=0
-expect_ok ana1 analyze md_256_066.h5 -o ana_066.h5 --from-strain 0.5 "${ANA[@]}" || ok=0
-expect_ok ana2 analyze md_256_062.h5 -o ana_062.h5 --from-strain 0.5 "${ANA[@]}" || ok=0
-expect_ok ana3 analyze aqs_256.h5 -o ana_aqs.h5 "${ANA[@]}" || ok=0
-expect_ok fssa fssa md_256_066.h5 md_512_066.h5 aqs_256.h5 --steady-strain 0.01 --bootstrap 10 -o fssa.h5 \
-  --analysis ana_066.h5 ana_aqs.h5 --quiet || ok=0
+  --set shear.rate=1e-3 "${REPORT_MD[@]}" || ok=0
+expect_ok md-ratio2 md -o md_256_ratio2.h5 --set system.particles=256 --set system.size_ratio=2 --set shear.rate=1e-3 "${REPORT_MD[@]}" || ok=0
 if [ "$ok" -ne 1 ]; then
   echo "cannot make the inputs of the report"
   finish
@@ -44,8 +31,7 @@ events=$($PY -c 'import h5py, sys; f = h5py.File(sys.argv[1]); print(len(f["gran
 check "the quiet aqs run has no events ($events)" test "$events" -eq 0
 cd "$WORK" || exit 1
 IN=in
-ALL=($IN/md_256_066.h5 $IN/md_256_062.h5 $IN/md_256_066_fast.h5 $IN/md_512_066.h5 $IN/aqs_256.h5
-  $IN/ana_066.h5 $IN/ana_062.h5 $IN/ana_aqs.h5 $IN/fssa.h5)
+ALL=("${REPORT_INPUTS[@]}")
 
 # ---- the full report -------------------------------------------------------------------
 FIGS=pdf_du,pdf_omega,correlation,xi_s_phi,spectrum,ccdf_raw,ccdf_collapsed,clusters,xi_c_phi,psi,flow_rate,flow_phi
