@@ -62,50 +62,50 @@ void EventCatalogue::push_from(const EventCatalogue& other, std::size_t i) {
 
 void write_catalogue(hid_t loc, const std::string& path, const EventCatalogue& events) {
   events.check_consistent();
-  const h5::Group group = h5::create_group(loc, path);
+  const io::h5::Group group = io::h5::create_group(loc, path);
   const hsize_t n = events.size();
-  h5::write_attribute(group, "events", static_cast<std::int64_t>(n));
+  io::h5::write_attribute(group, "events", static_cast<std::int64_t>(n));
   for (const auto& c : kInts) {
-    h5::write_dataset(group, c.name, {n}, events.*c.member);
-    h5::write_attribute(h5::open_dataset(group, c.name), "unit", std::string(c.unit));
+    io::h5::write_dataset(group, c.name, {n}, events.*c.member);
+    io::h5::write_attribute(io::h5::open_dataset(group, c.name), "unit", std::string(c.unit));
   }
   for (const auto& c : kDoubles) {
-    h5::write_dataset(group, c.name, {n}, events.*c.member);
-    h5::write_attribute(h5::open_dataset(group, c.name), "unit", std::string(c.unit));
+    io::h5::write_dataset(group, c.name, {n}, events.*c.member);
+    io::h5::write_attribute(io::h5::open_dataset(group, c.name), "unit", std::string(c.unit));
   }
 }
 
 EventCatalogue read_catalogue(hid_t loc, const std::string& path) {
-  if (!h5::exists(loc, path))
-    throw IoError(fmt::format("'{}' has no {}", h5::file_name(loc), path));
-  const h5::Group group = h5::open_group(loc, path);
+  if (!io::h5::exists(loc, path))
+    throw io::IoError(fmt::format("'{}' has no {}", io::h5::file_name(loc), path));
+  const io::h5::Group group = io::h5::open_group(loc, path);
   EventCatalogue events;
   auto column_length = [&](const char* name) -> std::optional<hsize_t> {
-    if (!h5::exists(group, name)) return std::nullopt;
-    const auto dims = h5::shape(h5::open_dataset(group, name));
+    if (!io::h5::exists(group, name)) return std::nullopt;
+    const auto dims = io::h5::shape(io::h5::open_dataset(group, name));
     if (dims.size() != 1)
-      throw IoError(fmt::format("'{}': {}/{} is not one-dimensional", h5::file_name(loc), path, name));
+      throw io::IoError(fmt::format("'{}': {}/{} is not one-dimensional", io::h5::file_name(loc), path, name));
     return dims[0];
   };
   const auto n_opt = column_length("energy_drop");
-  if (!n_opt) throw IoError(fmt::format("'{}' has no {}/energy_drop", h5::file_name(loc), path));
+  if (!n_opt) throw io::IoError(fmt::format("'{}' has no {}/energy_drop", io::h5::file_name(loc), path));
   const hsize_t n = *n_opt;
   auto check_length = [&](const char* name, bool required) {
     const auto len = column_length(name);
     if (!len) {
-      if (required) throw IoError(fmt::format("'{}' has no {}/{}", h5::file_name(loc), path, name));
+      if (required) throw io::IoError(fmt::format("'{}' has no {}/{}", io::h5::file_name(loc), path, name));
       return false;
     }
     if (*len != n)
-      throw IoError(fmt::format("'{}': {}/{} has {} entries, {}/energy_drop has {}", h5::file_name(loc),
+      throw io::IoError(fmt::format("'{}': {}/{} has {} entries, {}/energy_drop has {}", io::h5::file_name(loc),
                                 path, name, *len, path, n));
     return true;
   };
   for (const auto& c : kDoubles)
-    events.*c.member = check_length(c.name, c.required) ? h5::read_all<double>(group, c.name)
+    events.*c.member = check_length(c.name, c.required) ? io::h5::read_all<double>(group, c.name)
                                                         : std::vector<double>(n, kNaN);
   for (const auto& c : kInts)
-    events.*c.member = check_length(c.name, c.required) ? h5::read_all<std::int64_t>(group, c.name)
+    events.*c.member = check_length(c.name, c.required) ? io::h5::read_all<std::int64_t>(group, c.name)
                                                         : std::vector<std::int64_t>(n, -1);
   return events;
 }

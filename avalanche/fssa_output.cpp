@@ -19,23 +19,23 @@ const double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 void column(hid_t loc, const std::string& name, const std::vector<double>& v, const std::string& unit,
             const std::string& description) {
-  h5::write_dataset(loc, name, {v.size()}, v);
-  const h5::Dataset d = h5::open_dataset(loc, name);
-  h5::write_attribute(d, "unit", unit);
-  h5::write_attribute(d, "description", description);
+  io::h5::write_dataset(loc, name, {v.size()}, v);
+  const io::h5::Dataset d = io::h5::open_dataset(loc, name);
+  io::h5::write_attribute(d, "unit", unit);
+  io::h5::write_attribute(d, "description", description);
 }
 
 void int_column(hid_t loc, const std::string& name, const std::vector<std::int64_t>& v, const std::string& unit,
                 const std::string& description) {
-  h5::write_dataset(loc, name, {v.size()}, v);
-  const h5::Dataset d = h5::open_dataset(loc, name);
-  h5::write_attribute(d, "unit", unit);
-  h5::write_attribute(d, "description", description);
+  io::h5::write_dataset(loc, name, {v.size()}, v);
+  const io::h5::Dataset d = io::h5::open_dataset(loc, name);
+  io::h5::write_attribute(d, "unit", unit);
+  io::h5::write_attribute(d, "description", description);
 }
 
 void strings(hid_t loc, const std::string& name, const std::vector<std::string>& v) {
   // HDF5 cannot store an empty fixed-length string array; "" marks none.
-  h5::write_attribute(loc, name, v.empty() ? std::vector<std::string>{""} : v);
+  io::h5::write_attribute(loc, name, v.empty() ? std::vector<std::string>{""} : v);
 }
 
 std::vector<std::string> names(const std::vector<std::filesystem::path>& paths) {
@@ -74,9 +74,9 @@ std::size_t event_count(const RouteResult& r) {
 }
 
 void write_collapsed(hid_t group, const SizeGroup& g, const FitNumbers& f) {
-  const h5::Group c = h5::create_group(group, "collapsed");
-  h5::write_attribute(c, "tau", f.tau);
-  h5::write_attribute(c, "d_f", f.d_f);
+  const io::h5::Group c = io::h5::create_group(group, "collapsed");
+  io::h5::write_attribute(c, "tau", f.tau);
+  io::h5::write_attribute(c, "d_f", f.d_f);
   const double scale = std::pow(g.box_length_dm, f.d_f);
   const std::string x_unit = fmt::format("{} / d_m^d_f", energy_unit());
   std::vector<double> x, scaled;
@@ -104,8 +104,8 @@ void write_collapsed(hid_t group, const SizeGroup& g, const FitNumbers& f) {
 // d_f (1.5 in 3D, 1.2 in 2D), fit or no fit, so the figure can always be drawn.
 void write_seed_collapse(hid_t group, const SizeGroup& g, int d) {
   const double seed_d_f = d == 3 ? 1.5 : 1.2;
-  const h5::Group c = h5::create_group(group, "collapsed_seed");
-  h5::write_attribute(c, "d_f", seed_d_f);
+  const io::h5::Group c = io::h5::create_group(group, "collapsed_seed");
+  io::h5::write_attribute(c, "d_f", seed_d_f);
   std::vector<double> x;
   for (double e : g.energy.value) x.push_back(e / std::pow(g.box_length_dm, seed_d_f));
   column(c, "x", x, fmt::format("{} / d_m^{}", energy_unit(), seed_d_f), "Delta E / L^d_f at the seed's d_f");
@@ -113,29 +113,29 @@ void write_seed_collapse(hid_t group, const SizeGroup& g, int d) {
 }
 
 void write_size(hid_t route_group, std::size_t k, const SizeGroup& g, const RouteResult& r, const FitNumbers& f) {
-  const h5::Group group = h5::create_group(route_group, fmt::format("L_{}", k));
-  h5::write_attribute(group, "box_length", g.box_length_dm);
-  h5::write_attribute(group, "box_length_unit", length_unit());
-  h5::write_attribute(group, "box_length_code", g.box_length);
-  h5::write_attribute(group, "box_length_code_unit", std::string("2 R_S"));
-  h5::write_attribute(group, "runs", static_cast<std::int64_t>(g.runs.size()));
-  h5::write_attribute(group, "events", static_cast<std::int64_t>(g.events.size()));
+  const io::h5::Group group = io::h5::create_group(route_group, fmt::format("L_{}", k));
+  io::h5::write_attribute(group, "box_length", g.box_length_dm);
+  io::h5::write_attribute(group, "box_length_unit", length_unit());
+  io::h5::write_attribute(group, "box_length_code", g.box_length);
+  io::h5::write_attribute(group, "box_length_code_unit", std::string("2 R_S"));
+  io::h5::write_attribute(group, "runs", static_cast<std::int64_t>(g.runs.size()));
+  io::h5::write_attribute(group, "events", static_cast<std::int64_t>(g.events.size()));
   std::vector<std::string> files;
   for (std::size_t i : g.runs) files.push_back(r.runs[i].path.string());
   strings(group, "files", files);
 
   write_catalogue(group, "catalogue", g.events);
-  int_column(h5::open_group(group, "catalogue"), "run", g.event_run, "index",
+  int_column(io::h5::open_group(group, "catalogue"), "run", g.event_run, "index",
              "index of the event's run in /fssa/<route>/runs");
 
-  const h5::Group ce = h5::create_group(group, "ccdf_energy_drop");
+  const io::h5::Group ce = io::h5::create_group(group, "ccdf_energy_drop");
   column(ce, "energy_drop", g.energy.value, energy_unit(), "distinct energy drops Delta E, ascending");
   column(ce, "probability", g.energy.probability, "1", "fraction of events with a drop >= energy_drop");
-  const h5::Group cs = h5::create_group(group, "ccdf_stress_drop");
+  const io::h5::Group cs = io::h5::create_group(group, "ccdf_stress_drop");
   column(cs, "stress_drop", g.stress.value, stress_unit(r.dimension),
          "distinct stress drops Delta sigma, ascending (negative ones included)");
   column(cs, "probability", g.stress.probability, "1", "fraction of events with a drop >= stress_drop");
-  const h5::Group dd = h5::create_group(group, "density_energy_drop");
+  const io::h5::Group dd = io::h5::create_group(group, "density_energy_drop");
   column(dd, "energy_drop", g.density.size, energy_unit(), "geometric centre of the log bin");
   column(dd, "density", g.density.density, "1 / (" + energy_unit() + ")", "count / (events * bin width)");
   column(dd, "error", g.density.error, "1 / (" + energy_unit() + ")", "sqrt(count) / (events * bin width)");
@@ -146,8 +146,8 @@ void write_size(hid_t route_group, std::size_t k, const SizeGroup& g, const Rout
 }
 
 void write_scan(hid_t route_group, const std::vector<ScanPoint>& scan, const Units& units) {
-  const h5::Group g = h5::create_group(route_group, "threshold_scan");
-  h5::write_attribute(g, "description", std::string(
+  const io::h5::Group g = io::h5::create_group(route_group, "threshold_scan");
+  io::h5::write_attribute(g, "description", std::string(
       "point fits (no bootstrap) at common cuts multiple x the largest steady noise; d_f_ccdf_own: the seed's "
       "estimator at per-run cuts multiple x each run's own noise"));
   auto col = [&](const char* name, auto member, const std::string& unit, const std::string& what) {
@@ -175,48 +175,48 @@ void write_scan(hid_t route_group, const std::vector<ScanPoint>& scan, const Uni
 }
 
 void write_route(hid_t file, const RouteResult& r, const std::vector<MeasuredSpectrum>& measured) {
-  const h5::Group group = h5::create_group(file, "/fssa/" + r.route, /*track_attribute_order=*/true);
+  const io::h5::Group group = io::h5::create_group(file, "/fssa/" + r.route, /*track_attribute_order=*/true);
   const FitNumbers f = fit_numbers(r);
   const CombinedExponent m = combine_measured(measured, r.route);
-  h5::write_attribute(group, "dimension", r.dimension);
-  h5::write_attribute(group, "mean_diameter", r.units.d_m);
-  h5::write_attribute(group, "sizes", static_cast<std::int64_t>(r.sizes.size()));
-  h5::write_attribute(group, "runs", static_cast<std::int64_t>(r.runs.size()));
-  h5::write_attribute(group, "events", static_cast<std::int64_t>(event_count(r)));
-  h5::write_attribute(group, "fit_status", r.fit ? std::string("ok") : r.fit_message);
-  h5::write_attribute(group, "tau", f.tau);
-  h5::write_attribute(group, "tau_ci_low", f.tau_lo);
-  h5::write_attribute(group, "tau_ci_high", f.tau_hi);
-  h5::write_attribute(group, "d_f", f.d_f);
-  h5::write_attribute(group, "d_f_ci_low", f.d_f_lo);
-  h5::write_attribute(group, "d_f_ci_high", f.d_f_hi);
-  h5::write_attribute(group, "collapse_quality", f.quality);
-  h5::write_attribute(group, "collapse_points", static_cast<std::int64_t>(r.fit ? r.fit->best.points_used : 0));
-  h5::write_attribute(group, "bootstrap_successes",
+  io::h5::write_attribute(group, "dimension", r.dimension);
+  io::h5::write_attribute(group, "mean_diameter", r.units.d_m);
+  io::h5::write_attribute(group, "sizes", static_cast<std::int64_t>(r.sizes.size()));
+  io::h5::write_attribute(group, "runs", static_cast<std::int64_t>(r.runs.size()));
+  io::h5::write_attribute(group, "events", static_cast<std::int64_t>(event_count(r)));
+  io::h5::write_attribute(group, "fit_status", r.fit ? std::string("ok") : r.fit_message);
+  io::h5::write_attribute(group, "tau", f.tau);
+  io::h5::write_attribute(group, "tau_ci_low", f.tau_lo);
+  io::h5::write_attribute(group, "tau_ci_high", f.tau_hi);
+  io::h5::write_attribute(group, "d_f", f.d_f);
+  io::h5::write_attribute(group, "d_f_ci_low", f.d_f_lo);
+  io::h5::write_attribute(group, "d_f_ci_high", f.d_f_hi);
+  io::h5::write_attribute(group, "collapse_quality", f.quality);
+  io::h5::write_attribute(group, "collapse_points", static_cast<std::int64_t>(r.fit ? r.fit->best.points_used : 0));
+  io::h5::write_attribute(group, "bootstrap_successes",
                       static_cast<std::int64_t>(r.fit ? r.fit->bootstrap.tau.size() : 0));
-  h5::write_attribute(group, "bootstrap_failures", static_cast<std::int64_t>(r.fit ? r.fit->bootstrap.failures : 0));
-  h5::write_attribute(group, "d_f_ccdf", f.d_f_ccdf);
-  h5::write_attribute(group, "d_f_ccdf_ci_low", f.d_f_ccdf_lo);
-  h5::write_attribute(group, "d_f_ccdf_ci_high", f.d_f_ccdf_hi);
-  h5::write_attribute(group, "ccdf_distance", f.ccdf_distance);
-  h5::write_attribute(group, "ccdf_bootstrap_successes",
+  io::h5::write_attribute(group, "bootstrap_failures", static_cast<std::int64_t>(r.fit ? r.fit->bootstrap.failures : 0));
+  io::h5::write_attribute(group, "d_f_ccdf", f.d_f_ccdf);
+  io::h5::write_attribute(group, "d_f_ccdf_ci_low", f.d_f_ccdf_lo);
+  io::h5::write_attribute(group, "d_f_ccdf_ci_high", f.d_f_ccdf_hi);
+  io::h5::write_attribute(group, "ccdf_distance", f.ccdf_distance);
+  io::h5::write_attribute(group, "ccdf_bootstrap_successes",
                       static_cast<std::int64_t>(r.ccdf_fit ? r.ccdf_fit->bootstrap.d_f.size() : 0));
-  h5::write_attribute(group, "predicted_spectrum_exponent", r.predicted.value);
-  h5::write_attribute(group, "predicted_spectrum_exponent_ci_low", r.predicted.low);
-  h5::write_attribute(group, "predicted_spectrum_exponent_ci_high", r.predicted.high);
-  h5::write_attribute(group, "predicted_spectrum_exponent_ccdf", r.predicted_ccdf.value);
-  h5::write_attribute(group, "predicted_spectrum_exponent_ccdf_ci_low", r.predicted_ccdf.low);
-  h5::write_attribute(group, "predicted_spectrum_exponent_ccdf_ci_high", r.predicted_ccdf.high);
-  h5::write_attribute(group, "drop_threshold", r.units.energy(r.drop_threshold));
-  h5::write_attribute(group, "drop_threshold_multiple", r.threshold_multiple);
-  h5::write_attribute(group, "largest_noise", r.units.energy(r.largest_noise));
-  h5::write_attribute(group, "measured_spectrum_exponent", m.value);
-  h5::write_attribute(group, "measured_spectrum_exponent_stderr", m.stderr_);
-  h5::write_attribute(group, "measured_spectrum_files", static_cast<std::int64_t>(m.files));
-  h5::write_attribute(group, "measured_spectrum_box_length", r.units.length(m.box_length));
-  h5::write_attribute(group, "units", std::string("tau, d_f, exponents, quality: 1 (dimensionless)"));
+  io::h5::write_attribute(group, "predicted_spectrum_exponent", r.predicted.value);
+  io::h5::write_attribute(group, "predicted_spectrum_exponent_ci_low", r.predicted.low);
+  io::h5::write_attribute(group, "predicted_spectrum_exponent_ci_high", r.predicted.high);
+  io::h5::write_attribute(group, "predicted_spectrum_exponent_ccdf", r.predicted_ccdf.value);
+  io::h5::write_attribute(group, "predicted_spectrum_exponent_ccdf_ci_low", r.predicted_ccdf.low);
+  io::h5::write_attribute(group, "predicted_spectrum_exponent_ccdf_ci_high", r.predicted_ccdf.high);
+  io::h5::write_attribute(group, "drop_threshold", r.units.energy(r.drop_threshold));
+  io::h5::write_attribute(group, "drop_threshold_multiple", r.threshold_multiple);
+  io::h5::write_attribute(group, "largest_noise", r.units.energy(r.largest_noise));
+  io::h5::write_attribute(group, "measured_spectrum_exponent", m.value);
+  io::h5::write_attribute(group, "measured_spectrum_exponent_stderr", m.stderr_);
+  io::h5::write_attribute(group, "measured_spectrum_files", static_cast<std::int64_t>(m.files));
+  io::h5::write_attribute(group, "measured_spectrum_box_length", r.units.length(m.box_length));
+  io::h5::write_attribute(group, "units", std::string("tau, d_f, exponents, quality: 1 (dimensionless)"));
 
-  const h5::Group runs = h5::create_group(group, "runs");
+  const io::h5::Group runs = io::h5::create_group(group, "runs");
   std::vector<std::string> files;
   std::vector<double> lengths, thresholds, noise, own;
   std::vector<std::int64_t> events, own_events;
@@ -238,7 +238,7 @@ void write_route(hid_t file, const RouteResult& r, const std::vector<MeasuredSpe
          "MD: the run's own cut, relative threshold x noise (the seed's estimator); AQS: 0");
   int_column(runs, "own_threshold_events", own_events, "events", "events of the run above its own cut");
   column(group, "energy_bin_edges", r.edges, energy_unit(), "log-bin edges of the Delta E densities");
-  const h5::Group boot = h5::create_group(group, "bootstrap");
+  const io::h5::Group boot = io::h5::create_group(group, "bootstrap");
   column(boot, "tau", r.fit ? r.fit->bootstrap.tau : std::vector<double>{}, "1", "tau of each bootstrap refit");
   column(boot, "d_f", r.fit ? r.fit->bootstrap.d_f : std::vector<double>{}, "1", "d_f of each bootstrap refit");
   column(boot, "d_f_ccdf", r.ccdf_fit ? r.ccdf_fit->bootstrap.d_f : std::vector<double>{}, "1",
@@ -248,35 +248,35 @@ void write_route(hid_t file, const RouteResult& r, const std::vector<MeasuredSpe
 }
 
 void write_all(hid_t file, const FssaReport& rep) {
-  const h5::Group top = h5::create_group(file, "/fssa", /*track_attribute_order=*/true);
+  const io::h5::Group top = io::h5::create_group(file, "/fssa", /*track_attribute_order=*/true);
   std::vector<std::string> routes;
   for (const auto& r : rep.routes) routes.push_back(r.route);
-  h5::write_attribute(top, "format_version", fmt::format("{}.{}", kFormatMajor, kFormatMinor));  // io/format_version.hpp
+  io::h5::write_attribute(top, "format_version", fmt::format("{}.{}", io::kFormatMajor, io::kFormatMinor));  // io/format_version.hpp
   strings(top, "routes", routes);
-  h5::write_attribute(top, "primary_route", routes.front());
-  h5::write_attribute(top, "dimension", rep.routes.front().dimension);
-  h5::write_attribute(top, "mean_diameter", rep.routes.front().units.d_m);  // d_m in code lengths: the length unit
-  h5::write_attribute(top, "confidence", rep.options.confidence);
-  h5::write_attribute(top, "bootstrap_replicates", rep.options.bootstrap);
-  h5::write_attribute(top, "bootstrap_seed", static_cast<std::int64_t>(rep.options.seed));
-  h5::write_attribute(top, "bins_per_decade", rep.options.fit.bins_per_decade);
-  h5::write_attribute(top, "min_bin_count", static_cast<std::int64_t>(rep.options.fit.min_count));
-  h5::write_attribute(top, "fit_min_size", rep.options.fit.fit_min_size);
-  h5::write_attribute(top, "fit_min_size_unit", energy_unit());
-  h5::write_attribute(top, "steady_strain", rep.load.steady_strain);
-  h5::write_attribute(top, "bootstrap_blocks", static_cast<std::int64_t>(rep.options.blocks));
-  h5::write_attribute(top, "drop_threshold_absolute", rep.options.threshold.absolute.value_or(kNaN));
-  h5::write_attribute(top, "drop_threshold_absolute_unit", std::string("k_s (2 R_S)^2 (code units, as in the run files)"));
-  h5::write_attribute(top, "drop_threshold_multiple", rep.options.threshold.absolute ? kNaN : rep.options.threshold.multiple);
-  h5::write_attribute(top, "drop_threshold_relative", rep.load.relative_threshold);
-  h5::write_attribute(top, "merge_rise", rep.load.merge_rise);
-  h5::write_attribute(top, "threshold_scan_multiples", rep.options.threshold.scan);
-  h5::write_attribute(top, "units", fmt::format("lengths {}, energies {}, stresses {} (docs/physics.md section 1); "
+  io::h5::write_attribute(top, "primary_route", routes.front());
+  io::h5::write_attribute(top, "dimension", rep.routes.front().dimension);
+  io::h5::write_attribute(top, "mean_diameter", rep.routes.front().units.d_m);  // d_m in code lengths: the length unit
+  io::h5::write_attribute(top, "confidence", rep.options.confidence);
+  io::h5::write_attribute(top, "bootstrap_replicates", rep.options.bootstrap);
+  io::h5::write_attribute(top, "bootstrap_seed", static_cast<std::int64_t>(rep.options.seed));
+  io::h5::write_attribute(top, "bins_per_decade", rep.options.fit.bins_per_decade);
+  io::h5::write_attribute(top, "min_bin_count", static_cast<std::int64_t>(rep.options.fit.min_count));
+  io::h5::write_attribute(top, "fit_min_size", rep.options.fit.fit_min_size);
+  io::h5::write_attribute(top, "fit_min_size_unit", energy_unit());
+  io::h5::write_attribute(top, "steady_strain", rep.load.steady_strain);
+  io::h5::write_attribute(top, "bootstrap_blocks", static_cast<std::int64_t>(rep.options.blocks));
+  io::h5::write_attribute(top, "drop_threshold_absolute", rep.options.threshold.absolute.value_or(kNaN));
+  io::h5::write_attribute(top, "drop_threshold_absolute_unit", std::string("k_s (2 R_S)^2 (code units, as in the run files)"));
+  io::h5::write_attribute(top, "drop_threshold_multiple", rep.options.threshold.absolute ? kNaN : rep.options.threshold.multiple);
+  io::h5::write_attribute(top, "drop_threshold_relative", rep.load.relative_threshold);
+  io::h5::write_attribute(top, "merge_rise", rep.load.merge_rise);
+  io::h5::write_attribute(top, "threshold_scan_multiples", rep.options.threshold.scan);
+  io::h5::write_attribute(top, "units", fmt::format("lengths {}, energies {}, stresses {} (docs/physics.md section 1); "
                                                 "catalogue groups keep the run files' code units",
                                                 length_unit(), energy_unit(), stress_unit(rep.routes.front().dimension)));
-  const h5::Group prov = h5::create_group(file, "/fssa/provenance", true);
-  for (const auto& [k, v] : rep.provenance) h5::write_attribute(prov, k, v);
-  const h5::Group inputs = h5::create_group(file, "/fssa/inputs");
+  const io::h5::Group prov = io::h5::create_group(file, "/fssa/provenance", true);
+  for (const auto& [k, v] : rep.provenance) io::h5::write_attribute(prov, k, v);
+  const io::h5::Group inputs = io::h5::create_group(file, "/fssa/inputs");
   strings(inputs, "run_files", names(rep.run_files));
   strings(inputs, "analysis_files", names(rep.analysis_files));
   for (const auto& r : rep.routes) write_route(file, r, rep.measured);
@@ -337,11 +337,11 @@ std::string cell(double v, const char* fmt_spec = "{:.4g}") {
 void write_fssa_file(const std::filesystem::path& path, const FssaReport& report, bool overwrite) {
   std::error_code ec;
   if (!overwrite && std::filesystem::exists(path, ec))
-    throw IoError(fmt::format("'{}' exists; pass --overwrite to replace it", path.string()));
-  write_atomically(path, [&](const std::filesystem::path& tmp) {
-    h5::File file = h5::create_file(tmp, /*truncate=*/true);
+    throw io::IoError(fmt::format("'{}' exists; pass --overwrite to replace it", path.string()));
+  io::write_atomically(path, [&](const std::filesystem::path& tmp) {
+    io::h5::File file = io::h5::create_file(tmp, /*truncate=*/true);
     write_all(file, report);
-    if (!file.close()) throw IoError(fmt::format("cannot close '{}'", path.string()));
+    if (!file.close()) throw io::IoError(fmt::format("cannot close '{}'", path.string()));
   });
 }
 

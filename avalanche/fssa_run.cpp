@@ -35,7 +35,7 @@ FssaOutcome run_fssa(const FssaRequest& q) {
   report.run_files = q.runs;
   report.analysis_files = q.analysis;
   report.measured = measured;
-  report.provenance = provenance(q.command_line, 1);
+  report.provenance = io::provenance(q.command_line, 1);
   auto by_route = split_by_route(std::move(runs));  // one dimension, one d_m
   check_mean_diameter(measured, by_route.front().front().mean_diameter, by_route.front().front().path);
   // Each MD run's events are those above the route's one common cut.

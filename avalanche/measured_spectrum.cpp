@@ -18,11 +18,11 @@ namespace {
 // An analyze output names its inputs' drivers in provenance `input_modes`;
 // its own `mode` is "analyze", which is no route. Inputs of both routes
 // pooled into one spectrum belong to neither.
-std::string route_of_inputs(const h5::File& file) {
-  if (!h5::exists(file, "/granflow/provenance")) return {};
-  const h5::Group provenance = h5::open_group(file, "/granflow/provenance");
-  if (!h5::has_attribute(provenance, "input_modes")) return {};
-  const std::vector<std::string> modes = h5::read_string_array_attribute(provenance, "input_modes");
+std::string route_of_inputs(const io::h5::File& file) {
+  if (!io::h5::exists(file, "/granflow/provenance")) return {};
+  const io::h5::Group provenance = io::h5::open_group(file, "/granflow/provenance");
+  if (!io::h5::has_attribute(provenance, "input_modes")) return {};
+  const std::vector<std::string> modes = io::h5::read_string_array_attribute(provenance, "input_modes");
   if (modes.empty()) return {};
   for (const auto& mode : modes)
     if (mode != modes.front()) return "mixed";
@@ -34,21 +34,21 @@ std::string route_of_inputs(const h5::File& file) {
 MeasuredSpectrum read_measured_spectrum(const std::filesystem::path& path) {
   MeasuredSpectrum m;
   m.path = path;
-  const h5::File file = h5::open_file(path, /*writable=*/false);
-  check_format_version(file, path.string(), "granflow analyze output");
-  if (!h5::exists(file, "/analysis/spectrum"))
-    throw IoError(fmt::format("'{}' has no /analysis/spectrum: not a granflow analyze output", path.string()));
-  const h5::Group spectrum = h5::open_group(file, "/analysis/spectrum");
-  if (!h5::has_attribute(spectrum, "exponent"))
-    throw IoError(fmt::format("'{}': /analysis/spectrum has no attribute 'exponent'", path.string()));
-  m.exponent = h5::read_attribute<double>(spectrum, "exponent");
-  m.stderr_ = h5::has_attribute(spectrum, "exponent_stderr") ? h5::read_attribute<double>(spectrum, "exponent_stderr")
+  const io::h5::File file = io::h5::open_file(path, /*writable=*/false);
+  io::check_format_version(file, path.string(), "granflow analyze output");
+  if (!io::h5::exists(file, "/analysis/spectrum"))
+    throw io::IoError(fmt::format("'{}' has no /analysis/spectrum: not a granflow analyze output", path.string()));
+  const io::h5::Group spectrum = io::h5::open_group(file, "/analysis/spectrum");
+  if (!io::h5::has_attribute(spectrum, "exponent"))
+    throw io::IoError(fmt::format("'{}': /analysis/spectrum has no attribute 'exponent'", path.string()));
+  m.exponent = io::h5::read_attribute<double>(spectrum, "exponent");
+  m.stderr_ = io::h5::has_attribute(spectrum, "exponent_stderr") ? io::h5::read_attribute<double>(spectrum, "exponent_stderr")
                                                              : std::numeric_limits<double>::quiet_NaN();
   m.route = route_of_inputs(file);
-  const h5::Group analysis = h5::open_group(file, "/analysis");
-  m.box_length = h5::has_attribute(analysis, "box_length") ? h5::read_attribute<double>(analysis, "box_length") : 0;
+  const io::h5::Group analysis = io::h5::open_group(file, "/analysis");
+  m.box_length = io::h5::has_attribute(analysis, "box_length") ? io::h5::read_attribute<double>(analysis, "box_length") : 0;
   m.mean_diameter =
-      h5::has_attribute(analysis, "mean_diameter") ? h5::read_attribute<double>(analysis, "mean_diameter") : 0;
+      io::h5::has_attribute(analysis, "mean_diameter") ? io::h5::read_attribute<double>(analysis, "mean_diameter") : 0;
   return m;
 }
 

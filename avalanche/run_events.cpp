@@ -14,12 +14,12 @@ namespace granflow::avalanche {
 namespace {
 
 EnergySeries md_series(const std::filesystem::path& path) {
-  const RunFileReader reader(path);
+  const io::RunFileReader reader(path);
   EnergySeries s;
-  for (const Sample& sample : reader.samples()) {
+  for (const io::Sample& sample : reader.samples()) {
     // What the drop detection assumes: finite energies and strains.
     if (!std::isfinite(sample.observables.potential_energy) || !std::isfinite(sample.strain))
-      throw IoError(fmt::format("'{}': /granflow/series at step {} has a non-finite potential_energy or strain",
+      throw io::IoError(fmt::format("'{}': /granflow/series at step {} has a non-finite potential_energy or strain",
                                 path.string(), sample.step));
     s.step.push_back(sample.step);
     s.time.push_back(sample.time);
@@ -34,7 +34,7 @@ EnergySeries md_series(const std::filesystem::path& path) {
 EventCatalogue checked_drops(EventCatalogue c, const std::string& name) {
   for (std::size_t i = 0; i < c.size(); ++i)
     if (!(std::isfinite(c.energy_drop[i]) && c.energy_drop[i] > 0) || !std::isfinite(c.strain[i]))
-      throw IoError(fmt::format("'{}': /granflow/events row {} has energy_drop {} at strain {}; drops must be positive "
+      throw io::IoError(fmt::format("'{}': /granflow/events row {} has energy_drop {} at strain {}; drops must be positive "
                                 "and finite",
                                 name, i, c.energy_drop[i], c.strain[i]));
   return c;
@@ -42,10 +42,10 @@ EventCatalogue checked_drops(EventCatalogue c, const std::string& name) {
 
 // d_m = R_S + R_L, the report's length unit (units.hpp).
 double mean_diameter(const std::vector<double>& radius, const std::string& name) {
-  if (radius.empty()) throw IoError(fmt::format("'{}': /particles/all/radius is empty", name));
+  if (radius.empty()) throw io::IoError(fmt::format("'{}': /particles/all/radius is empty", name));
   const auto [small, large] = std::minmax_element(radius.begin(), radius.end());
   if (!(std::isfinite(*large) && *small > 0))
-    throw IoError(fmt::format("'{}': /particles/all/radius must hold positive finite radii (found {:g} to {:g})", name,
+    throw io::IoError(fmt::format("'{}': /particles/all/radius must hold positive finite radii (found {:g} to {:g})", name,
                               *small, *large));
   return *small + *large;
 }
@@ -83,49 +83,49 @@ RunEvents load_run_events(const std::filesystem::path& path, const LoadOptions& 
   run.path = path;
   LoadOptions options = given;
   {
-    const h5::File file = h5::open_file(path, /*writable=*/false);
+    const io::h5::File file = io::h5::open_file(path, /*writable=*/false);
     for (const char* required : {"/granflow/provenance", "/particles/all/box", "/particles/all/radius"})
-      if (!h5::exists(file, required))
-        throw IoError(fmt::format("'{}' has no {}: not a granflow run file", name, required));
+      if (!io::h5::exists(file, required))
+        throw io::IoError(fmt::format("'{}' has no {}: not a granflow run file", name, required));
     if (std::isnan(options.steady_strain)) {  // the run's own; a file without a stored config: the default
-      const h5::Group provenance = h5::open_group(file, "/granflow/provenance");
+      const io::h5::Group provenance = io::h5::open_group(file, "/granflow/provenance");
       options.steady_strain =
-          h5::exists(provenance, "config")
-              ? config_from_toml(h5::read_string_dataset(provenance, "config"), name + " (its stored config)")
+          io::h5::exists(provenance, "config")
+              ? config_from_toml(io::h5::read_string_dataset(provenance, "config"), name + " (its stored config)")
                     .output.steady_strain
               : Config{}.output.steady_strain;
     }
     run.strain_start = options.steady_strain;
-    run.route = h5::read_attribute<std::string>(h5::open_group(file, "/granflow/provenance"), "mode");
-    run.dimension = h5::read_attribute<int>(h5::open_group(file, "/particles/all/box"), "dimension");
-    run.box_length = h5::read_attribute<double>(h5::open_group(file, "/granflow"), "box_length");
-    run.particles = static_cast<std::int64_t>(h5::rows(h5::open_dataset(file, "/particles/all/radius")));
-    run.mean_diameter = mean_diameter(h5::read_all<double>(file, "/particles/all/radius"), name);
+    run.route = io::h5::read_attribute<std::string>(io::h5::open_group(file, "/granflow/provenance"), "mode");
+    run.dimension = io::h5::read_attribute<int>(io::h5::open_group(file, "/particles/all/box"), "dimension");
+    run.box_length = io::h5::read_attribute<double>(io::h5::open_group(file, "/granflow"), "box_length");
+    run.particles = static_cast<std::int64_t>(io::h5::rows(io::h5::open_dataset(file, "/particles/all/radius")));
+    run.mean_diameter = mean_diameter(io::h5::read_all<double>(file, "/particles/all/radius"), name);
     if (run.dimension != 2 && run.dimension != 3)
-      throw IoError(fmt::format("'{}': box dimension is {}, must be 2 or 3", name, run.dimension));
+      throw io::IoError(fmt::format("'{}': box dimension is {}, must be 2 or 3", name, run.dimension));
     if (!(std::isfinite(run.box_length) && run.box_length > 0))
-      throw IoError(fmt::format("'{}': box_length {} is not positive", name, run.box_length));
+      throw io::IoError(fmt::format("'{}': box_length {} is not positive", name, run.box_length));
     if (run.route == "aqs") {
       // The AQS writer creates /granflow/events with its first event: a run
       // file with its per-step table and no events table has no events.
-      if (h5::exists(file, "/granflow/events"))
+      if (io::h5::exists(file, "/granflow/events"))
         run.events = steady_events(checked_drops(read_catalogue(file, "/granflow/events"), name), options.steady_strain);
-      else if (!h5::exists(file, "/granflow/aqs"))
-        throw IoError(fmt::format("'{}' is an AQS run file without /granflow/events and /granflow/aqs", name));
+      else if (!io::h5::exists(file, "/granflow/aqs"))
+        throw io::IoError(fmt::format("'{}' is an AQS run file without /granflow/events and /granflow/aqs", name));
       run.drops = run.events;
       for (double s : run.events.strain) run.strain_end = std::max(run.strain_end, s);
-      if (h5::exists(file, "/granflow/aqs/strain"))
-        for (double s : h5::read_all<double>(file, "/granflow/aqs/strain")) run.strain_end = std::max(run.strain_end, s);
+      if (io::h5::exists(file, "/granflow/aqs/strain"))
+        for (double s : io::h5::read_all<double>(file, "/granflow/aqs/strain")) run.strain_end = std::max(run.strain_end, s);
       return run;
     }
     if (run.route != "md")
-      throw IoError(fmt::format("'{}': mode '{}' has no events (fssa reads md and aqs run files)", name, run.route));
+      throw io::IoError(fmt::format("'{}': mode '{}' has no events (fssa reads md and aqs run files)", name, run.route));
   }
   const EnergySeries series = md_series(path);
   try {
     detect_md_events(run, series, options);
   } catch (const std::invalid_argument& e) {
-    throw IoError(fmt::format("'{}': {}", name, e.what()));
+    throw io::IoError(fmt::format("'{}': {}", name, e.what()));
   }
   return run;
 }

@@ -110,7 +110,7 @@ MdSystem<D> initial_system(const Context& ctx) {
 }
 
 template <int D>
-void save(const Context& ctx, const MdSystem<D>& sys, RunFileWriter& writer) {
+void save(const Context& ctx, const MdSystem<D>& sys, io::RunFileWriter& writer) {
   check_finite_state(sys.particles(), sys.step(), ctx.checkpoint);  // never checkpoint a non-finite state
   save_checkpoint(md_checkpoint_header(sys), engine_arrays(sys.particles(), sys.pair_list()), writer, ctx.checkpoint,
                   ctx.config_toml);
@@ -121,7 +121,7 @@ template <int D>
 struct MdStepper {
   const Context& ctx;
   MdSystem<D>& sys;
-  RunFileWriter& writer;
+  io::RunFileWriter& writer;
 
   std::int64_t step() const { return sys.step(); }
   double strain() const { return sys.strain(); }
@@ -146,9 +146,9 @@ struct MdStepper {
       // A non-finite position is caught in the step itself (it forces a
       // rebuild, whose check names the particle); a sample checks its sums.
       check_finite_sums(sys.particles(), sys.step(), ctx.checkpoint, obs);
-      if (sample) writer.append_sample(Sample{next, sys.time(), sys.strain(), obs});
+      if (sample) writer.append_sample(io::Sample{next, sys.time(), sys.strain(), obs});
       if (frame) {
-        Frame f = md_frame(sys);
+        io::Frame f = md_frame(sys);
         f.observables = obs;
         writer.write_frame(f);
       }
@@ -167,15 +167,15 @@ RunStats run_dimension(Context& ctx) {
   stats.particles = std::int64_t(sys.particles().size());
   stats.volume_fraction = volume_fraction(sys.particles(), sys.box());
 
-  RunFileWriter writer = open_run_file(ctx, [&] {
-    return run_header(sys.particles(), sys.box().L, ctx.config_toml, "md", RunContents::md(), ctx.options.command_line,
+  io::RunFileWriter writer = open_run_file(ctx, [&] {
+    return run_header(sys.particles(), sys.box().L, ctx.config_toml, "md", io::RunContents::md(), ctx.options.command_line,
                       minimisation::library_versions());
   });
   if (!ctx.resume_from) {
     // The first frame's sums come from the force evaluation of its state,
     // as every sampled step's do.
     const ContactSums<D> sums = sys.start();
-    Frame first = md_frame(sys);
+    io::Frame first = md_frame(sys);
     first.observables = sys.observables_from(sums, true);
     check_finite_state(sys.particles(), sys.step(), ctx.checkpoint);
     check_finite_sums(sys.particles(), sys.step(), ctx.checkpoint, first.observables);
@@ -195,7 +195,7 @@ RunStats run_dimension(Context& ctx) {
 
 // Steady-state statistics from the run file's series, printed and written.
 nlohmann::json summarise(const Context& ctx, const RunStats& stats) {
-  const SteadyState ss = steady_state(RunFileReader(ctx.options.output).samples(), ctx.config.output.steady_strain);
+  const SteadyState ss = steady_state(io::RunFileReader(ctx.options.output).samples(), ctx.config.output.steady_strain);
   const double rate = stats.wall_seconds > 0 ? double(stats.steps_run) * double(stats.particles) / stats.wall_seconds : 0;
   const int d = ctx.config.system.dimension;
   fmt::print("granflow md: {}D, N = {}, phi = {:.4f}, shear rate {:g}/t0 ({})\n", d, stats.particles,

@@ -63,7 +63,7 @@ AqsSystem<D> initial_system(const Context& ctx) {
   const auto& sc = ctx.config.system;
   const double skin = ctx.config.md.skin;
   if (ctx.resume_from) {
-    const Checkpoint& c = *ctx.resume_from;
+    const io::Checkpoint& c = *ctx.resume_from;
     AqsSystem<D> s(particles_from<D>(c), Box<D>{c.box_length, c.continuous_offset}, skin, ctx.setup.law, c.strain,
                    ctx.setup.contact_law);
     s.restore(c.strain, unflatten<D>(c.build_position), c.build_offset, c.build_strain);
@@ -94,8 +94,8 @@ AqsSystem<D> initial_system(const Context& ctx) {
 }
 
 template <int D>
-TableRow step_row(const AqsSystem<D>& s, std::int64_t step, const StateObservables& o, const MinimiserResult& r) {
-  TableRow row;
+io::TableRow step_row(const AqsSystem<D>& s, std::int64_t step, const StateObservables& o, const MinimiserResult& r) {
+  io::TableRow row;
   row.counts = {{"step", step}, {"iterations", r.iterations}, {"force_evaluations", r.force_evaluations}};
   row.values = {{"strain", {s.strain()}, {}, "1"},
                 {"potential_energy", {o.potential_energy}, {}, "k_s length^2 (code units)"},
@@ -111,13 +111,13 @@ template <int D>
 struct Runner {
   const Context& ctx;
   AqsSystem<D> sys;
-  RunFileWriter writer;
+  io::RunFileWriter writer;
   std::int64_t steps_done = 0;         // full strain steps done
   std::vector<Vec<D>> frame_position;  // at the last frame (tag order), for its displacement
   double frame_strain = 0;
 
-  Frame frame(bool with_rattlers) const {
-    Frame f = frame_of(sys.particles(), sys.box(), steps_done, std::numeric_limits<double>::quiet_NaN(), sys.strain());
+  io::Frame frame(bool with_rattlers) const {
+    io::Frame f = frame_of(sys.particles(), sys.box(), steps_done, std::numeric_limits<double>::quiet_NaN(), sys.strain());
     f.displacement = flatten(sys.nonaffine_displacement(frame_position, frame_strain));
     f.observables = sys.observe(with_rattlers);
     return f;
@@ -131,12 +131,12 @@ struct Runner {
 
   void save() {
     check_finite_state(sys.particles(), steps_done, ctx.checkpoint);
-    Checkpoint c;
+    io::Checkpoint c;
     put_engine_state(c, sys.box(), sys.pair_list());
     c.step = steps_done;
     c.strain = sys.strain();
     c.reference_strain = frame_strain;
-    CheckpointArrays arrays = engine_arrays(sys.particles(), sys.pair_list());
+    io::CheckpointArrays arrays = engine_arrays(sys.particles(), sys.pair_list());
     arrays.reference_position = flat_view(frame_position);
     save_checkpoint(c, arrays, writer, ctx.checkpoint, ctx.config_toml);
   }
@@ -154,7 +154,7 @@ struct Runner {
     const std::vector<Vec<D>> du = sys.nonaffine_displacement(positions_by_tag(before.particles), before.strain);
     const EventMeasures m = measure_event(du, sys.positions_by_tag(), sys.box(), ctx.config.aqs.moved_threshold);
     const std::int64_t index = writer.table_rows("events");  // continues across a resume
-    TableRow row;
+    io::TableRow row;
     row.counts = {{"step", steps_done + 1}, {"event", index}, {"moved_particles", m.moved_particles}};
     row.values = {{"strain", {sys.strain()}, {}, "1"},
                   {"strain_before", {before.strain}, {}, "1"},
@@ -165,7 +165,7 @@ struct Runner {
                   {"radius_of_gyration", {m.radius_of_gyration}, {}, "length (code units)"}};
     writer.append_table_row("events", row);
     if (energy_drop >= ctx.config.aqs.field_min_drop) {
-      TableRow field;
+      io::TableRow field;
       field.counts = {{"event", index}};
       field.values = {{"displacement", flatten(du), {hsize_t(du.size()), hsize_t(D)}, "length (code units), tag order"}};
       writer.append_table_row("event_fields", field);
@@ -221,8 +221,8 @@ template <int D>
 Totals run_dimension(Context& ctx) {
   AqsSystem<D> sys = initial_system<D>(ctx);
   ctx.initial.reset();  // the system holds its own copy now
-  RunFileWriter writer = open_run_file(ctx, [&] {
-    return run_header(sys.particles(), sys.box().L, ctx.config_toml, "aqs", RunContents::aqs(), ctx.options.command_line,
+  io::RunFileWriter writer = open_run_file(ctx, [&] {
+    return run_header(sys.particles(), sys.box().L, ctx.config_toml, "aqs", io::RunContents::aqs(), ctx.options.command_line,
                       minimisation::library_versions());
   });
   Runner<D> runner{ctx, std::move(sys), std::move(writer), 0, {}, 0};
@@ -246,7 +246,7 @@ Totals run_dimension(Context& ctx) {
 }
 
 nlohmann::json summarise(const Context& ctx, const Totals& t) {
-  const RunFileReader reader(ctx.options.output);
+  const io::RunFileReader reader(ctx.options.output);
   // Over the whole run file (a resumed run included), from its tables.
   const auto iterations = reader.table_counts("aqs", "iterations");
   const auto evaluations = reader.table_counts("aqs", "force_evaluations");

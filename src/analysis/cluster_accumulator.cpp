@@ -76,36 +76,36 @@ void ClusterAccumulator::finish(const Accumulators&) {
 void ClusterAccumulator::write(hid_t root) const {
   const ClusterResults& r = r_;
   const AnalysisOptions& o = setup_.options;
-  const h5::Group g = h5::create_group(root, "clusters", true);
+  const io::h5::Group g = io::h5::create_group(root, "clusters", true);
   write_vector(g, "size_edges", r.size_edges);
   write_vector(g, "N_C", r.size_centre);
   write_vector(g, "P", r.size_pdf);
   write_vector(g, "psi", r.psi_of_size);
-  h5::write_dataset<std::int64_t>(g, "size_count", {size_count_.size()}, size_count_);
+  io::h5::write_dataset<std::int64_t>(g, "size_count", {size_count_.size()}, size_count_);
   write_vector(g, "psi_sum", psi_sum_);
   const auto& f = r.clusters.fit;
-  h5::write_attribute(g, "alpha", f.alpha);
-  h5::write_attribute(g, "alpha_stderr", f.alpha_stderr);
-  h5::write_attribute(g, "nu", f.nu);
-  h5::write_attribute(g, "nu_stderr", f.nu_stderr);
-  h5::write_attribute(g, "fit_converged", int(f.converged));
-  h5::write_attribute(g, "fit_min_size", r.clusters.n_min);
-  h5::write_attribute(g, "fit_min_size_method",
+  io::h5::write_attribute(g, "alpha", f.alpha);
+  io::h5::write_attribute(g, "alpha_stderr", f.alpha_stderr);
+  io::h5::write_attribute(g, "nu", f.nu);
+  io::h5::write_attribute(g, "nu_stderr", f.nu_stderr);
+  io::h5::write_attribute(g, "fit_converged", int(f.converged));
+  io::h5::write_attribute(g, "fit_min_size", r.clusters.n_min);
+  io::h5::write_attribute(g, "fit_min_size_method",
                       std::string(r.clusters.n_min_chosen ? "Kolmogorov-Smirnov distance (Clauset, Shalizi and Newman 2009)"
                                                           : "given (--cluster-min-size)"));
-  h5::write_attribute(g, "ks_distance", r.clusters.ks_distance);
-  h5::write_attribute(g, "alpha_bootstrap_stderr", r.clusters.alpha_bootstrap_stderr);
-  h5::write_attribute(g, "nu_bootstrap_stderr", r.clusters.nu_bootstrap_stderr);
-  h5::write_attribute(g, "bootstrap_replicates", r.clusters.bootstrap_replicates);
-  h5::write_attribute(g, "xi_c", r.xi_c);
-  h5::write_attribute(g, "theta_c", o.theta_c);
-  h5::write_attribute(g, "psi_c", std::cos(o.theta_c));
-  h5::write_attribute(g, "multiaxial_fraction", r.multiaxial_fraction);
-  h5::write_attribute(g, "multiaxial_definition", std::string("fraction of clusters with N_C >= 2 and psi < psi_c"));
-  h5::write_attribute(g, "multiaxial_count", multiaxial_);
-  h5::write_attribute(g, "clusters_2plus", clusters_2plus_);
-  h5::write_attribute(g, "clusters", r.cluster_count);
-  h5::write_attribute(g, "mean_size", r.mean_cluster_size);
+  io::h5::write_attribute(g, "ks_distance", r.clusters.ks_distance);
+  io::h5::write_attribute(g, "alpha_bootstrap_stderr", r.clusters.alpha_bootstrap_stderr);
+  io::h5::write_attribute(g, "nu_bootstrap_stderr", r.clusters.nu_bootstrap_stderr);
+  io::h5::write_attribute(g, "bootstrap_replicates", r.clusters.bootstrap_replicates);
+  io::h5::write_attribute(g, "xi_c", r.xi_c);
+  io::h5::write_attribute(g, "theta_c", o.theta_c);
+  io::h5::write_attribute(g, "psi_c", std::cos(o.theta_c));
+  io::h5::write_attribute(g, "multiaxial_fraction", r.multiaxial_fraction);
+  io::h5::write_attribute(g, "multiaxial_definition", std::string("fraction of clusters with N_C >= 2 and psi < psi_c"));
+  io::h5::write_attribute(g, "multiaxial_count", multiaxial_);
+  io::h5::write_attribute(g, "clusters_2plus", clusters_2plus_);
+  io::h5::write_attribute(g, "clusters", r.cluster_count);
+  io::h5::write_attribute(g, "mean_size", r.mean_cluster_size);
 }
 
 void ClusterAccumulator::summarise(nlohmann::json& j) const {

@@ -58,7 +58,7 @@ void CorrelationAccumulator::finish(const Accumulators& earlier) {
 
 void CorrelationAccumulator::write(hid_t root) const {
   const CorrelationResults& r = r_;
-  const h5::Group g = h5::create_group(root, "correlation", true);
+  const io::h5::Group g = io::h5::create_group(root, "correlation", true);
   write_vector(g, "r", r.r);
   write_vector(g, "C", r.c);
   write_vector(g, "C_stderr", r.c_stderr);
@@ -73,25 +73,25 @@ void CorrelationAccumulator::write(hid_t root) const {
     u2.push_back(row.u2_sum);
   }
   const hsize_t s = rows_.size(), b = r.r.size();
-  h5::write_dataset<double>(g, "pair_dot_sum", {s, b}, dot);
-  h5::write_dataset<std::int64_t>(g, "pair_count", {s, b}, count);
-  h5::write_dataset<double>(g, "u2_sum", {s}, u2);
-  h5::write_attribute(g, "xi_s", r.xi.xi);
-  h5::write_attribute(g, "xi_s_stderr", r.xi.xi_stderr);
-  h5::write_attribute(g, "xi_s_points", r.xi.points);
-  h5::write_attribute(g, "xi_s_r_min", r.xi.r_min);
-  h5::write_attribute(g, "xi_s_r_max", r.xi.r_max);
-  h5::write_attribute(g, "xi_s_method", std::string("exponential fit of C(r) weighted by the bin errors, from "
+  io::h5::write_dataset<double>(g, "pair_dot_sum", {s, b}, dot);
+  io::h5::write_dataset<std::int64_t>(g, "pair_count", {s, b}, count);
+  io::h5::write_dataset<double>(g, "u2_sum", {s}, u2);
+  io::h5::write_attribute(g, "xi_s", r.xi.xi);
+  io::h5::write_attribute(g, "xi_s_stderr", r.xi.xi_stderr);
+  io::h5::write_attribute(g, "xi_s_points", r.xi.points);
+  io::h5::write_attribute(g, "xi_s_r_min", r.xi.r_min);
+  io::h5::write_attribute(g, "xi_s_r_max", r.xi.r_max);
+  io::h5::write_attribute(g, "xi_s_method", std::string("exponential fit of C(r) weighted by the bin errors, from "
                                                     "--xi-r-min to where C falls below 2 standard errors"));
-  h5::write_attribute(g, "xi_s_pair", r.xi_pair.xi);
-  h5::write_attribute(g, "xi_s_pair_stderr", r.xi_pair.xi_stderr);
-  h5::write_attribute(g, "C_definition", std::string("sum_(i!=j) du_i . du_j delta(r - r_ij) / (N rho V_shell <|du|^2>)"));
-  h5::write_attribute(g, "C_field_definition",
+  io::h5::write_attribute(g, "xi_s_pair", r.xi_pair.xi);
+  io::h5::write_attribute(g, "xi_s_pair_stderr", r.xi_pair.xi_stderr);
+  io::h5::write_attribute(g, "C_definition", std::string("sum_(i!=j) du_i . du_j delta(r - r_ij) / (N rho V_shell <|du|^2>)"));
+  io::h5::write_attribute(g, "C_field_definition",
                       std::string("inverse transform of |du_hat|^2 - N <|du|^2> over the shells, normalised as C"));
-  h5::write_attribute(g, "xi_s_field", r.xi_field.xi);
-  h5::write_attribute(g, "xi_s_field_stderr", r.xi_field.xi_stderr);
-  h5::write_attribute(g, "r_max", setup_.r_max);
-  h5::write_attribute(g, "dr", setup_.options.dr);
+  io::h5::write_attribute(g, "xi_s_field", r.xi_field.xi);
+  io::h5::write_attribute(g, "xi_s_field_stderr", r.xi_field.xi_stderr);
+  io::h5::write_attribute(g, "r_max", setup_.r_max);
+  io::h5::write_attribute(g, "dr", setup_.options.dr);
 }
 
 void CorrelationAccumulator::summarise(nlohmann::json& j) const {

@@ -45,7 +45,7 @@ std::vector<RunInput> open_inputs(const AnalyzeRequest& q) {
     const RunInput& b = inputs.back();
     if (b.dimension != a.dimension || b.particles != a.particles || b.box_length != a.box_length ||
         b.mean_diameter != a.mean_diameter)
-      throw IoError(fmt::format(
+      throw io::IoError(fmt::format(
           "'{}' (d = {}, N = {}, L = {:g}, d_m = {:g}) cannot pool with '{}' (d = {}, N = {}, L = {:g}, d_m = {:g})",
           b.path.string(), b.dimension, b.particles, b.box_length, b.mean_diameter, a.path.string(), a.dimension,
           a.particles, a.box_length, a.mean_diameter));
@@ -61,10 +61,10 @@ AnalyzeOutcome run_analyze(AnalyzeRequest q, const SnapshotProgress& progress) {
   if (q.output.empty()) q.output = default_output(q.inputs.front());
   for (const fs::path& p : {q.output, q.summary_json})
     if (!p.empty() && fs::exists(p) && !q.overwrite)
-      throw IoError(fmt::format("'{}' exists; pass --overwrite to replace it", p.string()));
-  std::vector<NamedPath> inputs_named;
+      throw io::IoError(fmt::format("'{}' exists; pass --overwrite to replace it", p.string()));
+  std::vector<io::NamedPath> inputs_named;
   for (const fs::path& in : q.inputs) inputs_named.push_back({in, "an input"});
-  refuse_clashes({{q.output, "-o"}, {q.summary_json, "--summary-json"}}, inputs_named);
+  io::refuse_clashes({{q.output, "-o"}, {q.summary_json, "--summary-json"}}, inputs_named);
 
   const std::vector<RunInput> inputs = open_inputs(q);
   const RunInput& first = inputs.front();
@@ -81,11 +81,11 @@ AnalyzeOutcome run_analyze(AnalyzeRequest q, const SnapshotProgress& progress) {
     meta.input_modes.push_back(in.mode);
   }
   meta.options_json = options_json(options, out.pipeline.setup().r_max).dump(2);  // as used: defaults in this d_m
-  meta.provenance = provenance(q.command_line, omp_get_max_threads());
+  meta.provenance = io::provenance(q.command_line, omp_get_max_threads());
   for (auto& v : library_versions()) meta.provenance.push_back(std::move(v));
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_analysis_file(q.output, out.pipeline, meta);
-  if (!q.summary_json.empty()) write_text_atomically(q.summary_json, analysis_summary(out.pipeline, out.seconds).dump(2) + "\n");
+  if (!q.summary_json.empty()) io::write_text_atomically(q.summary_json, analysis_summary(out.pipeline, out.seconds).dump(2) + "\n");
   return out;
 }
 

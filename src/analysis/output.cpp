@@ -20,7 +20,7 @@ std::string units(double d_m) {
 }
 
 void write_snapshots(hid_t root, const std::vector<SnapshotRecord>& records) {
-  const h5::Group g = h5::create_group(root, "snapshots");
+  const io::h5::Group g = io::h5::create_group(root, "snapshots");
   std::vector<std::int64_t> input, frame, step;
   std::vector<double> strain, offset;
   for (const auto& s : records) {
@@ -31,38 +31,38 @@ void write_snapshots(hid_t root, const std::vector<SnapshotRecord>& records) {
     offset.push_back(s.offset);
   }
   const hsize_t n = input.size();
-  h5::write_dataset<std::int64_t>(g, "input", {n}, input);
-  h5::write_dataset<std::int64_t>(g, "frame", {n}, frame);
-  h5::write_dataset<std::int64_t>(g, "step", {n}, step);
-  h5::write_dataset<double>(g, "strain", {n}, strain);
-  h5::write_dataset<double>(g, "lees_edwards_offset", {n}, offset);
+  io::h5::write_dataset<std::int64_t>(g, "input", {n}, input);
+  io::h5::write_dataset<std::int64_t>(g, "frame", {n}, frame);
+  io::h5::write_dataset<std::int64_t>(g, "step", {n}, step);
+  io::h5::write_dataset<double>(g, "strain", {n}, strain);
+  io::h5::write_dataset<double>(g, "lees_edwards_offset", {n}, offset);
 }
 
 }  // namespace
 
 void write_analysis_file(const std::filesystem::path& path, const Pipeline& pipeline, const OutputMeta& meta) {
-  write_atomically(path, [&](const std::filesystem::path& tmp) {
-    h5::File file = h5::create_file(tmp, true);
-    write_format_version(file);
+  io::write_atomically(path, [&](const std::filesystem::path& tmp) {
+    io::h5::File file = io::h5::create_file(tmp, true);
+    io::write_format_version(file);
     {
-      const h5::Group prov = h5::create_group(file, "/granflow/provenance", true);
-      h5::write_string_dataset(prov, "options", meta.options_json);
-      h5::write_attribute(prov, "mode", std::string("analyze"));
-      h5::write_attribute(prov, "inputs", meta.inputs);
-      h5::write_attribute(prov, "input_modes", meta.input_modes);
-      for (const auto& [k, v] : meta.provenance) h5::write_attribute(prov, k, v);
+      const io::h5::Group prov = io::h5::create_group(file, "/granflow/provenance", true);
+      io::h5::write_string_dataset(prov, "options", meta.options_json);
+      io::h5::write_attribute(prov, "mode", std::string("analyze"));
+      io::h5::write_attribute(prov, "inputs", meta.inputs);
+      io::h5::write_attribute(prov, "input_modes", meta.input_modes);
+      for (const auto& [k, v] : meta.provenance) io::h5::write_attribute(prov, k, v);
     }
     const AnalysisSetup& s = pipeline.setup();
-    const h5::Group root = h5::create_group(file, "/analysis", true);
-    h5::write_attribute(root, "units", units(s.mean_diameter));
-    h5::write_attribute(root, "mean_diameter", s.mean_diameter);
-    h5::write_attribute(root, "dimension", s.dimension);
-    h5::write_attribute(root, "box_length", s.box_length);
-    h5::write_attribute(root, "particles", s.particles);
-    h5::write_attribute(root, "snapshots", std::int64_t(pipeline.records().size()));
+    const io::h5::Group root = io::h5::create_group(file, "/analysis", true);
+    io::h5::write_attribute(root, "units", units(s.mean_diameter));
+    io::h5::write_attribute(root, "mean_diameter", s.mean_diameter);
+    io::h5::write_attribute(root, "dimension", s.dimension);
+    io::h5::write_attribute(root, "box_length", s.box_length);
+    io::h5::write_attribute(root, "particles", s.particles);
+    io::h5::write_attribute(root, "snapshots", std::int64_t(pipeline.records().size()));
     write_snapshots(root, pipeline.records());
     for (const auto& a : pipeline.accumulators()) a->write(root);
-    if (!file.close()) throw IoError(fmt::format("cannot close '{}'", path.string()));
+    if (!file.close()) throw io::IoError(fmt::format("cannot close '{}'", path.string()));
   });
 }
 

@@ -14,28 +14,28 @@ std::vector<std::string> axis_names(int components) {
 
 void write_pdf(hid_t loc, const std::string& path, const std::vector<Pdf>& pdfs,
                const std::vector<std::vector<PowerSums>>& moments) {
-  const h5::Group g = h5::create_group(loc, path);
+  const io::h5::Group g = io::h5::create_group(loc, path);
   const auto names = axis_names(int(pdfs.size()) == 2 ? 3 : int(pdfs.size()));
   for (std::size_t a = 0; a < pdfs.size(); ++a) {
     const Pdf& p = pdfs[a];
-    const h5::Group c = h5::create_group(g, names[a]);
+    const io::h5::Group c = io::h5::create_group(g, names[a]);
     write_vector(c, "x", p.centre);
     write_vector(c, "pdf", p.density);
     write_vector(c, "gaussian", p.gaussian);
     write_vector(c, "x_scaled", p.scaled_centre);
     write_vector(c, "pdf_scaled", p.scaled_density);
     write_vector(c, "gaussian_scaled", p.scaled_gaussian);
-    h5::write_attribute(c, "mean", p.mean);
-    h5::write_attribute(c, "std", p.std);
-    h5::write_attribute(c, "kurtosis", p.kurtosis);
-    h5::write_attribute(c, "count", p.count);
+    io::h5::write_attribute(c, "mean", p.mean);
+    io::h5::write_attribute(c, "std", p.std);
+    io::h5::write_attribute(c, "kurtosis", p.kurtosis);
+    io::h5::write_attribute(c, "count", p.count);
   }
   // Raw power sums [snapshot, component, n/x/x^2/x^3/x^4]: they add exactly.
   std::vector<double> flat;
   for (const auto& row : moments)
     for (const PowerSums& s : row) flat.insert(flat.end(), s.s.begin(), s.s.end());
-  h5::write_dataset<double>(g, "power_sums", {moments.size(), pdfs.size(), 5}, flat);
-  h5::write_attribute(g, "kurtosis_definition", std::string("<(x-mu)^4>/<(x-mu)^2>^2 (Gaussian: 3)"));
+  io::h5::write_dataset<double>(g, "power_sums", {moments.size(), pdfs.size(), 5}, flat);
+  io::h5::write_attribute(g, "kurtosis_definition", std::string("<(x-mu)^4>/<(x-mu)^2>^2 (Gaussian: 3)"));
 }
 
 }  // namespace

@@ -112,23 +112,23 @@ void SpectrumAccumulator::finish(const Accumulators&) {
 void SpectrumAccumulator::write(hid_t root) const {
   const SpectrumResults& r = r_;
   const AnalysisOptions& o = setup_.options;
-  const h5::Group g = h5::create_group(root, "spectrum", true);
+  const io::h5::Group g = io::h5::create_group(root, "spectrum", true);
   write_vector(g, "k", r.k);
   write_vector(g, "k_mean", r.k_mean);
-  h5::write_dataset<std::int64_t>(g, "wavevectors", {r.k_count.size()}, r.k_count);
+  io::h5::write_dataset<std::int64_t>(g, "wavevectors", {r.k_count.size()}, r.k_count);
   write_vector(g, "e", r.e);
   write_vector(g, "E", r.E);
   {
-    const h5::Group w = h5::create_group(g, "windows", true);
+    const io::h5::Group w = io::h5::create_group(g, "windows", true);
     write_vector(w, "k_min", r.window_k_min);
     write_vector(w, "k_max", r.window_k_max);
-    h5::write_dataset<std::int64_t>(w, "shells", {r.window_shells.size()}, r.window_shells);
+    io::h5::write_dataset<std::int64_t>(w, "shells", {r.window_shells.size()}, r.window_shells);
     write_vector(w, "exponent", r.window_beta);
     write_vector(w, "exponent_stderr", r.window_beta_stderr);
-    const h5::Group l = h5::create_group(g, "local_slope", true);
+    const io::h5::Group l = io::h5::create_group(g, "local_slope", true);
     write_vector(l, "k", r.local_k);
     write_vector(l, "slope", r.local_slope);
-    h5::write_attribute(l, "definition", std::string("primary estimator over shells m - 1, m, m + 1; k of shell m"));
+    io::h5::write_attribute(l, "definition", std::string("primary estimator over shells m - 1, m, m + 1; k of shell m"));
   }
   std::vector<double> e_sum, q_sum, bin_q_sum;
   std::vector<std::int64_t> count, bin_count;
@@ -140,25 +140,25 @@ void SpectrumAccumulator::write(hid_t root) const {
     bin_q_sum.insert(bin_q_sum.end(), row.bin_q_sum.begin(), row.bin_q_sum.end());
   }
   const hsize_t s = rows_.size(), m = setup_.shells, bins = m * kShellBins;
-  h5::write_dataset<double>(g, "shell_e_sum", {s, m}, e_sum);
-  h5::write_dataset<std::int64_t>(g, "shell_count", {s, m}, count);
-  h5::write_dataset<double>(g, "shell_q_sum", {s, m}, q_sum);
-  h5::write_dataset<std::int64_t>(g, "shell_bin_count", {s, bins}, bin_count);
-  h5::write_dataset<double>(g, "shell_bin_q_sum", {s, bins}, bin_q_sum);
-  h5::write_attribute(g, "exponent", r.beta);
-  h5::write_attribute(g, "exponent_stderr", r.beta_stderr);
-  h5::write_attribute(g, "exponent_method", estimator_name(SpectrumEstimator::shell_average));
-  h5::write_attribute(g, "exponent_stderr_method", r.beta_stderr_method);
-  h5::write_attribute(g, "exponent_shell_mean_k", r.beta_mean_k);
-  h5::write_attribute(g, "exponent_shell_mean_k_stderr", r.beta_mean_k_stderr);
-  h5::write_attribute(g, "exponent_shell_centre", r.beta_centre);
-  h5::write_attribute(g, "exponent_shell_centre_stderr", r.beta_centre_stderr);
-  h5::write_attribute(g, "fit_k_min", r.fit_k_min);
-  h5::write_attribute(g, "fit_k_max", r.fit_k_max);
-  h5::write_attribute(g, "fit_shells", r.fit_shells);
-  h5::write_attribute(g, "method", std::string(o.direct_spectrum ? "direct sum" : "type-1 NUFFT (ES kernel, FFTW)"));
-  h5::write_attribute(g, "nufft_tolerance", o.nufft_tolerance);
-  h5::write_attribute(g, "E_definition", std::string(setup_.dimension == 3 ? "4 pi k^2 e(k)" : "2 pi k e(k)"));
+  io::h5::write_dataset<double>(g, "shell_e_sum", {s, m}, e_sum);
+  io::h5::write_dataset<std::int64_t>(g, "shell_count", {s, m}, count);
+  io::h5::write_dataset<double>(g, "shell_q_sum", {s, m}, q_sum);
+  io::h5::write_dataset<std::int64_t>(g, "shell_bin_count", {s, bins}, bin_count);
+  io::h5::write_dataset<double>(g, "shell_bin_q_sum", {s, bins}, bin_q_sum);
+  io::h5::write_attribute(g, "exponent", r.beta);
+  io::h5::write_attribute(g, "exponent_stderr", r.beta_stderr);
+  io::h5::write_attribute(g, "exponent_method", estimator_name(SpectrumEstimator::shell_average));
+  io::h5::write_attribute(g, "exponent_stderr_method", r.beta_stderr_method);
+  io::h5::write_attribute(g, "exponent_shell_mean_k", r.beta_mean_k);
+  io::h5::write_attribute(g, "exponent_shell_mean_k_stderr", r.beta_mean_k_stderr);
+  io::h5::write_attribute(g, "exponent_shell_centre", r.beta_centre);
+  io::h5::write_attribute(g, "exponent_shell_centre_stderr", r.beta_centre_stderr);
+  io::h5::write_attribute(g, "fit_k_min", r.fit_k_min);
+  io::h5::write_attribute(g, "fit_k_max", r.fit_k_max);
+  io::h5::write_attribute(g, "fit_shells", r.fit_shells);
+  io::h5::write_attribute(g, "method", std::string(o.direct_spectrum ? "direct sum" : "type-1 NUFFT (ES kernel, FFTW)"));
+  io::h5::write_attribute(g, "nufft_tolerance", o.nufft_tolerance);
+  io::h5::write_attribute(g, "E_definition", std::string(setup_.dimension == 3 ? "4 pi k^2 e(k)" : "2 pi k e(k)"));
 }
 
 void SpectrumAccumulator::summarise(nlohmann::json& j) const {

@@ -13,12 +13,12 @@ void VorticityAccumulator::finish(const Accumulators& earlier) {
 
 void VorticityAccumulator::write(hid_t root) const {
   const AnalysisOptions& o = setup_.options;
-  const h5::Group g = h5::create_group(root, "vorticity", true);
-  h5::write_attribute(g, "kernel", std::string("Psi(r) = exp(-|r|^2 / width^2), truncated at cut"));
-  h5::write_attribute(g, "width", o.cg_width);
-  h5::write_attribute(g, "cut", o.cg_cut);
-  h5::write_attribute(g, "components", std::string(setup_.dimension == 3 ? "x y z" : "z (scalar)"));
-  if (!omega_std_.empty()) h5::write_attribute(g, "omega_std", omega_std_);
+  const io::h5::Group g = io::h5::create_group(root, "vorticity", true);
+  io::h5::write_attribute(g, "kernel", std::string("Psi(r) = exp(-|r|^2 / width^2), truncated at cut"));
+  io::h5::write_attribute(g, "width", o.cg_width);
+  io::h5::write_attribute(g, "cut", o.cg_cut);
+  io::h5::write_attribute(g, "components", std::string(setup_.dimension == 3 ? "x y z" : "z (scalar)"));
+  if (!omega_std_.empty()) io::h5::write_attribute(g, "omega_std", omega_std_);
 }
 
 }  // namespace granflow::analysis

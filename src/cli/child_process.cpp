@@ -14,16 +14,16 @@ extern char** environ;
 namespace granflow::cli {
 
 ChildResult run_child(const std::vector<std::string>& argv) {
-  if (argv.empty()) throw IoError("run_child: no program given");
+  if (argv.empty()) throw io::IoError("run_child: no program given");
   std::vector<char*> args;
   for (const auto& a : argv) args.push_back(const_cast<char*>(a.c_str()));
   args.push_back(nullptr);
   pid_t pid = 0;
   const int rc = posix_spawn(&pid, argv[0].c_str(), nullptr, nullptr, args.data(), environ);
-  if (rc != 0) throw IoError(fmt::format("cannot start '{}': {}", argv[0], std::strerror(rc)));
+  if (rc != 0) throw io::IoError(fmt::format("cannot start '{}': {}", argv[0], std::strerror(rc)));
   int status = 0;
   while (waitpid(pid, &status, 0) < 0) {
-    if (errno != EINTR) throw IoError(fmt::format("waiting for '{}': {}", argv[0], std::strerror(errno)));
+    if (errno != EINTR) throw io::IoError(fmt::format("waiting for '{}': {}", argv[0], std::strerror(errno)));
   }
   ChildResult r;
   if (WIFEXITED(status)) {

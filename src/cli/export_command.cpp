@@ -21,18 +21,18 @@ struct ExportOptions {
 };
 
 int export_frame(const ExportOptions& o) {
-  refuse_clashes({{o.output, "-o"}}, {{o.run_file, "the run file"}});
+  io::refuse_clashes({{o.output, "-o"}}, {{o.run_file, "the run file"}});
   if (std::filesystem::exists(o.output) && !o.overwrite)
-    throw IoError(fmt::format("'{}' exists; pass --overwrite to replace it", o.output.string()));
-  RunFileReader reader(o.run_file);
-  const RunHeader header = reader.header();
-  const Frame frame = reader.frame(o.frame);
-  write_atomically(o.output, [&](const std::filesystem::path& tmp) {
+    throw io::IoError(fmt::format("'{}' exists; pass --overwrite to replace it", o.output.string()));
+  io::RunFileReader reader(o.run_file);
+  const io::RunHeader header = reader.header();
+  const io::Frame frame = reader.frame(o.frame);
+  io::write_atomically(o.output, [&](const std::filesystem::path& tmp) {
     std::ofstream out(tmp);
-    if (!out) throw IoError(fmt::format("cannot create '{}'", o.output.string()));
+    if (!out) throw io::IoError(fmt::format("cannot create '{}'", o.output.string()));
     write_xyz(out, header, frame);
     out.close();
-    if (!out) throw IoError(fmt::format("cannot write '{}'", o.output.string()));
+    if (!out) throw io::IoError(fmt::format("cannot write '{}'", o.output.string()));
   });
   const std::int64_t index = o.frame < 0 ? reader.frame_count() + o.frame : o.frame;
   fmt::print("wrote frame {} (step {}, strain {:.6g}) of '{}' to '{}'\n", index, frame.step, frame.strain,

@@ -54,19 +54,19 @@ void check_options(const FssaCliOptions& o) {
   if (o.fssa.blocks < 1) throw ConfigError(fmt::format("--bootstrap-blocks {} must be >= 1", o.fssa.blocks));
   if (o.fssa.fit.bins_per_decade < 1 || o.fssa.fit.bins_per_decade > 1000)
     throw ConfigError(fmt::format("--bins-per-decade {} must be in [1, 1000]", o.fssa.fit.bins_per_decade));
-  std::vector<NamedPath> inputs;
+  std::vector<io::NamedPath> inputs;
   for (const auto& p : o.runs) inputs.push_back({p, "an input"});
   for (const auto& p : o.analysis) inputs.push_back({p, "an --analysis input"});
-  refuse_clashes({{o.output, "-o"}, {o.summary_json, "--summary-json"}}, inputs);
+  io::refuse_clashes({{o.output, "-o"}, {o.summary_json, "--summary-json"}}, inputs);
   std::error_code ec;
   if (!o.overwrite && std::filesystem::exists(o.output, ec))
-    throw IoError(fmt::format("'{}' exists; pass --overwrite to replace it", o.output.string()));
+    throw io::IoError(fmt::format("'{}' exists; pass --overwrite to replace it", o.output.string()));
   if (!o.summary_json.empty() && !o.overwrite && std::filesystem::exists(o.summary_json, ec))
-    throw IoError(fmt::format("'{}' exists; pass --overwrite to replace it", o.summary_json.string()));
+    throw io::IoError(fmt::format("'{}' exists; pass --overwrite to replace it", o.summary_json.string()));
 }
 
 void write_json(const std::filesystem::path& path, const nlohmann::json& j) {
-  write_text_atomically(path, j.dump(2) + "\n");
+  io::write_text_atomically(path, j.dump(2) + "\n");
 }
 
 int run_fssa(FssaCliOptions o) {

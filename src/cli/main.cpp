@@ -25,7 +25,7 @@ int main(int argc, char** argv) {
   std::string command_line;
   for (int i = 0; i < argc; ++i) command_line += (i ? " " : "") + std::string(argv[i]);
   CLI::App app{"granflow: sheared dense granular matter by MD and AQS"};
-  app.set_version_flag("--version", granflow::code_version());
+  app.set_version_flag("--version", granflow::io::code_version());
   app.require_subcommand(1);
   // One line per parse error (CLI11 adds a "Run with --help" line by default).
   app.failure_message([](const CLI::App*, const CLI::Error& e) { return "granflow: " + std::string(e.what()) + "\n"; });
@@ -58,7 +58,7 @@ int main(int argc, char** argv) {
   } catch (const granflow::ConfigError& e) {
     fmt::print(stderr, "granflow {}: config error: {}\n", mode, e.what());
     return 2;
-  } catch (const granflow::IoError& e) {
+  } catch (const granflow::io::IoError& e) {
     fmt::print(stderr, "granflow {}: file error: {}\n", mode, e.what());
     return 3;
   } catch (const granflow::NonFiniteError& e) {

@@ -34,22 +34,22 @@ struct ReportOptions {
 std::string input_kind(const std::filesystem::path& path) {
   std::error_code ec;
   if (std::filesystem::is_directory(path, ec))
-    throw IoError(fmt::format("input '{}' is a directory, not an HDF5 file", path.string()));
-  const h5::File file = h5::open_file(path, false);  // names missing and non-HDF5 files
-  if (h5::exists(file, "/fssa")) return "fssa";
-  if (h5::exists(file, "/analysis")) return "analysis";
-  if (h5::exists(file, "/granflow/provenance")) {
-    const h5::Group prov = h5::open_group(file, "/granflow/provenance");
-    if (h5::has_attribute(prov, "mode")) {
-      const auto mode = h5::read_attribute<std::string>(prov, "mode");
-      if (mode == "md" && h5::exists(file, "/granflow/series")) return "md";
-      if (mode == "aqs" && h5::exists(file, "/granflow/aqs")) return "aqs";
-      throw IoError(fmt::format("input '{}' is a granflow file of mode '{}' without its {} table (a checkpoint or an "
+    throw io::IoError(fmt::format("input '{}' is a directory, not an HDF5 file", path.string()));
+  const io::h5::File file = io::h5::open_file(path, false);  // names missing and non-HDF5 files
+  if (io::h5::exists(file, "/fssa")) return "fssa";
+  if (io::h5::exists(file, "/analysis")) return "analysis";
+  if (io::h5::exists(file, "/granflow/provenance")) {
+    const io::h5::Group prov = io::h5::open_group(file, "/granflow/provenance");
+    if (io::h5::has_attribute(prov, "mode")) {
+      const auto mode = io::h5::read_attribute<std::string>(prov, "mode");
+      if (mode == "md" && io::h5::exists(file, "/granflow/series")) return "md";
+      if (mode == "aqs" && io::h5::exists(file, "/granflow/aqs")) return "aqs";
+      throw io::IoError(fmt::format("input '{}' is a granflow file of mode '{}' without its {} table (a checkpoint or an "
                                 "unfinished file?)",
                                 path.string(), mode, mode == "md" ? "series" : "aqs"));
     }
   }
-  throw IoError(fmt::format("input '{}' is HDF5 but of no known kind: expected an md or aqs run file, a granflow "
+  throw io::IoError(fmt::format("input '{}' is HDF5 but of no known kind: expected an md or aqs run file, a granflow "
                             "analyze output or a granflow fssa output",
                             path.string()));
 }
@@ -66,23 +66,23 @@ int run_report(const ReportOptions& o) {
   std::error_code ec;
   if (o.output.empty()) throw ConfigError("-o DIR is required");
   if (std::filesystem::exists(o.output, ec) && !std::filesystem::is_directory(o.output, ec))
-    throw IoError(fmt::format("output '{}' exists and is not a directory", o.output.string()));
+    throw io::IoError(fmt::format("output '{}' exists and is not a directory", o.output.string()));
   const std::filesystem::path index = o.output / "index.html";
   if (!o.overwrite && std::filesystem::exists(index, ec))
-    throw IoError(fmt::format("'{}' exists; pass --overwrite to replace the report", index.string()));
+    throw io::IoError(fmt::format("'{}' exists; pass --overwrite to replace the report", index.string()));
   // The page and its PNG figures replace what is there: never an input.
   for (const auto& p : o.inputs) {
     const std::string ext = p.extension().string();
-    if (p.filename() == "index.html" || ext == ".png") refuse_clashes({{o.output / p.filename(), "the report's page or figure"}}, {{p, "an input"}});
+    if (p.filename() == "index.html" || ext == ".png") io::refuse_clashes({{o.output / p.filename(), "the report's page or figure"}}, {{p, "an input"}});
   }
   std::vector<std::pair<std::string, std::string>> inputs;
   for (const auto& p : o.inputs) inputs.emplace_back(input_kind(p), p.string());
   if (access(python.c_str(), X_OK) != 0)
-    throw IoError(fmt::format("python '{}' is not an executable (set GRANFLOW_PYTHON, or install python3 "
+    throw io::IoError(fmt::format("python '{}' is not an executable (set GRANFLOW_PYTHON, or install python3 "
                               "python3-matplotlib python3-h5py)",
                               python));
   if (!std::filesystem::is_regular_file(script, ec))
-    throw IoError(fmt::format("report script '{}' not found (set GRANFLOW_REPORT_SCRIPT to scripts/report/report.py)",
+    throw io::IoError(fmt::format("report script '{}' not found (set GRANFLOW_REPORT_SCRIPT to scripts/report/report.py)",
                               script));
   argv = {python, script, "--output", o.output.string()};
   if (o.overwrite) argv.push_back("--overwrite");
@@ -94,7 +94,7 @@ int run_report(const ReportOptions& o) {
   }
   // The script prints its own one-line errors; its exit code is ours.
   const ChildResult r = run_child(argv);
-  if (r.signalled) throw IoError(fmt::format("the report script '{}' was killed by signal {}", script, r.signal));
+  if (r.signalled) throw io::IoError(fmt::format("the report script '{}' was killed by signal {}", script, r.signal));
   return r.exit_code;
 }
 

@@ -11,7 +11,7 @@
 
 #include "io/io_error.hpp"
 
-namespace granflow {
+namespace granflow::io {
 
 namespace {
 
@@ -79,4 +79,4 @@ void write_text_atomically(const std::filesystem::path& target, const std::strin
   });
 }
 
-}  // namespace granflow
+}  // namespace granflow::io

@@ -10,7 +10,7 @@
 #include <string>
 #include <vector>
 
-namespace granflow {
+namespace granflow::io {
 
 // `write` creates and fills the temporary it is given (and closes it).
 void write_atomically(const std::filesystem::path& target,
@@ -29,4 +29,4 @@ struct NamedPath {
 // paths are ignored; the paths need not exist.
 void refuse_clashes(const std::vector<NamedPath>& outputs, const std::vector<NamedPath>& inputs);
 
-}  // namespace granflow
+}  // namespace granflow::io

@@ -17,7 +17,7 @@
 #include "io/format_version.hpp"
 #include "io/run_file.hpp"
 
-namespace granflow {
+namespace granflow::io {
 namespace {
 
 constexpr const char* kTableRowsPrefix = "rows_";  // attributes rows_<table> of Checkpoint::table_rows
@@ -184,4 +184,4 @@ bool is_checkpoint_file(const std::filesystem::path& path) {
   return h5::exists(file, kCheckpointGroup);
 }
 
-}  // namespace granflow
+}  // namespace granflow::io

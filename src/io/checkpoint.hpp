@@ -15,7 +15,7 @@
 #include "io/h5.hpp"
 #include "io/records.hpp"
 
-namespace granflow {
+namespace granflow::io {
 
 // The group whose presence marks a file as a checkpoint.
 inline constexpr const char* kCheckpointGroup = "/granflow/checkpoint";
@@ -30,4 +30,4 @@ inline void write_checkpoint(const std::filesystem::path& path, const Checkpoint
 // Reads and checks a checkpoint: sizes, tags and values must be consistent.
 Checkpoint read_checkpoint(const std::filesystem::path& path);
 
-}  // namespace granflow
+}  // namespace granflow::io

@@ -4,7 +4,7 @@
 
 #include "io/io_error.hpp"
 
-namespace granflow {
+namespace granflow::io {
 
 void write_format_version(hid_t file) {
   const h5::Group g = h5::exists(file, "/granflow") ? h5::open_group(file, "/granflow") : h5::create_group(file, "/granflow");
@@ -29,4 +29,4 @@ void check_format_version(hid_t file, const std::string& name, const std::string
                               major < 0 ? version : std::to_string(major)));
 }
 
-}  // namespace granflow
+}  // namespace granflow::io

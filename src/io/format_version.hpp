@@ -6,7 +6,7 @@
 
 #include "io/h5.hpp"
 
-namespace granflow {
+namespace granflow::io {
 
 inline constexpr int kFormatMajor = 2;
 inline constexpr int kFormatMinor = 0;
@@ -18,4 +18,4 @@ void write_format_version(hid_t file);
 // major version of this build. `what` says what the file was opened as.
 void check_format_version(hid_t file, const std::string& file_name, const std::string& what);
 
-}  // namespace granflow
+}  // namespace granflow::io

@@ -1,6 +1,6 @@
 // Thin RAII layer over the HDF5 C API: owning handles, typed attribute and
 // dataset helpers, and conversion of every HDF5 failure into
-// granflow::IoError with one line naming the file and what failed.
+// io::IoError with one line naming the file and what failed.
 // Only double, int and std::int64_t numbers and UTF-8 strings are used.
 #pragma once
 #include <hdf5.h>
@@ -21,21 +21,11 @@
 
 #include <fmt/format.h>
 
-// granflow::IoError: any failure reading or writing a granflow file, with a
-// one-line message naming the file. It is shared with the text readers, so
-// when io/io_error.hpp exists it holds the one definition (two would clash).
-#if __has_include("io/io_error.hpp")
+// io::IoError: any failure reading or writing a granflow file, with a
+// one-line message naming the file.
 #include "io/io_error.hpp"
-#else
-namespace granflow {
-struct IoError : std::runtime_error {
-  using std::runtime_error::runtime_error;
-};
-}  // namespace granflow
-#endif
 
-namespace granflow {
-namespace h5 {
+namespace granflow::io::h5 {
 
 // ---- owning handles ------------------------------------------------------
 
@@ -672,5 +662,4 @@ inline std::string library_version() {
   return fmt::format("{}.{}.{}", major, minor, release);
 }
 
-}  // namespace h5
-}  // namespace granflow
+}  // namespace granflow::io::h5

@@ -15,7 +15,7 @@
 #include "io/run_file.hpp"
 #include "io/xyz.hpp"
 
-namespace granflow {
+namespace granflow::io {
 namespace {
 
 bool is_hdf5(const std::filesystem::path& file) {
@@ -144,4 +144,4 @@ InitialState read_initial_state(const std::filesystem::path& file, int dimension
   return checked(read_any(file, dimension, text_dimension ? text_dimension : dimension), file);
 }
 
-}  // namespace granflow
+}  // namespace granflow::io

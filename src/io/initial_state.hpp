@@ -5,7 +5,7 @@
 
 #include "io/records.hpp"
 
-namespace granflow {
+namespace granflow::io {
 
 // `dimension`: the one a granflow file (run file, checkpoint) must hold, 0
 // for the file's own; text formats (LAMMPS data, XYZ) are read in
@@ -13,4 +13,4 @@ namespace granflow {
 // dimension differs from a non-zero `dimension`.
 InitialState read_initial_state(const std::filesystem::path& file, int dimension, int text_dimension = 0);
 
-}  // namespace granflow
+}  // namespace granflow::io

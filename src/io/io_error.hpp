@@ -2,7 +2,7 @@
 #pragma once
 #include <stdexcept>
 
-namespace granflow {
+namespace granflow::io {
 
 // Thrown for unreadable, malformed or unwritable files. The message is one
 // line: the file, the line number where relevant, what is wrong and what is
@@ -11,4 +11,4 @@ struct IoError : std::runtime_error {
   using std::runtime_error::runtime_error;
 };
 
-}  // namespace granflow
+}  // namespace granflow::io

@@ -15,7 +15,7 @@
 
 #include "io/xyz.hpp"  // text_io helpers
 
-namespace granflow {
+namespace granflow::io {
 namespace {
 
 namespace fs = std::filesystem;
@@ -462,4 +462,4 @@ InitialState read_lammps_data(const std::filesystem::path& file, int dimension) 
   return build_state(file, box, parsed.atoms, parsed.velocities, dimension);
 }
 
-}  // namespace granflow
+}  // namespace granflow::io

@@ -5,7 +5,7 @@
 #include "io/io_error.hpp"
 #include "io/records.hpp"
 
-namespace granflow {
+namespace granflow::io {
 
 // Reads an atom_style sphere data file: header counts and box (cube in 3D,
 // square in 2D, optional xy tilt = Lees-Edwards offset, xz = yz = 0), the
@@ -18,4 +18,4 @@ namespace granflow {
 // Throws IoError naming the file and line.
 InitialState read_lammps_data(const std::filesystem::path& file, int dimension);
 
-}  // namespace granflow
+}  // namespace granflow::io

@@ -11,7 +11,7 @@
 
 #include "io/xyz.hpp"  // text_io helpers
 
-namespace granflow {
+namespace granflow::io {
 namespace {
 
 namespace fs = std::filesystem;
@@ -292,4 +292,4 @@ bool looks_like_lammps_dump(const fs::path& file) {
   return in && std::getline(in, first) && starts_with(trimmed(first), "ITEM: TIMESTEP");
 }
 
-}  // namespace granflow
+}  // namespace granflow::io

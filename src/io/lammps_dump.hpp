@@ -17,7 +17,7 @@
 
 #include "io/io_error.hpp"
 
-namespace granflow {
+namespace granflow::io {
 
 struct DumpFrame {
   std::int64_t step = 0;
@@ -65,4 +65,4 @@ class LammpsDumpReader {
 // True when the first line of the file is "ITEM: TIMESTEP": a text dump.
 bool looks_like_lammps_dump(const std::filesystem::path& file);
 
-}  // namespace granflow
+}  // namespace granflow::io

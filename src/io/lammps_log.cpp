@@ -8,7 +8,7 @@
 
 #include "io/xyz.hpp"  // text_io helpers
 
-namespace granflow {
+namespace granflow::io {
 namespace {
 
 namespace fs = std::filesystem;
@@ -143,4 +143,4 @@ PrintSeries read_fix_print(const fs::path& file) {
   return out;
 }
 
-}  // namespace granflow
+}  // namespace granflow::io

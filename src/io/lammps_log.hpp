@@ -18,7 +18,7 @@
 
 #include "io/io_error.hpp"
 
-namespace granflow {
+namespace granflow::io {
 
 struct ThermoBlock {
   std::size_t header_line = 0;        // 1-based line of the column names
@@ -58,4 +58,4 @@ struct PrintSeries {
 };
 PrintSeries read_fix_print(const std::filesystem::path& file);
 
-}  // namespace granflow
+}  // namespace granflow::io

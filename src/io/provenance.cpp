@@ -13,7 +13,7 @@
 
 #include "pair_kernel.hpp"
 
-namespace granflow {
+namespace granflow::io {
 
 std::string code_version() { return std::string(GRANFLOW_VERSION) + " (" + GRANFLOW_GIT + ")"; }
 
@@ -41,4 +41,4 @@ std::vector<std::pair<std::string, std::string>> provenance(const std::string& c
   };
 }
 
-}  // namespace granflow
+}  // namespace granflow::io

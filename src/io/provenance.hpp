@@ -4,7 +4,7 @@
 #include <utility>
 #include <vector>
 
-namespace granflow {
+namespace granflow::io {
 
 std::string code_version();
 
@@ -12,4 +12,4 @@ std::string code_version();
 // time, thread count and the command line.
 std::vector<std::pair<std::string, std::string>> provenance(const std::string& command_line, int threads);
 
-}  // namespace granflow
+}  // namespace granflow::io

@@ -10,7 +10,7 @@
 
 #include "state_observables.hpp"
 
-namespace granflow {
+namespace granflow::io {
 
 // What a driver's frames and series hold (the run-file contract): md frames
 // carry nonaffine velocities and a time; aqs frames carry the nonaffine
@@ -151,4 +151,4 @@ struct InitialState {
   std::vector<int> species;
 };
 
-}  // namespace granflow
+}  // namespace granflow::io

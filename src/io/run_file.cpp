@@ -17,7 +17,7 @@
 #include "io/checkpoint.hpp"
 #include "io/format_version.hpp"
 
-namespace granflow {
+namespace granflow::io {
 namespace {
 
 constexpr std::size_t kSampleBlock = 1024;  // samples buffered before a write
@@ -772,4 +772,4 @@ std::vector<double> RunFileReader::table_rows_of(const std::string& table, const
   return h5::read_rows<double>(h5::open_dataset(file_, path), static_cast<hsize_t>(first), static_cast<hsize_t>(count));
 }
 
-}  // namespace granflow
+}  // namespace granflow::io

@@ -30,7 +30,7 @@
 #include "io/h5.hpp"
 #include "io/records.hpp"
 
-namespace granflow {
+namespace granflow::io {
 
 // One row of a driver table: int64 counts and double columns of any shape.
 struct TableRow {
@@ -142,4 +142,4 @@ class RunFileReader {
 // False for a missing or non-HDF5 file (opening it then gives the error).
 bool is_checkpoint_file(const std::filesystem::path& path);
 
-}  // namespace granflow
+}  // namespace granflow::io

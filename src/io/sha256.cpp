@@ -10,7 +10,7 @@
 
 #include "io/io_error.hpp"
 
-namespace granflow {
+namespace granflow::io {
 namespace {
 
 constexpr std::uint32_t kRound[64] = {
@@ -111,4 +111,4 @@ std::string sha256_of_file(const std::filesystem::path& file) {
   return s.hex();
 }
 
-}  // namespace granflow
+}  // namespace granflow::io

@@ -3,7 +3,7 @@
 #include <filesystem>
 #include <string>
 
-namespace granflow {
+namespace granflow::io {
 
 // Lower-case hex digest of the file's bytes; IoError naming the file when it cannot be read.
 std::string sha256_of_file(const std::filesystem::path& file);
@@ -11,4 +11,4 @@ std::string sha256_of_file(const std::filesystem::path& file);
 // Of a byte string (the tests check the FIPS examples).
 std::string sha256_of(const std::string& bytes);
 
-}  // namespace granflow
+}  // namespace granflow::io

@@ -12,7 +12,7 @@
 #include <map>
 #include <set>
 
-namespace granflow {
+namespace granflow::io {
 namespace text_io {
 
 void fail(const std::filesystem::path& file, std::size_t line, std::string_view what) {
@@ -485,4 +485,4 @@ InitialState read_xyz(const std::filesystem::path& file, int dimension) {
   return state;
 }
 
-}  // namespace granflow
+}  // namespace granflow::io

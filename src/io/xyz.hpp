@@ -12,7 +12,7 @@
 #include "io/io_error.hpp"
 #include "io/records.hpp"
 
-namespace granflow {
+namespace granflow::io {
 
 // Writes one frame: line 1 = N, line 2 = Lattice/Properties/pbc/Time/Step/
 // Strain/LeesEdwardsOffset, then "species x y z vx vy vz radius" per particle
@@ -61,4 +61,4 @@ std::vector<int> species_from_radius(const std::vector<double>& radius,
                                      const std::filesystem::path& file);
 
 }  // namespace text_io
-}  // namespace granflow
+}  // namespace granflow::io

@@ -21,8 +21,8 @@ struct DriverContext {
   Config config;
   std::string config_toml;
   std::filesystem::path checkpoint;
-  std::optional<Checkpoint> resume_from;  // with --resume
-  std::optional<InitialState> initial;    // a fresh run from a file
+  std::optional<io::Checkpoint> resume_from;  // with --resume
+  std::optional<io::InitialState> initial;    // a fresh run from a file
 
   // Checks the thread option and loads the config (ConfigError on bad input).
   explicit DriverContext(const DriverOptions& options);
@@ -40,10 +40,10 @@ void remove_stale_checkpoint(const DriverContext& ctx);
 // The run file: reopened on --resume; else created from make_header() and
 // a stale checkpoint of an overwritten run removed.
 template <class MakeHeader>
-RunFileWriter open_run_file(const DriverContext& ctx, MakeHeader make_header) {
+io::RunFileWriter open_run_file(const DriverContext& ctx, MakeHeader make_header) {
   if (ctx.resume_from)
-    return RunFileWriter::reopen(ctx.options.output, *ctx.resume_from, resume_record(ctx.options));
-  RunFileWriter writer = RunFileWriter::create(ctx.options.output, make_header(), ctx.options.overwrite);
+    return io::RunFileWriter::reopen(ctx.options.output, *ctx.resume_from, resume_record(ctx.options));
+  io::RunFileWriter writer = io::RunFileWriter::create(ctx.options.output, make_header(), ctx.options.overwrite);
   remove_stale_checkpoint(ctx);
   return writer;
 }

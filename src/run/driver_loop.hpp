@@ -85,7 +85,7 @@ int guarded_run(const DriverOptions& options, const char* start, Run run, Summar
   }
   if (r->exit_code != 0) return r->exit_code;
   const nlohmann::json j = summarise(*r);
-  if (!options.summary_json.empty()) write_text_atomically(options.summary_json, j.dump(2) + "\n");
+  if (!options.summary_json.empty()) io::write_text_atomically(options.summary_json, j.dump(2) + "\n");
   return 0;
 }
 

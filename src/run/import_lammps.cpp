@@ -37,7 +37,7 @@ int dump_dimension(const fs::path& dump) {
   std::string s;
   for (int n = 0; n < 64 && std::getline(in, s); ++n)
     if (s.rfind("ITEM: ATOMS", 0) == 0) {
-      for (auto t : text_io::split_whitespace(s))
+      for (auto t : io::text_io::split_whitespace(s))
         if (t == "z" || t == "zs" || t == "zu") return 3;
       return 2;
     }
@@ -67,12 +67,12 @@ struct LogSeries {
   bool has_energy = false, has_xy = false, has_pxy = false, has_press = false, has_tensor = false;
 };
 
-LogSeries log_series(const LammpsLog& log, const fs::path& file, const std::string& energy_column, bool need_energy,
+LogSeries log_series(const io::LammpsLog& log, const fs::path& file, const std::string& energy_column, bool need_energy,
                      std::vector<std::string>& notes) {
-  std::vector<const ThermoBlock*> blocks;
-  for (const ThermoBlock& b : log.blocks)
+  std::vector<const io::ThermoBlock*> blocks;
+  for (const io::ThermoBlock& b : log.blocks)
     if (!b.rows.empty()) blocks.push_back(&b);
-  if (blocks.empty()) text_io::fail(file, log.blocks.front().header_line, "the thermo blocks have no rows");
+  if (blocks.empty()) io::text_io::fail(file, log.blocks.front().header_line, "the thermo blocks have no rows");
   // A block that starts before the previous one ended (reset_timestep) starts a new chain.
   std::size_t start = 0;
   for (std::size_t i = 1; i < blocks.size(); ++i)
@@ -94,10 +94,10 @@ LogSeries log_series(const LammpsLog& log, const fs::path& file, const std::stri
                                 file.string(), blocks[start]->header_line, out.blocks));
   out.has_energy = out.has_xy = out.has_pxy = out.has_press = out.has_tensor = true;
   for (std::size_t i = start; i < blocks.size(); ++i) {
-    const ThermoBlock& b = *blocks[i];
+    const io::ThermoBlock& b = *blocks[i];
     const int e = b.column(energy_column);
     if (e < 0 && need_energy)
-      text_io::fail(file, b.header_line, fmt::format("the thermo columns ({}) have no '{}' (the potential energy; name "
+      io::text_io::fail(file, b.header_line, fmt::format("the thermo columns ({}) have no '{}' (the potential energy; name "
                                                      "another column with --energy-column)",
                                                      fmt::join(b.columns, " "), energy_column));
     const int xy = b.column("Xy"), ly = b.column("Ly"), press = b.column("Press"), pxy = b.column("Pxy");
@@ -115,7 +115,7 @@ LogSeries log_series(const LammpsLog& log, const fs::path& file, const std::stri
       const auto& row = b.rows[r];
       const double step = row[0];
       if (step != std::floor(step))
-        text_io::fail(file, b.row_line[r], fmt::format("Step {} is not an integer", step));
+        io::text_io::fail(file, b.row_line[r], fmt::format("Step {} is not an integer", step));
       if (!out.samples.empty() && static_cast<std::int64_t>(step) <= out.samples.back().step) continue;  // repeated
       RawSample s;
       s.step = static_cast<std::int64_t>(step);
@@ -133,7 +133,7 @@ LogSeries log_series(const LammpsLog& log, const fs::path& file, const std::stri
   return out;
 }
 
-std::vector<RawSample> print_series(const PrintSeries& p, const fs::path& file, std::vector<std::string>& notes) {
+std::vector<RawSample> print_series(const io::PrintSeries& p, const fs::path& file, std::vector<std::string>& notes) {
   const std::size_t start = last_chain_start(p.step.size(), [&](std::size_t i) { return p.step[i]; });
   if (start > 0)
     notes.push_back(fmt::format("'{}': rows before line {} are not used: the step goes back there (reset_timestep)",
@@ -191,33 +191,33 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
     throw ConfigError(fmt::format("--restitution {}: must be in (0, 1]", o.restitution));
   if (!(std::isfinite(o.steady_strain) && o.steady_strain >= 0))
     throw ConfigError(fmt::format("--steady-strain {}: must be finite and >= 0", o.steady_strain));
-  refuse_clashes({{o.output, "-o"}}, {{o.dump, "the dump"}, {o.log, "--log"}, {o.series, "--series"}});
+  io::refuse_clashes({{o.output, "-o"}}, {{o.dump, "the dump"}, {o.log, "--log"}, {o.series, "--series"}});
   std::error_code ec;
   if (fs::exists(o.output, ec) && !o.overwrite)
-    throw IoError(fmt::format("'{}' exists; pass --overwrite to replace it", o.output.string()));
-  if (!fs::exists(o.dump, ec)) throw IoError(fmt::format("{}: no such file (the LAMMPS dump)", o.dump.string()));
+    throw io::IoError(fmt::format("'{}' exists; pass --overwrite to replace it", o.output.string()));
+  if (!fs::exists(o.dump, ec)) throw io::IoError(fmt::format("{}: no such file (the LAMMPS dump)", o.dump.string()));
 
   // ---- the log and the series
-  std::optional<LammpsLog> log;
-  if (!o.log.empty()) log = read_lammps_log(o.log);
-  std::optional<PrintSeries> printed;
-  if (!o.series.empty()) printed = read_fix_print(o.series);
+  std::optional<io::LammpsLog> log;
+  if (!o.log.empty()) log = io::read_lammps_log(o.log);
+  std::optional<io::PrintSeries> printed;
+  if (!o.series.empty()) printed = io::read_fix_print(o.series);
   const int d = o.dimension ? o.dimension : log && log->dimension ? *log->dimension : dump_dimension(o.dump);
-  text_io::check_dimension(o.dump, d);
+  io::text_io::check_dimension(o.dump, d);
   if (log && log->units && *log->units != "lj")
     notes.push_back(fmt::format("the log's units are '{}': --length-unit, --time-unit and --energy-unit convert them",
                                 *log->units));
 
   // ---- the first frame: the particles and the box
-  LammpsDumpReader reader(o.dump, d);
-  DumpFrame frame;
-  if (!reader.next(frame)) text_io::fail(o.dump, 0, "no frames: expected 'ITEM: TIMESTEP' (a LAMMPS text dump)");
+  io::LammpsDumpReader reader(o.dump, d);
+  io::DumpFrame frame;
+  if (!reader.next(frame)) io::text_io::fail(o.dump, 0, "no frames: expected 'ITEM: TIMESTEP' (a LAMMPS text dump)");
   const std::int64_t n = static_cast<std::int64_t>(frame.id.size());
   double length_unit = 1;
   if (o.length_unit == "small-diameter") {
     length_unit = 2 * *std::min_element(frame.radius.begin(), frame.radius.end());
   } else {
-    const auto v = text_io::parse_real(o.length_unit);
+    const auto v = io::text_io::parse_real(o.length_unit);
     if (!v) throw ConfigError(fmt::format("--length-unit {}: must be a positive number or small-diameter", o.length_unit));
     length_unit = positive(*v, "--length-unit");
   }
@@ -225,10 +225,10 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
   if (o.energy_unit < 0 || !std::isfinite(o.energy_unit)) positive(o.energy_unit, "--energy-unit");
   const double stress_unit = energy_unit / std::pow(length_unit, d);
   const double L_dump = frame.length[0];
-  const auto check_box = [&](const DumpFrame& f) {
+  const auto check_box = [&](const io::DumpFrame& f) {
     for (int a = 0; a < d; ++a)
       if (std::abs(f.length[a] - L_dump) > 1e-12 * L_dump)
-        text_io::fail(o.dump, f.line,
+        io::text_io::fail(o.dump, f.line,
                       fmt::format("frame at step {}: the box is {} along {}, {} along x: granflow needs a {} box of "
                                   "one side length (a {} only tilted in xy)",
                                   f.step, f.length[a], "xyz"[a], L_dump, d == 3 ? "cubic" : "square",
@@ -239,7 +239,7 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
   std::vector<double> radius(frame.radius);
   for (double& r : radius) r /= length_unit;
   const std::vector<double> dump_radius = frame.radius;
-  const std::vector<int> species = text_io::species_from_radius(radius, o.dump);
+  const std::vector<int> species = io::text_io::species_from_radius(radius, o.dump);
   const double r_small = *std::min_element(radius.begin(), radius.end());
   const double r_large = *std::max_element(radius.begin(), radius.end());
   if (std::abs(r_small - 0.5) > 1e-9)
@@ -327,7 +327,7 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
   // Frame 0's continuous tilt and strain anchor the series.
   const double xy0 = frame.xy;
   const double strain_shift = o.initial_strain ? *o.initial_strain - xy0 / L_dump : 0.0;
-  std::vector<Sample> samples;
+  std::vector<io::Sample> samples;
   samples.reserve(raw.size());
   {
     double prev_raw = 0, prev_cont = 0;
@@ -349,7 +349,7 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
     }
     for (std::size_t i = 0; i < raw.size(); ++i) {
       const RawSample& r = raw[i];
-      Sample s;
+      io::Sample s;
       s.step = r.step;
       s.time = code_time(r.step);
       if (series_xy) s.strain = cont[i] / (std::isfinite(r.ly) ? r.ly : L_dump) + strain_shift;
@@ -368,13 +368,13 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
     }
   }
   std::map<std::int64_t, double> energy_at;
-  for (const Sample& s : samples) energy_at[s.step] = s.observables.potential_energy;
+  for (const io::Sample& s : samples) energy_at[s.step] = s.observables.potential_energy;
 
   // ---- every frame checked, and its strain found, before anything is written
   std::vector<double> frame_strain;
   {
-    LammpsDumpReader check(o.dump, d);
-    DumpFrame g;
+    io::LammpsDumpReader check(o.dump, d);
+    io::DumpFrame g;
     check.next(g);  // the first frame, read above
     double prev_raw = g.xy, prev_cont = g.xy;
     std::int64_t prev_step = g.step, interval = 0;
@@ -382,18 +382,18 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
     while (check.next(g)) {
       check_box(g);
       if (g.step <= prev_step)
-        text_io::fail(o.dump, g.line, fmt::format("frame {} has step {}, not after the previous frame's {}: a frame is "
+        io::text_io::fail(o.dump, g.line, fmt::format("frame {} has step {}, not after the previous frame's {}: a frame is "
                                                   "repeated or out of order",
                                                   check.frames_read(), g.step, prev_step));
       if (g.radius != dump_radius)
-        text_io::fail(o.dump, g.line, fmt::format("the radii at step {} differ from the first frame's", g.step));
+        io::text_io::fail(o.dump, g.line, fmt::format("the radii at step {} differ from the first frame's", g.step));
       // Frames of one dump come every N steps: a gap of 2N, 3N, ... is a
       // missing frame (another gap, such as a last frame written at the
       // end of a run, is not).
       const std::int64_t gap = g.step - prev_step;
       if (check.frames_read() == 2) interval = gap;
       else if (gap > interval && gap % interval == 0 && !o.allow_gaps)
-        text_io::fail(o.dump, g.line, fmt::format("frame {} is at step {}, {} steps after the previous frame, but the "
+        io::text_io::fail(o.dump, g.line, fmt::format("frame {} is at step {}, {} steps after the previous frame, but the "
                                                   "frames before came every {} steps: a frame is missing (pass "
                                                   "--allow-gaps to import it anyway)",
                                                   check.frames_read(), g.step, g.step - prev_step, interval));
@@ -420,28 +420,28 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
   config.output.steady_strain = o.steady_strain;
   config.shear.strain = std::max(0.0, frame_strain.back());  // the strain the dump reaches
   if (!(config.system.volume_fraction > 0 && config.system.volume_fraction < 1))
-    text_io::fail(o.dump, frame.line, fmt::format("the volume fraction of the particles in the box is {:.6g}, not in "
+    io::text_io::fail(o.dump, frame.line, fmt::format("the volume fraction of the particles in the box is {:.6g}, not in "
                                                    "(0, 1): check --length-unit and the radius column",
                                                    config.system.volume_fraction));
-  RunHeader header;
+  io::RunHeader header;
   header.dimension = d;
-  header.contents = RunContents::md();
+  header.contents = io::RunContents::md();
   header.box_length = L;
   header.species = species;
   header.radius = radius;
   header.mode = "md";
-  header.provenance = provenance(o.command_line, 1);
+  header.provenance = io::provenance(o.command_line, 1);
   auto& p = header.provenance;
   p.emplace_back("imported_from", "lammps");
   p.emplace_back("import_dump", describe_file(o.dump));
-  p.emplace_back("import_dump_sha256", sha256_of_file(o.dump));
+  p.emplace_back("import_dump_sha256", io::sha256_of_file(o.dump));
   if (log) {
     p.emplace_back("import_log", describe_file(o.log));
-    p.emplace_back("import_log_sha256", sha256_of_file(o.log));
+    p.emplace_back("import_log_sha256", io::sha256_of_file(o.log));
   }
   if (printed) {
     p.emplace_back("import_series", describe_file(o.series));
-    p.emplace_back("import_series_sha256", sha256_of_file(o.series));
+    p.emplace_back("import_series_sha256", io::sha256_of_file(o.series));
   }
   p.emplace_back("lammps_version", log ? (log->version.empty() ? "unknown (no version line in the log)" : log->version)
                                        : "unknown (no log)");
@@ -487,13 +487,13 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
   sum.particles = n;
   sum.box_length = L;
   sum.first_step = frame.step;
-  write_atomically(o.output, [&](const fs::path& tmp) {
-    RunFileWriter writer = RunFileWriter::create(tmp, header, /*overwrite=*/true);
-    for (const Sample& s : samples) writer.append_sample(s);
+  io::write_atomically(o.output, [&](const fs::path& tmp) {
+    io::RunFileWriter writer = io::RunFileWriter::create(tmp, header, /*overwrite=*/true);
+    for (const io::Sample& s : samples) writer.append_sample(s);
     std::size_t index = 0;
     bool first = true;
     do {
-      Frame out;
+      io::Frame out;
       out.step = frame.step;
       out.time = code_time(frame.step);
       out.strain = frame_strain.at(index++);

@@ -9,7 +9,7 @@ std::string kept_checkpoint_note(const std::filesystem::path& checkpoint) {
                                              : std::string("no checkpoint had been written");
 }
 
-void save_checkpoint(Checkpoint c, const CheckpointArrays& arrays, RunFileWriter& writer,
+void save_checkpoint(io::Checkpoint c, const io::CheckpointArrays& arrays, io::RunFileWriter& writer,
                      const std::filesystem::path& path, const std::string& config_toml) {
   c.config_toml = config_toml;
   c.frames_written = writer.frames_written();

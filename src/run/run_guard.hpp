@@ -44,7 +44,7 @@ void check_finite_sums(const Particles<D>& p, std::int64_t step, const std::file
 // Flushes the run file, then writes checkpoint c with the particle arrays
 // `arrays` atomically, with the writer's counters and the config: the two
 // always agree.
-void save_checkpoint(Checkpoint c, const CheckpointArrays& arrays, RunFileWriter& writer,
+void save_checkpoint(io::Checkpoint c, const io::CheckpointArrays& arrays, io::RunFileWriter& writer,
                      const std::filesystem::path& path, const std::string& config_toml);
 
 }  // namespace granflow

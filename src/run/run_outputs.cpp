@@ -32,7 +32,7 @@ namespace {
 void require_folder(const fs::path& file, const char* what) {
   const fs::path parent = fs::absolute(file).parent_path();
   if (!fs::is_directory(parent))
-    throw IoError(fmt::format("cannot create {} '{}': directory '{}' does not exist", what, file.string(),
+    throw io::IoError(fmt::format("cannot create {} '{}': directory '{}' does not exist", what, file.string(),
                               parent.string()));
 }
 
@@ -42,14 +42,14 @@ void refuse_clashing_outputs(const DriverOptions& o, const Config& config, const
   if (o.output.empty() || o.output.filename().empty())
     throw ConfigError(fmt::format("-o '{}': give the run file's name", o.output.string()));
   const fs::path initial = config.system.random_start() ? fs::path() : fs::path(config.system.initial);
-  std::vector<NamedPath> inputs;
+  std::vector<io::NamedPath> inputs;
   if (!initial.empty()) inputs = {{initial, "system.initial"}, {checkpoint_path_for(initial), "the checkpoint of system.initial"}};
   refuse_clashes({{o.output, "-o"}, {checkpoint, "the checkpoint"}, {o.summary_json, "--summary-json"}}, inputs);
 }
 
 }  // namespace
 
-std::optional<Checkpoint> prepare_outputs(const DriverOptions& o, const Config& config,
+std::optional<io::Checkpoint> prepare_outputs(const DriverOptions& o, const Config& config,
                                           const std::vector<std::string>& ignored) {
   const fs::path checkpoint = checkpoint_path_for(o.output);
   refuse_clashing_outputs(o, config, checkpoint);
@@ -57,10 +57,10 @@ std::optional<Checkpoint> prepare_outputs(const DriverOptions& o, const Config& 
   if (!o.summary_json.empty()) require_folder(o.summary_json, "the summary");
   if (o.resume) {
     if (!fs::exists(checkpoint))
-      throw IoError(fmt::format("--resume: no checkpoint '{}' next to '{}'", checkpoint.string(), o.output.string()));
+      throw io::IoError(fmt::format("--resume: no checkpoint '{}' next to '{}'", checkpoint.string(), o.output.string()));
     if (!fs::exists(o.output))
-      throw IoError(fmt::format("--resume: run file '{}' is missing (its checkpoint exists)", o.output.string()));
-    Checkpoint c = read_checkpoint(checkpoint);
+      throw io::IoError(fmt::format("--resume: run file '{}' is missing (its checkpoint exists)", o.output.string()));
+    io::Checkpoint c = io::read_checkpoint(checkpoint);
     std::vector<std::string> renamed;
     const Config stored = config_from_toml(c.config_toml, checkpoint.string(), &renamed);
     if (!renamed.empty())
@@ -77,15 +77,15 @@ std::optional<Checkpoint> prepare_outputs(const DriverOptions& o, const Config& 
   if (o.overwrite) return std::nullopt;
   for (const fs::path& p : {o.output, checkpoint, o.summary_json})
     if (!p.empty() && fs::exists(p))
-      throw IoError(fmt::format("'{}' exists; pass --overwrite to replace it or --resume to continue the run", p.string()));
+      throw io::IoError(fmt::format("'{}' exists; pass --overwrite to replace it or --resume to continue the run", p.string()));
   return std::nullopt;
 }
 
-ResumeRecord resume_record(const DriverOptions& o) {
-  ResumeRecord r;
+io::ResumeRecord resume_record(const DriverOptions& o) {
+  io::ResumeRecord r;
   r.command_line = o.command_line;
   r.threads = omp_get_max_threads();
-  for (const auto& [name, value] : provenance(o.command_line, r.threads))
+  for (const auto& [name, value] : io::provenance(o.command_line, r.threads))
     if (name == "created") r.time = value;
   return r;
 }

@@ -23,11 +23,11 @@ void apply_thread_option(const DriverOptions& options);
 // Refuses outputs that would be overwritten (IoError) and a resume of
 // another config (ConfigError naming the keys); with --resume returns the
 // checkpoint to continue from. Keys in `ignored` may differ on resume.
-std::optional<Checkpoint> prepare_outputs(const DriverOptions& options, const Config& config,
+std::optional<io::Checkpoint> prepare_outputs(const DriverOptions& options, const Config& config,
                                           const std::vector<std::string>& ignored = {"output.checkpoint_every"});
 
 // The record a resumed run adds to its provenance.
-ResumeRecord resume_record(const DriverOptions& options);
+io::ResumeRecord resume_record(const DriverOptions& options);
 
 
 // One log line on stderr unless quiet.

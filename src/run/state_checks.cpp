@@ -43,7 +43,7 @@ void check_memory(std::int64_t particles) {
                                   particles, needed / 1e9, have / 1e9));
 }
 
-void check_initial_state(const Config& c, const InitialState* from_file) {
+void check_initial_state(const Config& c, const io::InitialState* from_file) {
   const auto& sc = c.system;
   check_memory(from_file ? std::int64_t(from_file->radius.size()) : sc.particles);
   if (from_file) {
@@ -61,11 +61,11 @@ void check_initial_state(const Config& c, const InitialState* from_file) {
   check_box_size(c, l, kSmallRadius * sc.size_ratio);
 }
 
-std::optional<InitialState> load_initial_state(Config& c, const std::set<std::string>& given) {
-  std::optional<InitialState> s;
+std::optional<io::InitialState> load_initial_state(Config& c, const std::set<std::string>& given) {
+  std::optional<io::InitialState> s;
   if (!c.system.random_start()) {
     // A granflow file records its dimension; text formats are read in system.dimension.
-    s = read_initial_state(c.system.initial, given.count("system.dimension") ? c.system.dimension : 0,
+    s = io::read_initial_state(c.system.initial, given.count("system.dimension") ? c.system.dimension : 0,
                            c.system.dimension);
     adopt_state_file(c, given, *s);
   }

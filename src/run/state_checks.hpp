@@ -24,11 +24,11 @@ namespace granflow {
 
 // A random start's density (below max_volume_fraction) and the box of the
 // start (random, or `from_file`) against the pair-list stencil.
-void check_initial_state(const Config& config, const InitialState* from_file);
+void check_initial_state(const Config& config, const io::InitialState* from_file);
 
 // The start of a fresh run: the file of system.initial (nullopt for
 // "random"), after the checks above. The state keys not in `given` take the
 // file's values (state_file_config.hpp).
-std::optional<InitialState> load_initial_state(Config& config, const std::set<std::string>& given);
+std::optional<io::InitialState> load_initial_state(Config& config, const std::set<std::string>& given);
 
 }  // namespace granflow

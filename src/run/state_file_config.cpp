@@ -9,7 +9,7 @@ namespace granflow {
 
 namespace {
 
-double volume_fraction_of(const InitialState& s) {
+double volume_fraction_of(const io::InitialState& s) {
   double v = 0;
   for (double r : s.radius) v += s.dimension == 3 ? 4.0 / 3.0 * M_PI * r * r * r : M_PI * r * r;
   return v / std::pow(s.box_length, s.dimension);
@@ -28,7 +28,7 @@ void agree(const std::set<std::string>& given, const char* key, double value, do
 
 }  // namespace
 
-void adopt_state_file(Config& c, const std::set<std::string>& given, const InitialState& s) {
+void adopt_state_file(Config& c, const std::set<std::string>& given, const io::InitialState& s) {
   auto& sc = c.system;
   const std::string& file = sc.initial;
   agree(given, "system.dimension", sc.dimension, s.dimension, file, true);

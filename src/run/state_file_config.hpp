@@ -18,7 +18,7 @@ inline constexpr std::array<const char*, 4> kStateFileKeys{"system.dimension", "
 
 // Sets the state keys not in `given` from `state`; ConfigError naming the
 // key, its value, the file and the file's value for a given key that differs.
-void adopt_state_file(Config& config, const std::set<std::string>& given, const InitialState& state);
+void adopt_state_file(Config& config, const std::set<std::string>& given, const io::InitialState& state);
 
 // On --resume of a run started from a file: the state keys not in `given`
 // as the run stored them.

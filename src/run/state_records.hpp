@@ -44,10 +44,10 @@ std::vector<Vec<D>> unflatten(const std::vector<double>& v) {
 
 template <int D>
 // `libraries`: the driver's own library versions, added to the provenance.
-RunHeader run_header(const Particles<D>& p, double box_length, const std::string& config_toml, const std::string& mode,
-                     const RunContents& contents, const std::string& command_line,
+io::RunHeader run_header(const Particles<D>& p, double box_length, const std::string& config_toml, const std::string& mode,
+                     const io::RunContents& contents, const std::string& command_line,
                      const std::vector<std::pair<std::string, std::string>>& libraries = {}) {
-  RunHeader h;
+  io::RunHeader h;
   h.dimension = D;
   h.contents = contents;
   h.box_length = box_length;
@@ -59,7 +59,7 @@ RunHeader run_header(const Particles<D>& p, double box_length, const std::string
   }
   h.config_toml = config_toml;
   h.mode = mode;
-  h.provenance = provenance(command_line, omp_get_max_threads());
+  h.provenance = io::provenance(command_line, omp_get_max_threads());
   h.provenance.insert(h.provenance.end(), libraries.begin(), libraries.end());
   return h;
 }
@@ -76,7 +76,7 @@ TagIndex tag_index(const Particles<D>& p) {
 // Rows of v (internal order) in tag order, each as map(v[i]), read from v
 // when asked for.
 template <int D, class Map = std::identity>
-ParticleRows tag_order_rows(const std::vector<Vec<D>>& v, TagIndex index, Map map = {}) {
+io::ParticleRows tag_order_rows(const std::vector<Vec<D>>& v, TagIndex index, Map map = {}) {
   return [&v, index, map](std::int64_t first, std::int64_t count, double* out) {
     for (std::int64_t t = first; t < first + count; ++t) {
       const Vec<D> r = map(v[(*index)[t]]);
@@ -90,9 +90,9 @@ ParticleRows tag_order_rows(const std::vector<Vec<D>>& v, TagIndex index, Map ma
 // observables. The positions are rows read from p when the frame is
 // written, so it must be written before p changes.
 template <int D>
-Frame frame_of(const Particles<D>& p, const Box<D>& box, std::int64_t step, double time, double strain,
+io::Frame frame_of(const Particles<D>& p, const Box<D>& box, std::int64_t step, double time, double strain,
                TagIndex index = nullptr) {
-  Frame fr;
+  io::Frame fr;
   fr.step = step;
   fr.time = time;
   fr.strain = strain;
@@ -108,7 +108,7 @@ Frame frame_of(const Particles<D>& p, const Box<D>& box, std::int64_t step, doub
 // list's build, and views of the particle arrays and build positions
 // (internal order: a resumed run keeps it).
 template <int D>
-void put_engine_state(Checkpoint& c, const Box<D>& box, const PairList<D>& list) {
+void put_engine_state(io::Checkpoint& c, const Box<D>& box, const PairList<D>& list) {
   c.dimension = D;
   c.box_length = box.L;
   c.continuous_offset = box.offset;
@@ -117,7 +117,7 @@ void put_engine_state(Checkpoint& c, const Box<D>& box, const PairList<D>& list)
 }
 
 template <int D>
-CheckpointArrays engine_arrays(const Particles<D>& p, const PairList<D>& list) {
+io::CheckpointArrays engine_arrays(const Particles<D>& p, const PairList<D>& list) {
   return {p.tag,
           p.species,
           p.radius,
@@ -129,7 +129,7 @@ CheckpointArrays engine_arrays(const Particles<D>& p, const PairList<D>& list) {
 }
 
 template <int D>
-Particles<D> particles_from(const Checkpoint& c) {
+Particles<D> particles_from(const io::Checkpoint& c) {
   Particles<D> p;
   p.resize(c.tag.size());
   p.tag = c.tag;
@@ -142,7 +142,7 @@ Particles<D> particles_from(const Checkpoint& c) {
 }
 
 template <int D>
-Particles<D> particles_from(const InitialState& s) {
+Particles<D> particles_from(const io::InitialState& s) {
   Particles<D> p;
   const std::size_t n = s.radius.size();
   p.resize(n);

@@ -6,7 +6,7 @@
 
 namespace granflow {
 
-SteadyState steady_state(const std::vector<Sample>& samples, double steady_strain) {
+SteadyState steady_state(const std::vector<io::Sample>& samples, double steady_strain) {
   std::vector<double> sigma, pressure, z;
   for (const auto& s : samples)
     if (s.strain > steady_strain) {

@@ -14,7 +14,7 @@ struct SteadyState {
   MeanEstimate shear_stress, pressure, coordination;
 };
 
-SteadyState steady_state(const std::vector<Sample>& samples, double steady_strain);
+SteadyState steady_state(const std::vector<io::Sample>& samples, double steady_strain);
 
 // Adds mean_<name> and mean_<name>_stderr (null where not defined).
 void put_estimate(nlohmann::json& j, const char* name, const MeanEstimate& e);

@@ -21,8 +21,8 @@ namespace {
 namespace fs = std::filesystem;
 
 template <int D>
-Frame frame_of(const Snapshot<D>& s, int k) {
-  Frame f;
+io::Frame frame_of(const Snapshot<D>& s, int k) {
+  io::Frame f;
   f.step = 100 * k;
   f.strain = 0.1 * k;
   f.lees_edwards_offset = s.box.offset;
@@ -39,7 +39,7 @@ Frame frame_of(const Snapshot<D>& s, int k) {
 
 template <int D>
 void write_run(const fs::path& path, const std::vector<Snapshot<D>>& snaps, int first) {
-  RunHeader h;
+  io::RunHeader h;
   h.dimension = D;
   h.box_length = snaps[0].box.L;
   for (std::size_t i = 0; i < snaps[0].size(); ++i) {
@@ -48,7 +48,7 @@ void write_run(const fs::path& path, const std::vector<Snapshot<D>>& snaps, int 
   }
   h.config_toml = "# test";
   h.mode = "md";
-  RunFileWriter w = RunFileWriter::create(path, h, true);
+  io::RunFileWriter w = io::RunFileWriter::create(path, h, true);
   for (std::size_t k = 0; k < snaps.size(); ++k) w.write_frame(frame_of(snaps[k], first + int(k)));
   w.flush();
 }
@@ -118,7 +118,7 @@ void expect_pooling_exact() {
   // Only a strain window: frames 1..2 of both.h5.
   const RunInput window = open_run_input(dir / "both.h5", 0.05, 0.25);
   EXPECT_EQ(window.frames, (std::vector<std::int64_t>{1, 2}));
-  EXPECT_THROW(open_run_input(dir / "both.h5", 5, 6), IoError);
+  EXPECT_THROW(open_run_input(dir / "both.h5", 5, 6), io::IoError);
   fs::remove_all(dir);
 }
 
@@ -132,11 +132,11 @@ TEST(RunInput, ReadsDisplacementWhenThereIsNoVelocity) {
   write_run<3>(dir / "aqs.h5", {s}, 0);
   {
     // Turn it into the AQS layout: the field becomes /particles/all/displacement, the mode aqs.
-    h5::File f = h5::open_file(dir / "aqs.h5", true);
+    io::h5::File f = io::h5::open_file(dir / "aqs.h5", true);
     ASSERT_GE(H5Lmove(f, "/particles/all/velocity", f, "/particles/all/displacement", H5P_DEFAULT, H5P_DEFAULT), 0);
-    const h5::Group prov = h5::open_group(f, "/granflow/provenance");
+    const io::h5::Group prov = io::h5::open_group(f, "/granflow/provenance");
     ASSERT_GE(H5Adelete(prov, "mode"), 0);
-    h5::write_attribute(prov, "mode", std::string("aqs"));
+    io::h5::write_attribute(prov, "mode", std::string("aqs"));
   }
   const RunInput in = open_run_input(dir / "aqs.h5", -1, 1);
   EXPECT_EQ(in.field_path, "/particles/all/displacement/value");
@@ -144,13 +144,13 @@ TEST(RunInput, ReadsDisplacementWhenThereIsNoVelocity) {
   for (std::size_t i = 0; i < s.size(); ++i) EXPECT_EQ(got.field[i], s.field[i]);
   EXPECT_NEAR(got.box.offset, 1.0, 0);
   {
-    h5::File f = h5::open_file(dir / "aqs.h5", true);
+    io::h5::File f = io::h5::open_file(dir / "aqs.h5", true);
     ASSERT_GE(H5Ldelete(f, "/particles/all/displacement", H5P_DEFAULT), 0);
   }
   try {
     open_run_input(dir / "aqs.h5", -1, 1);
     ADD_FAILURE() << "a run file without a field was accepted";
-  } catch (const IoError& e) {
+  } catch (const io::IoError& e) {
     EXPECT_NE(std::string(e.what()).find("aqs.h5"), std::string::npos) << e.what();
   }
   fs::remove_all(dir);

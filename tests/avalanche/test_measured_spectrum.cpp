@@ -42,29 +42,29 @@ TEST(MeasuredSpectrum, ReadsTheAnalyzeAttribute) {
   ASSERT_NE(mkdtemp(pattern.data()), nullptr);
   const fs::path dir = pattern;
   {
-    h5::File f = h5::create_file(dir / "ana.h5", false);
-    const h5::Group g = h5::create_group(f, "/analysis/spectrum");
-    h5::write_attribute(g, "exponent", 0.47);
-    h5::write_attribute(g, "exponent_stderr", 0.02);
+    io::h5::File f = io::h5::create_file(dir / "ana.h5", false);
+    const io::h5::Group g = io::h5::create_group(f, "/analysis/spectrum");
+    io::h5::write_attribute(g, "exponent", 0.47);
+    io::h5::write_attribute(g, "exponent_stderr", 0.02);
     // As analyze writes it: its own mode is no route, its inputs' is.
-    const h5::Group prov = h5::create_group(f, "/granflow/provenance");
-    h5::write_attribute(prov, "mode", std::string("analyze"));
-    h5::write_attribute(prov, "input_modes", std::vector<std::string>{"aqs", "aqs"});
-    h5::File mixed = h5::create_file(dir / "mixed.h5", false);
-    h5::write_attribute(h5::create_group(mixed, "/analysis/spectrum"), "exponent", 0.4);
-    h5::write_attribute(h5::create_group(mixed, "/granflow/provenance"), "input_modes",
+    const io::h5::Group prov = io::h5::create_group(f, "/granflow/provenance");
+    io::h5::write_attribute(prov, "mode", std::string("analyze"));
+    io::h5::write_attribute(prov, "input_modes", std::vector<std::string>{"aqs", "aqs"});
+    io::h5::File mixed = io::h5::create_file(dir / "mixed.h5", false);
+    io::h5::write_attribute(io::h5::create_group(mixed, "/analysis/spectrum"), "exponent", 0.4);
+    io::h5::write_attribute(io::h5::create_group(mixed, "/granflow/provenance"), "input_modes",
                         std::vector<std::string>{"md", "aqs"});
-    h5::File e = h5::create_file(dir / "noexp.h5", false);
-    h5::create_group(e, "/analysis/spectrum");
-    h5::File old = h5::create_file(dir / "old.h5", false);
-    h5::write_attribute(h5::create_group(old, "/analysis/spectrum"), "exponent", 0.4);
-    for (hid_t file : {f.get(), mixed.get(), e.get()}) write_format_version(file);  // as analyze writes it
+    io::h5::File e = io::h5::create_file(dir / "noexp.h5", false);
+    io::h5::create_group(e, "/analysis/spectrum");
+    io::h5::File old = io::h5::create_file(dir / "old.h5", false);
+    io::h5::write_attribute(io::h5::create_group(old, "/analysis/spectrum"), "exponent", 0.4);
+    for (hid_t file : {f.get(), mixed.get(), e.get()}) io::write_format_version(file);  // as analyze writes it
   }
   // A file without this build's format version is refused by name.
   try {
     read_measured_spectrum(dir / "old.h5");
     FAIL() << "no exception";
-  } catch (const IoError& err) {
+  } catch (const io::IoError& err) {
     EXPECT_NE(std::string(err.what()).find("format_version"), std::string::npos) << err.what();
   }
   const MeasuredSpectrum m = read_measured_spectrum(dir / "ana.h5");
@@ -75,7 +75,7 @@ TEST(MeasuredSpectrum, ReadsTheAnalyzeAttribute) {
   try {
     read_measured_spectrum(dir / "noexp.h5");
     FAIL() << "no exception";
-  } catch (const IoError& e) {
+  } catch (const io::IoError& e) {
     EXPECT_NE(std::string(e.what()).find("noexp.h5"), std::string::npos);
     EXPECT_NE(std::string(e.what()).find("exponent"), std::string::npos);
   }

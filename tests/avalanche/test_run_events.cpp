@@ -67,41 +67,41 @@ TEST_F(RunEventsTest, CatalogueRoundTrip) {
   EventCatalogue e = sample_catalogue();
   e.duration = {0.5, 1.0, 2.0};
   {
-    h5::File f = h5::create_file(file("c.h5"), false);
+    io::h5::File f = io::h5::create_file(file("c.h5"), false);
     write_catalogue(f, "/some/catalogue", e);
   }
-  const h5::File f = h5::open_file(file("c.h5"), false);
+  const io::h5::File f = io::h5::open_file(file("c.h5"), false);
   expect_same(read_catalogue(f, "/some/catalogue"), e);
-  EXPECT_EQ(h5::read_attribute<std::string>(h5::open_dataset(f, "/some/catalogue/energy_drop"), "unit"),
+  EXPECT_EQ(io::h5::read_attribute<std::string>(io::h5::open_dataset(f, "/some/catalogue/energy_drop"), "unit"),
             "k_s (2 R_S)^2");
-  EXPECT_THROW(read_catalogue(f, "/nothing"), IoError);
+  EXPECT_THROW(read_catalogue(f, "/nothing"), io::IoError);
 }
 
 TEST_F(RunEventsTest, InconsistentCatalogueIsRefused) {
   EventCatalogue e = sample_catalogue();
   e.strain.pop_back();
-  h5::File f = h5::create_file(file("bad.h5"), false);
+  io::h5::File f = io::h5::create_file(file("bad.h5"), false);
   EXPECT_THROW(write_catalogue(f, "/c", e), std::invalid_argument);
 }
 
 // The minimum of a run file fssa reads, plus the AQS events group.
 void write_aqs_file(const fs::path& path, const EventCatalogue& e, int d, double L, bool with_events = true) {
-  h5::File f = h5::create_file(path, false);
-  const h5::Group box = h5::create_group(f, "/particles/all/box");
-  h5::write_attribute(box, "dimension", d);
-  h5::write_dataset(f, "/particles/all/radius", {4}, std::vector<double>{0.5, 0.7, 0.5, 0.7});
-  h5::write_attribute(h5::create_group(f, "/granflow/provenance"), "mode", std::string("aqs"));
-  h5::write_attribute(h5::open_group(f, "/granflow"), "box_length", L);
+  io::h5::File f = io::h5::create_file(path, false);
+  const io::h5::Group box = io::h5::create_group(f, "/particles/all/box");
+  io::h5::write_attribute(box, "dimension", d);
+  io::h5::write_dataset(f, "/particles/all/radius", {4}, std::vector<double>{0.5, 0.7, 0.5, 0.7});
+  io::h5::write_attribute(io::h5::create_group(f, "/granflow/provenance"), "mode", std::string("aqs"));
+  io::h5::write_attribute(io::h5::open_group(f, "/granflow"), "box_length", L);
   if (!with_events) return;
-  const h5::Group ev = h5::create_group(f, "/granflow/events");
+  const io::h5::Group ev = io::h5::create_group(f, "/granflow/events");
   const hsize_t n = e.size();
-  h5::write_dataset(ev, "step", {n}, e.step);
-  h5::write_dataset(ev, "strain", {n}, e.strain);
-  h5::write_dataset(ev, "energy_drop", {n}, e.energy_drop);
-  h5::write_dataset(ev, "stress_drop", {n}, e.stress_drop);
-  h5::write_dataset(ev, "moved_particles", {n}, e.moved_particles);
-  h5::write_dataset(ev, "participation_ratio", {n}, e.participation_ratio);
-  h5::write_dataset(ev, "radius_of_gyration", {n}, e.radius_of_gyration);
+  io::h5::write_dataset(ev, "step", {n}, e.step);
+  io::h5::write_dataset(ev, "strain", {n}, e.strain);
+  io::h5::write_dataset(ev, "energy_drop", {n}, e.energy_drop);
+  io::h5::write_dataset(ev, "stress_drop", {n}, e.stress_drop);
+  io::h5::write_dataset(ev, "moved_particles", {n}, e.moved_particles);
+  io::h5::write_dataset(ev, "participation_ratio", {n}, e.participation_ratio);
+  io::h5::write_dataset(ev, "radius_of_gyration", {n}, e.radius_of_gyration);
 }
 
 TEST_F(RunEventsTest, AqsEventsAreReadFromTheRunFile) {
@@ -124,30 +124,30 @@ TEST_F(RunEventsTest, AqsFileErrorsNameTheFile) {
   try {
     load_run_events(file("noevents.h5"), {});
     FAIL() << "no exception";
-  } catch (const IoError& err) {
+  } catch (const io::IoError& err) {
     EXPECT_NE(std::string(err.what()).find("noevents.h5"), std::string::npos);
     EXPECT_NE(std::string(err.what()).find("/granflow/events"), std::string::npos);
   }
   EventCatalogue e = sample_catalogue();
   write_aqs_file(file("short.h5"), e, 3, 10);
   {
-    h5::File f = h5::open_file(file("short.h5"), true);
+    io::h5::File f = io::h5::open_file(file("short.h5"), true);
     H5Ldelete(f, "/granflow/events/stress_drop", H5P_DEFAULT);
-    h5::write_dataset(f, "/granflow/events/stress_drop", {2}, std::vector<double>{1, 2});
+    io::h5::write_dataset(f, "/granflow/events/stress_drop", {2}, std::vector<double>{1, 2});
   }
-  EXPECT_THROW(load_run_events(file("short.h5"), {}), IoError);
-  EXPECT_THROW(load_run_events(file("missing.h5"), {}), IoError);
+  EXPECT_THROW(load_run_events(file("short.h5"), {}), io::IoError);
+  EXPECT_THROW(load_run_events(file("missing.h5"), {}), io::IoError);
 }
 
 TEST_F(RunEventsTest, MdDropsComeFromTheSeries) {
-  RunHeader h;
+  io::RunHeader h;
   h.dimension = 3;
   h.box_length = 9.0;
   h.species = {0, 1};
   h.radius = {0.5, 0.7};
   h.mode = "md";
   {
-    RunFileWriter w = RunFileWriter::create(file("md.h5"), h, false);
+    io::RunFileWriter w = io::RunFileWriter::create(file("md.h5"), h, false);
     // U ramps up by 0.01 per sample, with drops of 0.4 at sample 120 (over
     // two samples) and 0.2 at sample 150; strain 0.01 per sample.
     double u = 1, sigma = 0.1;
@@ -156,7 +156,7 @@ TEST_F(RunEventsTest, MdDropsComeFromTheSeries) {
       else if (i == 151) u -= 0.2, sigma -= 0.005;
       else if (i == 31) u -= 0.3;  // before the steady state: not counted
       else if (i > 0) u += 0.01, sigma += 0.0001;
-      Sample s;
+      io::Sample s;
       s.step = 10 * i;
       s.time = 0.1 * i;
       s.strain = 0.01 * i;

@@ -38,16 +38,16 @@ class AtomicWrite : public ::testing::Test {
 
 TEST_F(AtomicWrite, ReplacesTheTargetWhole) {
   const fs::path target = dir_ / "out.json";
-  write_text_atomically(target, "old\n");
-  write_text_atomically(target, "new\n");
+  io::write_text_atomically(target, "old\n");
+  io::write_text_atomically(target, "new\n");
   EXPECT_EQ(read(target), "new\n");
   EXPECT_EQ(entries(), 1u);
 }
 
 TEST_F(AtomicWrite, FailureLeavesTheTargetAndNoTemporary) {
   const fs::path target = dir_ / "out.h5";
-  write_text_atomically(target, "kept\n");
-  EXPECT_THROW(write_atomically(target,
+  io::write_text_atomically(target, "kept\n");
+  EXPECT_THROW(io::write_atomically(target,
                                 [](const fs::path& tmp) {
                                   std::ofstream(tmp) << "half";
                                   throw std::runtime_error("disk full");
@@ -61,7 +61,7 @@ TEST_F(AtomicWrite, NeverTouchesAFileNamedLikeATemporary) {
   const fs::path target = dir_ / "frame.xyz";
   const fs::path bystander = dir_ / "frame.xyz.tmp";
   std::ofstream(bystander) << "a user's file\n";
-  write_text_atomically(target, "frame\n");
+  io::write_text_atomically(target, "frame\n");
   EXPECT_EQ(read(bystander), "a user's file\n");
   EXPECT_EQ(read(target), "frame\n");
 }
@@ -69,9 +69,9 @@ TEST_F(AtomicWrite, NeverTouchesAFileNamedLikeATemporary) {
 TEST_F(AtomicWrite, MissingFolderIsAnIoErrorNamingTheFile) {
   const fs::path target = dir_ / "no" / "such" / "out.json";
   try {
-    write_text_atomically(target, "x");
+    io::write_text_atomically(target, "x");
     FAIL() << "no exception";
-  } catch (const IoError& e) {
+  } catch (const io::IoError& e) {
     EXPECT_NE(std::string(e.what()).find("out.json"), std::string::npos) << e.what();
   }
 }

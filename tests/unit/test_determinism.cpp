@@ -63,7 +63,7 @@ struct ThreadCount {
 };
 
 struct RunResult {
-  Frame frame;                 // positions / velocities in tag order
+  io::Frame frame;                 // positions / velocities in tag order
   std::vector<double> force;   // in tag order
   std::int64_t builds = 0;
   double offset = 0;
@@ -82,8 +82,8 @@ RunResult run_with_threads(int threads, std::int64_t n, double phi, std::uint64_
   RunResult r;
   r.frame = md_frame(sys);
   const auto& q = sys.particles();
-  r.frame.position = all_rows(r.frame.position_rows, std::int64_t(q.size()), 3);
-  r.frame.velocity = all_rows(r.frame.velocity_rows, std::int64_t(q.size()), 3);
+  r.frame.position = io::all_rows(r.frame.position_rows, std::int64_t(q.size()), 3);
+  r.frame.velocity = io::all_rows(r.frame.velocity_rows, std::int64_t(q.size()), 3);
   r.force.assign(q.size() * 3, 0.0);
   for (std::size_t i = 0; i < q.size(); ++i)
     for (int a = 0; a < 3; ++a) r.force[q.tag[i] * 3 + a] = q.force[i][a];
@@ -264,7 +264,7 @@ TEST_F(DeterminismCheckpoint, ResumeIsBitIdentical) {
 
   // Pass 2, the reference: same run (so it must rebuild at the same steps), taking the checkpoints.
   MdSystem<3> ref = dense_system(kResumeN, kPhi, 202, par);
-  std::optional<Checkpoint> quiet, fresh;
+  std::optional<io::Checkpoint> quiet, fresh;
   std::int64_t builds_at_quiet = 0, builds_at_fresh = 0;
   const std::int64_t builds0 = ref.pair_list().builds();
   int rerun_differs = 0;
@@ -296,7 +296,7 @@ TEST_F(DeterminismCheckpoint, ResumeIsBitIdentical) {
   EXPECT_EQ(fresh->build_position, fresh->position);
   EXPECT_NE(quiet->build_position, quiet->position);
 
-  auto resume = [&](const Checkpoint& c, std::int64_t builds_at, const std::string& label) {
+  auto resume = [&](const io::Checkpoint& c, std::int64_t builds_at, const std::string& label) {
     MdSystem<3> r = md_from_checkpoint<3>(c, par);
     // The restored build state is the checkpoint's.
     EXPECT_EQ(r.pair_list().build_strain(), c.build_strain) << label;
@@ -314,8 +314,8 @@ TEST_F(DeterminismCheckpoint, ResumeIsBitIdentical) {
   for (const auto& [c, builds_at, name] :
        {std::tuple{&*quiet, builds_at_quiet, "quiet.h5"}, std::tuple{&*fresh, builds_at_fresh, "fresh.h5"}}) {
     const fs::path path = dir_ / name;
-    write_checkpoint(path, *c);
-    const Checkpoint back = read_checkpoint(path);
+    io::write_checkpoint(path, *c);
+    const io::Checkpoint back = io::read_checkpoint(path);
     EXPECT_EQ(back.position, c->position);
     EXPECT_EQ(back.build_position, c->build_position);
     EXPECT_EQ(back.continuous_offset, c->continuous_offset);
@@ -328,7 +328,7 @@ TEST_F(DeterminismCheckpoint, ResumeIsBitIdentical) {
 // applied across a restart).
 TEST_F(DeterminismCheckpoint, ResumeWithOtherThreadCount) {
   const MdParameters par = sheared_parameters();
-  std::optional<Checkpoint> c;
+  std::optional<io::Checkpoint> c;
   MdSystem<3> ref = [&] {
     ThreadCount tc(2);
     MdSystem<3> s = dense_system(kResumeN, kPhi, 203, par);

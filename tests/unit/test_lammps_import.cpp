@@ -47,7 +47,7 @@ template <class F>
 std::string io_error(F&& f) {
   try {
     f();
-  } catch (const IoError& e) {
+  } catch (const io::IoError& e) {
     return e.what();
   }
   return "";
@@ -62,18 +62,18 @@ const char* kSmallDump =
 }  // namespace
 
 TEST(Sha256, FipsExamples) {
-  EXPECT_EQ(sha256_of(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
-  EXPECT_EQ(sha256_of("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
-  EXPECT_EQ(sha256_of("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
+  EXPECT_EQ(io::sha256_of(""), "e3b0c44298fc1c149afbf4c8996fb92427ae41e4649b934ca495991b7852b855");
+  EXPECT_EQ(io::sha256_of("abc"), "ba7816bf8f01cfea414140de5dae2223b00361a396177a9cb410ff61f20015ad");
+  EXPECT_EQ(io::sha256_of("abcdbcdecdefdefgefghfghighijhijkijkljklmklmnlmnomnopnopq"),
             "248d6a61d20638b8e5c026930c3e6039a33ce45964ff2167f6ecedd419db06c1");
   const TempFile f("abc.txt", "abc");
-  EXPECT_EQ(sha256_of_file(f.path), sha256_of("abc"));
+  EXPECT_EQ(io::sha256_of_file(f.path), io::sha256_of("abc"));
 }
 
 TEST(LammpsDump, ReadsTheShippedThreeDimensionalDump) {
   const fs::path file = lammps_dir() / "sheared_3d.dump";
-  LammpsDumpReader reader(file, 3);
-  DumpFrame f;
+  io::LammpsDumpReader reader(file, 3);
+  io::DumpFrame f;
   ASSERT_TRUE(reader.next(f));
   EXPECT_EQ(f.step, 0);
   ASSERT_EQ(f.id.size(), 256u);
@@ -103,8 +103,8 @@ TEST(LammpsDump, ReadsTheShippedThreeDimensionalDump) {
 
 TEST(LammpsDump, ScaledPositionsDiameterAndIdOrder) {
   const TempFile f("small.dump", kSmallDump);
-  LammpsDumpReader reader(f.path, 2);
-  DumpFrame fr;
+  io::LammpsDumpReader reader(f.path, 2);
+  io::DumpFrame fr;
   ASSERT_TRUE(reader.next(fr));
   EXPECT_EQ(fr.id, (std::vector<std::int64_t>{3, 7}));
   // Bounding box x [-1, 4] with xy = -1: the cell is x in [0, 4].
@@ -126,8 +126,8 @@ TEST(LammpsDump, BadInputNamesFileAndLine) {
   const auto error_of = [](const std::string& name, const std::string& text, int d = 2) {
     const TempFile f(name, text);
     return io_error([&] {
-      LammpsDumpReader reader(f.path, d);
-      DumpFrame fr;
+      io::LammpsDumpReader reader(f.path, d);
+      io::DumpFrame fr;
       while (reader.next(fr)) {
       }
     });
@@ -172,7 +172,7 @@ TEST(LammpsDump, BadInputNamesFileAndLine) {
 }
 
 TEST(LammpsLog, VersionCommandsAndThermoBlocks) {
-  const LammpsLog log = read_lammps_log(lammps_dir() / "log.sheared_3d.lammps");
+  const io::LammpsLog log = io::read_lammps_log(lammps_dir() / "log.sheared_3d.lammps");
   EXPECT_EQ(log.version, "29 Sep 2021 - Update 2");
   ASSERT_TRUE(log.units && log.dimension && log.timestep && log.norm && log.erate);
   EXPECT_EQ(*log.units, "lj");
@@ -182,14 +182,14 @@ TEST(LammpsLog, VersionCommandsAndThermoBlocks) {
   EXPECT_FALSE(log.normalised());
   EXPECT_NEAR(*log.erate, 1e-2 / 0.15953, 1e-4);  // gammadot t0 = 1e-2, t0 = eta = 0.15953
   ASSERT_EQ(log.blocks.size(), 3u);               // the quench and the two shear runs
-  const ThermoBlock& b = log.blocks[1];
+  const io::ThermoBlock& b = log.blocks[1];
   EXPECT_EQ(b.columns, (std::vector<std::string>{"Step", "Time", "PotEng", "KinEng", "Press", "Pxy", "Lx", "Ly", "Xy"}));
   EXPECT_EQ(log.blocks[0].rows.size(), 101u);  // 2000 steps, thermo 20
   ASSERT_EQ(b.rows.size(), 13u);               // 120 steps, thermo 10
   EXPECT_EQ(b.rows.front()[0], 0);
   EXPECT_EQ(log.blocks[2].rows.front()[0], 120);
   EXPECT_GT(b.rows.back()[2], 0);  // the pair table's energy
-  const LammpsLog log2 = read_lammps_log(lammps_dir() / "log.sheared_2d.lammps");
+  const io::LammpsLog log2 = io::read_lammps_log(lammps_dir() / "log.sheared_2d.lammps");
   EXPECT_EQ(*log2.dimension, 2);
   EXPECT_FALSE(log2.norm.has_value());
   EXPECT_TRUE(log2.normalised());  // lj's default
@@ -199,7 +199,7 @@ TEST(LammpsLog, CutShortWarningsAndNoThermo) {
   const TempFile cut("cut.log",
                      "LAMMPS (7 Feb 2024)\nunits metal\ntimestep ${dt}\ntimestep 0.002\nStep PotEng Pxy\n0 -1.5 2\n"
                      "WARNING: something (src/x.cpp:1)\n10 -1.6 3\n20 -1.7\n");
-  const LammpsLog log = read_lammps_log(cut.path);
+  const io::LammpsLog log = io::read_lammps_log(cut.path);
   EXPECT_EQ(log.version, "7 Feb 2024");
   EXPECT_EQ(*log.timestep, 0.002);
   EXPECT_FALSE(log.normalised());  // metal units
@@ -207,16 +207,16 @@ TEST(LammpsLog, CutShortWarningsAndNoThermo) {
   EXPECT_EQ(log.blocks[0].rows.size(), 2u);  // the cut row ends the block
   EXPECT_EQ(log.blocks[0].column("Pxy"), 2);
   const TempFile none("none.log", "LAMMPS (7 Feb 2024)\nunits lj\n");
-  EXPECT_NE(io_error([&] { read_lammps_log(none.path); }).find("none.log: no thermo output"), std::string::npos);
+  EXPECT_NE(io_error([&] { io::read_lammps_log(none.path); }).find("none.log: no thermo output"), std::string::npos);
 }
 
 TEST(FixPrint, TwoColumnsAndItsErrors) {
-  const PrintSeries s = read_fix_print(lammps_dir() / "series_3d.txt");
+  const io::PrintSeries s = io::read_fix_print(lammps_dir() / "series_3d.txt");
   ASSERT_EQ(s.step.size(), 26u);  // steps 0..240 every 10, 120 twice (end and start of a run)
   EXPECT_EQ(s.step[12], 120);
   EXPECT_EQ(s.step[13], 120);
   EXPECT_EQ(s.line[0], 2u);  // after LAMMPS's title line
   const TempFile bad("bad.txt", "# Fix print output for fix x\n0 1.5\n10 1.5 2\n");
-  const std::string e = io_error([&] { read_fix_print(bad.path); });
+  const std::string e = io_error([&] { io::read_fix_print(bad.path); });
   EXPECT_NE(e.find("bad.txt:3:"), std::string::npos) << e;
 }

@@ -22,8 +22,8 @@ namespace granflow {
 namespace {
 
 // A checkpoint that counted `frames` frames and `samples` samples.
-Checkpoint kept(std::int64_t frames, std::int64_t samples) {
-  Checkpoint c;
+io::Checkpoint kept(std::int64_t frames, std::int64_t samples) {
+  io::Checkpoint c;
   c.frames_written = frames;
   c.samples_written = samples;
   return c;
@@ -60,8 +60,8 @@ void write_text(const fs::path& path, const std::string& text) {
 constexpr int kParticles = 5;
 constexpr double kBox = 7.5;
 
-RunHeader make_header(int d) {
-  RunHeader h;
+io::RunHeader make_header(int d) {
+  io::RunHeader h;
   h.dimension = d;
   h.box_length = kBox;
   for (int i = 0; i < kParticles; ++i) {
@@ -98,8 +98,8 @@ StateObservables make_observables(int d, double seed, bool all_tensors) {
   return o;
 }
 
-Frame make_frame(int d, int k) {
-  Frame f;
+io::Frame make_frame(int d, int k) {
+  io::Frame f;
   f.step = 1000 * k + 7;
   f.time = 0.5 * k + 0.125;
   f.strain = 0.01 * k;
@@ -110,8 +110,8 @@ Frame make_frame(int d, int k) {
   return f;
 }
 
-Sample make_sample(int d, std::int64_t i) {
-  Sample s;
+io::Sample make_sample(int d, std::int64_t i) {
+  io::Sample s;
   s.step = 10 * i;
   s.time = 0.01 * static_cast<double>(i);
   s.strain = 1e-4 * static_cast<double>(i);
@@ -132,7 +132,7 @@ void expect_observables_eq(const StateObservables& a, const StateObservables& b)
   EXPECT_EQ(a.coordination_no_rattlers, b.coordination_no_rattlers);
 }
 
-void expect_frame_eq(const Frame& a, const Frame& b) {
+void expect_frame_eq(const io::Frame& a, const io::Frame& b) {
   EXPECT_EQ(a.step, b.step);
   EXPECT_EQ(a.time, b.time);
   EXPECT_EQ(a.strain, b.strain);
@@ -142,7 +142,7 @@ void expect_frame_eq(const Frame& a, const Frame& b) {
   expect_observables_eq(a.observables, b.observables);
 }
 
-void expect_sample_eq(const Sample& a, const Sample& b) {
+void expect_sample_eq(const io::Sample& a, const io::Sample& b) {
   EXPECT_EQ(a.step, b.step);
   EXPECT_EQ(a.time, b.time);
   EXPECT_EQ(a.strain, b.strain);
@@ -151,7 +151,7 @@ void expect_sample_eq(const Sample& a, const Sample& b) {
 
 // Writes frames 0..frames-1 and samples 0..samples-1 of the make_* family.
 void write_run(const fs::path& path, int d, int frames, int samples) {
-  RunFileWriter w = RunFileWriter::create(path, make_header(d), false);
+  io::RunFileWriter w = io::RunFileWriter::create(path, make_header(d), false);
   for (int k = 0; k < frames; ++k) w.write_frame(make_frame(d, k));
   for (int i = 0; i < samples; ++i) w.append_sample(make_sample(d, i));
   EXPECT_EQ(w.frames_written(), frames);
@@ -163,7 +163,7 @@ template <class F>
 std::string io_error_of(F&& f) {
   try {
     f();
-  } catch (const IoError& e) {
+  } catch (const io::IoError& e) {
     return e.what();
   }
   return "";
@@ -176,9 +176,9 @@ TEST_P(RunFileDims, RoundTripFramesSamplesHeader) {
   const fs::path path = file("run.h5");
   write_run(path, d, 3, 2500);  // 2500 = two full blocks of 1024 + a partial one
 
-  const RunFileReader r(path);
-  const RunHeader want = make_header(d);
-  const RunHeader got = r.header();
+  const io::RunFileReader r(path);
+  const io::RunHeader want = make_header(d);
+  const io::RunHeader got = r.header();
   EXPECT_EQ(got.dimension, d);
   EXPECT_EQ(got.box_length, kBox);
   EXPECT_EQ(got.species, want.species);
@@ -190,7 +190,7 @@ TEST_P(RunFileDims, RoundTripFramesSamplesHeader) {
   ASSERT_EQ(r.frame_count(), 3);
   for (int k = 0; k < 3; ++k) expect_frame_eq(r.frame(k), make_frame(d, k));
 
-  const std::vector<Sample> samples = r.samples();
+  const std::vector<io::Sample> samples = r.samples();
   ASSERT_EQ(samples.size(), 2500u);
   for (int i = 0; i < 2500; ++i) expect_sample_eq(samples[i], make_sample(d, i));
 }
@@ -201,14 +201,14 @@ TEST_P(RunFileDims, RoundTripFramesSamplesHeader) {
 TEST_P(RunFileDims, FrameGivenAsRowsReadsBackAsItsArrays) {
   const int d = GetParam();
   const int n = 9001;
-  RunHeader h = make_header(d);
+  io::RunHeader h = make_header(d);
   h.species.assign(n, 1);
   h.radius.assign(n, 0.7);
   const fs::path path = file("rows.h5");
-  Frame whole = make_frame(d, 1);
+  io::Frame whole = make_frame(d, 1);
   whole.position = ramp(static_cast<std::size_t>(n * d), 3.0);
   whole.velocity = ramp(static_cast<std::size_t>(n * d), -5.0);
-  Frame rows = whole;
+  io::Frame rows = whole;
   rows.position.clear();
   rows.velocity.clear();
   std::int64_t asked = 0;  // rows handed out, to show the writer asked in blocks, each once
@@ -222,12 +222,12 @@ TEST_P(RunFileDims, FrameGivenAsRowsReadsBackAsItsArrays) {
   rows.position_rows = rows_of(whole.position);
   rows.velocity_rows = rows_of(whole.velocity);
   {
-    RunFileWriter w = RunFileWriter::create(path, h, false);
+    io::RunFileWriter w = io::RunFileWriter::create(path, h, false);
     w.write_frame(rows);
     w.write_frame(whole);
   }
   EXPECT_EQ(asked, 2 * n);
-  const RunFileReader r(path);
+  const io::RunFileReader r(path);
   ASSERT_EQ(r.frame_count(), 2);
   expect_frame_eq(r.frame(0), whole);
   expect_frame_eq(r.frame(1), whole);
@@ -238,11 +238,11 @@ TEST_P(RunFileDims, BoxEdgesHoldOffsetInSecondLatticeVector) {
   const fs::path path = file("run.h5");
   write_run(path, d, 3, 0);
 
-  const h5::File f = h5::open_file(path, false);
-  const h5::Dataset edges = h5::open_dataset(f, "/particles/all/box/edges/value");
-  EXPECT_EQ(h5::shape(edges),
+  const io::h5::File f = io::h5::open_file(path, false);
+  const io::h5::Dataset edges = io::h5::open_dataset(f, "/particles/all/box/edges/value");
+  EXPECT_EQ(io::h5::shape(edges),
             (std::vector<hsize_t>{3, static_cast<hsize_t>(d), static_cast<hsize_t>(d)}));
-  const std::vector<double> m = h5::read_all<double>(edges);
+  const std::vector<double> m = io::h5::read_all<double>(edges);
   for (int k = 0; k < 3; ++k) {
     const double* a = &m[static_cast<std::size_t>(k * d * d)];
     for (int i = 0; i < d; ++i)
@@ -251,11 +251,11 @@ TEST_P(RunFileDims, BoxEdgesHoldOffsetInSecondLatticeVector) {
         EXPECT_EQ(a[i * d + j], want) << "frame " << k << " entry " << i << "," << j;
       }
   }
-  EXPECT_EQ(h5::read_all<std::int64_t>(f, "/particles/all/box/edges/step"),
+  EXPECT_EQ(io::h5::read_all<std::int64_t>(f, "/particles/all/box/edges/step"),
             (std::vector<std::int64_t>{7, 1007, 2007}));
-  EXPECT_EQ(h5::read_all<std::int64_t>(f, "/observables/shear_stress/step"),
+  EXPECT_EQ(io::h5::read_all<std::int64_t>(f, "/observables/shear_stress/step"),
             (std::vector<std::int64_t>{7, 1007, 2007}));
-  EXPECT_EQ(h5::read_attribute<int>(h5::open_group(f, "/particles/all/box"), "dimension"), d);
+  EXPECT_EQ(io::h5::read_attribute<int>(io::h5::open_group(f, "/particles/all/box"), "dimension"), d);
 }
 
 INSTANTIATE_TEST_SUITE_P(Dimensions, RunFileDims, ::testing::Values(2, 3));
@@ -263,16 +263,16 @@ INSTANTIATE_TEST_SUITE_P(Dimensions, RunFileDims, ::testing::Values(2, 3));
 TEST_F(RunFileTest, H5mdMetadata) {
   const fs::path path = file("run.h5");
   write_run(path, 3, 1, 1);
-  const h5::File f = h5::open_file(path, false);
-  const h5::Group creator = h5::open_group(f, "/h5md/creator");
-  EXPECT_EQ(h5::read_attribute<std::string>(creator, "name"), "granflow");
-  EXPECT_EQ(h5::read_attribute<std::string>(creator, "version"), "v0.1-test");
-  EXPECT_FALSE(h5::read_attribute<std::string>(h5::open_group(f, "/h5md/author"), "name").empty());
-  const h5::Group prov = h5::open_group(f, "/granflow/provenance");
-  EXPECT_EQ(h5::read_attribute<std::string>(h5::open_group(f, "/granflow"), "format_version"),
-            fmt::format("{}.{}", kFormatMajor, kFormatMinor));
-  EXPECT_EQ(h5::read_attribute<std::string>(prov, "hdf5_version"), h5::library_version());
-  EXPECT_EQ(h5::read_attribute<double>(h5::open_group(f, "/granflow"), "box_length"), kBox);
+  const io::h5::File f = io::h5::open_file(path, false);
+  const io::h5::Group creator = io::h5::open_group(f, "/h5md/creator");
+  EXPECT_EQ(io::h5::read_attribute<std::string>(creator, "name"), "granflow");
+  EXPECT_EQ(io::h5::read_attribute<std::string>(creator, "version"), "v0.1-test");
+  EXPECT_FALSE(io::h5::read_attribute<std::string>(io::h5::open_group(f, "/h5md/author"), "name").empty());
+  const io::h5::Group prov = io::h5::open_group(f, "/granflow/provenance");
+  EXPECT_EQ(io::h5::read_attribute<std::string>(io::h5::open_group(f, "/granflow"), "format_version"),
+            fmt::format("{}.{}", io::kFormatMajor, io::kFormatMinor));
+  EXPECT_EQ(io::h5::read_attribute<std::string>(prov, "hdf5_version"), io::h5::library_version());
+  EXPECT_EQ(io::h5::read_attribute<double>(io::h5::open_group(f, "/granflow"), "box_length"), kBox);
 }
 
 TEST_F(RunFileTest, CreateRefusesExistingFileAndLeavesItUntouched) {
@@ -281,19 +281,19 @@ TEST_F(RunFileTest, CreateRefusesExistingFileAndLeavesItUntouched) {
   const std::string before = slurp(path);
 
   const std::string message =
-      io_error_of([&] { RunFileWriter::create(path, make_header(3), false); });
+      io_error_of([&] { io::RunFileWriter::create(path, make_header(3), false); });
   EXPECT_NE(message.find(path.string()), std::string::npos) << message;
   EXPECT_NE(message.find("--overwrite"), std::string::npos) << message;
   EXPECT_EQ(slurp(path), before);
 
   const fs::path text = file("notes.txt");
   write_text(text, "not mine\n");
-  EXPECT_NE(io_error_of([&] { RunFileWriter::create(text, make_header(3), false); }), "");
+  EXPECT_NE(io_error_of([&] { io::RunFileWriter::create(text, make_header(3), false); }), "");
   EXPECT_EQ(slurp(text), "not mine\n");
 
   // With overwrite the old content is replaced by an empty run.
-  { RunFileWriter::create(path, make_header(2), true); }
-  const RunFileReader r(path);
+  { io::RunFileWriter::create(path, make_header(2), true); }
+  const io::RunFileReader r(path);
   EXPECT_EQ(r.frame_count(), 0);
   EXPECT_EQ(r.header().dimension, 2);
 }
@@ -303,14 +303,14 @@ TEST_F(RunFileTest, ReopenKeepsPrefixThenAppends) {
   const fs::path path = file("run.h5");
   write_run(path, d, 3, 2500);
   // Truncation happens at reopen, even if nothing is appended afterwards.
-  { RunFileWriter::reopen(path, kept(2, 1000), ResumeRecord{}); }
+  { io::RunFileWriter::reopen(path, kept(2, 1000), io::ResumeRecord{}); }
   {
-    const RunFileReader r(path);
+    const io::RunFileReader r(path);
     EXPECT_EQ(r.frame_count(), 2);
     EXPECT_EQ(r.samples().size(), 1000u);
   }
   {
-    RunFileWriter w = RunFileWriter::reopen(path, kept(2, 1000), ResumeRecord{});
+    io::RunFileWriter w = io::RunFileWriter::reopen(path, kept(2, 1000), io::ResumeRecord{});
     EXPECT_EQ(w.frames_written(), 2);
     EXPECT_EQ(w.samples_written(), 1000);
     w.write_frame(make_frame(d, 9));
@@ -318,20 +318,20 @@ TEST_F(RunFileTest, ReopenKeepsPrefixThenAppends) {
     EXPECT_EQ(w.frames_written(), 3);
     EXPECT_EQ(w.samples_written(), 1500);
   }
-  const RunFileReader r(path);
+  const io::RunFileReader r(path);
   ASSERT_EQ(r.frame_count(), 3);
   expect_frame_eq(r.frame(0), make_frame(d, 0));
   expect_frame_eq(r.frame(1), make_frame(d, 1));
   expect_frame_eq(r.frame(2), make_frame(d, 9));
-  const std::vector<Sample> samples = r.samples();
+  const std::vector<io::Sample> samples = r.samples();
   ASSERT_EQ(samples.size(), 1500u);
   for (int i = 0; i < 1000; ++i) expect_sample_eq(samples[i], make_sample(d, i));
   for (int i = 0; i < 500; ++i) expect_sample_eq(samples[1000 + i], make_sample(d, 5000 + i));
 
   // Every per-frame dataset was truncated, not only the ones read above.
-  const h5::File f = h5::open_file(path, false);
-  EXPECT_EQ(h5::shape(h5::open_dataset(f, "/observables/pressure_tensor_damping/time")).at(0), 3u);
-  EXPECT_EQ(h5::shape(h5::open_dataset(f, "/granflow/series/pressure_tensor")).at(0), 1500u);
+  const io::h5::File f = io::h5::open_file(path, false);
+  EXPECT_EQ(io::h5::shape(io::h5::open_dataset(f, "/observables/pressure_tensor_damping/time")).at(0), 3u);
+  EXPECT_EQ(io::h5::shape(io::h5::open_dataset(f, "/granflow/series/pressure_tensor")).at(0), 1500u);
 }
 
 // The run file is open only during a write: between writes no HDF5 file is
@@ -340,25 +340,25 @@ TEST_F(RunFileTest, ReopenKeepsPrefixThenAppends) {
 TEST_F(RunFileTest, FileIsClosedBetweenWrites) {
   const int d = 3;
   const fs::path path = file("run.h5");
-  RunFileWriter w = RunFileWriter::create(path, make_header(d), false);
+  io::RunFileWriter w = io::RunFileWriter::create(path, make_header(d), false);
   EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE), 0);
   w.write_frame(make_frame(d, 0));
   for (int i = 0; i < 10; ++i) w.append_sample(make_sample(d, i));
-  for (int i = 0; i < 3; ++i) w.append_table_row("aqs", TableRow{{{"step", i}}, {{"strain", {0.5 * i}, {}, ""}}});
+  for (int i = 0; i < 3; ++i) w.append_table_row("aqs", io::TableRow{{{"step", i}}, {{"strain", {0.5 * i}, {}, ""}}});
   EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE), 0);
   EXPECT_EQ(w.table_rows("aqs"), 3);
   w.flush();
   EXPECT_EQ(H5Fget_obj_count(H5F_OBJ_ALL, H5F_OBJ_FILE), 0);
   {
-    const RunFileReader r(path);
+    const io::RunFileReader r(path);
     EXPECT_EQ(r.samples().size(), 10u);
     EXPECT_EQ(r.table_counts("aqs", "step"), (std::vector<std::int64_t>{0, 1, 2}));
   }
-  w.append_table_row("aqs", TableRow{{{"step", 3}}, {{"strain", {1.5}, {}, ""}}});
+  w.append_table_row("aqs", io::TableRow{{{"step", 3}}, {{"strain", {1.5}, {}, ""}}});
   w.write_frame(make_frame(d, 1));  // writes the pending row first
   w.append_sample(make_sample(d, 10));
   w.flush();
-  const RunFileReader r(path);
+  const io::RunFileReader r(path);
   ASSERT_EQ(r.frame_count(), 2);
   expect_frame_eq(r.frame(1), make_frame(d, 1));
   EXPECT_EQ(r.samples().size(), 11u);
@@ -368,17 +368,17 @@ TEST_F(RunFileTest, FileIsClosedBetweenWrites) {
 TEST_F(RunFileTest, ReopenRefusesToKeepMoreThanStored) {
   const fs::path path = file("run.h5");
   write_run(path, 2, 2, 100);
-  EXPECT_NE(io_error_of([&] { RunFileWriter::reopen(path, kept(3, 10), ResumeRecord{}); }).find("has 2 frames"),
+  EXPECT_NE(io_error_of([&] { io::RunFileWriter::reopen(path, kept(3, 10), io::ResumeRecord{}); }).find("has 2 frames"),
             std::string::npos);
-  EXPECT_NE(io_error_of([&] { RunFileWriter::reopen(path, kept(1, 101), ResumeRecord{}); }).find("has 100 samples"),
+  EXPECT_NE(io_error_of([&] { io::RunFileWriter::reopen(path, kept(1, 101), io::ResumeRecord{}); }).find("has 100 samples"),
             std::string::npos);
-  EXPECT_EQ(RunFileReader(path).frame_count(), 2);
+  EXPECT_EQ(io::RunFileReader(path).frame_count(), 2);
 }
 
 TEST_F(RunFileTest, NegativeIndexAndRange) {
   const fs::path path = file("run.h5");
   write_run(path, 3, 3, 0);
-  const RunFileReader r(path);
+  const io::RunFileReader r(path);
   expect_frame_eq(r.frame(-1), make_frame(3, 2));
   expect_frame_eq(r.frame(-3), make_frame(3, 0));
   for (std::int64_t bad : {3, 100, -4}) {
@@ -390,12 +390,12 @@ TEST_F(RunFileTest, NegativeIndexAndRange) {
 
 TEST_F(RunFileTest, WriteFrameRejectsWrongSizes) {
   const fs::path path = file("run.h5");
-  RunFileWriter w = RunFileWriter::create(path, make_header(3), false);
-  Frame f = make_frame(3, 0);
+  io::RunFileWriter w = io::RunFileWriter::create(path, make_header(3), false);
+  io::Frame f = make_frame(3, 0);
   f.position.pop_back();
   EXPECT_NE(io_error_of([&] { w.write_frame(f); }).find("/particles/all/position"),
             std::string::npos);
-  Sample s = make_sample(3, 0);
+  io::Sample s = make_sample(3, 0);
   s.observables.pressure_tensor.resize(4);
   EXPECT_NE(io_error_of([&] { w.append_sample(s); }).find("pressure_tensor"), std::string::npos);
   EXPECT_EQ(w.frames_written(), 0);
@@ -404,8 +404,8 @@ TEST_F(RunFileTest, WriteFrameRejectsWrongSizes) {
 
 // ---- checkpoints ---------------------------------------------------------
 
-Checkpoint make_checkpoint(int d, double seed) {
-  Checkpoint c;
+io::Checkpoint make_checkpoint(int d, double seed) {
+  io::Checkpoint c;
   c.config_toml = "[md]\ndt = 0.01\n# seed " + std::to_string(seed) + "\n";
   c.dimension = d;
   c.box_length = 12.0 + seed;
@@ -441,7 +441,7 @@ std::vector<std::uint64_t> bits(const std::vector<double>& v) {
 
 std::uint64_t bits(double x) { return std::bit_cast<std::uint64_t>(x); }
 
-void expect_checkpoint_bitwise_eq(const Checkpoint& a, const Checkpoint& b) {
+void expect_checkpoint_bitwise_eq(const io::Checkpoint& a, const io::Checkpoint& b) {
   EXPECT_EQ(a.config_toml, b.config_toml);
   EXPECT_EQ(a.dimension, b.dimension);
   EXPECT_EQ(bits(a.box_length), bits(b.box_length));
@@ -465,28 +465,28 @@ void expect_checkpoint_bitwise_eq(const Checkpoint& a, const Checkpoint& b) {
 TEST_F(RunFileTest, CheckpointRoundTripIsBitwise) {
   for (int d : {2, 3}) {
     const fs::path path = file("ckpt" + std::to_string(d) + ".h5");
-    const Checkpoint c = make_checkpoint(d, 0.5);
-    write_checkpoint(path, c);
-    expect_checkpoint_bitwise_eq(read_checkpoint(path), c);
+    const io::Checkpoint c = make_checkpoint(d, 0.5);
+    io::write_checkpoint(path, c);
+    expect_checkpoint_bitwise_eq(io::read_checkpoint(path), c);
   }
 }
 
 TEST_F(RunFileTest, CheckpointWithEmptyArraysRoundTrips) {
   const fs::path path = file("ckpt.h5");
-  Checkpoint c = make_checkpoint(3, 1.0);
+  io::Checkpoint c = make_checkpoint(3, 1.0);
   c.build_position.clear();
   c.config_toml.clear();
-  write_checkpoint(path, c);
-  expect_checkpoint_bitwise_eq(read_checkpoint(path), c);
+  io::write_checkpoint(path, c);
+  expect_checkpoint_bitwise_eq(io::read_checkpoint(path), c);
 }
 
 TEST_F(RunFileTest, CheckpointReplaceLeavesNoTmpAndNewContent) {
   const fs::path path = file("ckpt.h5");
-  write_checkpoint(path, make_checkpoint(3, 1.0));
-  const Checkpoint newer = make_checkpoint(3, 2.0);
+  io::write_checkpoint(path, make_checkpoint(3, 1.0));
+  const io::Checkpoint newer = make_checkpoint(3, 2.0);
   write_checkpoint(path, newer);
   EXPECT_FALSE(fs::exists(file("ckpt.h5.tmp")));
-  expect_checkpoint_bitwise_eq(read_checkpoint(path), newer);
+  expect_checkpoint_bitwise_eq(io::read_checkpoint(path), newer);
   // Only the checkpoint is left in the directory.
   EXPECT_EQ(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()), 1);
 }
@@ -499,8 +499,8 @@ TEST_F(RunFileTest, NonHdf5AndMissingFilesGiveIoErrorNamingTheFile) {
   const fs::path missing = file("missing.h5");
   for (const fs::path& p : {text, missing}) {
     for (const std::string& message :
-         {io_error_of([&] { RunFileReader r(p); }), io_error_of([&] { read_checkpoint(p); }),
-          io_error_of([&] { RunFileWriter::reopen(p, kept(0, 0), ResumeRecord{}); })}) {
+         {io_error_of([&] { io::RunFileReader r(p); }), io_error_of([&] { io::read_checkpoint(p); }),
+          io_error_of([&] { io::RunFileWriter::reopen(p, kept(0, 0), io::ResumeRecord{}); })}) {
       // Appended, not "'" + p.string(): GCC 12 warns -Wrestrict falsely
       // inside operator+(const char*, string&&) (GCC bug 105651).
       std::string quoted(1, '\'');
@@ -509,23 +509,23 @@ TEST_F(RunFileTest, NonHdf5AndMissingFilesGiveIoErrorNamingTheFile) {
       EXPECT_EQ(message.find('\n'), std::string::npos) << message;
     }
   }
-  EXPECT_NE(io_error_of([&] { RunFileReader r(text); }).find("not an HDF5 file"), std::string::npos);
-  EXPECT_NE(io_error_of([&] { RunFileReader r(missing); }).find("no such file"), std::string::npos);
+  EXPECT_NE(io_error_of([&] { io::RunFileReader r(text); }).find("not an HDF5 file"), std::string::npos);
+  EXPECT_NE(io_error_of([&] { io::RunFileReader r(missing); }).find("no such file"), std::string::npos);
 }
 
 TEST_F(RunFileTest, WrongKindOfGranflowFileIsRefused) {
   const fs::path run = file("run.h5");
   const fs::path ckpt = file("ckpt.h5");
   write_run(run, 3, 1, 1);
-  write_checkpoint(ckpt, make_checkpoint(3, 0.0));
-  EXPECT_NE(io_error_of([&] { RunFileReader r(ckpt); }).find("checkpoint, not a run file"),
+  io::write_checkpoint(ckpt, make_checkpoint(3, 0.0));
+  EXPECT_NE(io_error_of([&] { io::RunFileReader r(ckpt); }).find("checkpoint, not a run file"),
             std::string::npos);
-  EXPECT_NE(io_error_of([&] { read_checkpoint(run); }).find("not a granflow checkpoint"),
+  EXPECT_NE(io_error_of([&] { io::read_checkpoint(run); }).find("not a granflow checkpoint"),
             std::string::npos);
 
   // Some other HDF5 file.
-  { h5::File other = h5::create_file(file("other.h5"), true); }
-  EXPECT_NE(io_error_of([&] { RunFileReader r(file("other.h5")); })
+  { io::h5::File other = io::h5::create_file(file("other.h5"), true); }
+  EXPECT_NE(io_error_of([&] { io::RunFileReader r(file("other.h5")); })
                 .find("has no /h5md: not a granflow run file"),
             std::string::npos);
 }
@@ -535,24 +535,24 @@ TEST_F(RunFileTest, IsCheckpointFile) {
   const fs::path ckpt = file("ckpt.h5");
   const fs::path text = file("plain.txt");
   write_run(run, 2, 1, 1);
-  write_checkpoint(ckpt, make_checkpoint(2, 0.0));
+  io::write_checkpoint(ckpt, make_checkpoint(2, 0.0));
   write_text(text, "x");
-  EXPECT_TRUE(is_checkpoint_file(ckpt));
-  EXPECT_FALSE(is_checkpoint_file(run));
-  EXPECT_FALSE(is_checkpoint_file(text));
-  EXPECT_FALSE(is_checkpoint_file(file("missing.h5")));
+  EXPECT_TRUE(io::is_checkpoint_file(ckpt));
+  EXPECT_FALSE(io::is_checkpoint_file(run));
+  EXPECT_FALSE(io::is_checkpoint_file(text));
+  EXPECT_FALSE(io::is_checkpoint_file(file("missing.h5")));
 }
 
 TEST_F(RunFileTest, WriterIsMoveOnlyAndFlushesOnce) {
   const fs::path path = file("run.h5");
   {
-    RunFileWriter a = RunFileWriter::create(path, make_header(3), false);
+    io::RunFileWriter a = io::RunFileWriter::create(path, make_header(3), false);
     a.append_sample(make_sample(3, 1));
-    RunFileWriter b = std::move(a);
+    io::RunFileWriter b = std::move(a);
     b.append_sample(make_sample(3, 2));
     EXPECT_EQ(b.samples_written(), 2);
   }
-  const std::vector<Sample> samples = RunFileReader(path).samples();
+  const std::vector<io::Sample> samples = io::RunFileReader(path).samples();
   ASSERT_EQ(samples.size(), 2u);
   expect_sample_eq(samples[1], make_sample(3, 2));
 }

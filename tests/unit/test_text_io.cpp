@@ -48,7 +48,7 @@ struct TempFile {
 std::string io_error_of(const std::function<void()>& call) {
   try {
     call();
-  } catch (const IoError& e) {
+  } catch (const io::IoError& e) {
     return e.what();
   }
   return "<no IoError thrown>";
@@ -61,8 +61,8 @@ void expect_mentions(const std::string& message, const std::string& text) {
 
 // Header and frame with awkward doubles (full 17-digit mantissas, tiny and huge).
 struct Snapshot {
-  RunHeader header;
-  Frame frame;
+  io::RunHeader header;
+  io::Frame frame;
 };
 
 Snapshot random_snapshot(int d, std::size_t n) {
@@ -91,15 +91,15 @@ Snapshot random_snapshot(int d, std::size_t n) {
   return s;
 }
 
-InitialState round_trip(const Snapshot& s, std::string* text) {
+io::InitialState round_trip(const Snapshot& s, std::string* text) {
   std::ostringstream out;
   write_xyz(out, s.header, s.frame);
   *text = out.str();
   const TempFile file("round_trip.xyz", *text);
-  return read_xyz(file.path, s.header.dimension);
+  return io::read_xyz(file.path, s.header.dimension);
 }
 
-void expect_same_state(const Snapshot& s, const InitialState& r) {
+void expect_same_state(const Snapshot& s, const io::InitialState& r) {
   EXPECT_EQ(r.dimension, s.header.dimension);
   EXPECT_EQ(r.box_length, s.header.box_length);
   EXPECT_EQ(r.lees_edwards_offset, s.frame.lees_edwards_offset);
@@ -117,7 +117,7 @@ void expect_same_state(const Snapshot& s, const InitialState& r) {
 TEST(XyzRoundTrip, ExactIn3D) {
   const Snapshot s = random_snapshot(3, 60);
   std::string text;
-  const InitialState r = round_trip(s, &text);
+  const io::InitialState r = round_trip(s, &text);
   expect_same_state(s, r);
   expect_mentions(text, "pbc=\"T T T\"");
   expect_mentions(text, "Step=1234567890123");
@@ -126,7 +126,7 @@ TEST(XyzRoundTrip, ExactIn3D) {
 TEST(XyzRoundTrip, ExactIn2D) {
   const Snapshot s = random_snapshot(2, 40);
   std::string text;
-  const InitialState r = round_trip(s, &text);
+  const io::InitialState r = round_trip(s, &text);
   expect_same_state(s, r);
   expect_mentions(text, "pbc=\"T T F\"");
   expect_mentions(text, " 0 0 1\"");  // third lattice vector
@@ -136,7 +136,7 @@ TEST(XyzRoundTrip, ExactIn2D) {
   std::getline(in, line);
   std::getline(in, line);
   while (std::getline(in, line)) {
-    const auto tokens = text_io::split_whitespace(line);
+    const auto tokens = io::text_io::split_whitespace(line);
     ASSERT_EQ(tokens.size(), 8u) << line;
     EXPECT_EQ(tokens[3], "0") << line;
     EXPECT_EQ(tokens[6], "0") << line;
@@ -147,11 +147,11 @@ TEST(XyzWrite, RejectsSizeMismatch) {
   Snapshot s = random_snapshot(3, 5);
   s.frame.velocity.pop_back();
   std::ostringstream out;
-  expect_mentions(io_error_of([&] { write_xyz(out, s.header, s.frame); }), "velocity");
+  expect_mentions(io_error_of([&] { io::write_xyz(out, s.header, s.frame); }), "velocity");
 }
 
 TEST(XyzRead, ColumnsInAnyOrder) {
-  const InitialState r = read_xyz(data_dir() / "reordered.xyz", 3);
+  const io::InitialState r = io::read_xyz(data_dir() / "reordered.xyz", 3);
   EXPECT_EQ(r.box_length, 5.0);
   EXPECT_EQ(r.lees_edwards_offset, -1.5);
   EXPECT_EQ(r.strain, -0.3);
@@ -168,7 +168,7 @@ TEST(XyzRead, SpeciesFromRadiusAndZeroVelocityWhenAbsent) {
                       "1 2 0.7\n"
                       "3 1 0.5\n"
                       "0.25 0.5 0.7\n");
-  const InitialState r = read_xyz(file.path, 2);
+  const io::InitialState r = io::read_xyz(file.path, 2);
   EXPECT_EQ(r.dimension, 2);
   EXPECT_EQ(r.box_length, 4.0);
   EXPECT_EQ(r.lees_edwards_offset, 0.5);
@@ -240,7 +240,7 @@ class XyzRejects : public ::testing::TestWithParam<BadInput> {};
 TEST_P(XyzRejects, WithIoErrorNamingTheFile) {
   const BadInput& bad = GetParam();
   const TempFile file(bad.name + ".xyz", bad.content);
-  const std::string message = io_error_of([&] { read_xyz(file.path, bad.dimension); });
+  const std::string message = io_error_of([&] { io::read_xyz(file.path, bad.dimension); });
   expect_mentions(message, file.path.string());
   expect_mentions(message, bad.reason);
 }
@@ -249,14 +249,14 @@ INSTANTIATE_TEST_SUITE_P(Cases, XyzRejects, ::testing::ValuesIn(kBadXyz),
                          [](const auto& info) { return info.param.name; });
 
 TEST(XyzRead, MissingFileNamesTheFile) {
-  const std::string message = io_error_of([] { read_xyz("/nonexistent/state.xyz", 3); });
+  const std::string message = io_error_of([] { io::read_xyz("/nonexistent/state.xyz", 3); });
   expect_mentions(message, "/nonexistent/state.xyz");
 }
 
 // ------------------------------------------------------------------ LAMMPS
 
 TEST(LammpsData, TinyFileExact) {
-  const InitialState r = read_lammps_data(data_dir() / "tiny_sphere.data", 3);
+  const io::InitialState r = io::read_lammps_data(data_dir() / "tiny_sphere.data", 3);
   EXPECT_EQ(r.dimension, 3);
   EXPECT_EQ(r.box_length, 4.0);
   EXPECT_EQ(r.lees_edwards_offset, 1.25);
@@ -289,7 +289,7 @@ TEST(LammpsData, TwoDimensionalDropsZ) {
                                 "-0.5 0.5 zlo zhi\n-2 0 0 xy xz yz\n",
                                 "3 1 1 1 1.5 0 0\n1 2 1.4 1 2 -0.5 0\n2 1 1 1 4.5 2 0\n",
                                 "\nVelocities\n\n2 0.5 0.25 0\n3 -1 1 0\n1 2 4 0\n"));
-  const InitialState r = read_lammps_data(file.path, 2);
+  const io::InitialState r = io::read_lammps_data(file.path, 2);
   EXPECT_EQ(r.dimension, 2);
   EXPECT_EQ(r.box_length, 4.0);
   EXPECT_EQ(r.lees_edwards_offset, -2.0);
@@ -300,7 +300,7 @@ TEST(LammpsData, TwoDimensionalDropsZ) {
 
 TEST(LammpsData, NoVelocitiesMeansZero) {
   const TempFile file("novel.data", data_file(kHeader2, kAtoms2));
-  const InitialState r = read_lammps_data(file.path, 3);
+  const io::InitialState r = io::read_lammps_data(file.path, 3);
   EXPECT_EQ(r.velocity, std::vector<double>(6, 0.0));
   EXPECT_EQ(r.lees_edwards_offset, 0.0);
   EXPECT_EQ(r.species, (std::vector<int>{0, 1}));
@@ -310,7 +310,7 @@ TEST(LammpsData, NoVelocitiesMeansZero) {
 // order, a tilt, the density column, a Velocities section.
 TEST(LammpsData, RealShearedState) {
   const fs::path file = fs::path(GRANFLOW_TEST_DATA) / "lammps" / "state_N256_phi0.66.data";
-  const InitialState r = read_lammps_data(file, 3);
+  const io::InitialState r = io::read_lammps_data(file, 3);
   ASSERT_EQ(r.radius.size(), 256u);
   EXPECT_EQ(r.position.size(), 3u * 256);
   EXPECT_EQ(r.box_length, 7.2443623613183);
@@ -378,7 +378,7 @@ class LammpsDataRejects : public ::testing::TestWithParam<BadInput> {};
 TEST_P(LammpsDataRejects, WithIoErrorNamingTheFile) {
   const BadInput& bad = GetParam();
   const TempFile file(bad.name + ".data", bad.content);
-  const std::string message = io_error_of([&] { read_lammps_data(file.path, bad.dimension); });
+  const std::string message = io_error_of([&] { io::read_lammps_data(file.path, bad.dimension); });
   expect_mentions(message, file.path.string());
   expect_mentions(message, bad.reason);
 }
