@@ -7,6 +7,7 @@
 #include <memory>
 #include <system_error>
 
+#include "avalanche/fssa_checks.hpp"
 #include "avalanche/fssa_run.hpp"
 #include "cli/commands.hpp"
 #include "config/config.hpp"
@@ -31,29 +32,10 @@ struct FssaCliOptions {
   std::string command_line;
 };
 
-// A bad number gets one line naming the option (NaN fails every comparison).
-void require(bool ok, const std::string& option, double value, const char* what) {
-  if (!ok) throw ConfigError(fmt::format("{} {} must be {}", option, value, what));
-}
-
 void check_options(const FssaCliOptions& o) {
-  if (o.fssa.bootstrap < 1) throw ConfigError(fmt::format("--bootstrap {} must be >= 1", o.fssa.bootstrap));
-  if (!(o.fssa.confidence > 0 && o.fssa.confidence < 1))
-    throw ConfigError(fmt::format("--confidence {} must be in (0, 1)", o.fssa.confidence));
-  if (o.threshold_given) require(o.threshold >= 0 && std::isfinite(o.threshold), "--threshold", o.threshold, "finite and >= 0");
-  const double multiple = o.fssa.threshold.multiple;
-  require(multiple >= 0 && std::isfinite(multiple), "--threshold-multiple", multiple, "finite and >= 0");
-  const double relative = o.load.relative_threshold;
-  require(relative >= 0 && std::isfinite(relative), "--relative-threshold", relative, "finite and >= 0");
-  require(o.load.merge_rise >= 0 && std::isfinite(o.load.merge_rise), "--merge-rise", o.load.merge_rise,
-          "finite and >= 0");
-  if (o.steady_given) require(std::isfinite(o.load.steady_strain), "--steady-strain", o.load.steady_strain, "finite");
-  require(o.fssa.fit.fit_min_size >= 0 && std::isfinite(o.fssa.fit.fit_min_size), "--fit-min-size",
-          o.fssa.fit.fit_min_size, "finite and >= 0");
-  for (double m : o.fssa.threshold.scan) require(m > 0 && std::isfinite(m), "--scan", m, "finite and > 0");
-  if (o.fssa.blocks < 1) throw ConfigError(fmt::format("--bootstrap-blocks {} must be >= 1", o.fssa.blocks));
-  if (o.fssa.fit.bins_per_decade < 1 || o.fssa.fit.bins_per_decade > 1000)
-    throw ConfigError(fmt::format("--bins-per-decade {} must be in [1, 1000]", o.fssa.fit.bins_per_decade));
+  av::FssaOptions fssa = o.fssa;
+  if (o.threshold_given) fssa.threshold.absolute = o.threshold;
+  av::check_fssa_options(o.load, fssa, o.steady_given);
   std::vector<NamedPath> inputs;
   for (const auto& p : o.runs) inputs.push_back({p, "an input"});
   for (const auto& p : o.analysis) inputs.push_back({p, "an --analysis input"});
