@@ -5,6 +5,17 @@ option(GRANFLOW_TESTS "Build the test suite" ON)
 option(GRANFLOW_BENCH "Build the benchmarks" OFF)
 option(GRANFLOW_NATIVE "Optimise for this machine's CPU (-march=native)" ON)
 option(GRANFLOW_WERROR "Turn compiler warnings into errors (the test command sets it)" OFF)
+# The Python module (python/) links the static libraries into a shared
+# object, so they are built position-independent when it is on.
+# Debian's interpreter, the one the tests and scripts run (/usr/bin/python3),
+# whatever python3 comes first in PATH (a pyenv shim, say).
+set(Python_EXECUTABLE /usr/bin/python3 CACHE FILEPATH "Python the module is built for")
+set(PYBIND11_FINDPYTHON ON)
+find_package(pybind11 CONFIG QUIET)
+option(GRANFLOW_PYTHON "Build the Python module `import granflow` into build/python" ${pybind11_FOUND})
+if(GRANFLOW_PYTHON)
+  set(CMAKE_POSITION_INDEPENDENT_CODE ON)
+endif()
 
 set(CMAKE_CXX_STANDARD 20)
 set(CMAKE_CXX_STANDARD_REQUIRED ON)
@@ -24,6 +35,20 @@ set(HDF5_USE_STATIC_LIBRARIES ${GRANFLOW_STATIC_HDF5})
 find_package(HDF5 REQUIRED COMPONENTS C)
 if(GRANFLOW_STATIC_HDF5)
   add_link_options(LINKER:--as-needed)
+endif()
+# HDF5 as granflow links it: the libraries found above, except that a shared
+# object (the Python module) takes the shared library, since Debian's
+# archive is not position-independent throughout.
+add_library(granflow_hdf5 INTERFACE)
+set(link_shared "$<OR:$<STREQUAL:$<TARGET_PROPERTY:TYPE>,SHARED_LIBRARY>,$<STREQUAL:$<TARGET_PROPERTY:TYPE>,MODULE_LIBRARY>>")
+if(GRANFLOW_STATIC_HDF5)
+  string(REGEX REPLACE "\\.a$" ".so" hdf5_shared "${HDF5_C_LIBRARY_hdf5}")
+  foreach(lib IN LISTS HDF5_C_LIBRARIES)
+    target_link_libraries(granflow_hdf5 INTERFACE "$<$<NOT:${link_shared}>:${lib}>")
+  endforeach()
+  target_link_libraries(granflow_hdf5 INTERFACE "$<${link_shared}:${hdf5_shared}>")
+else()
+  target_link_libraries(granflow_hdf5 INTERFACE ${HDF5_C_LIBRARIES})
 endif()
 find_package(CLI11 CONFIG REQUIRED)
 find_package(fmt REQUIRED)
@@ -57,6 +82,11 @@ if(GRANFLOW_WERROR)
   list(APPEND GRANFLOW_WARNINGS -Werror)
 endif()
 target_compile_options(granflow_engine_portable INTERFACE ${GRANFLOW_WARNINGS} -fno-math-errno -ffp-contract=off)
+if(GRANFLOW_PYTHON)
+  # Position-independent code would otherwise let any global function be
+  # interposed, and so never be inlined; nothing here is meant to be.
+  target_compile_options(granflow_engine_portable INTERFACE -fno-semantic-interposition)
+endif()
 add_library(granflow_engine INTERFACE)
 target_link_libraries(granflow_engine INTERFACE granflow_engine_portable)
 if(GRANFLOW_NATIVE)
@@ -79,7 +109,7 @@ target_link_libraries(granflow_config PUBLIC granflow_engine fmt::fmt PRIVATE Pk
 
 granflow_library(granflow_io src/io)
 target_include_directories(granflow_io SYSTEM PUBLIC ${HDF5_INCLUDE_DIRS})
-target_link_libraries(granflow_io PUBLIC granflow_engine ${HDF5_C_LIBRARIES} fmt::fmt
+target_link_libraries(granflow_io PUBLIC granflow_engine granflow_hdf5 fmt::fmt
   PRIVATE CLI11::CLI11 nlohmann_json::nlohmann_json PkgConfig::TOMLPP)
 target_compile_definitions(granflow_io PRIVATE
   GRANFLOW_VERSION="${PROJECT_VERSION}" GRANFLOW_GIT="${GRANFLOW_GIT}"
@@ -112,6 +142,10 @@ target_link_libraries(granflow_core INTERFACE granflow_cli)
 
 add_executable(granflow src/cli/main.cpp)
 target_link_libraries(granflow PRIVATE granflow_cli)
+
+if(GRANFLOW_PYTHON)
+  add_subdirectory(python)
+endif()
 
 if(GRANFLOW_TESTS)
   enable_testing()

@@ -10,6 +10,7 @@ cmake_minimum_required(VERSION 3.25)
 #   dynamics    the MD driver        io, config, run, minimisers (an energy-minimum start)
 #   aqs         minimisation/aqs     io, config, run, minimisers: the drivers never include each other
 #   cli         src/cli              everything
+#   python      python/              io, config, analysis, avalanche (the Python module; nothing includes it)
 # An include without a folder is the including file's own folder when the
 # file is there, else the engine, which every layer may include.
 set(allowed_engine "")
@@ -21,7 +22,8 @@ set(allowed_analysis "io;config")
 set(allowed_avalanche "io;analysis;config")
 set(allowed_dynamics "io;config;run;minimisers")
 set(allowed_aqs "io;config;run;minimisers")
-set(layers engine minimisers config io run analysis avalanche dynamics aqs)
+set(allowed_python "io;config;analysis;avalanche")
+set(layers engine minimisers config io run analysis avalanche dynamics aqs python)
 set(folder_engine "src")
 set(folder_minimisers "minimisation")
 set(folder_config "src/config")
@@ -31,6 +33,7 @@ set(folder_analysis "src/analysis")
 set(folder_avalanche "avalanche")
 set(folder_dynamics "dynamics")
 set(folder_aqs "minimisation/aqs")
+set(folder_python "python")
 set(flat_layers engine minimisers)  # their folders hold other layers' folders
 
 # The layer of an include path written "folder/file".
@@ -39,7 +42,7 @@ function(layer_of inc out)
     set(${out} aqs PARENT_SCOPE)
   elseif(inc MATCHES "^minimisation/")
     set(${out} minimisers PARENT_SCOPE)
-  elseif(inc MATCHES "^(config|io|run|analysis|cli|dynamics|avalanche)/")
+  elseif(inc MATCHES "^(config|io|run|analysis|cli|dynamics|avalanche|python)/")
     set(${out} "${CMAKE_MATCH_1}" PARENT_SCOPE)
   else()
     set(${out} "" PARENT_SCOPE)
