@@ -71,9 +71,21 @@ foreach(script ${REPORT_TESTS})
 endforeach()
 # The Python is checked by pyflakes (Debian's python3-pyflakes; ruff is not
 # in Debian): unused or undefined names, imports, redefinitions.
-add_test(NAME python_pyflakes COMMAND /usr/bin/python3 -m pyflakes scripts workflow bench tests
+add_test(NAME python_pyflakes COMMAND /usr/bin/python3 -m pyflakes scripts workflow bench tests examples
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(python_pyflakes PROPERTIES TIMEOUT 120)
+
+# The Python module (python/): pytest on tests/python with the built module
+# first on the path, and the example that plots E(k) from a run's arrays.
+if(GRANFLOW_PYTHON)
+  add_test(NAME python_module
+    COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
+  set_tests_properties(python_module PROPERTIES TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GRANFLOW_BINARY=$<TARGET_FILE:granflow>")
+  add_test(NAME python_example COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_example.sh
+    $<TARGET_FILE:granflow> ${CMAKE_SOURCE_DIR}/examples/python/spectrum_from_arrays.py)
+  set_tests_properties(python_example PROPERTIES TIMEOUT 300 ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+endif()
 
 # The repository stands on its own: no file points into the developers'
 # shared folder outside it (issue 24).
