@@ -257,7 +257,8 @@ void bind_avalanche(py::module_& m) {
         "densities at one common MD threshold (threshold, or threshold_multiple x the largest noise) and the\n"
         "reference study's d_f from the CCDFs at per-run thresholds, with bootstrap intervals, per route.\n"
         "runs: dicts with box_length [2 R_S] and energy_drops' output (md), or route='aqs' and events (an\n"
-        "AQS catalogue). dimension and mean_diameter (d_m, code lengths): the runs' common ones. Results in\n"
+        "AQS catalogue, its steady events: fssa keeps strain > steady_strain) and strain_start.\n"
+        "dimension and mean_diameter (d_m, code lengths): the runs' common ones. Results in\n"
         "d_m units as fssa reports them; the options are fssa's flags (--bootstrap-blocks: bootstrap_blocks).");
 }
 
