@@ -81,10 +81,11 @@ if(GRANFLOW_PYTHON)
   add_test(NAME python_module
     COMMAND /usr/bin/python3 -m pytest -q -p no:cacheprovider ${CMAKE_CURRENT_SOURCE_DIR}/python)
   set_tests_properties(python_module PROPERTIES TIMEOUT 300
-    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GRANFLOW_BINARY=$<TARGET_FILE:granflow>")
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;GRANFLOW_BINARY=$<TARGET_FILE:granflow>;OMP_WAIT_POLICY=PASSIVE")
   add_test(NAME python_example COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/python/run_example.sh
     $<TARGET_FILE:granflow> ${CMAKE_SOURCE_DIR}/examples/python/spectrum_from_arrays.py)
-  set_tests_properties(python_example PROPERTIES TIMEOUT 300 ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python")
+  set_tests_properties(python_example PROPERTIES TIMEOUT 300
+    ENVIRONMENT "PYTHONPATH=${CMAKE_BINARY_DIR}/python;OMP_WAIT_POLICY=PASSIVE")
 endif()
 
 # The repository stands on its own: no file points into the developers'
