@@ -6,9 +6,9 @@
 //   - with one thread allowed, run_team() calls the body directly, with no
 //     OpenMP region at all;
 //   - otherwise it opens one region, and Team::barrier() is a spinning
-//     barrier that sleeps (futex) only after a bounded spin, so an
-//     oversubscribed machine does not burn its cores (OMP_WAIT_POLICY sets
-//     the spin, as it does OpenMP's).
+//     barrier that sleeps (futex) only after a bounded spin (~100 us by
+//     default), so an oversubscribed machine does not burn its cores
+//     (OMP_WAIT_POLICY sets the spin, as it does OpenMP's).
 // Team::share() splits [0, n) into contiguous static ranges; as with
 // schedule(static), what a thread computes never changes a result that is
 // summed in a fixed order.
@@ -17,9 +17,11 @@
 
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cstdint>
 #include <cstdlib>
 #include <exception>
+#include <limits>
 #include <string_view>
 #include <utility>
 
@@ -61,25 +63,35 @@ class SpinBarrier {
 
  private:
   // How long a waiting thread spins before it sleeps, after OpenMP's own
-  // setting: OMP_WAIT_POLICY=passive sleeps at once (a shared or
-  // oversubscribed machine), active spins ~1 ms, and unset ~5 us (a pause
-  // is ~20 ns here): longer than a barrier's usual wait, short enough that
-  // an oversubscribed core soon goes to the thread that is late.
-  static int spins() {
-    static const int n = [] {
+  // setting: OMP_WAIT_POLICY=passive sleeps at once, active spins ~2 ms,
+  // and unset ~100 us. A sleep costs ~35 us of wake-up here (a VM), more
+  // than a whole force evaluation at N = 4096 on two threads, so the
+  // default spins longer than any wait inside a minimisation on a quiet
+  // machine (an unbalanced pass waits a few us), yet a thread whose partner
+  // lost its core sleeps soon. (A count of 256 pauses, ~5 us, slept on
+  // most barriers of an N = 4096 AQS step: two threads were slower than one.)
+  static std::int64_t spin_nanoseconds() {
+    static const std::int64_t ns = [] {
       const char* policy = std::getenv("OMP_WAIT_POLICY");
       const std::string_view p = policy ? policy : "";
-      if (p == "passive" || p == "PASSIVE") return 0;
-      if (p == "active" || p == "ACTIVE") return 1 << 16;
-      return 1 << 8;
+      if (p == "passive" || p == "PASSIVE") return std::int64_t(0);
+      if (p == "active" || p == "ACTIVE") return std::int64_t(2'000'000);
+      return std::int64_t(100'000);
     }();
-    return n;
+    return ns;
   }
 
   void spin_then_sleep(unsigned gen) {
-    for (int k = 0, n = spins(); k < n; ++k) {
-      if (generation_.load(std::memory_order_acquire) != gen) return;
-      pause();
+    if (const std::int64_t budget = spin_nanoseconds(); budget > 0) {
+      const auto start = std::chrono::steady_clock::now();
+      for (;;) {
+        // The clock is read once per 64 pauses (~1 us): cheap beside them.
+        for (int k = 0; k < 64; ++k) {
+          if (generation_.load(std::memory_order_acquire) != gen) return;
+          pause();
+        }
+        if (std::chrono::steady_clock::now() - start > std::chrono::nanoseconds(budget)) break;
+      }
     }
     sleepers_.fetch_add(1, std::memory_order_seq_cst);
     while (generation_.load(std::memory_order_seq_cst) == gen) generation_.wait(gen, std::memory_order_seq_cst);
@@ -138,13 +150,14 @@ inline std::uint64_t next_team_id() {
 }
 }  // namespace detail
 
-// body(team) on every thread of a team of up to omp_get_max_threads()
-// threads (one, without an OpenMP region, when only one is allowed or when
-// called inside a parallel region). An exception in any thread ends the
-// team and is rethrown here (the first one, if several threads throw).
+// body(team) on every thread of a team of up to min(omp_get_max_threads(),
+// max_threads) threads (one, without an OpenMP region, when only one is
+// allowed or when called inside a parallel region). An exception in any
+// thread ends the team and is rethrown here (the first one, if several
+// threads throw).
 template <class Body>
-void run_team(Body&& body) {
-  const int threads = omp_in_parallel() ? 1 : omp_get_max_threads();
+void run_team(Body&& body, int max_threads = std::numeric_limits<int>::max()) {
+  const int threads = omp_in_parallel() ? 1 : std::min(omp_get_max_threads(), max_threads);
   if (threads <= 1) {
     Team team = Team::alone();
     body(team);
@@ -178,6 +191,56 @@ void run_team(Body&& body) {
   }
   if (failure) std::rethrow_exception(failure);
 }
+
+// The size of a team that runs the same kind of work again and again (a
+// minimiser, once per AQS step): the full team or one thread, whichever
+// took less time per unit of work when last measured. Results do not depend
+// on it (a team's sums are thread-count invariant), only the time does, and
+// the break-even moves with N and with the machine's load: on this 2-core
+// VM at a load of 10-15 (other builds) a FIRE evaluation at N = 2048 took
+// 0.13 ms on one thread and 0.3-1.4 ms on a team of two, each barrier
+// waiting for a partner that had lost its core. So no fixed threshold in N
+// holds, and the choice is measured as the run goes: the first two runs
+// time both sizes, then the slower one is tried again after 4 runs, 8,
+// 16, ... up to 64 while it keeps losing (every 4 again once it wins).
+class TeamSizeChoice {
+ public:
+  // The size for the next run, given the full team's size.
+  int next(int full) {
+    if (full <= 1) return 1;
+    if (rate_[1] <= 0) return full;
+    if (rate_[0] <= 0) return 1;
+    const int best = rate_[0] <= rate_[1] ? 0 : 1;
+    if (--until_retry_ > 0) return best == 0 ? 1 : full;
+    return best == 0 ? full : 1;
+  }
+
+  // A run on `size` threads took `seconds` for `work` units (> 0).
+  void record(int size, double seconds, double work) {
+    if (!(work > 0) || !(seconds >= 0)) return;
+    const int k = size > 1 ? 1 : 0;
+    const double rate = seconds / work;
+    const bool known = rate_[0] > 0 && rate_[1] > 0;
+    const bool retry = known && until_retry_ <= 0;
+    if (!retry) {  // the size in use: smoothed
+      rate_[k] = rate_[k] > 0 ? 0.5 * (rate_[k] + rate) : rate;
+      if (!known && rate_[0] > 0 && rate_[1] > 0) until_retry_ = interval_;
+      return;
+    }
+    const bool won = rate < rate_[1 - k];
+    rate_[k] = rate;  // the retried size: its newest figure
+    interval_ = won ? kFirstInterval : std::min(2 * interval_, kLongestInterval);
+    until_retry_ = interval_;
+  }
+
+  // Seconds per unit of work measured for one thread and for the full team (0: not yet).
+  double rate(bool full) const { return rate_[full ? 1 : 0]; }
+
+ private:
+  static constexpr int kFirstInterval = 4, kLongestInterval = 64;
+  double rate_[2] = {0, 0};
+  int interval_ = kFirstInterval, until_retry_ = 0;
+};
 
 // Loop over [0, n) split across the team, each index once.
 template <class Body>
