@@ -11,6 +11,7 @@
 #pragma once
 #include <algorithm>
 #include <cmath>
+#include <omp.h>
 #include <limits>
 #include <optional>
 #include <span>
@@ -67,40 +68,60 @@ class EngineObjective final : public minimisation::Objective {
       saved_velocity_[t] = p_.velocity[index_[t]];
       p_.velocity[index_[t]] = Vec<D>{};
     }
-    moved_since_test_ = std::numeric_limits<double>::infinity();  // x may be anywhere: test at the first call
+    // x may be anywhere: test at the first call. One slot per thread a team may have.
+    since_test_.assign(std::size_t(std::max(1, omp_get_max_threads())), {std::numeric_limits<double>::infinity()});
   }
 
   Arrays arrays() override { return {flat(p_.position), flat(p_.velocity), flat(p_.force)}; }
 
-  // The rebuild test and a rebuild are the leader's (rare: the summed moves
-  // skip the test until they could have used the skin); the force passes
-  // are the team's.
-  double evaluate_arrays(const Team& team, double moved, bool with_energy) override {
-    team.barrier();  // every thread's moves are done
-    if (team.leader()) {
-      moved_since_test_ += moved;
-      if (might_need_rebuild()) {
+  // Every thread adds `moved` (the same value on all: the minimiser's folded
+  // sums) to its own copy of the bound, so all take the same decision with
+  // no barrier while the bound says no rebuild is possible (nearly every
+  // call). Only then must the moves be done everywhere: the exact test and
+  // a rebuild are the leader's, between two barriers. With `packed` the
+  // minimiser's passes wrote the records (moved_entries) and ended in a
+  // barrier, so the force pass starts at its pairs; a rebuild re-sorts the
+  // particles, and the records are packed again.
+  double evaluate_arrays(const Team& team, double moved, bool with_energy, bool packed) override {
+    double& since = since_test_[std::size_t(team.rank())].value;
+    since += moved;
+    bool records_packed = packed;
+    if (might_need_rebuild(since)) {
+      team.barrier();  // every thread's moves are done
+      if (team.leader()) {
+        rebuilt_ = false;
         const double d2 = max_displacement2();
         if (std::isfinite(d2) && list_.needs_rebuild_given(d2, strain_)) {
           rebuild_in_place();
-          moved_since_test_ = 0;
+          rebuilt_ = true;
+          tested_bound_ = 0;
         } else {
-          moved_since_test_ = std::sqrt(d2);  // NaN with a non-finite position: tested again next time
+          tested_bound_ = std::sqrt(d2);  // NaN with a non-finite position: tested again next time
         }
       }
+      team.barrier();
+      since = tested_bound_;  // both rewritten only after the next test's first barrier
+      records_packed = records_packed && !rebuilt_;
+    } else if (!packed) {
+      team.barrier();  // the moves are done before the force pass packs them in its own split
     }
-    team.barrier();
     if (!with_energy) {
       // No pair sums: the kernel's lightest form.
-      forces_in_team(team, p_, box_, list_, law_, 0.0, NoFollowUp{}, false, false);
+      forces_in_team(team, p_, box_, list_, law_, 0.0, NoFollowUp{}, records_packed, false);
       team.barrier();
       return std::numeric_limits<double>::quiet_NaN();
     }
-    forces_in_team(team, p_, box_, list_, energy_only(law_), 0.0, NoFollowUp{}, false, true);
+    forces_in_team(team, p_, box_, list_, energy_only(law_), 0.0, NoFollowUp{}, records_packed, true);
     team.barrier();
     if (team.leader()) sums_ = block_sums_total<D>(list_.force_scratch());
     team.barrier();
     return sums_.energy;
+  }
+
+  // The records of particles [begin / D, end / D), the force pass's input.
+  void moved_entries(std::size_t begin, std::size_t end) override {
+    auto& records = list_.force_scratch().template records_for<Law>();
+    for (std::size_t i = begin / D; i < end / D; ++i) pack_particle(p_, std::int64_t(i), records[i]);
   }
 
   double energy_of_arrays() override {
@@ -139,11 +160,10 @@ class EngineObjective final : public minimisation::Objective {
   static std::span<double> flat(std::vector<Vec<D>>& v) { return {v.empty() ? nullptr : &v[0][0], v.size() * D}; }
 
   // The list's displacement test needs no pass over the particles while the
-  // moves since the last exact test, added up, cannot have used the skin:
-  // the test is monotone in the largest displacement, and this sum bounds it.
-  bool might_need_rebuild() const {
-    return !(moved_since_test_ < std::numeric_limits<double>::infinity()) ||
-           list_.needs_rebuild_given(moved_since_test_ * moved_since_test_, strain_);
+  // moves since the last exact test, added up (`bound`), cannot have used the
+  // skin: the test is monotone in the largest displacement, and this sum bounds it.
+  bool might_need_rebuild(double bound) const {
+    return !(bound < std::numeric_limits<double>::infinity()) || list_.needs_rebuild_given(bound * bound, strain_);
   }
 
   // max_i |d_i|^2 (the list's nonaffine displacement); NaN if a position is not finite.
@@ -184,7 +204,14 @@ class EngineObjective final : public minimisation::Objective {
   ContactSums<D> sums_;
   std::vector<Vec<D>> saved_velocity_;   // tag order, while the velocity array is lent
   std::vector<Vec<D>> scratch_position_;  // continuous positions in tag order, at in-place rebuilds
-  double moved_since_test_ = std::numeric_limits<double>::infinity();  // bound on the displacement since the last exact test
+  // Per thread of the team: a bound on the displacement since the last exact
+  // test (each thread its own line, so the additions share no cache line).
+  struct alignas(64) Bound {
+    double value;
+  };
+  std::vector<Bound> since_test_;
+  double tested_bound_ = 0;  // the last exact test's answer, the leader's to write
+  bool rebuilt_ = false;     // whether that test rebuilt the list, likewise
 };
 
 }  // namespace granflow

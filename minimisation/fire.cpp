@@ -1,7 +1,10 @@
 #include "fire.hpp"
 
+#include <omp.h>
+
 #include <algorithm>
 #include <atomic>
+#include <chrono>
 #include <cmath>
 #include <limits>
 #include <optional>
@@ -110,17 +113,22 @@ std::array<double, 2> update_block(double* __restrict x, double* __restrict v, c
   return {w2max, back2max};
 }
 
+// The update pass; each block's new positions go to the objective's copy
+// (moved_entries) while they are in cache.
+template <class State>
 std::array<double, 2> update(const Team& team, ReduceBuffers& buffers, const Objective::Arrays& a,
-                             const StepCoefficients& c, int d) {
+                             const StepCoefficients& c, int d, State& state) {
   double* x = a.x.data();
   double* v = a.v.data();
   const double* f = a.f.data();
   return blocked_reduce<2>(
       team, buffers.update, a.x.size(),
       [&](std::size_t begin, std::size_t end) {
-        return d == 3   ? update_block<3>(x, v, f, c, begin, end, d)
-               : d == 2 ? update_block<2>(x, v, f, c, begin, end, d)
-                        : update_block<0>(x, v, f, c, begin, end, d);
+        const auto m = d == 3   ? update_block<3>(x, v, f, c, begin, end, d)
+                       : d == 2 ? update_block<2>(x, v, f, c, begin, end, d)
+                                : update_block<0>(x, v, f, c, begin, end, d);
+        state.moved_entries(begin, end);
+        return m;
       },
       [](std::array<double, 2>& t, const std::array<double, 2>& q) {
         t[0] = std::max(t[0], q[0]);
@@ -146,11 +154,12 @@ class OwnArrays {
     a_ = {x, v, f};
   }
   template <class Body>
-  void run(Body&& body) {
+  void run(Body&& body, int) {
     body(Team::alone());
   }
   Objective::Arrays arrays() const { return a_; }
-  double evaluate(const Team&, double) { return o_.evaluate(x_, a_.f); }
+  double evaluate(const Team&, double, bool) { return o_.evaluate(x_, a_.f); }
+  void moved_entries(std::size_t, std::size_t) {}
   bool energy_computed() const { return true; }
   double energy() const { return std::numeric_limits<double>::quiet_NaN(); }  // never asked
   void finish() {}
@@ -170,11 +179,14 @@ class LentArrays {
     o_.load_arrays(x);
   }
   template <class Body>
-  void run(Body&& body) {
-    run_team(body);
+  void run(Body&& body, int team_size) {
+    run_team(body, team_size);
   }
   Objective::Arrays arrays() { return o_.arrays(); }
-  double evaluate(const Team& team, double moved) { return o_.evaluate_arrays(team, moved, with_energy_); }
+  double evaluate(const Team& team, double moved, bool packed) {
+    return o_.evaluate_arrays(team, moved, with_energy_, packed);
+  }
+  void moved_entries(std::size_t begin, std::size_t end) { o_.moved_entries(begin, end); }
   bool energy_computed() const { return with_energy_; }
   double energy() { return o_.energy_of_arrays(); }
   void finish() { o_.store_arrays(x_); }
@@ -185,10 +197,23 @@ class LentArrays {
   bool with_energy_;
 };
 
-// How one thread's run of the FIRE loop ended (the same on every thread).
+// How one thread's run of the FIRE loop ended (the same on every thread);
+// suspended: at the team's probe, to go on alone (status unset).
 struct Outcome {
   Status status = Status::converged;
   std::int64_t iterations = 0;
+  Evaluator::Point point;
+  bool suspended = false;
+};
+
+// The FIRE loop's variables between two steps: what a run that goes on
+// from a suspended one needs (the arrays hold x, v and f of `point`).
+struct LoopState {
+  bool started = false;
+  std::int64_t step = 1;  // the next step
+  double dt = 0, alpha = 0;
+  int downhill = 0, uphill = 0;  // consecutive steps with P > 0 and with P <= 0
+  StepSums s;
   Evaluator::Point point;
 };
 
@@ -198,28 +223,61 @@ struct Outcome {
 // slot comes after all have read it.
 using InterruptSlots = std::array<std::atomic<bool>, 2>;
 
+// A team on trial: at step kProbeStep its leader compares the time taken
+// with what one thread would have taken (beat, seconds per evaluation) and
+// all threads read the verdict after a barrier. One step of a team that
+// lost its cores costs a few ms (a 2-core VM at load 10 ran 10x slower than
+// one thread), so it is not kept for a whole minimisation.
+struct Probe {
+  static constexpr std::int64_t kProbeStep = 48;
+  double beat = 0;  // 0: no trial; < 0: a trial always lost (tests)
+  std::chrono::steady_clock::time_point start;
+  std::atomic<bool> lost{false};
+};
+
 // The FIRE loop as run by one thread of `team`: every thread takes the
 // same decisions from the same folded sums, and works on its share of the
-// arrays. eval is this thread's own bookkeeping.
+// arrays. eval is this thread's own bookkeeping, st its loop variables
+// (from a suspended run, or fresh).
 template <class State>
 Outcome fire_loop(const Team& team, Objective& objective, State& state, const MinimiserSettings& settings,
-                  Evaluator& eval, ReduceBuffers& buffers, InterruptSlots& interrupt) {
+                  Evaluator& eval, ReduceBuffers& buffers, InterruptSlots& interrupt, LoopState& st, Probe& probe) {
   const FireSettings& p = settings.fire;
   const int d = objective.dimension();
   const double max_step = std::min(p.max_step, objective.max_step_hint());
+  auto finish = [&](Status status, std::int64_t iterations) { return Outcome{status, iterations, st.point}; };
 
-  double energy = state.evaluate(team, std::numeric_limits<double>::infinity());
   Objective::Arrays a = state.arrays();
-  StepSums s = step_sums(team, buffers, a, d);
-  Evaluator::Point point = eval.judge(energy, norms_of(s), state.energy_computed());
-  auto finish = [&](Status status, std::int64_t iterations) { return Outcome{status, iterations, point}; };
-  if (!point.finite) return finish(Status::non_finite, 0);
-  if (point.converged) return finish(Status::converged, 0);
-
-  double dt = p.dt_start, alpha = p.alpha_start;
-  int downhill = 0, uphill = 0;  // consecutive steps with P > 0 and with P <= 0
-  for (std::int64_t step = 1;; ++step) {
+  if (!st.started) {
+    st.started = true;
+    const double energy = state.evaluate(team, std::numeric_limits<double>::infinity(), false);
+    a = state.arrays();
+    st.s = step_sums(team, buffers, a, d);
+    st.point = eval.judge(energy, norms_of(st.s), state.energy_computed());
+    if (!st.point.finite) return finish(Status::non_finite, 0);
+    if (st.point.converged) return finish(Status::converged, 0);
+    st.dt = p.dt_start;
+    st.alpha = p.alpha_start;
+  }
+  // In registers for the loop; back into st only on suspension.
+  double dt = st.dt, alpha = st.alpha;
+  int downhill = st.downhill, uphill = st.uphill;
+  StepSums s = st.s;
+  for (std::int64_t step = st.step;; ++step) {
     if (step > settings.max_iterations || eval.budget_exhausted()) return finish(Status::max_iterations, step - 1);
+    if (step == Probe::kProbeStep && probe.beat != 0 && team.size() > 1) {
+      if (team.leader()) {
+        const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - probe.start).count();
+        probe.lost.store(probe.beat < 0 || seconds > probe.beat * double(eval.evaluations()), std::memory_order_relaxed);
+      }
+      team.barrier();
+      if (probe.lost.load(std::memory_order_relaxed)) {
+        st = {true, step, dt, alpha, downhill, uphill, s, st.point};
+        Outcome o = finish(Status::converged, step - 1);
+        o.suspended = true;
+        return o;
+      }
+    }
     if (step > 1 && interrupt[(step - 1) & 1].load(std::memory_order_relaxed))
       return finish(Status::interrupted, step - 1);
     if (team.leader() && settings.interrupt) interrupt[step & 1].store(settings.interrupt(), std::memory_order_relaxed);
@@ -250,7 +308,7 @@ Outcome fire_loop(const Team& team, Objective& objective, State& state, const Mi
         downhill_step ? std::max(0.0, s.v2 + 2.0 * dt * s.fv + dt * dt * s.f2) : dt * dt * s.f2;
     const double keep = 1.0 - alpha, towards_f = s.f2 > 0 ? alpha * std::sqrt(v2_kicked / s.f2) : 0.0;
     const double back = downhill_step ? 0.0 : 0.5 * dt, kept_v = downhill_step ? 1.0 : 0.0;
-    const auto m = update(team, buffers, a, {dt, keep, towards_f, kept_v, back}, d);
+    const auto m = update(team, buffers, a, {dt, keep, towards_f, kept_v, back}, d, state);
     // Cap the largest particle displacement by slowing all particles down:
     // x then moves by exactly dt v, and the cap can only remove kinetic
     // energy. (Shortening the step instead, with v kept, lets v grow while x
@@ -259,38 +317,69 @@ Outcome fire_loop(const Team& team, Objective& objective, State& state, const Mi
     const double vmax = std::sqrt(m[0]);
     double drift = dt * vmax;
     if (drift > max_step) {
+      // In the update's blocks, each passed to the objective again, then a
+      // barrier: evaluate() is told all moves are packed and done.
       const double slow = max_step / drift, excess = dt * (1.0 - slow);
-      for_each_in_share(team, std::int64_t(a.x.size()), [&](std::int64_t i) {
-        a.x[i] -= excess * a.v[i];
-        a.v[i] *= slow;
-      });
+      const auto [first, last] = team.share(std::int64_t(block_count(a.x.size())));
+      for (std::int64_t b = first; b < last; ++b) {
+        const std::size_t begin = std::size_t(b) * detail::kBlock, end = std::min(a.x.size(), begin + detail::kBlock);
+        for (std::size_t i = begin; i < end; ++i) {
+          a.x[i] -= excess * a.v[i];
+          a.v[i] *= slow;
+        }
+        state.moved_entries(begin, end);
+      }
+      team.barrier();
       drift = max_step;
     }
     const double moved = drift + back * std::sqrt(m[1]);  // per particle |dt v - back v_old| <= this
 
-    energy = state.evaluate(team, moved);
+    const double energy = state.evaluate(team, moved, true);
     a = state.arrays();
     s = step_sums(team, buffers, a, d);
-    point = eval.judge(energy, norms_of(s), state.energy_computed());
-    if (!point.finite) return finish(Status::non_finite, step);
-    if (point.converged) return finish(Status::converged, step);
+    st.point = eval.judge(energy, norms_of(s), state.energy_computed());
+    if (!st.point.finite) return finish(Status::non_finite, step);
+    if (st.point.converged) return finish(Status::converged, step);
   }
 }
 
+// How the team of a run did, for TeamSizeChoice.
+struct TeamRun {
+  int size = 1;
+  double beat = 0;                 // seconds per evaluation of one thread, to be beaten (Probe::beat)
+  double seconds = 0;              // on `size` threads
+  std::int64_t evaluations = 0;    // on `size` threads
+  bool lost = false;               // the trial was lost and the run went on alone
+};
+
 template <class State>
-MinimiserResult run_fire(Objective& objective, State& state, const MinimiserSettings& settings) {
+MinimiserResult run_fire(Objective& objective, State& state, const MinimiserSettings& settings, TeamRun& run) {
   ReduceBuffers buffers(objective.size());
   Outcome outcome;
   std::optional<Evaluator> leader;
+  LoopState loop;
   InterruptSlots interrupt{};
-  state.run([&](const Team& team) {
-    Evaluator eval(objective, settings);
-    const Outcome o = fire_loop(team, objective, state, settings, eval, buffers, interrupt);
+  Probe probe;
+  probe.beat = run.beat;
+  probe.start = std::chrono::steady_clock::now();
+  const auto body = [&](const Team& team) {
+    Evaluator eval = leader ? *leader : Evaluator(objective, settings);
+    LoopState st = loop;
+    const Outcome o = fire_loop(team, objective, state, settings, eval, buffers, interrupt, st, probe);
+    team.barrier();  // all have read `loop` and `leader`
     if (team.leader()) {
       outcome = o;
       leader.emplace(eval);
+      loop = st;
     }
-  });
+  };
+  state.run(body, run.size);
+  run.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - probe.start).count();
+  run.evaluations = leader->evaluations();
+  if (outcome.suspended) {  // on alone, from where the team stopped: the same steps
+    run.lost = true;
+    state.run(body, 1);
+  }
   if (!state.energy_computed() && outcome.point.finite) outcome.point.energy = state.energy();
   state.finish();
   return leader->result(outcome.status, outcome.iterations, outcome.point);
@@ -303,10 +392,25 @@ MinimiserResult Fire::minimise(Objective& objective, std::span<double> x, const 
   if (objective.has_arrays()) {
     // The energy is needed at every evaluation only for the relative test's force scale.
     LentArrays state(objective, x, settings.convergence.kind == ToleranceKind::relative);
-    return run_fire(objective, state, settings);
+    const int full = omp_in_parallel() ? 1 : std::min(omp_get_max_threads(), omp_get_thread_limit());
+    TeamRun run;
+    run.size = policy_ == TeamPolicy::chosen ? team_size_.next(full) : full;
+    if (policy_ == TeamPolicy::chosen && run.size > 1) run.beat = team_size_.rate(false);
+    if (policy_ == TeamPolicy::full_then_alone) run.beat = -1;
+    const auto start = std::chrono::steady_clock::now();
+    const MinimiserResult r = run_fire(objective, state, settings, run);
+    if (run.lost) {
+      team_size_.record(run.size, run.seconds, double(run.evaluations));
+      team_size_.record(1, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - run.seconds,
+                        double(r.force_evaluations - run.evaluations));
+    } else {
+      team_size_.record(run.size, run.seconds, double(r.force_evaluations));
+    }
+    return r;
   }
   OwnArrays state(objective, x, force_, velocity_);
-  return run_fire(objective, state, settings);
+  TeamRun run;
+  return run_fire(objective, state, settings, run);
 }
 
 }  // namespace granflow::minimisation

@@ -8,6 +8,7 @@
 #include <vector>
 
 #include "minimiser.hpp"
+#include "team.hpp"
 
 namespace granflow::minimisation {
 
@@ -16,8 +17,20 @@ class Fire final : public Minimiser {
   std::string_view name() const override { return "fire"; }
   MinimiserResult minimise(Objective& objective, std::span<double> x, const MinimiserSettings& settings) override;
 
+  // In place (an objective that lends its arrays), each minimisation runs
+  // on one team of threads: by default (chosen) of the size that took less
+  // time per evaluation in this instance's earlier runs (TeamSizeChoice,
+  // team.hpp), a team on trial going on alone if it is slower than one
+  // thread at its probe step; full always takes every thread allowed
+  // (benchmarks of the team itself); full_then_alone takes them and goes on
+  // alone at the probe (tests of that path). The result is the same.
+  enum class TeamPolicy { chosen, full, full_then_alone };
+  void team_policy(TeamPolicy policy) { policy_ = policy; }
+
  private:
   std::vector<double> force_, velocity_;
+  TeamSizeChoice team_size_;
+  TeamPolicy policy_ = TeamPolicy::chosen;
 };
 
 }  // namespace granflow::minimisation

@@ -74,10 +74,17 @@ class Objective {
   // unknown), so the objective may skip tests that only matter after large
   // moves. With with_energy false the returned U may be NaN and
   // force_scale() need not follow (then ask energy_of_arrays() at the end).
-  virtual double evaluate_arrays(const Team& /*team*/, double /*moved*/, bool /*with_energy*/) {
+  // packed: every entry of x written since the previous call went through
+  // moved_entries() after its write, and a barrier of the team followed
+  // the last of them (the call may then skip a pass and a barrier).
+  virtual double evaluate_arrays(const Team& /*team*/, double /*moved*/, bool /*with_energy*/, bool /*packed*/) {
     no_arrays();
     return 0;
   }
+  // The calling thread has just written entries [begin, end) of x (whole
+  // particles): an objective that keeps its own copy of the positions takes
+  // them now, while they are in the thread's cache.
+  virtual void moved_entries(std::size_t /*begin*/, std::size_t /*end*/) {}
   // U at the arrays' x, the forces untouched (no force evaluation).
   virtual double energy_of_arrays() { no_arrays(); return 0; }
   // The arrays' x back into x (the minimiser's layout); the lent velocity
