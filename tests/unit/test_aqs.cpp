@@ -11,12 +11,14 @@
 //    ~1e-2 on packings of this size); rattlers excluded by comparing the
 //    particles with contacts only.
 #include <gtest/gtest.h>
+#include <omp.h>
 
 #include <cmath>
 #include <limits>
 #include <vector>
 
 #include "minimisation/aqs/aqs_system.hpp"
+#include "minimisation/fire.hpp"
 #include "minimisation/minimiser.hpp"
 #include "packing.hpp"
 
@@ -185,6 +187,63 @@ void minimisers_agree(int n, double phi) {
 
 TEST(Aqs, ThreeMinimisersReachTheSameMinimum2D) { minimisers_agree<2>(64, 0.88); }
 TEST(Aqs, ThreeMinimisersReachTheSameMinimum3D) { minimisers_agree<3>(64, 0.68); }
+
+// AQS by FIRE on a team of two threads gives the bits of one thread: the
+// team's passes (update, packing, force pass, reductions, rebuild test and
+// rebuilds) and the team-size choice, which may run a minimisation on a
+// team and go on alone after its probe. A random start (rebuilds in the
+// first minimisation), then strain steps of 1e-3 (events at this size).
+// N = 1024: 8 summation blocks, so both threads hold several.
+struct AqsTrace {
+  std::vector<double> energy, stress;
+  std::vector<std::int64_t> evaluations;
+  std::vector<Vec<3>> position;
+};
+
+AqsTrace aqs_trace(int threads, minimisation::Fire::TeamPolicy policy, int steps) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(threads);
+  Box<3> box{box_length_for<3>(1024, 1.4, 0.66), 0.0};
+  AqsSystem<3> s(random_mixture<3>(1024, 1.4, box, 5), box, 0.2, Harmonic{1.0});
+  s.start();
+  minimisation::Fire fire;
+  fire.team_policy(policy);
+  minimisation::MinimiserSettings settings;
+  AqsTrace t;
+  for (int k = 0; k <= steps; ++k) {
+    if (k > 0) s.apply_strain(1e-3);
+    const auto r = s.minimise(fire, settings);
+    EXPECT_EQ(r.status, minimisation::Status::converged) << k;
+    const StateObservables o = s.observe(false);
+    t.energy.push_back(o.potential_energy);
+    t.stress.push_back(o.shear_stress);
+    t.evaluations.push_back(r.force_evaluations);
+  }
+  t.position = s.positions_by_tag();
+  omp_set_num_threads(saved);
+  return t;
+}
+
+void expect_same_bits(const AqsTrace& a, const AqsTrace& b) {
+  EXPECT_EQ(a.evaluations, b.evaluations);
+  EXPECT_EQ(a.energy, b.energy);  // operator== on doubles: bitwise here
+  EXPECT_EQ(a.stress, b.stress);
+  ASSERT_EQ(a.position.size(), b.position.size());
+  std::size_t differ = 0;
+  for (std::size_t t = 0; t < a.position.size(); ++t)
+    for (int m = 0; m < 3; ++m) differ += a.position[t][m] != b.position[t][m];
+  EXPECT_EQ(differ, 0u);
+}
+
+TEST(AqsThreads, FireTeamOfTwoGivesTheBitsOfOne) {
+  using Policy = minimisation::Fire::TeamPolicy;
+  const AqsTrace one = aqs_trace(1, Policy::full, 4);
+  expect_same_bits(one, aqs_trace(2, Policy::full, 4));
+  // A team that goes on alone from its probe step, in every minimisation.
+  expect_same_bits(one, aqs_trace(2, Policy::full_then_alone, 4));
+  // The chosen size (the first two runs time both sizes).
+  expect_same_bits(one, aqs_trace(2, Policy::chosen, 4));
+}
 
 // A non-finite position found at a pair-list rebuild is the engine's
 // NonFiniteError (exit code 4 at the CLI), not a generic exception.
