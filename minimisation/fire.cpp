@@ -380,7 +380,10 @@ MinimiserResult run_fire(Objective& objective, State& state, const MinimiserSett
     run.lost = true;
     state.run(body, 1);
   }
-  if (!state.energy_computed() && outcome.point.finite) outcome.point.energy = state.energy();
+  if (!state.energy_computed() && outcome.point.finite) {
+    const ThreadCap cap(run.lost ? 1 : run.size);
+    outcome.point.energy = state.energy();
+  }
   state.finish();
   return leader->result(outcome.status, outcome.iterations, outcome.point);
 }

@@ -26,6 +26,7 @@ class Fire final : public Minimiser {
   // alone at the probe (tests of that path). The result is the same.
   enum class TeamPolicy { chosen, full, full_then_alone };
   void team_policy(TeamPolicy policy) { policy_ = policy; }
+  int team_size(int full) const override { return policy_ == TeamPolicy::chosen ? team_size_.preferred(full) : full; }
 
  private:
   std::vector<double> force_, velocity_;

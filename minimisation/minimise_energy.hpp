@@ -5,6 +5,8 @@
 // energy-minimum start of a random packing (md with packing.relax =
 // "minimise", aqs always).
 #pragma once
+#include <omp.h>
+
 #include <vector>
 
 #include "minimisation/engine_objective.hpp"
@@ -21,7 +23,10 @@ minimisation::MinimiserResult minimise_energy(Particles<D>& p, Box<D>& box, Pair
   std::vector<double> x = objective.positions();
   const auto r = minimiser.minimise(objective, x, settings);
   // The minimum's full sums (virials too): one more evaluation at the same positions.
-  if (sums) *sums = energy_and_forces(p, box, list, law);
+  if (sums) {
+    const ThreadCap cap(minimiser.team_size(omp_get_max_threads()));
+    *sums = energy_and_forces(p, box, list, law);
+  }
   return r;
 }
 

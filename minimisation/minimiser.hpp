@@ -22,6 +22,11 @@ class Minimiser {
   // settings; every other outcome is the result's status. Not thread-safe:
   // one minimise() per instance at a time (instances keep work arrays).
   virtual MinimiserResult minimise(Objective& objective, std::span<double> x, const MinimiserSettings& settings) = 0;
+
+  // The threads this minimiser's next in-place run would likely take, of
+  // `full` allowed: the work around its runs (a strain step, the sums of
+  // the minimum) may follow it (ThreadCap, team.hpp).
+  virtual int team_size(int full) const { return full; }
 };
 
 inline constexpr std::array<std::string_view, 3> kMinimiserNames{"fire", "lbfgs", "gradient-flow"};

@@ -233,6 +233,13 @@ class TeamSizeChoice {
     until_retry_ = interval_;
   }
 
+  // The size that is faster by the figures so far (the full team until
+  // both are measured), without counting a run.
+  int preferred(int full) const {
+    if (full <= 1 || rate_[0] <= 0 || rate_[1] <= 0) return std::max(1, full);
+    return rate_[0] <= rate_[1] ? 1 : full;
+  }
+
   // Seconds per unit of work measured for one thread and for the full team (0: not yet).
   double rate(bool full) const { return rate_[full ? 1 : 0]; }
 
@@ -240,6 +247,22 @@ class TeamSizeChoice {
   static constexpr int kFirstInterval = 4, kLongestInterval = 64;
   double rate_[2] = {0, 0};
   int interval_ = kFirstInterval, until_retry_ = 0;
+};
+
+// At most n threads for the OpenMP regions and teams started in this scope
+// (the work around a minimisation follows the minimiser's team size: on a
+// loaded machine each region of two threads waits milliseconds for a core).
+class ThreadCap {
+ public:
+  explicit ThreadCap(int n) : saved_(omp_get_max_threads()) {
+    if (n >= 1 && n < saved_) omp_set_num_threads(n);
+  }
+  ~ThreadCap() { omp_set_num_threads(saved_); }
+  ThreadCap(const ThreadCap&) = delete;
+  ThreadCap& operator=(const ThreadCap&) = delete;
+
+ private:
+  int saved_;
 };
 
 // Loop over [0, n) split across the team, each index once.

@@ -3,7 +3,10 @@
 // Velocities are zero throughout; the pair list keeps its displacement
 // rebuild test for the nonaffine moves of the minimiser.
 #pragma once
+#include <omp.h>
+
 #include <cstdint>
+#include <limits>
 #include <vector>
 
 #include "box.hpp"
@@ -51,6 +54,7 @@ class AqsSystem {
   }
 
   void apply_strain(double dgamma) {
+    const ThreadCap cap(threads_);
     apply_affine_strain(p_, box_, dgamma);
     strain_ += dgamma;
   }
@@ -60,6 +64,7 @@ class AqsSystem {
   // minimiser's first evaluation would (so the minimisation that follows
   // starts from the same list and gives the same bits).
   double energy() {
+    const ThreadCap cap(threads_);
     if (list_.needs_rebuild(p_, strain_)) list_.rebuild(p_, box_, strain_);
     sums_ = evaluate();
     return sums_.energy;
@@ -67,9 +72,14 @@ class AqsSystem {
 
   // Minimises U at the current strain; on return the forces and sums are
   // those of the returned state (the minimisers' contract).
+  // The work of a step around its minimisation then takes the minimiser's
+  // team size (ThreadCap): on a loaded machine each of its few OpenMP
+  // regions on two threads cost milliseconds.
   minimisation::MinimiserResult minimise(minimisation::Minimiser& m, const minimisation::MinimiserSettings& s) {
-    return with_law(kind_, law_,
-                    [&](const auto& law) { return minimise_energy(p_, box_, list_, law, strain_, m, s, &sums_); });
+    const auto r = with_law(kind_, law_,
+                            [&](const auto& law) { return minimise_energy(p_, box_, list_, law, strain_, m, s, &sums_); });
+    threads_ = m.team_size(omp_get_max_threads());
+    return r;
   }
 
   Saved save() const {
@@ -77,6 +87,7 @@ class AqsSystem {
   }
 
   void revert(const Saved& s) {
+    const ThreadCap cap(threads_);
     p_ = s.particles;
     box_ = s.box;
     strain_ = s.strain;
@@ -101,7 +112,10 @@ class AqsSystem {
     return du;
   }
 
-  StateObservables observe(bool with_rattlers) const { return make_observables(p_, box_, list_, sums_, with_rattlers); }
+  StateObservables observe(bool with_rattlers) const {
+    const ThreadCap cap(threads_);
+    return make_observables(p_, box_, list_, sums_, with_rattlers);
+  }
 
   const Particles<D>& particles() const { return p_; }
   const Box<D>& box() const { return box_; }
@@ -121,6 +135,7 @@ class AqsSystem {
   PairList<D> list_;
   double strain_;
   ContactSums<D> sums_;
+  int threads_ = std::numeric_limits<int>::max();  // the last minimiser's team size
 };
 
 }  // namespace granflow
