@@ -1,7 +1,14 @@
 find_package(GTest REQUIRED)
 include(GoogleTest)
-# One test binary per unit-test file; each TEST becomes a ctest entry.
-file(GLOB UNIT_TESTS CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_*.cpp)
+# One test binary per unit-test file; each TEST becomes a ctest entry. The
+# folders mirror the sources: engine (src/*.hpp), io, config, dynamics and
+# minimisation/aqs (the AQS driver and FIRE on the engine).
+set(UNIT_TEST_FOLDERS engine io config dynamics minimisation/aqs)
+set(UNIT_TESTS)
+foreach(folder ${UNIT_TEST_FOLDERS})
+  file(GLOB found CONFIGURE_DEPENDS ${CMAKE_CURRENT_SOURCE_DIR}/${folder}/test_*.cpp)
+  list(APPEND UNIT_TESTS ${found})
+endforeach()
 foreach(src ${UNIT_TESTS})
   get_filename_component(name ${src} NAME_WE)
   add_executable(${name} ${src})
@@ -45,7 +52,7 @@ if(CMAKE_SYSTEM_PROCESSOR MATCHES "x86_64|AMD64")
     list(GET parts 0 path)
     list(GET parts 1 march)
     set(name test_pair_kernel_${path})
-    add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/unit/test_pair_kernel.cpp)
+    add_executable(${name} ${CMAKE_CURRENT_SOURCE_DIR}/engine/test_pair_kernel.cpp)
     target_link_libraries(${name} PRIVATE granflow_engine_portable GTest::gtest GTest::gtest_main)
     target_compile_options(${name} PRIVATE -march=${march})
     target_compile_definitions(${name} PRIVATE GRANFLOW_EXPECT_KERNEL="${path}")

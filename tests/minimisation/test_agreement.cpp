@@ -9,8 +9,8 @@
 #include <vector>
 
 #include "minimiser.hpp"
-#include "testing/harmonic_spheres.hpp"
-#include "testing/packing.hpp"
+#include "fixtures/harmonic_spheres.hpp"
+#include "fixtures/packing.hpp"
 
 using namespace granflow::minimisation;
 using landscape::HarmonicSpheres;

@@ -7,7 +7,7 @@
 
 #include "convergence.hpp"
 #include "minimiser.hpp"
-#include "testing/quadratic_bowl.hpp"
+#include "fixtures/quadratic_bowl.hpp"
 
 using namespace granflow::minimisation;
 

@@ -8,8 +8,8 @@
 
 #include "minimiser.hpp"
 #include "reduce.hpp"
-#include "testing/packing.hpp"
-#include "testing/quadratic_bowl.hpp"
+#include "fixtures/packing.hpp"
+#include "fixtures/quadratic_bowl.hpp"
 
 using namespace granflow::minimisation;
 

@@ -8,8 +8,8 @@
 #include <vector>
 
 #include "minimiser.hpp"
-#include "testing/harmonic_spheres.hpp"
-#include "testing/quadratic_bowl.hpp"
+#include "fixtures/harmonic_spheres.hpp"
+#include "fixtures/quadratic_bowl.hpp"
 
 using namespace granflow::minimisation;
 using landscape::HarmonicSpheres;

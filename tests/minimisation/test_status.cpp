@@ -10,8 +10,8 @@
 
 #include "minimiser.hpp"
 #include "probe.hpp"
-#include "testing/packing.hpp"
-#include "testing/quadratic_bowl.hpp"
+#include "fixtures/packing.hpp"
+#include "fixtures/quadratic_bowl.hpp"
 
 using namespace granflow::minimisation;
 using landscape::Probe;
