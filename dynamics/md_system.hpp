@@ -80,7 +80,10 @@ class MdSystem {
     // build runs its own threads), the force pass: one region a step.
     slots_.resize(std::size_t(std::max(1, omp_get_max_threads())));  // a team is at most this large
     bool rebuild = false;
-    if (with_sums) kinetic_blocks_.resize(kinetic_blocks(p_.size()));
+    if (with_sums) {
+      kinetic_blocks_.resize(kinetic_blocks(p_.size()));
+      kinetic_made_.assign(kinetic_blocks_.size(), 0);
+    }
     run_team([&](const Team& team) {
       Slot mine;
       const auto [begin, end] = next_force_share(team, list_, n);
@@ -97,15 +100,30 @@ class MdSystem {
       // A non-finite position forces the rebuild, whose check names the particle.
       const bool rebuild_now = non_finite || list_.needs_rebuild_given(max_d2, strain_);
       if (team.leader()) rebuild = rebuild_now;
-      if (!rebuild_now) {
+      if (rebuild_now) return;
+      if (!with_sums) {
         with_law(par_.contact_law, par_.law,
-                 [&](const auto& law) { forces_in_team(team, p_, box_, list_, law, gd, kick, true, with_sums); });
-        if (with_sums) {  // the kinetic sums of the kicked velocities, in this region (no serial pass)
-          team.barrier();
-          for (std::size_t b = std::size_t(team.rank()); b < kinetic_blocks_.size(); b += std::size_t(team.size()))
-            kinetic_blocks_[b] = kinetic_block(p_, b);
-        }
+                 [&](const auto& law) { forces_in_team(team, p_, box_, list_, law, gd, kick, true, false); });
+        return;
       }
+      // The kinetic sums of the kicked velocities: a block of them as soon
+      // as this thread has kicked all of it (the pass kicks its particles
+      // in rising order, from `first`), while they are in cache and without
+      // a barrier; a block split between two threads is made after the
+      // region. (A barrier here cost a futex wake on every sample.)
+      std::int64_t first = -1;
+      const auto kick_and_sum = [&](std::int64_t i) {
+        kick(i);
+        if (first < 0) first = i;
+        const std::int64_t kb = std::int64_t(kKineticBlock);
+        if ((i + 1) % kb != 0 && i + 1 != n) return;
+        const std::size_t b = std::size_t(i / kb);
+        if (std::int64_t(b) * kb < first) return;
+        kinetic_blocks_[b] = kinetic_block(p_, b);
+        kinetic_made_[b] = 1;
+      };
+      with_law(par_.contact_law, par_.law,
+               [&](const auto& law) { forces_in_team(team, p_, box_, list_, law, gd, kick_and_sum, true, true); });
     });
     if (rebuild) {
       list_.rebuild(p_, box_, strain_);
@@ -120,7 +138,10 @@ class MdSystem {
     }
     if (!with_sums) return std::nullopt;
     kinetic_ = KineticSums<D>{};
-    for (const KineticSums<D>& b : kinetic_blocks_) kinetic_.add(b);
+    for (std::size_t b = 0; b < kinetic_blocks_.size(); ++b) {
+      if (!kinetic_made_[b]) kinetic_blocks_[b] = kinetic_block(p_, b);
+      kinetic_.add(kinetic_blocks_[b]);
+    }
     kinetic_step_ = step_;
     return block_sums_total<D>(list_.force_scratch());
   }
@@ -222,6 +243,7 @@ class MdSystem {
   double strain_ = 0;
   std::vector<Slot> slots_;
   std::vector<KineticSums<D>> kinetic_blocks_;  // made by the team of a step with sums
+  std::vector<std::uint8_t> kinetic_made_;      // which of them the team made
   KineticSums<D> kinetic_;                      // their total, of the state at kinetic_step_
   std::int64_t kinetic_step_ = -1;
 };
