@@ -19,7 +19,6 @@
 #include <array>
 #include <cmath>
 #include <cstdint>
-#include <new>
 #include <type_traits>
 
 #include "contact.hpp"
@@ -71,34 +70,20 @@ struct SumLanes {
   SumLanes() { elastic.fill(T(0.0)); damping.fill(T(0.0)); }
 };
 
-// A pair's terms of the sums: the spring part (energy, contacts, spring
-// force and virial) and the dashpot part (its virial), each callable alone
-// (pair_forces adds a stage's two parts in two loops).
 template <ContactLaw Law, class T>
-[[gnu::always_inline]] inline void accumulate_elastic(SumLanes<T>& s, const Law& law, const PairGeometry<T>& g) {
+[[gnu::always_inline]] inline void accumulate_contact(SumLanes<T>& s, const Law& law, const PairGeometry<T>& g, T vn) {
   const T el = where_touching(g.zeta, law.elastic_over_r(g));
+  const T dm = where_touching(g.zeta, law.damping_over_r(g, vn));
   if constexpr (Law::virials) {
     const std::array<T, kSymmetric> rr{g.dx * g.dx, g.dy * g.dy, g.dz * g.dz, g.dx * g.dy, g.dx * g.dz, g.dy * g.dz};
-    for (int k = 0; k < kSymmetric; ++k) s.elastic[k] += rr[k] * el;
+    for (int k = 0; k < kSymmetric; ++k) {
+      s.elastic[k] += rr[k] * el;
+      if constexpr (Law::uses_velocity) s.damping[k] += rr[k] * dm;
+    }
   }
   s.energy += where_touching(g.zeta, law.energy(g));
   s.elastic_force += el * g.r;
   s.contacts += where_touching(g.zeta, T(1.0));
-}
-
-template <ContactLaw Law, class T>
-[[gnu::always_inline]] inline void accumulate_damping(SumLanes<T>& s, const Law& law, const PairGeometry<T>& g, T vn) {
-  if constexpr (Law::virials && Law::uses_velocity) {
-    const T dm = where_touching(g.zeta, law.damping_over_r(g, vn));
-    const std::array<T, kSymmetric> rr{g.dx * g.dx, g.dy * g.dy, g.dz * g.dz, g.dx * g.dy, g.dx * g.dz, g.dy * g.dz};
-    for (int k = 0; k < kSymmetric; ++k) s.damping[k] += rr[k] * dm;
-  }
-}
-
-template <ContactLaw Law, class T>
-[[gnu::always_inline]] inline void accumulate_contact(SumLanes<T>& s, const Law& law, const PairGeometry<T>& g, T vn) {
-  accumulate_elastic(s, law, g);
-  accumulate_damping(s, law, g, vn);
 }
 
 inline PairSums reduce_lanes(const SumLanes<double>& s) {
@@ -188,21 +173,13 @@ inline PairSums reduce_lanes(const SumLanes<V>& s) {
   return out;
 }
 
-// What a block of pairs adds to the sums, kept from its force evaluation.
-template <class V>
-struct PairTerms {
-  PairGeometry<V> g;
-  V vn;
-};
-
 // Pairs q0 .. q0 + lanes - 1, one per lane of V (V8 or V4), with first
 // members first[0 .. lanes - 1]. Their forces go to xyz[4k .. 4k + 3] for
-// lane k (fx fy fz 0). With kSums their terms are added to acc, or, given
-// `terms`, kept there for the caller to add.
+// lane k (fx fy fz 0).
 template <int D, bool kSums, ContactLaw Law, class V>
 [[gnu::always_inline]] inline void pair_forces_block(const Law& law, const PairKernelInput& in,
                                                      const std::uint32_t* first, double* xyz, std::int64_t q0,
-                                                     int lanes, SumLanes<V>& acc, PairTerms<V>* terms = nullptr) {
+                                                     int lanes, SumLanes<V>& acc) {
   constexpr int W = V::kLanes;
   const std::uint32_t* e = in.entry + q0;
   alignas(64) std::uint32_t e_tail[W], first_tail[W];
@@ -241,10 +218,7 @@ template <int D, bool kSums, ContactLaw Law, class V>
   if constexpr (Law::uses_velocity) vn = normal_velocity(g, ci[4] - cj[4], ci[5] - cj[5], ci[6] - cj[6], V(in.gammadot));
   const V fmag = where_touching(g.zeta, law.force_over_r(g, vn));
   interleave4(xyz, dx * fmag, dy * fmag, dz * fmag);
-  if constexpr (kSums) {
-    if (terms) new (terms) PairTerms<V>{g, vn};
-    else accumulate_contact(acc, law, g, vn);
-  }
+  if constexpr (kSums) accumulate_contact(acc, law, g, vn);
 }
 
 }  // namespace simd
@@ -260,27 +234,12 @@ inline Sink pair_forces(const Law& law, const PairKernelInput& in, Sink sink, Pa
   alignas(64) double xyz[4 * kStage];
   alignas(64) std::uint32_t first[kStage];
   SumLanes<KernelLanes> acc;
-  // With sums, a stage's terms are added after its force loop, in the same
-  // order: the 15 accumulators beside the force loop's values spilled to the
-  // stack (a sampled step's pass cost 1.4x a plain one; bench/RESULTS.md).
-  // (Raw storage: the lanes' types zero themselves when constructed.)
-  using Terms = simd::PairTerms<KernelLanes>;
-  alignas(64) unsigned char terms[kSums ? sizeof(Terms) * (kStage / W) : 1];
   for (std::int64_t s0 = in.begin; s0 < in.end; s0 += kStage) {
     const std::int64_t s1 = std::min(in.end, s0 + kStage);
     first_members(in, s0, s1, first);
-    for (std::int64_t q = s0; q < s1; q += W) {
-      Terms* kept = nullptr;
-      if constexpr (kSums) kept = reinterpret_cast<Terms*>(terms) + (q - s0) / W;
+    for (std::int64_t q = s0; q < s1; q += W)
       simd::pair_forces_block<D, kSums>(law, in, first + (q - s0), xyz + 4 * (q - s0), q,
-                                        int(std::min<std::int64_t>(W, s1 - q)), acc, kept);
-    }
-    if constexpr (kSums) {
-      const Terms* kept = std::launder(reinterpret_cast<const Terms*>(terms));
-      const std::int64_t blocks = (s1 - s0 + W - 1) / W;
-      for (std::int64_t k = 0; k < blocks; ++k) accumulate_elastic(acc, law, kept[k].g);
-      for (std::int64_t k = 0; k < blocks; ++k) accumulate_damping(acc, law, kept[k].g, kept[k].vn);
-    }
+                                        int(std::min<std::int64_t>(W, s1 - q)), acc);
     for (std::int64_t q = s0; q < s1; ++q) sink(q, first[q - s0], xyz + 4 * (q - s0));
   }
   if constexpr (kSums) *sum = simd::reduce_lanes(acc);
