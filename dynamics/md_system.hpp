@@ -101,29 +101,20 @@ class MdSystem {
       const bool rebuild_now = non_finite || list_.needs_rebuild_given(max_d2, strain_);
       if (team.leader()) rebuild = rebuild_now;
       if (rebuild_now) return;
-      if (!with_sums) {
-        with_law(par_.contact_law, par_.law,
-                 [&](const auto& law) { forces_in_team(team, p_, box_, list_, law, gd, kick, true, false); });
-        return;
-      }
-      // The kinetic sums of the kicked velocities: a block of them as soon
-      // as this thread has kicked all of it (the pass kicks its particles
-      // in rising order, from `first`), while they are in cache and without
-      // a barrier; a block split between two threads is made after the
-      // region. (A barrier here cost a futex wake on every sample.)
-      std::int64_t first = -1;
-      const auto kick_and_sum = [&](std::int64_t i) {
-        kick(i);
-        if (first < 0) first = i;
-        const std::int64_t kb = std::int64_t(kKineticBlock);
-        if ((i + 1) % kb != 0 && i + 1 != n) return;
-        const std::size_t b = std::size_t(i / kb);
-        if (std::int64_t(b) * kb < first) return;
+      with_law(par_.contact_law, par_.law,
+               [&](const auto& law) { forces_in_team(team, p_, box_, list_, law, gd, kick, true, with_sums); });
+      if (!with_sums) return;
+      // The kinetic sums of the kicked velocities: the blocks inside this
+      // thread's share of the pass (next_force_share gave it, for the drift),
+      // which it kicked itself, so no barrier (on a VM with
+      // OMP_WAIT_POLICY=passive one cost a futex wake on every sample); a
+      // block split between two shares is made after the region.
+      const std::size_t kb = kKineticBlock;
+      for (std::size_t b = (std::size_t(begin) + kb - 1) / kb; b < kinetic_blocks_.size(); ++b) {
+        if (std::min(p_.size(), (b + 1) * kb) > std::size_t(end)) break;
         kinetic_blocks_[b] = kinetic_block(p_, b);
         kinetic_made_[b] = 1;
-      };
-      with_law(par_.contact_law, par_.law,
-               [&](const auto& law) { forces_in_team(team, p_, box_, list_, law, gd, kick_and_sum, true, true); });
+      }
     });
     if (rebuild) {
       list_.rebuild(p_, box_, strain_);
