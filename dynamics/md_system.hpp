@@ -80,7 +80,10 @@ class MdSystem {
     // build runs its own threads), the force pass: one region a step.
     slots_.resize(std::size_t(std::max(1, omp_get_max_threads())));  // a team is at most this large
     bool rebuild = false;
-    if (with_sums) kinetic_blocks_.resize(kinetic_blocks(p_.size()));
+    if (with_sums) {
+      kinetic_blocks_.resize(kinetic_blocks(p_.size()));
+      kinetic_made_.assign(kinetic_blocks_.size(), 0);
+    }
     run_team([&](const Team& team) {
       Slot mine;
       const auto [begin, end] = next_force_share(team, list_, n);
@@ -97,14 +100,20 @@ class MdSystem {
       // A non-finite position forces the rebuild, whose check names the particle.
       const bool rebuild_now = non_finite || list_.needs_rebuild_given(max_d2, strain_);
       if (team.leader()) rebuild = rebuild_now;
-      if (!rebuild_now) {
-        with_law(par_.contact_law, par_.law,
-                 [&](const auto& law) { forces_in_team(team, p_, box_, list_, law, gd, kick, true, with_sums); });
-        if (with_sums) {  // the kinetic sums of the kicked velocities, in this region (no serial pass)
-          team.barrier();
-          for (std::size_t b = std::size_t(team.rank()); b < kinetic_blocks_.size(); b += std::size_t(team.size()))
-            kinetic_blocks_[b] = kinetic_block(p_, b);
-        }
+      if (rebuild_now) return;
+      with_law(par_.contact_law, par_.law,
+               [&](const auto& law) { forces_in_team(team, p_, box_, list_, law, gd, kick, true, with_sums); });
+      if (!with_sums) return;
+      // The kinetic sums of the kicked velocities: the blocks inside this
+      // thread's share of the pass (next_force_share gave it, for the drift),
+      // which it kicked itself, so no barrier (on a VM with
+      // OMP_WAIT_POLICY=passive one cost a futex wake on every sample); a
+      // block split between two shares is made after the region.
+      const std::size_t kb = kKineticBlock;
+      for (std::size_t b = (std::size_t(begin) + kb - 1) / kb; b < kinetic_blocks_.size(); ++b) {
+        if (std::min(p_.size(), (b + 1) * kb) > std::size_t(end)) break;
+        kinetic_blocks_[b] = kinetic_block(p_, b);
+        kinetic_made_[b] = 1;
       }
     });
     if (rebuild) {
@@ -120,7 +129,10 @@ class MdSystem {
     }
     if (!with_sums) return std::nullopt;
     kinetic_ = KineticSums<D>{};
-    for (const KineticSums<D>& b : kinetic_blocks_) kinetic_.add(b);
+    for (std::size_t b = 0; b < kinetic_blocks_.size(); ++b) {
+      if (!kinetic_made_[b]) kinetic_blocks_[b] = kinetic_block(p_, b);
+      kinetic_.add(kinetic_blocks_[b]);
+    }
     kinetic_step_ = step_;
     return block_sums_total<D>(list_.force_scratch());
   }
@@ -222,6 +234,7 @@ class MdSystem {
   double strain_ = 0;
   std::vector<Slot> slots_;
   std::vector<KineticSums<D>> kinetic_blocks_;  // made by the team of a step with sums
+  std::vector<std::uint8_t> kinetic_made_;      // which of them the team made
   KineticSums<D> kinetic_;                      // their total, of the state at kinetic_step_
   std::int64_t kinetic_step_ = -1;
 };
