@@ -94,9 +94,13 @@ AqsSystem<D> initial_system(const Context& ctx) {
 }
 
 template <int D>
-TableRow step_row(const AqsSystem<D>& s, std::int64_t step, const StateObservables& o, const MinimiserResult& r) {
+TableRow step_row(const AqsSystem<D>& s, std::int64_t step, const StateObservables& o, const MinimiserResult& r,
+                  std::int64_t tries, std::int64_t tried_evaluations) {
   TableRow row;
-  row.counts = {{"step", step}, {"iterations", r.iterations}, {"force_evaluations", r.force_evaluations}};
+  // iterations and force_evaluations: the accepted minimisation; minimisations
+  // and all_force_evaluations also count the tries a bisection reverted.
+  row.counts = {{"step", step}, {"iterations", r.iterations}, {"force_evaluations", r.force_evaluations},
+                {"minimisations", tries}, {"all_force_evaluations", tried_evaluations + r.force_evaluations}};
   row.values = {{"strain", {s.strain()}, {}, "1"},
                 {"potential_energy", {o.potential_energy}, {}, "k_s length^2 (code units)"},
                 {"pressure_tensor", o.pressure_tensor, {hsize_t(D), hsize_t(D)}, "k_s / length^(d-2) (code units)"},
@@ -179,6 +183,7 @@ struct Runner {
     double h = a.strain_step;
     // Before each sub-step: the state after the last accepted one (a revert restores it).
     StateObservables o0 = sys.observe(false);
+    std::int64_t tries = 0, tried_evaluations = 0;  // reverted since the last row
     while (sys.strain() < target - 1e-3 * a.min_strain_step) {
       const double dgamma = std::min(h, target - sys.strain());
       const auto before = sys.save();
@@ -196,9 +201,12 @@ struct Runner {
       if (event && a.refine && dgamma > a.min_strain_step) {
         sys.revert(before);
         h = 0.5 * dgamma;
+        ++tries;
+        tried_evaluations += r.force_evaluations;
         continue;
       }
-      writer.append_table_row("aqs", step_row(sys, steps_done + 1, o1, r));
+      writer.append_table_row("aqs", step_row(sys, steps_done + 1, o1, r, tries + 1, tried_evaluations));
+      tries = tried_evaluations = 0;
       if (event)
         record_event(before, drop, affine_energy - o1.potential_energy, o0.shear_stress - o1.shear_stress);
       o0 = o1;
@@ -207,10 +215,79 @@ struct Runner {
     ++steps_done;
   }
 
+  // The adaptive step (aqs.max_strain_step > 0). Strain is counted in units
+  // u = strain_step / units_per_step, the refinement's finest step. From a
+  // position x (units since the run's first step) the move is 2^k units with
+  // 2^k the largest power of two dividing x, at most max_steps_per_move full
+  // steps, and it stops at the next frame or the end: the step doubles along
+  // an elastic branch, and it is a function of x alone, so a resume (at a
+  // full step) continues bit for bit with no state saved. A move with an
+  // event (energy drop above aqs.event_threshold, or the shear stress falling:
+  // at a coarse step a drop can hide under the elastic loading, the stress
+  // catches most of those) is halved, from the same x, down to one unit,
+  // where the event is recorded as the fixed refined step records it. The
+  // moves stay on the dyadic grid of the units, so an event's bracket is the
+  // one unit a fixed run at the finest step would give. advance() moves to
+  // the next full step (one or more full steps).
+  void adaptive_advance() {
+    const auto& a = ctx.config.aqs;
+    const std::int64_t per = ctx.setup.units_per_step;
+    const std::int64_t cap = per * ctx.setup.max_steps_per_move;
+    const std::int64_t snap = a.snapshot_every, total = ctx.setup.steps;
+    const double unit = a.strain_step / double(per);
+    std::int64_t x = steps_done * per;
+    const std::int64_t next_frame = snap > 0 ? (steps_done / snap + 1) * snap : total;
+    const std::int64_t stop = std::min(next_frame, total) * per;
+    std::int64_t limit = cap;  // halved while bisecting an event
+    StateObservables o0 = sys.observe(false);
+    std::int64_t tries = 0, tried_evaluations = 0;  // reverted since the last row
+    do {
+      std::int64_t n = std::min(x & -x, cap);  // x = 0 divides by every power
+      if (x == 0) n = cap;
+      n = std::min({n, limit, stop - x});
+      const auto before = sys.save();
+      double affine_energy = 0;
+      const MinimiserResult r = try_step(double(n) * unit, affine_energy);
+      const std::int64_t row_step = (x + n + per - 1) / per;  // the full step the move ends in
+      if (r.status != Status::converged) {
+        sys.revert(before);
+        if (x % per == 0) {  // a checkpoint is a full step's state
+          steps_done = x / per;
+          save();
+        }
+        require_converged(r, ctx, fmt::format("AQS step {} (strain {:.8g} -> {:.8g})", row_step, before.strain,
+                                              before.strain + double(n) * unit));
+      }
+      const StateObservables o1 = sys.observe(false);
+      const double drop = o0.potential_energy - o1.potential_energy;
+      const bool event = drop > a.event_threshold;
+      const bool suspect = event || o1.shear_stress < o0.shear_stress;
+      if (suspect && n > 1) {
+        sys.revert(before);
+        limit = n / 2;
+        ++tries;
+        tried_evaluations += r.force_evaluations;
+        continue;
+      }
+      writer.append_table_row("aqs", step_row(sys, row_step, o1, r, tries + 1, tried_evaluations));
+      tries = tried_evaluations = 0;
+      if (event) {
+        steps_done = row_step - 1;  // the event row's step
+        record_event(before, drop, affine_energy - o1.potential_energy, o0.shear_stress - o1.shear_stress);
+      }
+      o0 = o1;
+      x += n;
+      limit = cap;
+    } while (x % per != 0);
+    steps_done = x / per;
+    if ((snap > 0 && steps_done % snap == 0) || steps_done == total) write_frame();
+  }
+
   // For run_steps: a full strain step, then its frame when due.
   std::int64_t step() const { return steps_done; }
   double strain() const { return sys.strain(); }
   void advance() {
+    if (ctx.config.aqs.max_strain_step > 0) return adaptive_advance();
     const std::int64_t total = ctx.setup.steps, snap = ctx.config.aqs.snapshot_every;
     full_step();
     if ((snap > 0 && steps_done % snap == 0) || steps_done == total) write_frame();
@@ -265,7 +342,9 @@ nlohmann::json summarise(const Context& ctx, const Totals& t) {
   const double per_step = t.steps > 0 ? t.seconds / double(t.steps) : std::numeric_limits<double>::quiet_NaN();
   fmt::print("granflow aqs: {}D, N = {}, strain step {:g}, {} ({})\n", ctx.config.system.dimension, t.particles,
              ctx.config.aqs.strain_step, choice_name(ctx.config.aqs.minimiser),
-             ctx.config.aqs.refine ? "events refined" : "events at step resolution");
+             ctx.config.aqs.max_strain_step > 0
+                 ? fmt::format("adaptive step up to {:g}, events refined", ctx.config.aqs.max_strain_step)
+                 : (ctx.config.aqs.refine ? "events refined" : "events at step resolution"));
   fmt::print("  {} steps in {:.1f} s ({:.3g} s per step), {:.1f} iterations and {:.1f} force evaluations per minimisation\n",
              t.steps, t.seconds, per_step, mean(iterations), mean(evaluations));
   fmt::print("  {} events, mean energy drop {:.4g}\n", drops.size(), mean(drops));
@@ -280,7 +359,20 @@ nlohmann::json summarise(const Context& ctx, const Totals& t) {
   j["dimension"] = ctx.config.system.dimension;
   j["particles"] = t.particles;
   j["aqs_steps"] = strain.empty() ? 0 : reader.table_counts("aqs", "step").back();
-  j["minimisations"] = iterations.size();
+  // The cost of the step scheme: every minimisation (the tries a bisection
+  // reverted included) and its force evaluations, per unit strain of the run.
+  const auto tries = reader.table_counts("aqs", "minimisations");
+  const auto all_evaluations = reader.table_counts("aqs", "all_force_evaluations");
+  double n_tries = 0, n_evaluations = 0;
+  for (auto x : tries) n_tries += double(x);
+  for (auto x : all_evaluations) n_evaluations += double(x);
+  const double strain_run = double(j["aqs_steps"].get<std::int64_t>()) * ctx.config.aqs.strain_step;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  j["accepted_minimisations"] = iterations.size();
+  j["minimisations"] = std::int64_t(n_tries);
+  j["minimisations_per_unit_strain"] = value(strain_run > 0 ? n_tries / strain_run : nan);
+  j["force_evaluations_per_unit_strain"] = value(strain_run > 0 ? n_evaluations / strain_run : nan);
+  j["adaptive_step"] = ctx.config.aqs.max_strain_step > 0;
   j["events"] = drops.size();
   j["mean_iterations_per_step"] = value(mean(iterations));
   j["mean_force_evaluations_per_step"] = value(mean(evaluations));

@@ -35,6 +35,13 @@ AqsSetup derive_aqs_setup(const Config& c, double max_radius) {
     throw ConfigError(fmt::format("aqs.min_strain_step = {} must be smaller than aqs.strain_step = {} when aqs.refine "
                                   "= true (the refinement bisects the step down to it)",
                                   a.min_strain_step, a.strain_step));
+  if (a.max_strain_step > 0 && a.max_strain_step < a.strain_step)
+    throw ConfigError(fmt::format("aqs.max_strain_step = {} must be 0 (no adaptive step) or >= aqs.strain_step = {}",
+                                  a.max_strain_step, a.strain_step));
+  if (a.max_strain_step > 0 && !a.refine)
+    throw ConfigError(fmt::format("aqs.max_strain_step = {} (the adaptive step) needs aqs.refine = true: it bisects "
+                                  "the events down to aqs.min_strain_step",
+                                  a.max_strain_step));
   if (a.tolerance_kind == ToleranceBasis::absolute) {
     const double reachable = reachable_force_tolerance(c.contact.stiffness, max_radius);
     if (m.force_tolerance < reachable)
@@ -65,6 +72,10 @@ AqsSetup derive_aqs_setup(const Config& c, double max_radius) {
   s.step_settings.fire.dt_max = 0.5;
   s.step_settings.fire.alpha_start = 0.1;
   s.steps = std::int64_t(std::ceil(a.strain / a.strain_step - 1e-9));
+  if (a.refine)  // the refinement's finest step: strain_step / 2^k <= min_strain_step
+    while (a.strain_step / double(s.units_per_step) > a.min_strain_step) s.units_per_step *= 2;
+  if (a.max_strain_step > 0)  // the adaptive step's largest: strain_step * 2^k <= max_strain_step
+    while (a.strain_step * double(2 * s.max_steps_per_move) <= a.max_strain_step * (1 + 1e-12)) s.max_steps_per_move *= 2;
   if (s.steps <= 0) throw ConfigError(fmt::format("aqs.strain = {}: gives no AQS step; must be > 0", a.strain));
   return s;
 }

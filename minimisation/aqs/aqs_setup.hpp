@@ -18,6 +18,11 @@ struct AqsSetup {
   minimisation::MinimiserSettings settings;       // the initial minimum (FIRE's random-start defaults)
   minimisation::MinimiserSettings step_settings;  // each strain step: the same test, FIRE tuned for near-minimum starts
   std::int64_t steps = 0;  // full strain steps of the run
+  // The adaptive step (aqs.max_strain_step > 0) moves on a grid of units
+  // u = strain_step / units_per_step (the refinement's finest step), by
+  // 2^k units from multiples of 2^k, up to max_steps_per_move full steps.
+  std::int64_t units_per_step = 1;
+  std::int64_t max_steps_per_move = 1;
 };
 
 // The smallest max_i |F_i| double precision resolves for contacts of

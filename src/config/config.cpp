@@ -271,6 +271,15 @@ const std::vector<Key>& registry() {
        .valid = [](const Value& v) { return as_float(v) > 0; },
        .get = [](const Config& c) -> Value { return c.aqs.min_strain_step; },
        .set = [](Config& c, const Value& v) { c.aqs.min_strain_step = as_float(v); }},
+      {.name = "aqs.max_strain_step", .type = Type::floating,
+       .doc = "0 (default): every minimisation is one aqs.strain_step (or a bisection of it); > 0: the adaptive "
+              "step: the step doubles on an elastic branch up to the largest aqs.strain_step * 2^k <= this, "
+              "and an energy or stress drop is bisected down to min_strain_step (needs aqs.refine = true); "
+              "frames, rows and checkpoints stay on the aqs.strain_step grid",
+       .allowed = "0 or >= aqs.strain_step (and <= 1e-2)",
+       .valid = [](const Value& v) { return as_float(v) >= 0 && as_float(v) <= 1e-2; },
+       .get = [](const Config& c) -> Value { return c.aqs.max_strain_step; },
+       .set = [](Config& c, const Value& v) { c.aqs.max_strain_step = as_float(v); }},
       {.name = "aqs.event_threshold", .type = Type::floating,
        .doc = "a step is an event when its minimised energy falls by more than this (code units k_s length^2)",
        .allowed = ">= 0",

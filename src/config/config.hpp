@@ -84,6 +84,7 @@ struct AqsConfig {
   ForceNorm force_norm = ForceNorm::max_particle;  // max_i |F_i|, or |F|_2 of the whole vector (LAMMPS's ftol)
   bool refine = false;              // bisect a step holding an event down to min_strain_step
   double min_strain_step = 1e-7;
+  double max_strain_step = 0;       // > 0: the adaptive step (grows up to this on elastic branches); 0 = off
   double event_threshold = 1e-12;   // an energy drop counts as an event above this (code units)
   double moved_threshold = 0.01;    // |nonaffine displacement| above which a particle moved in an event
   double field_min_drop = 0.0;      // events with energy_drop >= this store their displacement field

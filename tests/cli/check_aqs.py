@@ -129,9 +129,35 @@ def bracket(coarse, fine, min_step):
     need(lo < first <= hi, f"first refined event at {first} outside the coarse step ({lo}, {hi}]")
 
 
+def matched(fixed, adaptive, unit, rel):
+    """The adaptive step finds the events of a fixed run at its finest step `unit` (every step one unit):
+    the same count, each at the same strain bracket (both runs move on the grid of units: equal up to
+    rounding, 1e-3 unit), and equal energy and stress drops and moved particles, within `rel` of the drop
+    (the minimisers' tolerance: two paths to the same minima)."""
+    fa, fb = h5py.File(fixed, "r"), h5py.File(adaptive, "r")
+    ea, eb = fa["/granflow/events"], fb["/granflow/events"]
+    na, nb = len(ea["strain"]), len(eb["strain"])
+    need(na == nb and na > 0, f"{na} events at the fixed step, {nb} adaptive")
+    unit, rel = float(unit), float(rel)
+    worst = {"strain": 0.0, "energy_drop": 0.0, "stress_drop": 0.0}
+    for k in range(min(na, nb)):
+        for col in ("strain", "strain_before"):
+            d = abs(ea[col][k] - eb[col][k])
+            worst["strain"] = max(worst["strain"], d / unit)
+            need(d <= 1e-3 * unit, f"event {k}: {col} {ea[col][k]:.10g} (fixed) vs {eb[col][k]:.10g} (adaptive)")
+        for col in ("energy_drop", "stress_drop"):
+            a, b = float(ea[col][k]), float(eb[col][k])
+            scale = abs(a) if col == "energy_drop" else max(abs(a), 1e-300)
+            worst[col] = max(worst[col], abs(a - b) / scale)
+            need(abs(a - b) <= rel * scale, f"event {k}: {col} {a:.12g} (fixed) vs {b:.12g} (adaptive)")
+        need(ea["moved_particles"][k] == eb["moved_particles"][k], f"event {k}: moved_particles differ")
+    print(f"matched {min(na, nb)} events; worst |strain difference| / unit {worst['strain']:.2g}, relative "
+          f"energy_drop difference {worst['energy_drop']:.2g}, stress_drop {worst['stress_drop']:.2g}")
+
+
 if __name__ == "__main__":
     {"layout": layout, "same": same, "bracket": bracket, "release": release,
-     "regrowth": regrowth}[sys.argv[1]](*sys.argv[2:])
+     "regrowth": regrowth, "matched": matched}[sys.argv[1]](*sys.argv[2:])
     for f in failures:
         print("FAIL(check_aqs):", f)
     sys.exit(1 if failures else 0)

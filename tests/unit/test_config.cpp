@@ -43,6 +43,7 @@ void expect_same(const Config& a, const Config& b) {
   EXPECT_EQ(a.minimise.max_iterations, b.minimise.max_iterations);
   EXPECT_EQ(a.aqs.refine, b.aqs.refine);
   EXPECT_EQ(a.aqs.min_strain_step, b.aqs.min_strain_step);
+  EXPECT_EQ(a.aqs.max_strain_step, b.aqs.max_strain_step);
   EXPECT_EQ(a.aqs.event_threshold, b.aqs.event_threshold);
   EXPECT_EQ(a.aqs.moved_threshold, b.aqs.moved_threshold);
   EXPECT_EQ(a.aqs.field_min_drop, b.aqs.field_min_drop);
@@ -59,7 +60,7 @@ const std::vector<std::string> kAllKeys = {
     "contact.law", "shear.rate", "shear.strain", "shear.scheme", "md.dt", "md.skin", "md.steps",
     "packing.relax", "packing.relax_kinetic_energy", "packing.relax_max_steps",
     "minimise.force_tolerance", "minimise.max_iterations",
-    "aqs.strain_step", "aqs.strain", "aqs.minimiser", "aqs.tolerance_kind", "aqs.force_norm", "aqs.refine", "aqs.min_strain_step", "aqs.event_threshold", "aqs.moved_threshold",
+    "aqs.strain_step", "aqs.strain", "aqs.minimiser", "aqs.tolerance_kind", "aqs.force_norm", "aqs.refine", "aqs.min_strain_step", "aqs.max_strain_step", "aqs.event_threshold", "aqs.moved_threshold",
     "aqs.field_min_drop", "aqs.snapshot_every", "output.sample_every",
     "output.rattler_every", "output.snapshot_every", "output.checkpoint_every", "output.steady_strain"};
 
@@ -94,6 +95,7 @@ Config non_default() {
   c.minimise.max_iterations = 5000;
   c.aqs.refine = true;
   c.aqs.min_strain_step = 1e-8;
+  c.aqs.max_strain_step = 3.0000000000000001e-3;
   c.aqs.event_threshold = 1e-9;
   c.aqs.moved_threshold = 0.05;
   c.aqs.field_min_drop = 1e-4;
