@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
 
@@ -110,6 +111,14 @@ TableRow step_row(const AqsSystem<D>& s, std::int64_t step, const StateObservabl
                 {"residual", {r.residual}, {}, "k_s length (code units)"}};
   return row;
 }
+
+// A coarse adaptive move is suspect (halved) when the minimised U differs
+// from the trapezoid rule's elastic loading V dgamma (sigma0 + sigma1) / 2 by
+// more than this fraction of V dgamma max|sigma| (docs/physics.md section 6).
+// Measured on the 2D N = 128 test start (tests/cli/test_aqs_adaptive.sh):
+// with moves of up to 256 units, 1e-4 and 1e-5 both found every event of the
+// fixed run at the unit step; without this test 2 of 229 hid under the loading.
+constexpr double kTrapezoidTolerance = 1e-5;
 
 template <int D>
 struct Runner {
@@ -222,9 +231,10 @@ struct Runner {
   // steps, and it stops at the next frame or the end: the step doubles along
   // an elastic branch, and it is a function of x alone, so a resume (at a
   // full step) continues bit for bit with no state saved. A move with an
-  // event (energy drop above aqs.event_threshold, or the shear stress falling:
-  // at a coarse step a drop can hide under the elastic loading, the stress
-  // catches most of those) is halved, from the same x, down to one unit,
+  // event (energy drop above aqs.event_threshold), or a suspect one (the shear
+  // stress falls, or U departs from the trapezoid rule's elastic loading: at
+  // a coarse step a drop can hide under the loading), is halved, from the
+  // same x, down to one unit,
   // where the event is recorded as the fixed refined step records it. The
   // moves stay on the dyadic grid of the units, so an event's bracket is the
   // one unit a fixed run at the finest step would give. advance() moves to
@@ -241,7 +251,7 @@ struct Runner {
     std::int64_t limit = cap;  // halved while bisecting an event
     StateObservables o0 = sys.observe(false);
     std::int64_t tries = 0, tried_evaluations = 0;  // reverted since the last row
-    do {
+    for (;;) {  // until x is at a full step (a `continue` retries from the same x)
       std::int64_t n = std::min(x & -x, cap);  // x = 0 divides by every power
       if (x == 0) n = cap;
       n = std::min({n, limit, stop - x});
@@ -261,7 +271,16 @@ struct Runner {
       const StateObservables o1 = sys.observe(false);
       const double drop = o0.potential_energy - o1.potential_energy;
       const bool event = drop > a.event_threshold;
-      const bool suspect = event || o1.shear_stress < o0.shear_stress;
+      // An elastic move loads U by V int sigma dgamma: the trapezoid rule
+      // gives it to O(dgamma^3) (3e-15 per unit at N = 128); an instability
+      // inside the move breaks it by about its drop.
+      const double work = std::pow(sys.box().L, D) * double(n) * unit;
+      const double mismatch = std::abs(o1.potential_energy - o0.potential_energy -
+                                       0.5 * work * (o0.shear_stress + o1.shear_stress));
+      const bool suspect =
+          event || o1.shear_stress < o0.shear_stress ||
+          mismatch > std::max(a.event_threshold,
+                              kTrapezoidTolerance * work * std::max(std::abs(o0.shear_stress), std::abs(o1.shear_stress)));
       if (suspect && n > 1) {
         sys.revert(before);
         limit = n / 2;
@@ -278,7 +297,8 @@ struct Runner {
       o0 = o1;
       x += n;
       limit = cap;
-    } while (x % per != 0);
+      if (x % per == 0) break;
+    }
     steps_done = x / per;
     if ((snap > 0 && steps_done % snap == 0) || steps_done == total) write_frame();
   }

@@ -133,12 +133,15 @@ def matched(fixed, adaptive, unit, rel):
     """The adaptive step finds the events of a fixed run at its finest step `unit` (every step one unit):
     the same count, each at the same strain bracket (both runs move on the grid of units: equal up to
     rounding, 1e-3 unit), and equal energy and stress drops and moved particles, within `rel` of the drop
-    (the minimisers' tolerance: two paths to the same minima)."""
+    (the minimisers' tolerance: two paths to the same minima; a stress drop within rel of max |sigma|, as
+    the tiny drops of a branch with sigma < 0, where U falls at every step, carry the stresses' error)."""
     fa, fb = h5py.File(fixed, "r"), h5py.File(adaptive, "r")
     ea, eb = fa["/granflow/events"], fb["/granflow/events"]
     na, nb = len(ea["strain"]), len(eb["strain"])
     need(na == nb and na > 0, f"{na} events at the fixed step, {nb} adaptive")
     unit, rel = float(unit), float(rel)
+    # A stress difference carries the minimiser's error of the stress itself: rel of the run's largest |sigma|.
+    sigma_scale = float(np.abs(fa["/granflow/aqs/shear_stress"][()]).max())
     worst = {"strain": 0.0, "energy_drop": 0.0, "stress_drop": 0.0}
     for k in range(min(na, nb)):
         for col in ("strain", "strain_before"):
@@ -147,7 +150,7 @@ def matched(fixed, adaptive, unit, rel):
             need(d <= 1e-3 * unit, f"event {k}: {col} {ea[col][k]:.10g} (fixed) vs {eb[col][k]:.10g} (adaptive)")
         for col in ("energy_drop", "stress_drop"):
             a, b = float(ea[col][k]), float(eb[col][k])
-            scale = abs(a) if col == "energy_drop" else max(abs(a), 1e-300)
+            scale = abs(a) if col == "energy_drop" else max(abs(a), sigma_scale)
             worst[col] = max(worst[col], abs(a - b) / scale)
             need(abs(a - b) <= rel * scale, f"event {k}: {col} {a:.12g} (fixed) vs {b:.12g} (adaptive)")
         need(ea["moved_particles"][k] == eb["moved_particles"][k], f"event {k}: moved_particles differ")

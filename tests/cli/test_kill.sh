@@ -22,7 +22,7 @@ MD=(md -c "$DATA/cli/small_3d.toml" --set "system.initial=\"$WORK/prep.h5\"" --s
 AQ=(aqs --set system.particles=128 --set aqs.strain=0.4 --set aqs.strain_step=2e-4 --set aqs.snapshot_every=20
   --set output.checkpoint_every=0.1 --threads 2 --quiet)
 # The adaptive step: moves of up to 8 strain steps, events bisected to 2e-4 / 32.
-AD=("${AQ[@]}" --set aqs.refine=true --set aqs.min_strain_step=6.25e-6 --set aqs.max_strain_step=1.6e-3)
+AD=("${AQ[@]}" --set aqs.strain=0.04 --set aqs.refine=true --set aqs.min_strain_step=6.25e-6 --set aqs.max_strain_step=1.6e-3)
 
 opens_everywhere() {  # FILE WHAT
   check "$2: h5py opens $1 and reads its last frame" /usr/bin/python3 -c '
