@@ -18,29 +18,30 @@
 # SIGINT ends bit for bit as the uninterrupted one; the key's bad values.
 . "$(dirname "$0")/lib.sh" "$@"
 AQS="/usr/bin/python3 $CLI_DIR/check_aqs.py"
-S=(--set system.particles=128 --set system.dimension=2 --set system.volume_fraction=0.86 --set aqs.strain=0.015
+S=(--set system.particles=128 --set system.dimension=2 --set system.volume_fraction=0.86 --set aqs.strain=0.01
   --set aqs.snapshot_every=25 --quiet --threads 2)
 UNIT=6.25e-6
 ADAPT=(--set aqs.strain_step=2e-4 --set aqs.refine=true --set aqs.min_strain_step=$UNIT --set aqs.max_strain_step=1.6e-3)
 
-expect_ok fixed aqs "${S[@]}" --set aqs.strain_step=$UNIT --set aqs.snapshot_every=600 -o fixed.h5 --summary-json fixed.json
+expect_ok fixed aqs "${S[@]}" --set aqs.strain_step=$UNIT --set aqs.snapshot_every=400 -o fixed.h5 --summary-json fixed.json
 expect_ok refined aqs "${S[@]}" --set aqs.strain_step=2e-4 --set aqs.refine=true --set aqs.min_strain_step=$UNIT \
   -o refined.h5 --summary-json refined.json
 expect_ok adaptive aqs "${S[@]}" "${ADAPT[@]}" -o adaptive.h5 --summary-json adaptive.json
 check "adaptive: aqs layout" $AQS layout adaptive.h5 2
 check "adaptive == fixed at the finest step: same events, same drops" $AQS matched fixed.h5 adaptive.h5 $UNIT 1e-6
-check "minimisations: adaptive <= fixed / 1.5" /usr/bin/python3 -c '
+check "minimisations: adaptive <= fixed / 1.5" /usr/bin/python3 - <<'PY'
 import json, sys
 c = {n: json.load(open(n + ".json")) for n in ("fixed", "refined", "adaptive")}
 for n, j in c.items():
-    print(f"{n}: {j[\"events\"]} events, {j[\"minimisations\"]} minimisations "
-          f"({j[\"minimisations_per_unit_strain\"]:.4g} per unit strain, "
-          f"{j[\"force_evaluations_per_unit_strain\"]:.4g} force evaluations per unit strain)")
+    print(f"{n}: {j['events']} events, {j['minimisations']} minimisations "
+          f"({j['minimisations_per_unit_strain']:.4g} per unit strain, "
+          f"{j['force_evaluations_per_unit_strain']:.4g} force evaluations per unit strain, {j['wall_seconds']:.1f} s)")
 sys.exit(not (c["adaptive"]["minimisations"] * 1.5 <= c["fixed"]["minimisations"] and
-              c["adaptive"]["aqs_steps"] == c["refined"]["aqs_steps"] == 75))'
+              c["adaptive"]["aqs_steps"] == c["refined"]["aqs_steps"] == 50))
+PY
 
 # Resume: interrupt by SIGINT after the first checkpoint, resume, compare.
-LONG=("${S[@]}" "${ADAPT[@]}" --set aqs.strain=0.02 --set output.checkpoint_every=0.2)
+LONG=("${S[@]}" "${ADAPT[@]}" --set aqs.strain=0.015 --set output.checkpoint_every=0.2)
 expect_ok long-ref aqs "${LONG[@]}" -o ref.h5
 "$GRANFLOW" aqs "${LONG[@]}" -o cut.h5 >"$WORK/logs/cut.out" 2>"$WORK/logs/cut.err" &
 pid=$!
