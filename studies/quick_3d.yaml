@@ -4,8 +4,7 @@
 # -> results/quick_3d/report/index.html, whose first table is the answer.
 # MD: N = 1024 to 8192 at the seed's rate to strain 2, steady from 1, U every
 # 10 steps for the energy drops. AQS: N = 1024 and 2048 (its cost grows with
-# the events per unit strain, about N), refined events with the adaptive
-# step (docs/physics.md 6), steady from 0.2.
+# the events per unit strain, about N), refined events, steady from 0.2.
 name: quick_3d
 dimension: 3
 volume_fractions: [0.62, 0.64, 0.66]
@@ -26,6 +25,5 @@ aqs_set:
   aqs.strain_step: 1.0e-3
   aqs.refine: true
   aqs.min_strain_step: 1.0e-5
-  aqs.max_strain_step: 8.0e-3   # the adaptive step: doubles on elastic branches up to 8 strain steps
   aqs.snapshot_every: 20
 fssa_args: ["--bootstrap", "100"]

@@ -22,5 +22,4 @@ aqs_set:
   aqs.strain_step: 1.0e-4
   aqs.refine: true             # one event = one instability (docs/physics.md 6); the step grows back after it
   aqs.min_strain_step: 1.0e-6
-  aqs.max_strain_step: 1.6e-3   # the adaptive step: doubles on elastic branches up to 16 strain steps
   aqs.snapshot_every: 200

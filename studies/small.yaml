@@ -21,9 +21,6 @@ md_set:
   output.snapshot_every: 0.05
 aqs_set:
   aqs.strain_step: 4.0e-3
-  aqs.refine: true             # the adaptive step: bisected to 2.5e-4 on events,
-  aqs.min_strain_step: 2.5e-4
-  aqs.max_strain_step: 8.0e-3   # doubled up to 2 strain steps on elastic branches
   aqs.snapshot_every: 5
 analyze_args: ["--fit-k-max", "3"]   # the default fit range holds < 3 shells in these boxes
 fssa_args: ["--bootstrap", "50"]
