@@ -86,13 +86,10 @@ Particles<D> random_state(int n, double phi, double vs, std::uint64_t seed, Box<
 // box of side 20 (no other images in reach). Returns the measured
 // restitution -(v_rel,after . n) / (v_rel,before . n), read after the pair
 // has separated (free flight: the velocities are then constant).
+// Radii 0.5 and 0.7 at the centre of a box of side 20, `gap` apart along
+// oblique_normal, approaching each other at relative speed `speed`.
 template <int D>
-double measured_restitution(double dt_over_tc, double gap) {
-  MdParameters par;
-  par.law = SpringDashpot::from_restitution(1.0, 0.7);
-  const double tc = par.law.collision_time();
-  par.dt = dt_over_tc * tc;
-  par.gammadot = 0;
+Particles<D> head_on_pair(double gap, double speed) {
   const Vec<D> n = oblique_normal<D>();
   Particles<D> p;
   p.resize(2);
@@ -104,9 +101,20 @@ double measured_restitution(double dt_over_tc, double gap) {
   p.radius = {0.5, 0.7};
   p.species = {0, 1};
   p.tag = {0, 1};
-  p.velocity[0] = 0.5 * n;
-  p.velocity[1] = -0.5 * n;
-  MdSystem<D> s(p, Box<D>{20.0, 0.0}, par);
+  p.velocity[0] = 0.5 * speed * n;
+  p.velocity[1] = -0.5 * speed * n;
+  return p;
+}
+
+template <int D>
+double measured_restitution(double dt_over_tc, double gap) {
+  MdParameters par;
+  par.law = SpringDashpot::from_restitution(1.0, 0.7);
+  const double tc = par.law.collision_time();
+  par.dt = dt_over_tc * tc;
+  par.gammadot = 0;
+  const Vec<D> n = oblique_normal<D>();
+  MdSystem<D> s(head_on_pair<D>(gap, 1.0), Box<D>{20.0, 0.0}, par);
   s.start();
   const std::int64_t steps = std::int64_t(std::ceil((gap + tc + 1.0) / par.dt));
   for (std::int64_t k = 0; k < steps; ++k) s.advance(false);
@@ -233,13 +241,14 @@ double energy_error(int n, double phi, int divisions, std::uint64_t seed,
 // 3.1..5.8 over 20 seeds x 2 dimensions x 2 halvings; first order would
 // give 2, third order 8).
 template <int D>
-void check_energy(int n, double phi, std::uint64_t seed) {
-  const double e50 = energy_error<D>(n, phi, 50, seed);
-  const double e100 = energy_error<D>(n, phi, 100, seed);
-  const double e200 = energy_error<D>(n, phi, 200, seed);
-  ::testing::Test::RecordProperty("energy_error_tc50", std::to_string(e50));
-  ::testing::Test::RecordProperty("energy_error_tc100", std::to_string(e100));
-  ::testing::Test::RecordProperty("energy_error_tc200", std::to_string(e200));
+void check_energy(int n, double phi, std::uint64_t seed, ContactLawKind law = ContactLawKind::linear) {
+  const double e50 = energy_error<D>(n, phi, 50, seed, law);
+  const double e100 = energy_error<D>(n, phi, 100, seed, law);
+  const double e200 = energy_error<D>(n, phi, 200, seed, law);
+  const std::string prefix = law == ContactLawKind::hertz ? "hertz_" : "";
+  ::testing::Test::RecordProperty(prefix + "energy_error_tc50", std::to_string(e50));
+  ::testing::Test::RecordProperty(prefix + "energy_error_tc100", std::to_string(e100));
+  ::testing::Test::RecordProperty(prefix + "energy_error_tc200", std::to_string(e200));
   const double C = 5.0;
   EXPECT_LT(e50, C / (50.0 * 50.0));
   EXPECT_LT(e100, C / (100.0 * 100.0));
@@ -623,20 +632,8 @@ HertzCollision hertz_collision(double v0, double dt_over_tc) {
   par.contact_law = ContactLawKind::hertz;
   par.dt = dt_over_tc * tc;
   const Vec<D> n = oblique_normal<D>();
-  Particles<D> p;
-  p.resize(2);
-  Vec<D> c;
-  for (int a = 0; a < D; ++a) c[a] = 10.0;
   const double gap = 0.37 * v0 * par.dt;  // onset between two steps
-  const double half = 0.5 * (1.2 + gap);
-  p.position[0] = c - half * n;
-  p.position[1] = c + half * n;
-  p.radius = {0.5, 0.7};
-  p.species = {0, 1};
-  p.tag = {0, 1};
-  p.velocity[0] = 0.5 * v0 * n;
-  p.velocity[1] = -0.5 * v0 * n;
-  MdSystem<D> s(p, Box<D>{20.0, 0.0}, par);
+  MdSystem<D> s(head_on_pair<D>(gap, v0), Box<D>{20.0, 0.0}, par);
   s.start();
   const auto overlap = [&] {
     const auto& q = s.particles();
@@ -697,26 +694,8 @@ TEST(Dynamics, HertzCollisionTimeMatchesAnalytic3D) { check_hertz_collision<3>()
 // 5 (dt/t_c)^2 and a ratio of 4 within [2.5, 6.5] for halving dt (first
 // order would give 2). Measured: 1.4e-4, 3.5e-5, 9e-6 (2D) and 1.5e-4,
 // 3.3e-5, 9e-6 (3D), i.e. C ~ 0.35 and ratios 3.7-4.5.
-template <int D>
-void check_hertz_energy(int n, double phi, std::uint64_t seed) {
-  const double e50 = energy_error<D>(n, phi, 50, seed, ContactLawKind::hertz);
-  const double e100 = energy_error<D>(n, phi, 100, seed, ContactLawKind::hertz);
-  const double e200 = energy_error<D>(n, phi, 200, seed, ContactLawKind::hertz);
-  ::testing::Test::RecordProperty("hertz_energy_error_tc50", std::to_string(e50));
-  ::testing::Test::RecordProperty("hertz_energy_error_tc100", std::to_string(e100));
-  ::testing::Test::RecordProperty("hertz_energy_error_tc200", std::to_string(e200));
-  const double C = 5.0;
-  EXPECT_LT(e50, C / (50.0 * 50.0));
-  EXPECT_LT(e100, C / (100.0 * 100.0));
-  EXPECT_LT(e200, C / (200.0 * 200.0));
-  EXPECT_GT(e50 / e100, 2.5);
-  EXPECT_LT(e50 / e100, 6.5);
-  EXPECT_GT(e100 / e200, 2.5);
-  EXPECT_LT(e100 / e200, 6.5);
-}
-
-TEST(Dynamics, HertzElasticEnergyConservedAtSecondOrder2D) { check_hertz_energy<2>(64, 0.86, 5); }
-TEST(Dynamics, HertzElasticEnergyConservedAtSecondOrder3D) { check_hertz_energy<3>(64, 0.66, 5); }
+TEST(Dynamics, HertzElasticEnergyConservedAtSecondOrder2D) { check_energy<2>(64, 0.86, 5, ContactLawKind::hertz); }
+TEST(Dynamics, HertzElasticEnergyConservedAtSecondOrder3D) { check_energy<3>(64, 0.66, 5, ContactLawKind::hertz); }
 
 }  // namespace
 }  // namespace granflow
