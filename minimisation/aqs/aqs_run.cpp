@@ -112,13 +112,16 @@ TableRow step_row(const AqsSystem<D>& s, std::int64_t step, const StateObservabl
   return row;
 }
 
-// A coarse adaptive move is suspect (halved) when the minimised U differs
-// from the trapezoid rule's elastic loading V dgamma (sigma0 + sigma1) / 2 by
-// more than this fraction of V dgamma max|sigma| (docs/physics.md section 6).
-// Measured on the 2D N = 128 test start (tests/cli/test_aqs_adaptive.sh):
-// with moves of up to 256 units, 1e-4 and 1e-5 both found every event of the
-// fixed run at the unit step; without this test 2 of 229 hid under the loading.
-constexpr double kTrapezoidTolerance = 1e-5;
+// A coarse adaptive move (2 or more strain steps) is kept when the energy
+// it lost against the trapezoid rule's elastic loading, V dgamma (sigma0 +
+// sigma1) / 2 - (U1 - U0), is at most this fraction of V sigma0 strain_step,
+// the loading of one strain step (a fixed run finds an event only where a
+// drop exceeds it). Not larger: the minimum a long affine jump lands in can
+// differ from the fixed run's by a rearrangement the loading hides, and the
+// trajectories then part (3D, N = 1024, steady state: with 0.25 one of 6
+// events moved 5e-4 in strain; with 0.01 and 0.001 all 6 were the fixed
+// run's; bench/RESULTS.md, 2026-12-25).
+constexpr double kReleaseFraction = 0.01;
 
 template <int D>
 struct Runner {
@@ -185,6 +188,8 @@ struct Runner {
     }
   }
 
+  std::int64_t tries = 0, tried_evaluations = 0;  // minimisations reverted since the last row
+
   // One full strain step, bisected around energy drops when refining.
   void full_step() {
     const auto& a = ctx.config.aqs;
@@ -192,7 +197,6 @@ struct Runner {
     double h = a.strain_step;
     // Before each sub-step: the state after the last accepted one (a revert restores it).
     StateObservables o0 = sys.observe(false);
-    std::int64_t tries = 0, tried_evaluations = 0;  // reverted since the last row
     while (sys.strain() < target - 1e-3 * a.min_strain_step) {
       const double dgamma = std::min(h, target - sys.strain());
       const auto before = sys.save();
@@ -224,82 +228,64 @@ struct Runner {
     ++steps_done;
   }
 
-  // The adaptive step (aqs.max_strain_step > 0). Strain is counted in units
-  // u = strain_step / units_per_step, the refinement's finest step. From a
-  // position x (units since the run's first step) the move is 2^k units with
-  // 2^k the largest power of two dividing x, at most max_steps_per_move full
-  // steps, and it stops at the next frame or the end: the step doubles along
-  // an elastic branch, and it is a function of x alone, so a resume (at a
-  // full step) continues bit for bit with no state saved. A move with an
-  // event (energy drop above aqs.event_threshold), or a suspect one (the shear
-  // stress falls, or U departs from the trapezoid rule's elastic loading: at
-  // a coarse step a drop can hide under the loading), is halved, from the
-  // same x, down to one unit,
-  // where the event is recorded as the fixed refined step records it. The
-  // moves stay on the dyadic grid of the units, so an event's bracket is the
-  // one unit a fixed run at the finest step would give. advance() moves to
-  // the next full step (one or more full steps).
+  // The adaptive step (aqs.max_strain_step > 0): from full step k the move
+  // is 2^j strain steps, 2^j the largest power of two dividing k, at most
+  // max_steps_per_move, and it stops at the next frame or the end, so the
+  // step doubles along an elastic branch and depends on k alone (a resume
+  // continues bit for bit with nothing more saved). A move of one step is
+  // full_step(), the fixed refined step itself, bisection included. A longer
+  // move is kept only when the stress is positive and did not fall and the
+  // energy lost against the elastic loading is below kReleaseFraction of one
+  // step's loading, i.e. it crossed no rearrangement a fixed run could see;
+  // otherwise it is reverted and halved, from the same k, down to one step.
+  // So each event is found in the fixed run's step by its bisection, from
+  // the same state up to the minimiser's tolerance, unless a rearrangement
+  // too small to see sent the long move to another minimum (docs/physics.md
+  // section 6).
   void adaptive_advance() {
     const auto& a = ctx.config.aqs;
-    const std::int64_t per = ctx.setup.units_per_step;
-    const std::int64_t cap = per * ctx.setup.max_steps_per_move;
+    const std::int64_t cap = ctx.setup.max_steps_per_move;
     const std::int64_t snap = a.snapshot_every, total = ctx.setup.steps;
-    const double unit = a.strain_step / double(per);
-    std::int64_t x = steps_done * per;
     const std::int64_t next_frame = snap > 0 ? (steps_done / snap + 1) * snap : total;
-    const std::int64_t stop = std::min(next_frame, total) * per;
-    std::int64_t limit = cap;  // halved while bisecting an event
-    StateObservables o0 = sys.observe(false);
-    std::int64_t tries = 0, tried_evaluations = 0;  // reverted since the last row
-    for (;;) {  // until x is at a full step (a `continue` retries from the same x)
-      std::int64_t n = std::min(x & -x, cap);  // x = 0 divides by every power
-      if (x == 0) n = cap;
-      n = std::min({n, limit, stop - x});
-      const auto before = sys.save();
-      double affine_energy = 0;
-      const MinimiserResult r = try_step(double(n) * unit, affine_energy);
-      const std::int64_t row_step = (x + n + per - 1) / per;  // the full step the move ends in
-      if (r.status != Status::converged) {
-        sys.revert(before);
-        if (x % per == 0) {  // a checkpoint is a full step's state
-          steps_done = x / per;
-          save();
+    const std::int64_t stop = std::min(next_frame, total);
+    std::int64_t limit = cap;  // halved while a move fails
+    for (;;) {
+      const std::int64_t k = steps_done;
+      const std::int64_t n = std::min({k == 0 ? cap : (k & -k), cap, limit, stop - k});
+      if (n == 1) {
+        full_step();
+      } else {
+        const StateObservables o0 = sys.observe(false);
+        const auto before = sys.save();
+        const double dgamma = double(n) * a.strain_step;
+        double affine_energy = 0;
+        const MinimiserResult r = try_step(dgamma, affine_energy);
+        if (r.status != Status::converged) {
+          sys.revert(before);
+          save();  // the last good state stays checkpointed
+          require_converged(r, ctx, fmt::format("AQS steps {}-{} (strain {:.8g} -> {:.8g})", k + 1, k + n,
+                                                before.strain, before.strain + dgamma));
         }
-        require_converged(r, ctx, fmt::format("AQS step {} (strain {:.8g} -> {:.8g})", row_step, before.strain,
-                                              before.strain + double(n) * unit));
+        const StateObservables o1 = sys.observe(false);
+        const double volume = std::pow(sys.box().L, D);
+        const double lost = 0.5 * volume * dgamma * (o0.shear_stress + o1.shear_stress) -
+                            (o1.potential_energy - o0.potential_energy);
+        const bool elastic = o0.shear_stress > 0 && o1.shear_stress >= o0.shear_stress &&
+                             lost <= kReleaseFraction * volume * o0.shear_stress * a.strain_step;
+        if (!elastic) {
+          sys.revert(before);
+          limit = n / 2;
+          ++tries;
+          tried_evaluations += r.force_evaluations;
+          continue;
+        }
+        writer.append_table_row("aqs", step_row(sys, k + n, o1, r, tries + 1, tried_evaluations));
+        tries = tried_evaluations = 0;
+        steps_done = k + n;
       }
-      const StateObservables o1 = sys.observe(false);
-      const double drop = o0.potential_energy - o1.potential_energy;
-      const bool event = drop > a.event_threshold;
-      // An elastic move loads U by V int sigma dgamma: the trapezoid rule
-      // gives it to O(dgamma^3) (3e-15 per unit at N = 128); an instability
-      // inside the move breaks it by about its drop.
-      const double work = std::pow(sys.box().L, D) * double(n) * unit;
-      const double mismatch = std::abs(o1.potential_energy - o0.potential_energy -
-                                       0.5 * work * (o0.shear_stress + o1.shear_stress));
-      const bool suspect =
-          event || o1.shear_stress < o0.shear_stress ||
-          mismatch > std::max(a.event_threshold,
-                              kTrapezoidTolerance * work * std::max(std::abs(o0.shear_stress), std::abs(o1.shear_stress)));
-      if (suspect && n > 1) {
-        sys.revert(before);
-        limit = n / 2;
-        ++tries;
-        tried_evaluations += r.force_evaluations;
-        continue;
-      }
-      writer.append_table_row("aqs", step_row(sys, row_step, o1, r, tries + 1, tried_evaluations));
-      tries = tried_evaluations = 0;
-      if (event) {
-        steps_done = row_step - 1;  // the event row's step
-        record_event(before, drop, affine_energy - o1.potential_energy, o0.shear_stress - o1.shear_stress);
-      }
-      o0 = o1;
-      x += n;
       limit = cap;
-      if (x % per == 0) break;
+      if (steps_done >= stop) break;
     }
-    steps_done = x / per;
     if ((snap > 0 && steps_done % snap == 0) || steps_done == total) write_frame();
   }
 

@@ -72,8 +72,6 @@ AqsSetup derive_aqs_setup(const Config& c, double max_radius) {
   s.step_settings.fire.dt_max = 0.5;
   s.step_settings.fire.alpha_start = 0.1;
   s.steps = std::int64_t(std::ceil(a.strain / a.strain_step - 1e-9));
-  if (a.refine)  // the refinement's finest step: strain_step / 2^k <= min_strain_step
-    while (a.strain_step / double(s.units_per_step) > a.min_strain_step) s.units_per_step *= 2;
   if (a.max_strain_step > 0)  // the adaptive step's largest: strain_step * 2^k <= max_strain_step
     while (a.strain_step * double(2 * s.max_steps_per_move) <= a.max_strain_step * (1 + 1e-12)) s.max_steps_per_move *= 2;
   if (s.steps <= 0) throw ConfigError(fmt::format("aqs.strain = {}: gives no AQS step; must be > 0", a.strain));

@@ -130,11 +130,11 @@ def bracket(coarse, fine, min_step):
 
 
 def matched(fixed, adaptive, unit, rel):
-    """The adaptive step finds the events of a fixed run at its finest step `unit` (every step one unit):
-    the same count, each at the same strain bracket (both runs move on the grid of units: equal up to
-    rounding, 1e-3 unit), and equal energy and stress drops and moved particles, within `rel` of the drop
-    (the minimisers' tolerance: two paths to the same minima; a stress drop within rel of max |sigma|, as
-    the tiny drops of a branch with sigma < 0, where U falls at every step, carry the stresses' error)."""
+    """The adaptive step finds the events of the fixed refined run: the same count, each at the same strain
+    bracket (both bisect on the grid of the finest sub-step `unit`: equal up to rounding, 1e-3 unit), and
+    equal energy and stress drops and moved particles, within `rel` of the drop (the minimisers' tolerance:
+    two paths to the same minima; a stress drop within rel of max |sigma|, as small stress drops carry the
+    stresses' own error)."""
     fa, fb = h5py.File(fixed, "r"), h5py.File(adaptive, "r")
     ea, eb = fa["/granflow/events"], fb["/granflow/events"]
     na, nb = len(ea["strain"]), len(eb["strain"])

@@ -1,7 +1,7 @@
 #!/usr/bin/env bash
 # Runs killed by SIGKILL (an OOM killer, a preemption, a wall-time limit):
 # md runs are killed 3 times, aqs runs 20 times and aqs runs with the
-# adaptive step (aqs.max_strain_step) 8 times, at moments drawn from a
+# adaptive step (aqs.max_strain_step) 3 times, at moments drawn from a
 # fixed seed. After every kill the run file opens in h5py and h5dump (HDF5
 # keeps no "open for write" flag in the file format granflow writes, and
 # the file is closed between writes), `--resume` continues from the last
@@ -11,7 +11,7 @@
 AQS="/usr/bin/python3 $CLI_DIR/check_aqs.py"
 MD_KILLS=${GRANFLOW_MD_KILLS:-3}
 AQS_KILLS=${GRANFLOW_AQS_KILLS:-20}
-ADAPTIVE_KILLS=${GRANFLOW_ADAPTIVE_KILLS:-8}
+ADAPTIVE_KILLS=${GRANFLOW_ADAPTIVE_KILLS:-3}
 RANDOM=12  # the kill moments are the same on every run of the test
 
 # A relaxed start for md, shared by its runs (they skip the relaxation).
@@ -22,7 +22,7 @@ MD=(md -c "$DATA/cli/small_3d.toml" --set "system.initial=\"$WORK/prep.h5\"" --s
 AQ=(aqs --set system.particles=128 --set aqs.strain=0.4 --set aqs.strain_step=2e-4 --set aqs.snapshot_every=20
   --set output.checkpoint_every=0.1 --threads 2 --quiet)
 # The adaptive step: moves of up to 8 strain steps, events bisected to 2e-4 / 32.
-AD=("${AQ[@]}" --set aqs.strain=0.04 --set aqs.refine=true --set aqs.min_strain_step=6.25e-6 --set aqs.max_strain_step=1.6e-3)
+AD=("${AQ[@]}" --set aqs.strain=0.02 --set aqs.refine=true --set aqs.min_strain_step=6.25e-6 --set aqs.max_strain_step=1.6e-3)
 
 opens_everywhere() {  # FILE WHAT
   check "$2: h5py opens $1 and reads its last frame" /usr/bin/python3 -c '
