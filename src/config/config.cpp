@@ -276,7 +276,7 @@ const std::vector<Key>& registry() {
       {.name = "aqs.max_strain_step", .type = Type::floating,
        .doc = "0 (default): every minimisation is one aqs.strain_step (or a bisection of it); > 0: the adaptive "
               "step: the step doubles on an elastic branch up to the largest aqs.strain_step * 2^k <= this, "
-              "and an energy or stress drop is bisected down to min_strain_step (needs aqs.refine = true); "
+              "and a move that is not elastic is redone as fixed refined steps (needs aqs.refine = true); "
               "frames, rows and checkpoints stay on the aqs.strain_step grid",
        .allowed = "0 or >= aqs.strain_step (and <= 1e-2)",
        .valid = [](const Value& v) { return as_float(v) >= 0 && as_float(v) <= 1e-2; },
