@@ -260,18 +260,18 @@ struct Runner {
         const double dgamma = double(n) * a.strain_step;
         double affine_energy = 0;
         const MinimiserResult r = try_step(dgamma, affine_energy);
-        if (r.status != Status::converged) {
-          sys.revert(before);
-          save();  // the last good state stays checkpointed
-          require_converged(r, ctx, fmt::format("AQS steps {}-{} (strain {:.8g} -> {:.8g})", k + 1, k + n,
-                                                before.strain, before.strain + dgamma));
+        // A long move that does not converge is halved like a suspect one:
+        // one step's full_step() reports the failure if it persists.
+        bool elastic = r.status == Status::converged;
+        StateObservables o1;
+        if (elastic) {
+          o1 = sys.observe(false);
+          const double volume = std::pow(sys.box().L, D);
+          const double lost = 0.5 * volume * dgamma * (o0.shear_stress + o1.shear_stress) -
+                              (o1.potential_energy - o0.potential_energy);
+          elastic = o0.shear_stress > 0 && o1.shear_stress >= o0.shear_stress &&
+                    lost <= kReleaseFraction * volume * o0.shear_stress * a.strain_step;
         }
-        const StateObservables o1 = sys.observe(false);
-        const double volume = std::pow(sys.box().L, D);
-        const double lost = 0.5 * volume * dgamma * (o0.shear_stress + o1.shear_stress) -
-                            (o1.potential_energy - o0.potential_energy);
-        const bool elastic = o0.shear_stress > 0 && o1.shear_stress >= o0.shear_stress &&
-                             lost <= kReleaseFraction * volume * o0.shear_stress * a.strain_step;
         if (!elastic) {
           sys.revert(before);
           limit = n / 2;
