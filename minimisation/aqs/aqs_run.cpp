@@ -4,6 +4,7 @@
 #include <omp.h>
 
 #include <chrono>
+#include <cmath>
 #include <nlohmann/json.hpp>
 #include <optional>
 
@@ -94,9 +95,13 @@ AqsSystem<D> initial_system(const Context& ctx) {
 }
 
 template <int D>
-io::TableRow step_row(const AqsSystem<D>& s, std::int64_t step, const StateObservables& o, const MinimiserResult& r) {
+io::TableRow step_row(const AqsSystem<D>& s, std::int64_t step, const StateObservables& o, const MinimiserResult& r,
+                      std::int64_t tries, std::int64_t tried_evaluations) {
   io::TableRow row;
-  row.counts = {{"step", step}, {"iterations", r.iterations}, {"force_evaluations", r.force_evaluations}};
+  // iterations and force_evaluations: the accepted minimisation; minimisations
+  // and all_force_evaluations also count the tries a bisection reverted.
+  row.counts = {{"step", step}, {"iterations", r.iterations}, {"force_evaluations", r.force_evaluations},
+                {"minimisations", tries}, {"all_force_evaluations", tried_evaluations + r.force_evaluations}};
   row.values = {{"strain", {s.strain()}, {}, "1"},
                 {"potential_energy", {o.potential_energy}, {}, "k_s length^2 (code units)"},
                 {"pressure_tensor", o.pressure_tensor, {hsize_t(D), hsize_t(D)}, "k_s / length^(d-2) (code units)"},
@@ -106,6 +111,17 @@ io::TableRow step_row(const AqsSystem<D>& s, std::int64_t step, const StateObser
                 {"residual", {r.residual}, {}, "k_s length (code units)"}};
   return row;
 }
+
+// A coarse adaptive move (2 or more strain steps) is kept when the energy
+// it lost against the trapezoid rule's elastic loading, V dgamma (sigma0 +
+// sigma1) / 2 - (U1 - U0), is at most this fraction of V sigma0 strain_step,
+// the loading of one strain step (a fixed run finds an event only where a
+// drop exceeds it). Not larger: the minimum a long affine jump lands in can
+// differ from the fixed run's by a rearrangement the loading hides, and the
+// trajectories then part (3D, N = 1024, steady state: with 0.25 one of 6
+// events moved 5e-4 in strain; with 0.01 and 0.001 all 6 were the fixed
+// run's; bench/RESULTS.md, 2026-12-25).
+constexpr double kReleaseFraction = 0.01;
 
 template <int D>
 struct Runner {
@@ -172,6 +188,8 @@ struct Runner {
     }
   }
 
+  std::int64_t tries = 0, tried_evaluations = 0;  // minimisations reverted since the last row
+
   // One full strain step, bisected around energy drops when refining.
   void full_step() {
     const auto& a = ctx.config.aqs;
@@ -196,9 +214,12 @@ struct Runner {
       if (event && a.refine && dgamma > a.min_strain_step) {
         sys.revert(before);
         h = 0.5 * dgamma;
+        ++tries;
+        tried_evaluations += r.force_evaluations;
         continue;
       }
-      writer.append_table_row("aqs", step_row(sys, steps_done + 1, o1, r));
+      writer.append_table_row("aqs", step_row(sys, steps_done + 1, o1, r, tries + 1, tried_evaluations));
+      tries = tried_evaluations = 0;
       if (event)
         record_event(before, drop, affine_energy - o1.potential_energy, o0.shear_stress - o1.shear_stress);
       o0 = o1;
@@ -207,10 +228,72 @@ struct Runner {
     ++steps_done;
   }
 
+  // The adaptive step (aqs.max_strain_step > 0): from full step k the move
+  // is 2^j strain steps, 2^j the largest power of two dividing k, at most
+  // max_steps_per_move, and it stops at the next frame or the end, so the
+  // step doubles along an elastic branch and depends on k alone (a resume
+  // continues bit for bit with nothing more saved). A move of one step is
+  // full_step(), the fixed refined step itself, bisection included. A longer
+  // move is kept only when the stress is positive and did not fall and the
+  // energy lost against the elastic loading is below kReleaseFraction of one
+  // step's loading, i.e. it crossed no rearrangement a fixed run could see;
+  // otherwise it is reverted and halved, from the same k, down to one step.
+  // So each event is found in the fixed run's step by its bisection, from
+  // the same state up to the minimiser's tolerance, unless a rearrangement
+  // too small to see sent the long move to another minimum (docs/physics.md
+  // section 6).
+  void adaptive_advance() {
+    const auto& a = ctx.config.aqs;
+    const std::int64_t cap = ctx.setup.max_steps_per_move;
+    const std::int64_t snap = a.snapshot_every, total = ctx.setup.steps;
+    const std::int64_t next_frame = snap > 0 ? (steps_done / snap + 1) * snap : total;
+    const std::int64_t stop = std::min(next_frame, total);
+    std::int64_t limit = cap;  // halved while a move fails
+    for (;;) {
+      const std::int64_t k = steps_done;
+      const std::int64_t n = std::min({k == 0 ? cap : (k & -k), cap, limit, stop - k});
+      if (n == 1) {
+        full_step();
+      } else {
+        const StateObservables o0 = sys.observe(false);
+        const auto before = sys.save();
+        const double dgamma = double(n) * a.strain_step;
+        double affine_energy = 0;
+        const MinimiserResult r = try_step(dgamma, affine_energy);
+        // A long move that does not converge is halved like a suspect one:
+        // one step's full_step() reports the failure if it persists.
+        bool elastic = r.status == Status::converged;
+        StateObservables o1;
+        if (elastic) {
+          o1 = sys.observe(false);
+          const double volume = std::pow(sys.box().L, D);
+          const double lost = 0.5 * volume * dgamma * (o0.shear_stress + o1.shear_stress) -
+                              (o1.potential_energy - o0.potential_energy);
+          elastic = o0.shear_stress > 0 && o1.shear_stress >= o0.shear_stress &&
+                    lost <= kReleaseFraction * volume * o0.shear_stress * a.strain_step;
+        }
+        if (!elastic) {
+          sys.revert(before);
+          limit = n / 2;
+          ++tries;
+          tried_evaluations += r.force_evaluations;
+          continue;
+        }
+        writer.append_table_row("aqs", step_row(sys, k + n, o1, r, tries + 1, tried_evaluations));
+        tries = tried_evaluations = 0;
+        steps_done = k + n;
+      }
+      limit = cap;
+      if (steps_done >= stop) break;
+    }
+    if ((snap > 0 && steps_done % snap == 0) || steps_done == total) write_frame();
+  }
+
   // For run_steps: a full strain step, then its frame when due.
   std::int64_t step() const { return steps_done; }
   double strain() const { return sys.strain(); }
   void advance() {
+    if (ctx.config.aqs.max_strain_step > 0) return adaptive_advance();
     const std::int64_t total = ctx.setup.steps, snap = ctx.config.aqs.snapshot_every;
     full_step();
     if ((snap > 0 && steps_done % snap == 0) || steps_done == total) write_frame();
@@ -265,7 +348,9 @@ nlohmann::json summarise(const Context& ctx, const Totals& t) {
   const double per_step = t.steps > 0 ? t.seconds / double(t.steps) : std::numeric_limits<double>::quiet_NaN();
   fmt::print("granflow aqs: {}D, N = {}, strain step {:g}, {} ({})\n", ctx.config.system.dimension, t.particles,
              ctx.config.aqs.strain_step, choice_name(ctx.config.aqs.minimiser),
-             ctx.config.aqs.refine ? "events refined" : "events at step resolution");
+             ctx.config.aqs.max_strain_step > 0
+                 ? fmt::format("adaptive step up to {:g}, events refined", ctx.config.aqs.max_strain_step)
+                 : (ctx.config.aqs.refine ? "events refined" : "events at step resolution"));
   fmt::print("  {} steps in {:.1f} s ({:.3g} s per step), {:.1f} iterations and {:.1f} force evaluations per minimisation\n",
              t.steps, t.seconds, per_step, mean(iterations), mean(evaluations));
   fmt::print("  {} events, mean energy drop {:.4g}\n", drops.size(), mean(drops));
@@ -280,7 +365,20 @@ nlohmann::json summarise(const Context& ctx, const Totals& t) {
   j["dimension"] = ctx.config.system.dimension;
   j["particles"] = t.particles;
   j["aqs_steps"] = strain.empty() ? 0 : reader.table_counts("aqs", "step").back();
-  j["minimisations"] = iterations.size();
+  // The cost of the step scheme: every minimisation (the tries a bisection
+  // reverted included) and its force evaluations, per unit strain of the run.
+  const auto tries = reader.table_counts("aqs", "minimisations");
+  const auto all_evaluations = reader.table_counts("aqs", "all_force_evaluations");
+  double n_tries = 0, n_evaluations = 0;
+  for (auto x : tries) n_tries += double(x);
+  for (auto x : all_evaluations) n_evaluations += double(x);
+  const double strain_run = double(j["aqs_steps"].get<std::int64_t>()) * ctx.config.aqs.strain_step;
+  const double nan = std::numeric_limits<double>::quiet_NaN();
+  j["accepted_minimisations"] = iterations.size();
+  j["minimisations"] = std::int64_t(n_tries);
+  j["minimisations_per_unit_strain"] = value(strain_run > 0 ? n_tries / strain_run : nan);
+  j["force_evaluations_per_unit_strain"] = value(strain_run > 0 ? n_evaluations / strain_run : nan);
+  j["adaptive_step"] = ctx.config.aqs.max_strain_step > 0;
   j["events"] = drops.size();
   j["mean_iterations_per_step"] = value(mean(iterations));
   j["mean_force_evaluations_per_step"] = value(mean(evaluations));
