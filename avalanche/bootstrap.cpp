@@ -42,13 +42,13 @@ std::vector<SizeCurve> fit_curves(const std::vector<SizeRuns>& sizes, const std:
   return curves;
 }
 
-std::vector<std::size_t> strain_blocks(const std::vector<double>& strain, double start, double end,
-                                       std::size_t count) {
+std::vector<std::size_t> strain_blocks(const std::vector<double>& strain, double start, double end, std::size_t count) {
   std::vector<std::size_t> out;
   const double width = (end - start) / static_cast<double>(std::max<std::size_t>(count, 1));
   for (double s : strain) {
     const double k = width > 0 ? std::floor((s - start) / width) : 0.0;
-    out.push_back(static_cast<std::size_t>(std::clamp(k, 0.0, static_cast<double>(std::max<std::size_t>(count, 1) - 1))));
+    out.push_back(
+        static_cast<std::size_t>(std::clamp(k, 0.0, static_cast<double>(std::max<std::size_t>(count, 1) - 1))));
   }
   return out;
 }
@@ -103,8 +103,8 @@ double quantile(std::vector<double> values, double q) {
 }
 
 BootstrapResult bootstrap_collapse(const std::vector<SizeRuns>& sizes, const std::vector<double>& edges,
-                                   const FitSettings& settings, int replicates, std::uint64_t seed,
-                                   double confidence, std::optional<Start> start) {
+                                   const FitSettings& settings, int replicates, std::uint64_t seed, double confidence,
+                                   std::optional<Start> start) {
   if (!(confidence > 0 && confidence < 1)) throw std::invalid_argument("confidence must be in (0, 1)");
   BootstrapResult r;
   std::mt19937_64 rng(seed);

@@ -25,13 +25,12 @@ struct SizeRuns {
 
 // The block of each strain when [start, end] is cut into `count` blocks of
 // equal strain (values outside go to the end blocks).
-std::vector<std::size_t> strain_blocks(const std::vector<double>& strain, double start, double end,
-                                       std::size_t count);
+std::vector<std::size_t> strain_blocks(const std::vector<double>& strain, double start, double end, std::size_t count);
 
 struct FitSettings {
   int bins_per_decade = 8;
-  std::size_t min_count = 5;   // bins with fewer events are not fitted
-  double fit_min_size = 0;     // bins centred below this size are not fitted
+  std::size_t min_count = 5;  // bins with fewer events are not fitted
+  double fit_min_size = 0;    // bins centred below this size are not fitted
   CollapseBounds bounds;
 };
 
@@ -55,8 +54,8 @@ std::vector<SizeRuns> resample(const std::vector<SizeRuns>& sizes, std::mt19937_
 // 7 x 7 grid and `start` (the fit of the full data), so a replicate can
 // leave the full fit's basin; the interval holds `confidence` of them.
 BootstrapResult bootstrap_collapse(const std::vector<SizeRuns>& sizes, const std::vector<double>& edges,
-                                   const FitSettings& settings, int replicates, std::uint64_t seed,
-                                   double confidence, std::optional<Start> start = std::nullopt);
+                                   const FitSettings& settings, int replicates, std::uint64_t seed, double confidence,
+                                   std::optional<Start> start = std::nullopt);
 
 // Linear-interpolated quantile q in [0, 1] of unsorted values.
 double quantile(std::vector<double> values, double q);

@@ -121,8 +121,7 @@ std::optional<CcdfFit> fit_ccdf_collapse(const std::vector<SizeRuns>& sizes, con
 }
 
 CcdfBootstrap bootstrap_ccdf_collapse(const std::vector<SizeRuns>& sizes, const CollapseBounds& bounds,
-                                      std::size_t min_count, int replicates, std::uint64_t seed,
-                                      double confidence) {
+                                      std::size_t min_count, int replicates, std::uint64_t seed, double confidence) {
   if (!(confidence > 0 && confidence < 1)) throw std::invalid_argument("confidence must be in (0, 1)");
   CcdfBootstrap r;
   std::mt19937_64 rng(seed);

@@ -41,7 +41,6 @@ struct CcdfBootstrap {
 // Refits on resampled data (bootstrap.hpp's runs and blocks), each from a
 // coarse 20-point grid.
 CcdfBootstrap bootstrap_ccdf_collapse(const std::vector<SizeRuns>& sizes, const CollapseBounds& bounds,
-                                      std::size_t min_count, int replicates, std::uint64_t seed,
-                                      double confidence);
+                                      std::size_t min_count, int replicates, std::uint64_t seed, double confidence);
 
 }  // namespace granflow::avalanche

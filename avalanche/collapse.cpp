@@ -88,8 +88,7 @@ LocalFit local_fit(const std::vector<LogCurve>& curves, std::size_t skip, double
 
 }  // namespace
 
-double collapse_quality(const std::vector<SizeCurve>& curves, double tau, double d_f,
-                        std::size_t* points_used) {
+double collapse_quality(const std::vector<SizeCurve>& curves, double tau, double d_f, std::size_t* points_used) {
   const std::vector<LogCurve> logc = scaled(curves, tau, d_f);
   const double h = kernel_width(logc);
   // A point counts fully once the others have about one point within h on

@@ -51,8 +51,7 @@ struct FitStarts {
 std::optional<CollapseFit> fit_collapse(const std::vector<SizeCurve>& curves, const CollapseBounds& bounds,
                                         const FitStarts& starts);
 // The full 13 x 13 grid, or given `start`, that point alone.
-std::optional<CollapseFit> fit_collapse(const std::vector<SizeCurve>& curves,
-                                        const CollapseBounds& bounds,
+std::optional<CollapseFit> fit_collapse(const std::vector<SizeCurve>& curves, const CollapseBounds& bounds,
                                         std::optional<Start> start = std::nullopt);
 
 }  // namespace granflow::avalanche

@@ -24,13 +24,11 @@ std::vector<double> log_bin_edges(double lo, double hi, int bins_per_decade) {
   const double ratio = std::pow(10.0, 1.0 / bins_per_decade);
   std::vector<double> edges{lo};
   // Grow by repeated powers of lo (not products) so the edges do not drift.
-  for (int k = 1; edges.back() < hi || edges.size() < 2; ++k)
-    edges.push_back(lo * std::pow(ratio, k));
+  for (int k = 1; edges.back() < hi || edges.size() < 2; ++k) edges.push_back(lo * std::pow(ratio, k));
   return edges;
 }
 
-Density log_binned_density(const std::vector<double>& values, const std::vector<double>& edges,
-                           std::size_t min_count) {
+Density log_binned_density(const std::vector<double>& values, const std::vector<double>& edges, std::size_t min_count) {
   std::vector<std::size_t> counts(edges.size() > 0 ? edges.size() - 1 : 0, 0);
   for (double v : values) {
     if (!(v >= edges.front()) || v > edges.back()) continue;

@@ -24,7 +24,6 @@ struct Density {
   std::vector<double> size, density, error;
   std::vector<std::size_t> count;
 };
-Density log_binned_density(const std::vector<double>& values, const std::vector<double>& edges,
-                           std::size_t min_count);
+Density log_binned_density(const std::vector<double>& values, const std::vector<double>& edges, std::size_t min_count);
 
 }  // namespace granflow::avalanche

@@ -23,8 +23,8 @@
 namespace granflow::avalanche {
 
 struct ThresholdOptions {
-  std::optional<double> absolute;  // --threshold [k_s (2R_S)^2]: the common cut
-  double multiple = 4.0;           // else this x the largest steady noise
+  std::optional<double> absolute;             // --threshold [k_s (2R_S)^2]: the common cut
+  double multiple = 4.0;                      // else this x the largest steady noise
   std::vector<double> scan{0.5, 1, 2, 4, 8};  // multiples of the threshold scan
 };
 

@@ -47,12 +47,12 @@ void EventCatalogue::check_consistent() const {
   const std::size_t n = size();
   for (const auto& c : kDoubles)
     if ((this->*c.member).size() != n)
-      throw std::invalid_argument(fmt::format("event catalogue: column {} has {} entries, energy_drop {}",
-                                              c.name, (this->*c.member).size(), n));
+      throw std::invalid_argument(fmt::format("event catalogue: column {} has {} entries, energy_drop {}", c.name,
+                                              (this->*c.member).size(), n));
   for (const auto& c : kInts)
     if ((this->*c.member).size() != n)
-      throw std::invalid_argument(fmt::format("event catalogue: column {} has {} entries, energy_drop {}",
-                                              c.name, (this->*c.member).size(), n));
+      throw std::invalid_argument(fmt::format("event catalogue: column {} has {} entries, energy_drop {}", c.name,
+                                              (this->*c.member).size(), n));
 }
 
 void EventCatalogue::push_from(const EventCatalogue& other, std::size_t i) {
@@ -76,8 +76,7 @@ void write_catalogue(hid_t loc, const std::string& path, const EventCatalogue& e
 }
 
 EventCatalogue read_catalogue(hid_t loc, const std::string& path) {
-  if (!io::h5::exists(loc, path))
-    throw io::IoError(fmt::format("'{}' has no {}", io::h5::file_name(loc), path));
+  if (!io::h5::exists(loc, path)) throw io::IoError(fmt::format("'{}' has no {}", io::h5::file_name(loc), path));
   const io::h5::Group group = io::h5::open_group(loc, path);
   EventCatalogue events;
   auto column_length = [&](const char* name) -> std::optional<hsize_t> {
@@ -97,13 +96,13 @@ EventCatalogue read_catalogue(hid_t loc, const std::string& path) {
       return false;
     }
     if (*len != n)
-      throw io::IoError(fmt::format("'{}': {}/{} has {} entries, {}/energy_drop has {}", io::h5::file_name(loc),
-                                path, name, *len, path, n));
+      throw io::IoError(fmt::format("'{}': {}/{} has {} entries, {}/energy_drop has {}", io::h5::file_name(loc), path,
+                                    name, *len, path, n));
     return true;
   };
   for (const auto& c : kDoubles)
-    events.*c.member = check_length(c.name, c.required) ? io::h5::read_all<double>(group, c.name)
-                                                        : std::vector<double>(n, kNaN);
+    events.*c.member =
+        check_length(c.name, c.required) ? io::h5::read_all<double>(group, c.name) : std::vector<double>(n, kNaN);
   for (const auto& c : kInts)
     events.*c.member = check_length(c.name, c.required) ? io::h5::read_all<std::int64_t>(group, c.name)
                                                         : std::vector<std::int64_t>(n, -1);

@@ -16,8 +16,7 @@ namespace {
 
 std::string file_list(const std::vector<RunEvents>& runs, std::size_t max_names = 4) {
   std::string out;
-  for (std::size_t i = 0; i < runs.size() && i < max_names; ++i)
-    out += (i ? ", '" : "'") + runs[i].path.string() + "'";
+  for (std::size_t i = 0; i < runs.size() && i < max_names; ++i) out += (i ? ", '" : "'") + runs[i].path.string() + "'";
   if (runs.size() > max_names) out += fmt::format(" and {} more", runs.size() - max_names);
   return out;
 }
@@ -40,8 +39,8 @@ void fit_seed_estimator(RouteResult& result, const FssaOptions& options) {
   const auto sizes = with_events(size_samples(result.runs, own_threshold_events, options.blocks));
   const auto best = fit_ccdf_collapse(sizes, options.fit.bounds, options.fit.min_count);
   if (!best) return;
-  RouteCcdfFit fit{*best, bootstrap_ccdf_collapse(sizes, options.fit.bounds, options.fit.min_count,
-                                                  options.bootstrap, options.seed + 1, options.confidence)};
+  RouteCcdfFit fit{*best, bootstrap_ccdf_collapse(sizes, options.fit.bounds, options.fit.min_count, options.bootstrap,
+                                                  options.seed + 1, options.confidence)};
   result.predicted_ccdf = predicted(result.dimension, best->d_f, fit.bootstrap.d_f_low, fit.bootstrap.d_f_high);
   result.ccdf_fit = fit;
 }
@@ -52,14 +51,13 @@ std::vector<std::vector<RunEvents>> split_by_route(std::vector<RunEvents> runs) 
   for (const RunEvents& r : runs)
     if (r.dimension != runs.front().dimension)
       throw UsageError(fmt::format("mixed dimensions: '{}' is {}D but '{}' is {}D; give runs of one dimension",
-                                    runs.front().path.string(), runs.front().dimension, r.path.string(),
-                                    r.dimension));
+                                   runs.front().path.string(), runs.front().dimension, r.path.string(), r.dimension));
   for (const RunEvents& r : runs)
     if (std::abs(r.mean_diameter - runs.front().mean_diameter) > 1e-9 * runs.front().mean_diameter)
-      throw UsageError(fmt::format("mixed particle sizes: '{}' has mean diameter d_m = {:g} but '{}' has {:g}; the "
-                                    "report's lengths and energies are in d_m, so give runs of one size ratio",
-                                    runs.front().path.string(), runs.front().mean_diameter, r.path.string(),
-                                    r.mean_diameter));
+      throw UsageError(
+          fmt::format("mixed particle sizes: '{}' has mean diameter d_m = {:g} but '{}' has {:g}; the "
+                      "report's lengths and energies are in d_m, so give runs of one size ratio",
+                      runs.front().path.string(), runs.front().mean_diameter, r.path.string(), r.mean_diameter));
   std::vector<std::vector<RunEvents>> routes;
   for (const char* route : {"md", "aqs"}) {
     std::vector<RunEvents> of_route;
@@ -88,8 +86,9 @@ RouteResult analyse_route(std::vector<RunEvents> runs, const FssaOptions& option
   std::size_t total_events = 0;
   for (const RunEvents& r : runs) total_events += r.events.size();
   if (total_events == 0)
-    throw UsageError(fmt::format("no {} events in the steady state of any run ({}); check --steady-strain and, for MD, the drop thresholds",
-                                  result.route, file_list(runs)));
+    throw UsageError(fmt::format(
+        "no {} events in the steady state of any run ({}); check --steady-strain and, for MD, the drop thresholds",
+        result.route, file_list(runs)));
   result.runs = std::move(runs);
   const int d = result.dimension;
 
@@ -109,8 +108,8 @@ RouteResult analyse_route(std::vector<RunEvents> runs, const FssaOptions& option
     }
   }
   // A size without events has no distribution; it is reported, not fitted.
-  const std::vector<SizeRuns> fitted =
-      with_events(size_samples(result.runs, [](const RunEvents& r) { return r.events; }, options.blocks));
+  const std::vector<SizeRuns> fitted = with_events(size_samples(
+      result.runs, [](const RunEvents& r) { return r.events; }, options.blocks));
 
   result.edges = common_edges(fitted, options.fit.bins_per_decade);
   for (SizeGroup& g : result.sizes) {

@@ -30,19 +30,19 @@ struct FssaOptions {
   int bootstrap = 200;
   std::uint64_t seed = 1;
   double confidence = 0.95;
-  std::size_t blocks = 10;   // bootstrap blocks of equal strain per run
+  std::size_t blocks = 10;  // bootstrap blocks of equal strain per run
   ThresholdOptions threshold;
-  double merge_rise = 0;     // as loaded (LoadOptions), for the scan's labels
+  double merge_rise = 0;  // as loaded (LoadOptions), for the scan's labels
 };
 
 struct SizeGroup {
-  double box_length = 0;          // L [2 R_S]
-  double box_length_dm = 0;       // L [d_m]
-  std::vector<std::size_t> runs;  // indices into the route's run list
-  EventCatalogue events;          // pooled, code units
+  double box_length = 0;                // L [2 R_S]
+  double box_length_dm = 0;             // L [d_m]
+  std::vector<std::size_t> runs;        // indices into the route's run list
+  EventCatalogue events;                // pooled, code units
   std::vector<std::int64_t> event_run;  // per event: index into the route's run list
-  Ccdf energy, stress;            // Delta E [k_s d_m^2], Delta sigma [stress unit]
-  Density density;                // of Delta E, every bin with >= min_count events
+  Ccdf energy, stress;                  // Delta E [k_s d_m^2], Delta sigma [stress unit]
+  Density density;                      // of Delta E, every bin with >= min_count events
 };
 
 struct RouteFit {
@@ -63,17 +63,17 @@ struct Predicted {
 struct RouteResult {
   std::string route;
   int dimension = 3;
-  Units units;                    // of every result below: the runs' common d_m
+  Units units;  // of every result below: the runs' common d_m
   std::vector<RunEvents> runs;
-  std::vector<SizeGroup> sizes;   // ascending L
-  std::vector<double> edges;      // common Delta E bin edges [k_s d_m^2]
-  std::optional<RouteFit> fit;     // joint (tau, d_f), MD at the common threshold
-  std::string fit_message;        // why there is no fit
+  std::vector<SizeGroup> sizes;          // ascending L
+  std::vector<double> edges;             // common Delta E bin edges [k_s d_m^2]
+  std::optional<RouteFit> fit;           // joint (tau, d_f), MD at the common threshold
+  std::string fit_message;               // why there is no fit
   std::optional<RouteCcdfFit> ccdf_fit;  // the seed's d_f, MD at per-run thresholds
   Predicted predicted, predicted_ccdf;   // d - 1 - d_f from each fit
   // MD: the common cut and what it is made of [k_s (2R_S)^2]; AQS: NaN.
   double drop_threshold, threshold_multiple, largest_noise;
-  std::vector<ScanPoint> scan;    // MD only
+  std::vector<ScanPoint> scan;  // MD only
 };
 
 // The runs of one route (same dimension) into a result. Throws UsageError

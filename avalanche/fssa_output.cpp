@@ -147,9 +147,11 @@ void write_size(hid_t route_group, std::size_t k, const SizeGroup& g, const Rout
 
 void write_scan(hid_t route_group, const std::vector<ScanPoint>& scan, const Units& units) {
   const io::h5::Group g = io::h5::create_group(route_group, "threshold_scan");
-  io::h5::write_attribute(g, "description", std::string(
-      "point fits (no bootstrap) at common cuts multiple x the largest steady noise; d_f_ccdf_own: the seed's "
-      "estimator at per-run cuts multiple x each run's own noise"));
+  io::h5::write_attribute(
+      g, "description",
+      std::string(
+          "point fits (no bootstrap) at common cuts multiple x the largest steady noise; d_f_ccdf_own: the seed's "
+          "estimator at per-run cuts multiple x each run's own noise"));
   auto col = [&](const char* name, auto member, const std::string& unit, const std::string& what) {
     std::vector<double> v;
     for (const ScanPoint& p : scan) v.push_back(member(p));
@@ -160,17 +162,27 @@ void write_scan(hid_t route_group, const std::vector<ScanPoint>& scan, const Uni
     for (const ScanPoint& p : scan) v.push_back(static_cast<std::int64_t>(member(p)));
     int_column(g, name, v, "events", what);
   };
-  col("multiple", [](const ScanPoint& p) { return p.multiple; }, "1", "of the largest steady noise");
-  col("threshold", [&](const ScanPoint& p) { return units.energy(p.threshold); }, energy_unit(), "the common cut");
-  col("merge_rise", [](const ScanPoint& p) { return p.merge_rise; }, "1",
+  col(
+      "multiple", [](const ScanPoint& p) { return p.multiple; }, "1", "of the largest steady noise");
+  col(
+      "threshold", [&](const ScanPoint& p) { return units.energy(p.threshold); }, energy_unit(), "the common cut");
+  col(
+      "merge_rise", [](const ScanPoint& p) { return p.merge_rise; }, "1",
       "drops joined across rises below this x each run's noise; 0: not merged");
-  icol("events", [](const ScanPoint& p) { return p.events; }, "events above the common cut");
-  icol("own_events", [](const ScanPoint& p) { return p.own_events; }, "events above the per-run cuts");
-  col("tau", [](const ScanPoint& p) { return p.tau; }, "1", "joint fit at the common cut");
-  col("d_f", [](const ScanPoint& p) { return p.d_f; }, "1", "joint fit at the common cut");
-  col("collapse_quality", [](const ScanPoint& p) { return p.quality; }, "1", "joint fit at the common cut");
-  col("d_f_ccdf", [](const ScanPoint& p) { return p.d_f_ccdf; }, "1", "the seed's estimator at the common cut");
-  col("d_f_ccdf_own", [](const ScanPoint& p) { return p.d_f_ccdf_own; }, "1",
+  icol(
+      "events", [](const ScanPoint& p) { return p.events; }, "events above the common cut");
+  icol(
+      "own_events", [](const ScanPoint& p) { return p.own_events; }, "events above the per-run cuts");
+  col(
+      "tau", [](const ScanPoint& p) { return p.tau; }, "1", "joint fit at the common cut");
+  col(
+      "d_f", [](const ScanPoint& p) { return p.d_f; }, "1", "joint fit at the common cut");
+  col(
+      "collapse_quality", [](const ScanPoint& p) { return p.quality; }, "1", "joint fit at the common cut");
+  col(
+      "d_f_ccdf", [](const ScanPoint& p) { return p.d_f_ccdf; }, "1", "the seed's estimator at the common cut");
+  col(
+      "d_f_ccdf_own", [](const ScanPoint& p) { return p.d_f_ccdf_own; }, "1",
       "the seed's estimator at the per-run cuts");
 }
 
@@ -193,14 +205,15 @@ void write_route(hid_t file, const RouteResult& r, const std::vector<MeasuredSpe
   io::h5::write_attribute(group, "collapse_quality", f.quality);
   io::h5::write_attribute(group, "collapse_points", static_cast<std::int64_t>(r.fit ? r.fit->best.points_used : 0));
   io::h5::write_attribute(group, "bootstrap_successes",
-                      static_cast<std::int64_t>(r.fit ? r.fit->bootstrap.tau.size() : 0));
-  io::h5::write_attribute(group, "bootstrap_failures", static_cast<std::int64_t>(r.fit ? r.fit->bootstrap.failures : 0));
+                          static_cast<std::int64_t>(r.fit ? r.fit->bootstrap.tau.size() : 0));
+  io::h5::write_attribute(group, "bootstrap_failures",
+                          static_cast<std::int64_t>(r.fit ? r.fit->bootstrap.failures : 0));
   io::h5::write_attribute(group, "d_f_ccdf", f.d_f_ccdf);
   io::h5::write_attribute(group, "d_f_ccdf_ci_low", f.d_f_ccdf_lo);
   io::h5::write_attribute(group, "d_f_ccdf_ci_high", f.d_f_ccdf_hi);
   io::h5::write_attribute(group, "ccdf_distance", f.ccdf_distance);
   io::h5::write_attribute(group, "ccdf_bootstrap_successes",
-                      static_cast<std::int64_t>(r.ccdf_fit ? r.ccdf_fit->bootstrap.d_f.size() : 0));
+                          static_cast<std::int64_t>(r.ccdf_fit ? r.ccdf_fit->bootstrap.d_f.size() : 0));
   io::h5::write_attribute(group, "predicted_spectrum_exponent", r.predicted.value);
   io::h5::write_attribute(group, "predicted_spectrum_exponent_ci_low", r.predicted.low);
   io::h5::write_attribute(group, "predicted_spectrum_exponent_ci_high", r.predicted.high);
@@ -232,7 +245,8 @@ void write_route(hid_t file, const RouteResult& r, const std::vector<MeasuredSpe
   strings(runs, "file", files);
   column(runs, "box_length", lengths, length_unit(), "L of the run");
   int_column(runs, "events", events, "events", "events of the run in the steady state");
-  column(runs, "drop_threshold", thresholds, energy_unit(), "MD: the common energy-drop threshold of the joint fit; AQS: 0");
+  column(runs, "drop_threshold", thresholds, energy_unit(),
+         "MD: the common energy-drop threshold of the joint fit; AQS: 0");
   column(runs, "noise", noise, energy_unit(), "MD: median |U(i+1) - U(i)| over the steady window; AQS: 0");
   column(runs, "own_threshold", own, energy_unit(),
          "MD: the run's own cut, relative threshold x noise (the seed's estimator); AQS: 0");
@@ -251,7 +265,8 @@ void write_all(hid_t file, const FssaReport& rep) {
   const io::h5::Group top = io::h5::create_group(file, "/fssa", /*track_attribute_order=*/true);
   std::vector<std::string> routes;
   for (const auto& r : rep.routes) routes.push_back(r.route);
-  io::h5::write_attribute(top, "format_version", fmt::format("{}.{}", io::kFormatMajor, io::kFormatMinor));  // io/format_version.hpp
+  io::h5::write_attribute(top, "format_version",
+                          fmt::format("{}.{}", io::kFormatMajor, io::kFormatMinor));  // io/format_version.hpp
   strings(top, "routes", routes);
   io::h5::write_attribute(top, "primary_route", routes.front());
   io::h5::write_attribute(top, "dimension", rep.routes.front().dimension);
@@ -266,14 +281,17 @@ void write_all(hid_t file, const FssaReport& rep) {
   io::h5::write_attribute(top, "steady_strain", rep.load.steady_strain);
   io::h5::write_attribute(top, "bootstrap_blocks", static_cast<std::int64_t>(rep.options.blocks));
   io::h5::write_attribute(top, "drop_threshold_absolute", rep.options.threshold.absolute.value_or(kNaN));
-  io::h5::write_attribute(top, "drop_threshold_absolute_unit", std::string("k_s (2 R_S)^2 (code units, as in the run files)"));
-  io::h5::write_attribute(top, "drop_threshold_multiple", rep.options.threshold.absolute ? kNaN : rep.options.threshold.multiple);
+  io::h5::write_attribute(top, "drop_threshold_absolute_unit",
+                          std::string("k_s (2 R_S)^2 (code units, as in the run files)"));
+  io::h5::write_attribute(top, "drop_threshold_multiple",
+                          rep.options.threshold.absolute ? kNaN : rep.options.threshold.multiple);
   io::h5::write_attribute(top, "drop_threshold_relative", rep.load.relative_threshold);
   io::h5::write_attribute(top, "merge_rise", rep.load.merge_rise);
   io::h5::write_attribute(top, "threshold_scan_multiples", rep.options.threshold.scan);
-  io::h5::write_attribute(top, "units", fmt::format("lengths {}, energies {}, stresses {} (docs/physics.md section 1); "
-                                                "catalogue groups keep the run files' code units",
-                                                length_unit(), energy_unit(), stress_unit(rep.routes.front().dimension)));
+  io::h5::write_attribute(top, "units",
+                          fmt::format("lengths {}, energies {}, stresses {} (docs/physics.md section 1); "
+                                      "catalogue groups keep the run files' code units",
+                                      length_unit(), energy_unit(), stress_unit(rep.routes.front().dimension)));
   const io::h5::Group prov = io::h5::create_group(file, "/fssa/provenance", true);
   for (const auto& [k, v] : rep.provenance) io::h5::write_attribute(prov, k, v);
   const io::h5::Group inputs = io::h5::create_group(file, "/fssa/inputs");
@@ -312,18 +330,26 @@ void put_route(nlohmann::json& j, const std::string& prefix, const RouteResult& 
   j[prefix + "drop_threshold_multiple"] = number(r.threshold_multiple);
   nlohmann::json scan = nlohmann::json::array();
   for (const ScanPoint& p : r.scan)
-    scan.push_back({{"threshold", number(r.units.energy(p.threshold))}, {"multiple", p.multiple},
-                    {"merge_rise", p.merge_rise}, {"events", p.events}, {"own_events", p.own_events},
-                    {"tau", number(p.tau)}, {"d_f", number(p.d_f)}, {"collapse_quality", number(p.quality)},
-                    {"d_f_ccdf", number(p.d_f_ccdf)}, {"d_f_ccdf_own", number(p.d_f_ccdf_own)}});
+    scan.push_back({{"threshold", number(r.units.energy(p.threshold))},
+                    {"multiple", p.multiple},
+                    {"merge_rise", p.merge_rise},
+                    {"events", p.events},
+                    {"own_events", p.own_events},
+                    {"tau", number(p.tau)},
+                    {"d_f", number(p.d_f)},
+                    {"collapse_quality", number(p.quality)},
+                    {"d_f_ccdf", number(p.d_f_ccdf)},
+                    {"d_f_ccdf_own", number(p.d_f_ccdf_own)}});
   j[prefix + "threshold_scan"] = scan;
   j[prefix + "measured_spectrum_exponent"] = number(m.value);
   j[prefix + "measured_spectrum_exponent_stderr"] = number(m.stderr_);
   j[prefix + "measured_spectrum_box_length"] = number(r.units.length(m.box_length));
   nlohmann::json trend = nlohmann::json::array();
   for (const CombinedExponent& e : measured_by_size(measured, r.route))
-    trend.push_back({{"box_length", number(r.units.length(e.box_length))}, {"exponent", number(e.value)},
-                     {"exponent_stderr", number(e.stderr_)}, {"files", e.files}});
+    trend.push_back({{"box_length", number(r.units.length(e.box_length))},
+                     {"exponent", number(e.value)},
+                     {"exponent_stderr", number(e.stderr_)},
+                     {"files", e.files}});
   j[prefix + "measured_spectrum_by_size"] = trend;
   j[prefix + "fit_status"] = r.fit ? std::string("ok") : r.fit_message;
 }
@@ -371,8 +397,8 @@ std::string fssa_table(const FssaReport& report) {
   std::string out;
   for (const auto& r : report.routes) {
     out += fmt::format("{} ({}D): {} runs\n", r.route, r.dimension, r.runs.size());
-    out += fmt::format("  {:>10} {:>5} {:>8} {:>14} {:>14} {:>14}\n", "L [d_m]", "runs", "events",
-                       "<dE> [k_s d_m^2]", "max dE", "<dsigma>");
+    out += fmt::format("  {:>10} {:>5} {:>8} {:>14} {:>14} {:>14}\n", "L [d_m]", "runs", "events", "<dE> [k_s d_m^2]",
+                       "max dE", "<dsigma>");
     for (const auto& g : r.sizes) {
       double mean_e = 0, max_e = 0, mean_s = 0;
       for (std::size_t i = 0; i < g.events.size(); ++i) {
@@ -381,9 +407,9 @@ std::string fssa_table(const FssaReport& report) {
         mean_s += r.units.stress(g.events.stress_drop[i], r.dimension);
       }
       const double n = static_cast<double>(g.events.size());
-      out += fmt::format("  {:>10.4g} {:>5} {:>8} {:>14} {:>14} {:>14}\n", g.box_length_dm, g.runs.size(),
-                         g.events.size(), cell(n > 0 ? mean_e / n : kNaN), cell(n > 0 ? max_e : kNaN),
-                         cell(n > 0 ? mean_s / n : kNaN));
+      out +=
+          fmt::format("  {:>10.4g} {:>5} {:>8} {:>14} {:>14} {:>14}\n", g.box_length_dm, g.runs.size(), g.events.size(),
+                      cell(n > 0 ? mean_e / n : kNaN), cell(n > 0 ? max_e : kNaN), cell(n > 0 ? mean_s / n : kNaN));
     }
     out += fmt::format("  (dsigma in {})\n", stress_unit(r.dimension));
     const FitNumbers f = fit_numbers(r);
@@ -397,26 +423,28 @@ std::string fssa_table(const FssaReport& report) {
       out += fmt::format("  no collapse fit: {}\n", r.fit_message);
     }
     if (std::isfinite(r.drop_threshold))
-      out += fmt::format("  (joint fit over one drop threshold {} k_s d_m^2{})\n", cell(r.units.energy(r.drop_threshold)),
-                         std::isfinite(r.threshold_multiple)
-                             ? fmt::format(" = {:g} x the largest steady median |dU|", r.threshold_multiple)
-                             : std::string());
+      out +=
+          fmt::format("  (joint fit over one drop threshold {} k_s d_m^2{})\n", cell(r.units.energy(r.drop_threshold)),
+                      std::isfinite(r.threshold_multiple)
+                          ? fmt::format(" = {:g} x the largest steady median |dU|", r.threshold_multiple)
+                          : std::string());
     if (r.ccdf_fit)
       out += fmt::format("  seed's CCDF collapse (per-run thresholds): d_f_ccdf = {} [{}, {}]\n", cell(f.d_f_ccdf),
                          cell(f.d_f_ccdf_lo), cell(f.d_f_ccdf_hi));
     if (!r.scan.empty()) {
-      out += fmt::format("  threshold scan: {:>8} {:>12} {:>8} {:>7} {:>7} {:>8} {:>9} {:>9}\n", "x median",
-                         "cut", "events", "tau", "d_f", "quality", "d_f_ccdf", "ccdf_own");
+      out += fmt::format("  threshold scan: {:>8} {:>12} {:>8} {:>7} {:>7} {:>8} {:>9} {:>9}\n", "x median", "cut",
+                         "events", "tau", "d_f", "quality", "d_f_ccdf", "ccdf_own");
       for (const ScanPoint& p : r.scan)
         out += fmt::format("  {:>14} {:>8g} {:>12} {:>8} {:>7} {:>7} {:>8} {:>9} {:>9}\n",
                            p.merge_rise > 0 ? fmt::format("merged {:g}", p.merge_rise) : std::string(), p.multiple,
                            cell(r.units.energy(p.threshold)), p.events, cell(p.tau, "{:.3f}"), cell(p.d_f, "{:.3f}"),
                            cell(p.quality, "{:.3g}"), cell(p.d_f_ccdf, "{:.3f}"), cell(p.d_f_ccdf_own, "{:.3f}"));
     }
-    out += fmt::format("  E(k) exponent: predicted d - 1 - d_f = {} [{}, {}]   seed's (CCDF) {} [{}, {}]   measured = {}{}\n",
-                       cell(r.predicted.value), cell(r.predicted.low), cell(r.predicted.high),
-                       cell(r.predicted_ccdf.value), cell(r.predicted_ccdf.low), cell(r.predicted_ccdf.high), cell(m.value),
-                       std::isfinite(m.stderr_) ? fmt::format(" +- {:.2g}", m.stderr_) : std::string());
+    out += fmt::format(
+        "  E(k) exponent: predicted d - 1 - d_f = {} [{}, {}]   seed's (CCDF) {} [{}, {}]   measured = {}{}\n",
+        cell(r.predicted.value), cell(r.predicted.low), cell(r.predicted.high), cell(r.predicted_ccdf.value),
+        cell(r.predicted_ccdf.low), cell(r.predicted_ccdf.high), cell(m.value),
+        std::isfinite(m.stderr_) ? fmt::format(" +- {:.2g}", m.stderr_) : std::string());
   }
   return out;
 }

@@ -44,7 +44,7 @@
 namespace granflow::avalanche {
 
 struct FssaReport {
-  std::vector<RouteResult> routes;   // "md" first
+  std::vector<RouteResult> routes;  // "md" first
   std::vector<MeasuredSpectrum> measured;
   FssaOptions options;
   LoadOptions load;

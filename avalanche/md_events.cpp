@@ -35,7 +35,8 @@ double median_abs_increment(const std::vector<double>& energy, std::size_t first
 void check_series(const EnergySeries& s) {
   const std::size_t n = s.potential_energy.size();
   if (s.step.size() != n || s.time.size() != n || s.strain.size() != n || s.shear_stress.size() != n)
-    throw std::invalid_argument("energy series: step, time, strain, potential_energy and shear_stress differ in length");
+    throw std::invalid_argument(
+        "energy series: step, time, strain, potential_energy and shear_stress differ in length");
   for (std::size_t i = 0; i < n; ++i)
     if (!std::isfinite(s.potential_energy[i]) || !std::isfinite(s.shear_stress[i]) || !std::isfinite(s.strain[i]))
       throw std::invalid_argument(fmt::format("energy series: sample {} (step {}) is not finite", i, s.step[i]));

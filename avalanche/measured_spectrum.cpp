@@ -42,11 +42,13 @@ MeasuredSpectrum read_measured_spectrum(const std::filesystem::path& path) {
   if (!io::h5::has_attribute(spectrum, "exponent"))
     throw io::IoError(fmt::format("'{}': /analysis/spectrum has no attribute 'exponent'", path.string()));
   m.exponent = io::h5::read_attribute<double>(spectrum, "exponent");
-  m.stderr_ = io::h5::has_attribute(spectrum, "exponent_stderr") ? io::h5::read_attribute<double>(spectrum, "exponent_stderr")
-                                                             : std::numeric_limits<double>::quiet_NaN();
+  m.stderr_ = io::h5::has_attribute(spectrum, "exponent_stderr")
+                  ? io::h5::read_attribute<double>(spectrum, "exponent_stderr")
+                  : std::numeric_limits<double>::quiet_NaN();
   m.route = route_of_inputs(file);
   const io::h5::Group analysis = io::h5::open_group(file, "/analysis");
-  m.box_length = io::h5::has_attribute(analysis, "box_length") ? io::h5::read_attribute<double>(analysis, "box_length") : 0;
+  m.box_length =
+      io::h5::has_attribute(analysis, "box_length") ? io::h5::read_attribute<double>(analysis, "box_length") : 0;
   m.mean_diameter =
       io::h5::has_attribute(analysis, "mean_diameter") ? io::h5::read_attribute<double>(analysis, "mean_diameter") : 0;
   return m;
@@ -56,9 +58,10 @@ void check_mean_diameter(const std::vector<MeasuredSpectrum>& files, double mean
                          const std::filesystem::path& run_file) {
   for (const MeasuredSpectrum& f : files)
     if (f.mean_diameter != 0 && !(std::abs(f.mean_diameter - mean_diameter) <= 1e-9 * mean_diameter))
-      throw UsageError(fmt::format("mixed particle sizes: '{}' analysed runs of mean diameter d_m = {:g} but '{}' has "
-                                    "{:g}; give the analysis files of the same runs",
-                                    f.path.string(), f.mean_diameter, run_file.string(), mean_diameter));
+      throw UsageError(
+          fmt::format("mixed particle sizes: '{}' analysed runs of mean diameter d_m = {:g} but '{}' has "
+                      "{:g}; give the analysis files of the same runs",
+                      f.path.string(), f.mean_diameter, run_file.string(), mean_diameter));
 }
 
 CombinedExponent combine_measured(const std::vector<MeasuredSpectrum>& files, const std::string& route) {

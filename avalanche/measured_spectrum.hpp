@@ -15,8 +15,8 @@ struct MeasuredSpectrum {
   std::filesystem::path path;
   std::string route;  // "md", "aqs", "mixed" or "" (unknown)
   double exponent = 0;
-  double stderr_ = 0;  // NaN when the file has none
-  double box_length = 0;  // code units; exponents of different sizes are never pooled
+  double stderr_ = 0;        // NaN when the file has none
+  double box_length = 0;     // code units; exponents of different sizes are never pooled
   double mean_diameter = 0;  // d_m of the analysed runs in code lengths; 0 when not recorded
 };
 

@@ -20,7 +20,7 @@ EnergySeries md_series(const std::filesystem::path& path) {
     // What the drop detection assumes: finite energies and strains.
     if (!std::isfinite(sample.observables.potential_energy) || !std::isfinite(sample.strain))
       throw io::IoError(fmt::format("'{}': /granflow/series at step {} has a non-finite potential_energy or strain",
-                                path.string(), sample.step));
+                                    path.string(), sample.step));
     s.step.push_back(sample.step);
     s.time.push_back(sample.time);
     s.strain.push_back(sample.strain);
@@ -34,9 +34,10 @@ EnergySeries md_series(const std::filesystem::path& path) {
 EventCatalogue checked_drops(EventCatalogue c, const std::string& name) {
   for (std::size_t i = 0; i < c.size(); ++i)
     if (!(std::isfinite(c.energy_drop[i]) && c.energy_drop[i] > 0) || !std::isfinite(c.strain[i]))
-      throw io::IoError(fmt::format("'{}': /granflow/events row {} has energy_drop {} at strain {}; drops must be positive "
-                                "and finite",
-                                name, i, c.energy_drop[i], c.strain[i]));
+      throw io::IoError(
+          fmt::format("'{}': /granflow/events row {} has energy_drop {} at strain {}; drops must be positive "
+                      "and finite",
+                      name, i, c.energy_drop[i], c.strain[i]));
   return c;
 }
 
@@ -45,8 +46,8 @@ double mean_diameter(const std::vector<double>& radius, const std::string& name)
   if (radius.empty()) throw io::IoError(fmt::format("'{}': /particles/all/radius is empty", name));
   const auto [small, large] = std::minmax_element(radius.begin(), radius.end());
   if (!(std::isfinite(*large) && *small > 0))
-    throw io::IoError(fmt::format("'{}': /particles/all/radius must hold positive finite radii (found {:g} to {:g})", name,
-                              *small, *large));
+    throw io::IoError(fmt::format("'{}': /particles/all/radius must hold positive finite radii (found {:g} to {:g})",
+                                  name, *small, *large));
   return *small + *large;
 }
 
@@ -109,17 +110,20 @@ RunEvents load_run_events(const std::filesystem::path& path, const LoadOptions& 
       // The AQS writer creates /granflow/events with its first event: a run
       // file with its per-step table and no events table has no events.
       if (io::h5::exists(file, "/granflow/events"))
-        run.events = steady_events(checked_drops(read_catalogue(file, "/granflow/events"), name), options.steady_strain);
+        run.events =
+            steady_events(checked_drops(read_catalogue(file, "/granflow/events"), name), options.steady_strain);
       else if (!io::h5::exists(file, "/granflow/aqs"))
         throw io::IoError(fmt::format("'{}' is an AQS run file without /granflow/events and /granflow/aqs", name));
       run.drops = run.events;
       for (double s : run.events.strain) run.strain_end = std::max(run.strain_end, s);
       if (io::h5::exists(file, "/granflow/aqs/strain"))
-        for (double s : io::h5::read_all<double>(file, "/granflow/aqs/strain")) run.strain_end = std::max(run.strain_end, s);
+        for (double s : io::h5::read_all<double>(file, "/granflow/aqs/strain"))
+          run.strain_end = std::max(run.strain_end, s);
       return run;
     }
     if (run.route != "md")
-      throw io::IoError(fmt::format("'{}': mode '{}' has no events (fssa reads md and aqs run files)", name, run.route));
+      throw io::IoError(
+          fmt::format("'{}': mode '{}' has no events (fssa reads md and aqs run files)", name, run.route));
   }
   const EnergySeries series = md_series(path);
   try {

@@ -18,18 +18,18 @@ namespace granflow::avalanche {
 
 struct RunEvents {
   std::filesystem::path path;
-  std::string route;       // "md" or "aqs"
+  std::string route;  // "md" or "aqs"
   int dimension = 3;
-  double box_length = 0;   // L [2 R_S]
+  double box_length = 0;     // L [2 R_S]
   double mean_diameter = 0;  // d_m = R_S + R_L [2 R_S], from the file's radii
   std::int64_t particles = 0;
-  double threshold = 0;    // MD: the drop threshold of `events` [k_s (2R_S)^2]; AQS: 0
-  EventCatalogue events;   // the events counted (MD: above `threshold`)
-  double noise = 0;        // MD: median |dU| of the steady window [k_s (2R_S)^2]; AQS: 0
-  double own_threshold = 0;  // MD: relative_threshold x noise, the run's own cut; AQS: 0
-  double strain_start = 0; // the steady window's start (steady_strain)
-  double strain_end = 0;   // the last strain of the run: the steady window's end
-  EventCatalogue drops;    // MD: every steady drop, no cut (merged as asked); AQS: = events
+  double threshold = 0;           // MD: the drop threshold of `events` [k_s (2R_S)^2]; AQS: 0
+  EventCatalogue events;          // the events counted (MD: above `threshold`)
+  double noise = 0;               // MD: median |dU| of the steady window [k_s (2R_S)^2]; AQS: 0
+  double own_threshold = 0;       // MD: relative_threshold x noise, the run's own cut; AQS: 0
+  double strain_start = 0;        // the steady window's start (steady_strain)
+  double strain_end = 0;          // the last strain of the run: the steady window's end
+  EventCatalogue drops;           // MD: every steady drop, no cut (merged as asked); AQS: = events
   EventCatalogue drops_unmerged;  // MD with merge_rise > 0: every steady drop, none merged
 };
 
@@ -39,7 +39,7 @@ struct LoadOptions {
   // output.steady_strain (from its stored config), so MD and AQS runs can
   // start their steady states at different strains.
   double steady_strain = std::numeric_limits<double>::quiet_NaN();
-  double merge_rise = 0.0;          // MD: join drops across rises below this x `noise`
+  double merge_rise = 0.0;  // MD: join drops across rises below this x `noise`
 };
 
 // An MD run's noise, drops and events from its series (load_run_events

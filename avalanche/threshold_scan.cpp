@@ -27,9 +27,10 @@ ScanPoint scan_point(const std::vector<RunEvents>& runs, double m, double noise,
   };
   const double cut = p.threshold;
   // Blocks do not matter without a bootstrap: one per run.
-  const auto common = with_events(size_samples(runs, [&](const RunEvents& r) { return drops_above(drops(r), cut); }, 1));
-  const auto own = with_events(
-      size_samples(runs, [&](const RunEvents& r) { return drops_above(drops(r), m * r.noise); }, 1));
+  const auto common = with_events(size_samples(
+      runs, [&](const RunEvents& r) { return drops_above(drops(r), cut); }, 1));
+  const auto own = with_events(size_samples(
+      runs, [&](const RunEvents& r) { return drops_above(drops(r), m * r.noise); }, 1));
   p.events = count(common);
   p.own_events = count(own);
   if (const auto f = fit_collapse(fit_curves(common, common_edges(common, fit.bins_per_decade), fit), fit.bounds)) {

@@ -15,13 +15,13 @@
 namespace granflow::avalanche {
 
 struct ScanPoint {
-  double multiple = 0;    // of the largest steady noise
-  double threshold = 0;   // the common cut [k_s (2R_S)^2]
-  double merge_rise = 0;  // in each run's noise; 0: drops not merged
+  double multiple = 0;                     // of the largest steady noise
+  double threshold = 0;                    // the common cut [k_s (2R_S)^2]
+  double merge_rise = 0;                   // in each run's noise; 0: drops not merged
   std::size_t events = 0, own_events = 0;  // above the common cut / the per-run cuts
-  double tau, d_f, quality;     // joint fit at the common cut (NaN without a fit)
-  double d_f_ccdf;              // the seed's estimator at the common cut
-  double d_f_ccdf_own;          // the seed's estimator at the per-run cuts
+  double tau, d_f, quality;                // joint fit at the common cut (NaN without a fit)
+  double d_f_ccdf;                         // the seed's estimator at the common cut
+  double d_f_ccdf_own;                     // the seed's estimator at the per-run cuts
 };
 
 // `runs` sorted by L, one route; empty without MD runs or noise.

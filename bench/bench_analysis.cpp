@@ -115,11 +115,12 @@ int main(int argc, char** argv) {
   }
   t_run += seconds([&] { analysis.finish(); });
   const auto tm = [&](const char* part) { return analysis.seconds(part) / frames; };
-  const double md_rate = 2.813e7;                        // atom-steps/s, RESULTS.md (N = 65536, phi = 0.66, 2 threads)
+  const double md_rate = 2.813e7;  // atom-steps/s, RESULTS.md (N = 65536, phi = 0.66, 2 threads)
   const double steps = t_run / frames * md_rate / double(n);  // MD steps that cost one frame's analysis
   fmt::print("| whole analysis of {} frames (all parts, pooled results) | {:.2f} |\n", frames, t_run);
-  fmt::print("| per frame: spectrum {:.3f}, correlation {:.3f}, vorticity {:.3f}, clusters {:.3f}, pdf {:.3f} | {:.3f} |\n",
-             tm("spectrum"), tm("correlation"), tm("vorticity"), tm("clusters"), tm("pdf"), t_run / frames);
+  fmt::print(
+      "| per frame: spectrum {:.3f}, correlation {:.3f}, vorticity {:.3f}, clusters {:.3f}, pdf {:.3f} | {:.3f} |\n",
+      tm("spectrum"), tm("correlation"), tm("vorticity"), tm("clusters"), tm("pdf"), t_run / frames);
   fmt::print("| MD steps of N = {} at {:.3g} atom-steps/s that cost as much as one frame's analysis | {:.0f} |\n", n,
              md_rate, steps);
 }

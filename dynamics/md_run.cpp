@@ -57,11 +57,12 @@ Particles<D> minimised_random_mixture(const Context& ctx, Box<D>& box) {
                           [&](const auto& law) { return minimise_energy(p, box, list, law, 0.0, fire, settings); });
   if (r.status == minimisation::Status::interrupted) throw Interrupted{};
   if (r.status != minimisation::Status::converged)
-    throw MinimisationError(fmt::format("the energy minimisation of the random start ended {} with max|F_i| = {:.3g} "
-                                        "after {} iterations: raise minimise.max_iterations or loosen minimise.force_tolerance",
-                                        to_string(r.status), r.max_force, r.iterations));
-  log_line(ctx.options, fmt::format("minimised the random start: U/N = {:.6g} after {} FIRE iterations", r.energy / double(p.size()),
-                                    r.iterations));
+    throw MinimisationError(
+        fmt::format("the energy minimisation of the random start ended {} with max|F_i| = {:.3g} "
+                    "after {} iterations: raise minimise.max_iterations or loosen minimise.force_tolerance",
+                    to_string(r.status), r.max_force, r.iterations));
+  log_line(ctx.options, fmt::format("minimised the random start: U/N = {:.6g} after {} FIRE iterations",
+                                    r.energy / double(p.size()), r.iterations));
   return p;
 }
 
@@ -72,7 +73,8 @@ MdSystem<D> relaxed_random_start(const Context& ctx) {
   const auto& sc = ctx.config.system;
   Box<D> box{box_length_for<D>(sc.particles, sc.size_ratio, sc.volume_fraction), 0.0};
   MdParameters par = ctx.setup.parameters(ctx.config.md.skin);
-  if (ctx.config.packing.relax == RelaxMethod::minimise) return MdSystem<D>(minimised_random_mixture<D>(ctx, box), box, par);
+  if (ctx.config.packing.relax == RelaxMethod::minimise)
+    return MdSystem<D>(minimised_random_mixture<D>(ctx, box), box, par);
   par.gammadot = 0;
   MdSystem<D> sys(random_mixture<D>(sc.particles, sc.size_ratio, box, sc.seed), box, par);
   sys.start();
@@ -91,8 +93,9 @@ MdSystem<D> relaxed_random_start(const Context& ctx) {
   }
   progress.finish();
   if (StopSignals::requested()) throw Interrupted{};
-  log_line(ctx.options, fmt::format("relaxed the random start in {} steps: K/N = {:.3g}{}", sys.step(), k_per_particle,
-                                    k_per_particle < pk.relax_kinetic_energy ? "" : " (packing.relax_max_steps reached)"));
+  log_line(ctx.options,
+           fmt::format("relaxed the random start in {} steps: K/N = {:.3g}{}", sys.step(), k_per_particle,
+                       k_per_particle < pk.relax_kinetic_energy ? "" : " (packing.relax_max_steps reached)"));
   sys.set_gammadot(ctx.setup.gammadot);
   sys.reset_clock();
   return sys;
@@ -168,8 +171,8 @@ RunStats run_dimension(Context& ctx) {
   stats.volume_fraction = volume_fraction(sys.particles(), sys.box());
 
   io::RunFileWriter writer = open_run_file(ctx, [&] {
-    return run_header(sys.particles(), sys.box().L, ctx.config_toml, "md", io::RunContents::md(), ctx.options.command_line,
-                      minimisation::library_versions());
+    return run_header(sys.particles(), sys.box().L, ctx.config_toml, "md", io::RunContents::md(),
+                      ctx.options.command_line, minimisation::library_versions());
   });
   if (!ctx.resume_from) {
     // The first frame's sums come from the force evaluation of its state,
@@ -196,7 +199,8 @@ RunStats run_dimension(Context& ctx) {
 // Steady-state statistics from the run file's series, printed and written.
 nlohmann::json summarise(const Context& ctx, const RunStats& stats) {
   const SteadyState ss = steady_state(io::RunFileReader(ctx.options.output).samples(), ctx.config.output.steady_strain);
-  const double rate = stats.wall_seconds > 0 ? double(stats.steps_run) * double(stats.particles) / stats.wall_seconds : 0;
+  const double rate =
+      stats.wall_seconds > 0 ? double(stats.steps_run) * double(stats.particles) / stats.wall_seconds : 0;
   const int d = ctx.config.system.dimension;
   fmt::print("granflow md: {}D, N = {}, phi = {:.4f}, shear rate {:g}/t0 ({})\n", d, stats.particles,
              stats.volume_fraction, ctx.config.shear.rate, choice_name(ctx.config.shear.scheme));
@@ -230,10 +234,12 @@ int run_md(const DriverOptions& options) {
   ctx.prepare_outputs();
   const auto& sc = ctx.config.system;
   if (ctx.initial)
-    log_line(options, fmt::format("initial state '{}': N = {}, L = {:.6g}, offset = {:.6g}, strain = {:.6g}{}",
-                                  sc.initial, ctx.initial->radius.size(), ctx.initial->box_length,
-                                  ctx.initial->lees_edwards_offset, ctx.initial->strain,
-                                  sc.initial_strain == InitialStrain::zero ? " (counted from zero: system.initial_strain)" : ""));
+    log_line(
+        options,
+        fmt::format("initial state '{}': N = {}, L = {:.6g}, offset = {:.6g}, strain = {:.6g}{}", sc.initial,
+                    ctx.initial->radius.size(), ctx.initial->box_length, ctx.initial->lees_edwards_offset,
+                    ctx.initial->strain,
+                    sc.initial_strain == InitialStrain::zero ? " (counted from zero: system.initial_strain)" : ""));
   for (const auto& w : ctx.setup.warnings) log_line(options, "warning: " + w);
   return guarded_run(
       options, "initial relaxation", [&] { return sc.dimension == 3 ? run_dimension<3>(ctx) : run_dimension<2>(ctx); },

@@ -13,14 +13,14 @@
 namespace granflow {
 
 struct MdSetup {
-  SpringDashpot law;          // k and eta, of either law (contact_law)
+  SpringDashpot law;  // k and eta, of either law (contact_law)
   ContactLawKind contact_law = ContactLawKind::linear;
   double collision_time = 0;  // t_c
   double time_unit = 0;       // t0 = eta / k_s
   double dt = 0;
-  double gammadot = 0;        // shear.rate / t0
+  double gammadot = 0;  // shear.rate / t0
   ShearScheme scheme = ShearScheme::sllod;
-  std::int64_t steps = 0;     // length of the shear run
+  std::int64_t steps = 0;              // length of the shear run
   std::int64_t snapshot_interval = 0;  // steps between frames; 0 = last only
   std::vector<std::string> warnings;
 

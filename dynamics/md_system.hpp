@@ -44,9 +44,8 @@ class MdSystem {
   ContactSums<D> start() {
     list_.rebuild(p_, box_, strain_);
     ContactSums<D> sums;
-    with_law(par_.contact_law, par_.law, [&](const auto& law) {
-      compute_forces(p_, box_, list_, law, par_.gammadot, NoFollowUp{}, false, &sums);
-    });
+    with_law(par_.contact_law, par_.law,
+             [&](const auto& law) { compute_forces(p_, box_, list_, law, par_.gammadot, NoFollowUp{}, false, &sums); });
     return sums;
   }
 
@@ -87,8 +86,10 @@ class MdSystem {
     run_team([&](const Team& team) {
       Slot mine;
       const auto [begin, end] = next_force_share(team, list_, n);
-      if (sllod) drift<true>(arrays, c, begin, end, mine);
-      else drift<false>(arrays, c, begin, end, mine);
+      if (sllod)
+        drift<true>(arrays, c, begin, end, mine);
+      else
+        drift<false>(arrays, c, begin, end, mine);
       slots_[team.rank()] = mine;
       team.barrier();
       double max_d2 = 0;
@@ -139,9 +140,8 @@ class MdSystem {
 
   // Observables of the current state (full-step velocities), computed afresh.
   StateObservables observe() const {
-    const ContactSums<D> sums = with_law(par_.contact_law, par_.law, [&](const auto& law) {
-      return contact_sums(p_, box_, list_, law, par_.gammadot);
-    });
+    const ContactSums<D> sums = with_law(
+        par_.contact_law, par_.law, [&](const auto& law) { return contact_sums(p_, box_, list_, law, par_.gammadot); });
     return make_observables(p_, box_, list_, sums);
   }
 
@@ -178,7 +178,10 @@ class MdSystem {
   double time() const { return time_; }
   double strain() const { return strain_; }
   // Restarts the clocks (after the relaxation that precedes a shear run).
-  void reset_clock() { step_ = 0; time_ = 0; }
+  void reset_clock() {
+    step_ = 0;
+    time_ = 0;
+  }
 
  private:
   // A thread's part of the rebuild test, on a cache line of its own.

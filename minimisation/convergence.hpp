@@ -100,11 +100,16 @@ enum class Status {
 
 inline const char* to_string(Status s) {
   switch (s) {
-    case Status::converged: return "converged";
-    case Status::max_iterations: return "max_iterations";
-    case Status::non_finite: return "non_finite";
-    case Status::stalled: return "stalled";
-    case Status::interrupted: return "interrupted";
+    case Status::converged:
+      return "converged";
+    case Status::max_iterations:
+      return "max_iterations";
+    case Status::non_finite:
+      return "non_finite";
+    case Status::stalled:
+      return "stalled";
+    case Status::interrupted:
+      return "interrupted";
   }
   return "unknown";
 }

@@ -202,7 +202,7 @@ class EngineObjective final : public minimisation::Objective {
   std::vector<std::uint32_t> index_;  // tag -> engine index
   std::vector<Vec<D>> image_;         // x_t - engine position of t
   ContactSums<D> sums_;
-  std::vector<Vec<D>> saved_velocity_;   // tag order, while the velocity array is lent
+  std::vector<Vec<D>> saved_velocity_;    // tag order, while the velocity array is lent
   std::vector<Vec<D>> scratch_position_;  // continuous positions in tag order, at in-place rebuilds
   // Per thread of the team: a bound on the displacement since the last exact
   // test (each thread its own line, so the additions share no cache line).

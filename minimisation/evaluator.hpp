@@ -21,8 +21,7 @@ class Evaluator {
     bool converged = false;
   };
 
-  Evaluator(Objective& objective, const MinimiserSettings& settings)
-      : objective_(objective), settings_(settings) {}
+  Evaluator(Objective& objective, const MinimiserSettings& settings) : objective_(objective), settings_(settings) {}
 
   Point evaluate(std::span<const double> x, std::span<double> force) {
     const double energy = objective_.evaluate(x, force);

@@ -268,7 +268,8 @@ Outcome fire_loop(const Team& team, Objective& objective, State& state, const Mi
     if (step == Probe::kProbeStep && probe.beat != 0 && team.size() > 1) {
       if (team.leader()) {
         const double seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - probe.start).count();
-        probe.lost.store(probe.beat < 0 || seconds > probe.beat * double(eval.evaluations()), std::memory_order_relaxed);
+        probe.lost.store(probe.beat < 0 || seconds > probe.beat * double(eval.evaluations()),
+                         std::memory_order_relaxed);
       }
       team.barrier();
       if (probe.lost.load(std::memory_order_relaxed)) {
@@ -304,8 +305,7 @@ Outcome fire_loop(const Team& team, Objective& objective, State& state, const Mi
     // half step back x -= dt v / 2, then v' = dt F from rest), the mixing
     // v = (1 - alpha) v' + alpha |v'| F / |F|, the drift x += dt v. |v'|^2
     // follows from the sums of the last pass, so no pass is spent on it.
-    const double v2_kicked =
-        downhill_step ? std::max(0.0, s.v2 + 2.0 * dt * s.fv + dt * dt * s.f2) : dt * dt * s.f2;
+    const double v2_kicked = downhill_step ? std::max(0.0, s.v2 + 2.0 * dt * s.fv + dt * dt * s.f2) : dt * dt * s.f2;
     const double keep = 1.0 - alpha, towards_f = s.f2 > 0 ? alpha * std::sqrt(v2_kicked / s.f2) : 0.0;
     const double back = downhill_step ? 0.0 : 0.5 * dt, kept_v = downhill_step ? 1.0 : 0.0;
     const auto m = update(team, buffers, a, {dt, keep, towards_f, kept_v, back}, d, state);
@@ -346,10 +346,10 @@ Outcome fire_loop(const Team& team, Objective& objective, State& state, const Mi
 // How the team of a run did, for TeamSizeChoice.
 struct TeamRun {
   int size = 1;
-  double beat = 0;                 // seconds per evaluation of one thread, to be beaten (Probe::beat)
-  double seconds = 0;              // on `size` threads
-  std::int64_t evaluations = 0;    // on `size` threads
-  bool lost = false;               // the trial was lost and the run went on alone
+  double beat = 0;               // seconds per evaluation of one thread, to be beaten (Probe::beat)
+  double seconds = 0;            // on `size` threads
+  std::int64_t evaluations = 0;  // on `size` threads
+  bool lost = false;             // the trial was lost and the run went on alone
 };
 
 template <class State>
@@ -404,7 +404,8 @@ MinimiserResult Fire::minimise(Objective& objective, std::span<double> x, const 
     const MinimiserResult r = run_fire(objective, state, settings, run);
     if (run.lost) {
       team_size_.record(run.size, run.seconds, double(run.evaluations));
-      team_size_.record(1, std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - run.seconds,
+      team_size_.record(1,
+                        std::chrono::duration<double>(std::chrono::steady_clock::now() - start).count() - run.seconds,
                         double(r.force_evaluations - run.evaluations));
     } else {
       team_size_.record(run.size, run.seconds, double(r.force_evaluations));

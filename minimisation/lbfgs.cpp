@@ -73,9 +73,9 @@ struct Run {
 // -(F(x_r) + F(x)) . (x - x_r) / 2, summed block by block (thread-count invariant).
 double trapezoidal_change(const Run& r, const double* x) {
   return -0.5 * blocked_sums<1>(r.force.size(), [&](std::size_t begin, std::size_t end) {
-           return std::array<double, 1>{
-               lane_sum(begin, end, [&](std::size_t k) { return (r.ref_f[k] + r.force[k]) * (x[k] - r.ref_x[k]); })};
-         })[0];
+    return std::array<double, 1>{
+        lane_sum(begin, end, [&](std::size_t k) { return (r.ref_f[k] + r.force[k]) * (x[k] - r.ref_x[k]); })};
+  })[0];
 }
 
 double evaluate_for_nlopt(unsigned n, const double* x, double* grad, Run& r) {
@@ -84,7 +84,7 @@ double evaluate_for_nlopt(unsigned n, const double* x, double* grad, Run& r) {
   if (r.stop != Stop::none) {
     if (grad) std::fill(grad, grad + n, 0.0);
     return r.stop == Stop::converged || r.stop == Stop::budget || r.stop == Stop::no_progress ? r.scale * r.stop_value
-                                                                                                : HUGE_VAL;
+                                                                                              : HUGE_VAL;
   }
   const std::span<const double> xs(x, n);
   const Evaluator::Point p = r.eval->evaluate(xs, r.force);

@@ -66,7 +66,10 @@ class Objective {
   virtual bool has_arrays() const { return false; }
   // x (the minimiser's layout) into the arrays; v = 0.
   virtual void load_arrays(std::span<const double>) { no_arrays(); }
-  virtual Arrays arrays() { no_arrays(); return {}; }
+  virtual Arrays arrays() {
+    no_arrays();
+    return {};
+  }
   // The force at the arrays' x into their f, made by all threads of `team`
   // together: each calls it (after its own writes to the arrays), and on
   // return every thread sees all forces and gets the same U. moved bounds
@@ -86,7 +89,10 @@ class Objective {
   // them now, while they are in the thread's cache.
   virtual void moved_entries(std::size_t /*begin*/, std::size_t /*end*/) {}
   // U at the arrays' x, the forces untouched (no force evaluation).
-  virtual double energy_of_arrays() { no_arrays(); return 0; }
+  virtual double energy_of_arrays() {
+    no_arrays();
+    return 0;
+  }
   // The arrays' x back into x (the minimiser's layout); the lent velocity
   // array gets back what it held before load_arrays().
   virtual void store_arrays(std::span<double>) { no_arrays(); }

@@ -22,7 +22,8 @@ void MinimiserSettings::validate() const {
   const FireSettings& f = fire;
   require(f.dt_min > 0 && std::isfinite(f.dt_min), "fire.dt_min must be positive", f.dt_min);
   require(f.dt_start >= f.dt_min, "fire.dt_start must be at least fire.dt_min", f.dt_start);
-  require(f.dt_max >= f.dt_start && std::isfinite(f.dt_max), "fire.dt_max must be finite and at least fire.dt_start", f.dt_max);
+  require(f.dt_max >= f.dt_start && std::isfinite(f.dt_max), "fire.dt_max must be finite and at least fire.dt_start",
+          f.dt_max);
   require(f.n_delay >= 0, "fire.n_delay must not be negative", f.n_delay);
   require(f.max_uphill > 0, "fire.max_uphill must be positive", f.max_uphill);
   require(f.f_inc > 1, "fire.f_inc must exceed 1", f.f_inc);

@@ -15,9 +15,9 @@ namespace granflow::minimisation {
 struct FireSettings {
   double dt_start = 0.1;
   double dt_max = 0.3;
-  double dt_min = 0.002;      // dt is never cut below this (0.02 dt_start, as the paper)
-  int n_delay = 20;           // steps after a restart before dt may grow
-  int max_uphill = 2000;      // consecutive uphill steps (P <= 0) before giving up (stalled)
+  double dt_min = 0.002;  // dt is never cut below this (0.02 dt_start, as the paper)
+  int n_delay = 20;       // steps after a restart before dt may grow
+  int max_uphill = 2000;  // consecutive uphill steps (P <= 0) before giving up (stalled)
   double f_inc = 1.1;
   double f_dec = 0.5;
   double alpha_start = 0.25;

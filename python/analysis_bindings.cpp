@@ -113,7 +113,8 @@ struct CorrelationBody {
 
 // (F, N, ...) arrays of per-frame vectors, without the frame axis for one frame.
 template <class T>
-py::array_t<T> per_frame(const std::vector<std::vector<T>>& rows, const FrameShape& shape, std::vector<py::ssize_t> tail) {
+py::array_t<T> per_frame(const std::vector<std::vector<T>>& rows, const FrameShape& shape,
+                         std::vector<py::ssize_t> tail) {
   std::vector<T> flat;
   for (const auto& row : rows) flat.insert(flat.end(), row.begin(), row.end());
   if (!shape.single) tail.insert(tail.begin(), py::ssize_t(rows.size()));
@@ -137,10 +138,10 @@ struct VorticityBody {
       }
     }
     const auto n = py::ssize_t(shape.particles);
-    return py::dict("rho"_a = per_frame(rho, shape, {n}), "du"_a = per_frame(du, shape, {n, D}),
-                    "omega"_a = per_frame(omega, shape, D == 3 ? std::vector<py::ssize_t>{n, 3}
-                                                               : std::vector<py::ssize_t>{n}),
-                    "width"_a = f.options.cg_width, "cut"_a = f.options.cg_cut);
+    return py::dict(
+        "rho"_a = per_frame(rho, shape, {n}), "du"_a = per_frame(du, shape, {n, D}),
+        "omega"_a = per_frame(omega, shape, D == 3 ? std::vector<py::ssize_t>{n, 3} : std::vector<py::ssize_t>{n}),
+        "width"_a = f.options.cg_width, "cut"_a = f.options.cg_cut);
   }
 };
 
@@ -201,7 +202,9 @@ void bind_analysis(py::module_& m) {
     module.def(
         name,
         [body](py::object positions, py::object velocities, py::object radii, py::object box, py::object offset,
-               py::kwargs kwargs) { return body(FrameArguments{positions, velocities, radii, box, offset}, kwargs); },
+               py::kwargs kwargs) {
+          return body(FrameArguments{positions, velocities, radii, box, offset}, kwargs);
+        },
         help.c_str(), py::arg("positions"), py::arg("velocities"), py::arg("radii"), py::arg("box"),
         py::arg("offset") = py::none());
   };
@@ -221,7 +224,9 @@ void bind_analysis(py::module_& m) {
       m);
   args(
       "vorticity",
-      [](const FrameArguments& a, const py::kwargs& k) { return dispatch<VorticityBody>(a, k, {Part::vorticity}, false); },
+      [](const FrameArguments& a, const py::kwargs& k) {
+        return dispatch<VorticityBody>(a, k, {Part::vorticity}, false);
+      },
       doc("Coarse-grained density rho, velocity du and vorticity omega at the particles (2D: omega_z),\n"
           "Gaussian kernel of width d_m cut at cg_cut."),
       m);

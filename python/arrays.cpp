@@ -38,9 +38,10 @@ std::pair<double, double> from_edges(const double* e, int d, const std::string& 
       ok = ok && std::abs(e[r * d + c] - want) <= tol;
     }
   if (!ok)
-    refuse(fmt::format("{}: the edges must be the sheared cubic cell, rows a1 = (L, 0{}), a2 = (delta, L{}){} with "
-                       "L > 0",
-                       where, d == 3 ? ", 0" : "", d == 3 ? ", 0" : "", d == 3 ? ", a3 = (0, 0, L)" : ""));
+    refuse(
+        fmt::format("{}: the edges must be the sheared cubic cell, rows a1 = (L, 0{}), a2 = (delta, L{}){} with "
+                    "L > 0",
+                    where, d == 3 ? ", 0" : "", d == 3 ? ", 0" : "", d == 3 ? ", a3 = (0, 0, L)" : ""));
   return {L, e[d]};
 }
 
@@ -59,7 +60,8 @@ BoxValues box_values(const FrameArguments& a, const FrameShape& s) {
       b.L = v[0];
       for (int i = 1; i < d; ++i)
         if (v[i] != v[0])
-          refuse(fmt::format("box: granflow's cell is cubic, but the lengths given differ ({:g} and {:g})", v[0], v[i]));
+          refuse(
+              fmt::format("box: granflow's cell is cubic, but the lengths given differ ({:g} and {:g})", v[0], v[i]));
     } else if (box.ndim() == 2 && box.shape(0) == d && box.shape(1) == d) {
       const auto [L, delta] = from_edges(v, d, "box");
       b.L = L;
@@ -75,9 +77,10 @@ BoxValues box_values(const FrameArguments& a, const FrameShape& s) {
         edge_offsets->push_back(delta);
       }
     } else {
-      refuse(fmt::format("box must be a side length, {0} equal lengths, the ({0}, {0}) edge matrix or one per frame "
-                         "({1}, {0}, {0}); got shape {2}",
-                         d, s.frames, shape_text(box)));
+      refuse(
+          fmt::format("box must be a side length, {0} equal lengths, the ({0}, {0}) edge matrix or one per frame "
+                      "({1}, {0}, {0}); got shape {2}",
+                      d, s.frames, shape_text(box)));
     }
   }
   if (!(std::isfinite(b.L) && b.L > 0)) refuse(fmt::format("box: the side length must be positive, got {:g}", b.L));
@@ -89,15 +92,18 @@ BoxValues box_values(const FrameArguments& a, const FrameShape& s) {
     b.offset.assign(s.frames, a.offset.cast<double>());
   } else {
     const auto off = float64_array(a.offset, "offset");
-    if (off.ndim() == 0) b.offset.assign(s.frames, off.data()[0]);
-    else if (off.ndim() == 1 && std::size_t(off.shape(0)) == s.frames) b.offset.assign(off.data(), off.data() + s.frames);
-    else refuse(fmt::format("offset must be a number or one per frame ({},), got shape {}", s.frames, shape_text(off)));
+    if (off.ndim() == 0)
+      b.offset.assign(s.frames, off.data()[0]);
+    else if (off.ndim() == 1 && std::size_t(off.shape(0)) == s.frames)
+      b.offset.assign(off.data(), off.data() + s.frames);
+    else
+      refuse(fmt::format("offset must be a number or one per frame ({},), got shape {}", s.frames, shape_text(off)));
   }
   if (edge_offsets)
     for (std::size_t f = 0; f < s.frames; ++f)
       if (std::abs((*edge_offsets)[f] - b.offset[f]) > 1e-12 * b.L)
-        refuse(fmt::format("offset {:g} of frame {} differs from the box edges' a2[0] = {:g}; give one of them", b.offset[f],
-                           f, (*edge_offsets)[f]));
+        refuse(fmt::format("offset {:g} of frame {} differs from the box edges' a2[0] = {:g}; give one of them",
+                           b.offset[f], f, (*edge_offsets)[f]));
   for (std::size_t f = 0; f < s.frames; ++f)
     if (!std::isfinite(b.offset[f])) refuse(fmt::format("offset of frame {} is not finite ({})", f, b.offset[f]));
   return b;
@@ -112,7 +118,8 @@ py::array_t<double, py::array::c_style> float64_array(const py::object& value, c
   const py::array a = py::array::ensure(value);
   if (!a) throw py::type_error(fmt::format("{} must be a float64 numpy array", name));
   if (a.dtype().kind() != 'f' || a.dtype().itemsize() != 8)
-    throw py::type_error(fmt::format("{} must be a float64 array, got dtype {}", name, std::string(py::str(a.dtype()))));
+    throw py::type_error(
+        fmt::format("{} must be a float64 array, got dtype {}", name, std::string(py::str(a.dtype()))));
   if (ndim >= 0 && a.ndim() != ndim)
     refuse(fmt::format("{} must have {} axes, got shape {}", name, ndim, shape_text(a)));
   return py::array_t<double, py::array::c_style>::ensure(a);

@@ -33,9 +33,10 @@ std::vector<double> column(const py::object& value, const std::string& name) {
 }
 
 py::dict catalogue_dict(const av::EventCatalogue& c) {
-  return py::dict("step"_a = to_numpy(c.step), "strain"_a = to_numpy(c.strain), "energy_drop"_a = to_numpy(c.energy_drop),
-                  "stress_drop"_a = to_numpy(c.stress_drop), "duration"_a = to_numpy(c.duration),
-                  "strain_span"_a = to_numpy(c.strain_span), "moved_particles"_a = to_numpy(c.moved_particles),
+  return py::dict("step"_a = to_numpy(c.step), "strain"_a = to_numpy(c.strain),
+                  "energy_drop"_a = to_numpy(c.energy_drop), "stress_drop"_a = to_numpy(c.stress_drop),
+                  "duration"_a = to_numpy(c.duration), "strain_span"_a = to_numpy(c.strain_span),
+                  "moved_particles"_a = to_numpy(c.moved_particles),
                   "participation_ratio"_a = to_numpy(c.participation_ratio),
                   "radius_of_gyration"_a = to_numpy(c.radius_of_gyration));
 }
@@ -123,7 +124,8 @@ av::RunEvents run_of(const py::handle& item, std::size_t index, int dimension, d
   av::RunEvents r;
   r.path = d.contains("path") ? py::str(d["path"]).cast<std::string>() : name;
   r.route = d.contains("route") ? py::str(d["route"]).cast<std::string>() : std::string("md");
-  if (r.route != "md" && r.route != "aqs") refuse(fmt::format("{}: route must be 'md' or 'aqs', got '{}'", name, r.route));
+  if (r.route != "md" && r.route != "aqs")
+    refuse(fmt::format("{}: route must be 'md' or 'aqs', got '{}'", name, r.route));
   r.dimension = dimension;
   r.mean_diameter = mean_diameter;
   r.box_length = d["box_length"].cast<double>();
@@ -166,8 +168,9 @@ py::dict route_dict(const av::RouteResult& r) {
   const double nan = std::nan("");
   py::dict out("route"_a = r.route, "dimension"_a = r.dimension, "mean_diameter"_a = r.units.d_m,
                "fit_message"_a = r.fit_message, "energy_bin_edges"_a = to_numpy(r.edges),
-               "drop_threshold"_a = r.units.energy(r.drop_threshold), "drop_threshold_multiple"_a = r.threshold_multiple,
-               "largest_noise"_a = r.units.energy(r.largest_noise), "predicted_spectrum_exponent"_a = r.predicted.value,
+               "drop_threshold"_a = r.units.energy(r.drop_threshold),
+               "drop_threshold_multiple"_a = r.threshold_multiple, "largest_noise"_a = r.units.energy(r.largest_noise),
+               "predicted_spectrum_exponent"_a = r.predicted.value,
                "predicted_spectrum_exponent_ci"_a = py::make_tuple(r.predicted.low, r.predicted.high),
                "predicted_spectrum_exponent_ccdf"_a = r.predicted_ccdf.value,
                "predicted_spectrum_exponent_ccdf_ci"_a = py::make_tuple(r.predicted_ccdf.low, r.predicted_ccdf.high));
@@ -194,7 +197,8 @@ py::dict route_dict(const av::RouteResult& r) {
   for (const av::ScanPoint& p : r.scan)
     scan.append(py::dict("multiple"_a = p.multiple, "threshold"_a = p.threshold, "merge_rise"_a = p.merge_rise,
                          "events"_a = p.events, "own_events"_a = p.own_events, "tau"_a = p.tau, "d_f"_a = p.d_f,
-                         "collapse_quality"_a = p.quality, "d_f_ccdf"_a = p.d_f_ccdf, "d_f_ccdf_own"_a = p.d_f_ccdf_own));
+                         "collapse_quality"_a = p.quality, "d_f_ccdf"_a = p.d_f_ccdf,
+                         "d_f_ccdf_own"_a = p.d_f_ccdf_own));
   out["threshold_scan"] = scan;
   return out;
 }
@@ -238,8 +242,8 @@ py::dict collapse(const py::list& runs, int dimension, double mean_diameter, std
 
 void bind_avalanche(py::module_& m) {
   m.def("energy_drops", &energy_drops, py::arg("strain"), py::arg("potential_energy"),
-        py::arg("shear_stress") = py::none(), py::arg("step") = py::none(), py::arg("time") = py::none(),
-        py::kw_only(), py::arg("steady_strain") = Config{}.output.steady_strain,
+        py::arg("shear_stress") = py::none(), py::arg("step") = py::none(), py::arg("time") = py::none(), py::kw_only(),
+        py::arg("steady_strain") = Config{}.output.steady_strain,
         py::arg("relative_threshold") = av::LoadOptions{}.relative_threshold,
         py::arg("merge_rise") = av::LoadOptions{}.merge_rise,
         "The energy-drop catalogue of an MD energy series, as granflow fssa finds it in a run file's\n"
@@ -249,8 +253,8 @@ void bind_avalanche(py::module_& m) {
   const av::FssaOptions d;
   m.def("collapse", &collapse, py::arg("runs"), py::kw_only(), py::arg("dimension"), py::arg("mean_diameter"),
         py::arg("threshold") = py::none(), py::arg("threshold_multiple") = d.threshold.multiple,
-        py::arg("scan") = d.threshold.scan, py::arg("bootstrap") = d.bootstrap,
-        py::arg("bootstrap_blocks") = d.blocks, py::arg("seed") = d.seed, py::arg("confidence") = d.confidence,
+        py::arg("scan") = d.threshold.scan, py::arg("bootstrap") = d.bootstrap, py::arg("bootstrap_blocks") = d.blocks,
+        py::arg("seed") = d.seed, py::arg("confidence") = d.confidence,
         py::arg("bins_per_decade") = d.fit.bins_per_decade, py::arg("min_bin_count") = d.fit.min_count,
         py::arg("fit_min_size") = d.fit.fit_min_size, py::arg("merge_rise") = d.merge_rise,
         "granflow fssa's two collapses of runs of several box sizes: the joint (tau, d_f) fit of the size\n"

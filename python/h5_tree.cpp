@@ -24,7 +24,7 @@ std::vector<std::string> member_names(hid_t group) {
   if (H5Literate(group, H5_INDEX_CRT_ORDER, H5_ITER_INC, nullptr, collect, &names) < 0) {
     names.clear();
     io::h5::check(H5Literate(group, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect, &names), group,
-              fmt::format("cannot list the members of {}", io::h5::object_name(group)));
+                  fmt::format("cannot list the members of {}", io::h5::object_name(group)));
   }
   return names;
 }
@@ -35,8 +35,9 @@ py::array_t<T> read_numbers(hid_t object, hid_t space, bool attribute) {
   std::vector<py::ssize_t> shape(dims.begin(), dims.end());
   py::array_t<T> out(shape);
   if (out.size() == 0) return out;
-  const herr_t status = attribute ? H5Aread(object, io::h5::memory_type<T>(), out.mutable_data())
-                                  : H5Dread(object, io::h5::memory_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.mutable_data());
+  const herr_t status =
+      attribute ? H5Aread(object, io::h5::memory_type<T>(), out.mutable_data())
+                : H5Dread(object, io::h5::memory_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, out.mutable_data());
   io::h5::check(status, object, fmt::format("cannot read {}", io::h5::object_name(object)));
   return out;
 }
@@ -53,12 +54,15 @@ py::object attribute_value(hid_t loc, const std::string& name) {
   const io::h5::Datatype type(H5Aget_type(attr));
   const io::h5::Dataspace space(H5Aget_space(attr));
   switch (H5Tget_class(type)) {
-    case H5T_FLOAT: return scalar_or_array(read_numbers<double>(attr, space, true));
-    case H5T_INTEGER: return scalar_or_array(read_numbers<std::int64_t>(attr, space, true));
+    case H5T_FLOAT:
+      return scalar_or_array(read_numbers<double>(attr, space, true));
+    case H5T_INTEGER:
+      return scalar_or_array(read_numbers<std::int64_t>(attr, space, true));
     case H5T_STRING:
       if (H5Sget_simple_extent_ndims(space) == 0) return py::str(io::h5::read_attribute<std::string>(loc, name));
       return py::cast(io::h5::read_string_array_attribute(loc, name));
-    default: return py::str("(unreadable type)");
+    default:
+      return py::str("(unreadable type)");
   }
 }
 
@@ -77,10 +81,14 @@ py::object dataset_value(hid_t file, const std::string& path) {
   const io::h5::Datatype type(H5Dget_type(dset));
   const io::h5::Dataspace space(H5Dget_space(dset));
   switch (H5Tget_class(type)) {
-    case H5T_FLOAT: return read_numbers<double>(dset, space, false);
-    case H5T_INTEGER: return read_numbers<std::int64_t>(dset, space, false);
-    case H5T_STRING: return py::str(io::h5::read_string_dataset(file, path));
-    default: return py::str("(unreadable type)");
+    case H5T_FLOAT:
+      return read_numbers<double>(dset, space, false);
+    case H5T_INTEGER:
+      return read_numbers<std::int64_t>(dset, space, false);
+    case H5T_STRING:
+      return py::str(io::h5::read_string_dataset(file, path));
+    default:
+      return py::str("(unreadable type)");
   }
 }
 
@@ -92,8 +100,10 @@ py::dict group_tree(hid_t file, const std::string& path) {
     const io::h5::Handle<&H5Oclose> object(H5Oopen(file, child.c_str(), H5P_DEFAULT));
     if (!object) io::h5::fail(file, fmt::format("cannot open {}", child));
     const H5I_type_t kind = H5Iget_type(object);
-    if (kind == H5I_GROUP) out[py::str(name)] = group_tree(file, child);
-    else if (kind == H5I_DATASET) out[py::str(name)] = dataset_value(file, child);
+    if (kind == H5I_GROUP)
+      out[py::str(name)] = group_tree(file, child);
+    else if (kind == H5I_DATASET)
+      out[py::str(name)] = dataset_value(file, child);
   }
   py::dict attrs = attributes(file, path);
   if (py::len(attrs) > 0) out["attrs"] = attrs;

@@ -69,8 +69,9 @@ py::dict frames_of(const io::RunFileReader& reader, const io::RunHeader& header,
     if (std::size_t((f + 1) * d * d) <= all_edges.size()) edges.insert(edges.end(), first, first + d * d);
   }
   if (edges.size() != std::size_t(frames * d * d))
-    throw io::IoError(fmt::format("'{}': /particles/all/box/edges/value holds {} values, fewer than {} frames of {} x {}",
-                              io::h5::file_name(file), all_edges.size(), reader.frame_count(), d, d));
+    throw io::IoError(
+        fmt::format("'{}': /particles/all/box/edges/value holds {} values, fewer than {} frames of {} x {}",
+                    io::h5::file_name(file), all_edges.size(), reader.frame_count(), d, d));
   py::dict out("step"_a = to_numpy(step), "time"_a = to_numpy(time), "strain"_a = to_numpy(strain),
                "lees_edwards_offset"_a = to_numpy(offset), "position"_a = to_numpy(position, {frames, n, d}),
                "box_edges"_a = to_numpy(edges, {frames, d, d}));
@@ -94,7 +95,8 @@ py::dict observables_of(hid_t file, const std::vector<std::int64_t>& which) {
 py::dict read_run(const fs::path& path, const std::optional<std::vector<std::int64_t>>& frames) {
   const std::string name = path.string();
   require_file(path);
-  if (io::is_checkpoint_file(path)) throw io::IoError(fmt::format("'{}' is a granflow checkpoint, not a run file", name));
+  if (io::is_checkpoint_file(path))
+    throw io::IoError(fmt::format("'{}' is a granflow checkpoint, not a run file", name));
   const io::RunFileReader reader(path);  // validates the layout
   const io::RunHeader header = reader.header();
   const io::h5::File file = io::h5::open_file(path, false);
@@ -108,13 +110,13 @@ py::dict read_run(const fs::path& path, const std::optional<std::vector<std::int
     const std::string t = py::str(table);
     if (t != "series" && t != "provenance" && t != "attrs" && py::isinstance<py::dict>(value)) tables[table] = value;
   }
-  return py::dict("path"_a = name, "mode"_a = header.mode, "dimension"_a = header.dimension,
-                  "box_length"_a = header.box_length, "particles"_a = header.radius.size(),
-                  "species"_a = py::array(py::cast(header.species)), "radius"_a = to_numpy(header.radius),
-                  "config"_a = header.config_toml, "attributes"_a = attributes(file, "/granflow"),
-                  "provenance"_a = provenance, "frames"_a = frame_dict,
-                  "series"_a = io::h5::exists(file, "/granflow/series") ? group_tree(file, "/granflow/series") : py::dict(),
-                  "tables"_a = tables);
+  return py::dict(
+      "path"_a = name, "mode"_a = header.mode, "dimension"_a = header.dimension, "box_length"_a = header.box_length,
+      "particles"_a = header.radius.size(), "species"_a = py::array(py::cast(header.species)),
+      "radius"_a = to_numpy(header.radius), "config"_a = header.config_toml,
+      "attributes"_a = attributes(file, "/granflow"), "provenance"_a = provenance, "frames"_a = frame_dict,
+      "series"_a = io::h5::exists(file, "/granflow/series") ? group_tree(file, "/granflow/series") : py::dict(),
+      "tables"_a = tables);
 }
 
 // The stored options JSON as a dict.
@@ -125,13 +127,15 @@ py::dict read_analysis(const fs::path& path) {
   require_file(path);
   const io::h5::File file = io::h5::open_file(path, false);
   io::check_format_version(file, name, "analysis file");
-  const std::string mode = io::h5::exists(file, "/granflow/provenance")
-                               ? io::h5::read_attribute<std::string>(io::h5::open_group(file, "/granflow/provenance"), "mode")
-                               : std::string("none");
+  const std::string mode =
+      io::h5::exists(file, "/granflow/provenance")
+          ? io::h5::read_attribute<std::string>(io::h5::open_group(file, "/granflow/provenance"), "mode")
+          : std::string("none");
   if (mode != "analyze" || !io::h5::exists(file, "/analysis"))
-    throw io::IoError(fmt::format("'{}' is not a granflow analysis file (its provenance mode is '{}'; granflow analyze "
-                              "writes 'analyze' and /analysis)",
-                              name, mode));
+    throw io::IoError(
+        fmt::format("'{}' is not a granflow analysis file (its provenance mode is '{}'; granflow analyze "
+                    "writes 'analyze' and /analysis)",
+                    name, mode));
   py::dict out = group_tree(file, "/analysis");
   out["path"] = name;
   out["provenance"] = group_tree(file, "/granflow/provenance");
@@ -148,8 +152,8 @@ py::dict read_fssa(const fs::path& path) {
     throw io::IoError(fmt::format("'{}' has no /fssa format_version: not a granflow fssa file", name));
   const auto version = io::h5::read_attribute<std::string>(io::h5::open_group(file, "/fssa"), "format_version");
   if (version.substr(0, version.find('.')) != std::to_string(io::kFormatMajor))
-    throw io::IoError(fmt::format("'{}': fssa file format version {}; this granflow reads format {}.x: rerun fssa", name,
-                              version, io::kFormatMajor));
+    throw io::IoError(fmt::format("'{}': fssa file format version {}; this granflow reads format {}.x: rerun fssa",
+                                  name, version, io::kFormatMajor));
   py::dict out = group_tree(file, "/fssa");
   out["path"] = name;
   return out;

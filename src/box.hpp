@@ -81,13 +81,20 @@ struct Box {
       r -= shift(n);
       for (int pass = 0; pass < 2; ++pass) {
         const double t = fractional(r)[m];
-        if (t >= 1.0) { n[m] = 1; r -= shift(n); }
-        else if (t < 0.0) { n[m] = -1; r -= shift(n); }
+        if (t >= 1.0) {
+          n[m] = 1;
+          r -= shift(n);
+        } else if (t < 0.0) {
+          n[m] = -1;
+          r -= shift(n);
+        }
       }
       const double t = fractional(r)[m];
       if (!(t >= 0.0 && t < 1.0)) {  // still out by round-off: onto the face
-        if (m == 0) r[0] = offset * (r[1] / L);
-        else r[m] = 0.0;
+        if (m == 0)
+          r[0] = offset * (r[1] / L);
+        else
+          r[m] = 0.0;
       }
     }
     return r;

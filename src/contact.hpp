@@ -22,7 +22,7 @@ template <class T>
 struct PairGeometry {
   T dx, dy, dz;  // r_ij (dz = 0 in 2D)
   T r, inv_r;
-  T zeta;        // overlap R_i + R_j - r; a contact when > 0
+  T zeta;  // overlap R_i + R_j - r; a contact when > 0
   // The radii R_i and R_j, for a law that reads them (Hertz's R_eff); the
   // others leave them unread, so they cost nothing there.
   T radius_i{}, radius_j{};
@@ -62,15 +62,18 @@ inline double where_touching(double zeta, double x) { return zeta > 0 ? x : 0.0;
 struct SpringDashpot {
   static constexpr bool uses_velocity = true;
   static constexpr bool virials = true;  // the pair sums include the virials
-  double stiffness = 1.0;  // k_s
-  double damping = 0.0;    // eta
+  double stiffness = 1.0;                // k_s
+  double damping = 0.0;                  // eta
 
   // eta for restitution e of a binary collision of two particles of mass m
   // (reduced mass m/2): e = exp(-pi / sqrt(2 m k / eta^2 - 1)).
   static SpringDashpot from_restitution(double k, double e, double mass = 1.0) {
     SpringDashpot c;
     c.stiffness = k;
-    if (e >= 1.0) { c.damping = 0.0; return c; }
+    if (e >= 1.0) {
+      c.damping = 0.0;
+      return c;
+    }
     const double q = M_PI / std::log(1.0 / e);
     c.damping = std::sqrt(2.0 * mass * k / (1.0 + q * q));
     return c;
@@ -92,12 +95,18 @@ struct SpringDashpot {
   }
   // Its spring and dashpot parts, for the virials.
   template <class T>
-  T elastic_over_r(const PairGeometry<T>& g) const { return T(stiffness) * g.zeta * g.inv_r; }
+  T elastic_over_r(const PairGeometry<T>& g) const {
+    return T(stiffness) * g.zeta * g.inv_r;
+  }
   template <class T>
-  T damping_over_r(const PairGeometry<T>& g, T vn) const { return T(0.0) - T(damping) * vn * g.inv_r; }
+  T damping_over_r(const PairGeometry<T>& g, T vn) const {
+    return T(0.0) - T(damping) * vn * g.inv_r;
+  }
   // U = k zeta^2 / 2, whose gradient is the spring part.
   template <class T>
-  T energy(const PairGeometry<T>& g) const { return T(0.5 * stiffness) * g.zeta * g.zeta; }
+  T energy(const PairGeometry<T>& g) const {
+    return T(0.5 * stiffness) * g.zeta * g.zeta;
+  }
 };
 
 // The velocity-free case: the harmonic energy U = k zeta^2 / 2 and its
@@ -108,13 +117,21 @@ struct Harmonic {
   double stiffness = 1.0;
 
   template <class T>
-  T force_over_r(const PairGeometry<T>& g, T) const { return elastic_over_r(g); }
+  T force_over_r(const PairGeometry<T>& g, T) const {
+    return elastic_over_r(g);
+  }
   template <class T>
-  T elastic_over_r(const PairGeometry<T>& g) const { return T(stiffness) * g.zeta * g.inv_r; }
+  T elastic_over_r(const PairGeometry<T>& g) const {
+    return T(stiffness) * g.zeta * g.inv_r;
+  }
   template <class T>
-  T damping_over_r(const PairGeometry<T>&, T) const { return T(0.0); }
+  T damping_over_r(const PairGeometry<T>&, T) const {
+    return T(0.0);
+  }
   template <class T>
-  T energy(const PairGeometry<T>& g) const { return T(0.5 * stiffness) * g.zeta * g.zeta; }
+  T energy(const PairGeometry<T>& g) const {
+    return T(0.5 * stiffness) * g.zeta * g.zeta;
+  }
 };
 
 // The harmonic law whose pair sums hold the energy, the contacts and the
@@ -150,13 +167,17 @@ struct HertzSpringDashpot {
     return (T(stiffness) * g.zeta - T(damping) * vn) * hertz_factor(g) * g.inv_r;
   }
   template <class T>
-  T elastic_over_r(const PairGeometry<T>& g) const { return T(stiffness) * g.zeta * hertz_factor(g) * g.inv_r; }
+  T elastic_over_r(const PairGeometry<T>& g) const {
+    return T(stiffness) * g.zeta * hertz_factor(g) * g.inv_r;
+  }
   template <class T>
   T damping_over_r(const PairGeometry<T>& g, T vn) const {
     return T(0.0) - T(damping) * vn * hertz_factor(g) * g.inv_r;
   }
   template <class T>
-  T energy(const PairGeometry<T>& g) const { return T(0.4 * stiffness) * g.zeta * g.zeta * hertz_factor(g); }
+  T energy(const PairGeometry<T>& g) const {
+    return T(0.4 * stiffness) * g.zeta * g.zeta * hertz_factor(g);
+  }
 };
 
 // Its velocity-free form: the Hertz energy and force, what the minimisers see.
@@ -166,13 +187,17 @@ struct Hertz {
   double stiffness = 1.0;
 
   template <class T>
-  T force_over_r(const PairGeometry<T>& g, T) const { return elastic_over_r(g); }
+  T force_over_r(const PairGeometry<T>& g, T) const {
+    return elastic_over_r(g);
+  }
   template <class T>
   T elastic_over_r(const PairGeometry<T>& g) const {
     return T(stiffness) * g.zeta * HertzSpringDashpot::hertz_factor(g) * g.inv_r;
   }
   template <class T>
-  T damping_over_r(const PairGeometry<T>&, T) const { return T(0.0); }
+  T damping_over_r(const PairGeometry<T>&, T) const {
+    return T(0.0);
+  }
   template <class T>
   T energy(const PairGeometry<T>& g) const {
     return T(0.4 * stiffness) * g.zeta * g.zeta * HertzSpringDashpot::hertz_factor(g);

@@ -68,9 +68,13 @@ struct ContactSums {
 // The pair kernel's record of a particle at x with velocity u and radius a.
 template <int D>
 inline void pack_record(const Vec<D>& x, const Vec<D>& u, double a, PackedParticle& r) {
-  r.x = x[0]; r.y = x[1]; r.z = D == 3 ? x[D - 1] : 0.0;
+  r.x = x[0];
+  r.y = x[1];
+  r.z = D == 3 ? x[D - 1] : 0.0;
   r.radius = a;
-  r.vx = u[0]; r.vy = u[1]; r.vz = D == 3 ? u[D - 1] : 0.0;
+  r.vx = u[0];
+  r.vy = u[1];
+  r.vz = D == 3 ? u[D - 1] : 0.0;
   r.unused = 0.0;
 }
 
@@ -83,7 +87,9 @@ inline void pack_particle(const Particles<D>& p, std::int64_t i, PackedParticle&
 // The 32-byte record of a law without velocities.
 template <int D>
 inline void pack_particle(const Particles<D>& p, std::int64_t i, PackedPosition& r) {
-  r.x = p.position[i][0]; r.y = p.position[i][1]; r.z = D == 3 ? p.position[i][D - 1] : 0.0;
+  r.x = p.position[i][0];
+  r.y = p.position[i][1];
+  r.z = D == 3 ? p.position[i][D - 1] : 0.0;
   r.radius = p.radius[i];
 }
 
@@ -181,7 +187,9 @@ struct Triple {
   double v[3] = {0, 0, 0};
 };
 template <int D>
-inline Triple load_triple(const double* p) { return {{p[0], p[1], D == 3 ? p[2] : 0.0}}; }
+inline Triple load_triple(const double* p) {
+  return {{p[0], p[1], D == 3 ? p[2] : 0.0}};
+}
 template <int D>
 inline void store_triple(double* p, Triple t) {
   for (int a = 0; a < D; ++a) p[a] = t.v[a];
@@ -328,8 +336,8 @@ inline double seconds_since(std::chrono::steady_clock::time_point start) {
 // with_sums the blocks' sums; a barrier; pass 2 the gather. Each pass is
 // split by the threads' measured speeds.
 template <int D, ContactLaw Law, class FollowUp>
-void two_pass_forces(const Team& team, Particles<D>& p, PairList<D>& list, const Law& law,
-                     const PairKernelInput& in, const FollowUp& follow_up, bool with_sums) {
+void two_pass_forces(const Team& team, Particles<D>& p, PairList<D>& list, const Law& law, const PairKernelInput& in,
+                     const FollowUp& follow_up, bool with_sums) {
   ForceScratch& scratch = list.force_scratch();
   const std::int64_t n = std::int64_t(p.size());
   if (!list.has_reverse()) {  // as resize_in_team: all read it before the leader builds
@@ -344,8 +352,10 @@ void two_pass_forces(const Team& team, Particles<D>& p, PairList<D>& list, const
   const auto blocks = scratch.shares.begin_pass(team, detail::particle_blocks(n));
   for (std::int64_t b = blocks.begin; b < blocks.end; ++b) {
     const PairKernelInput part = detail::block_input(in, list, b);
-    if (with_sums) pair_forces_to<D, true>(law, part, buffer, &scratch.block_sums[b]);
-    else pair_forces_to<D, false>(law, part, buffer);
+    if (with_sums)
+      pair_forces_to<D, true>(law, part, buffer, &scratch.block_sums[b]);
+    else
+      pair_forces_to<D, false>(law, part, buffer);
   }
   scratch.shares.end_pass(team, blocks, detail::seconds_since(pairs_start));
   team.barrier();
@@ -381,8 +391,15 @@ void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairLi
     for_each_in_share(team, n, [&](std::int64_t i) { pack_particle(p, i, records[i]); });
     team.barrier();
   }
-  const PairKernelInput in{scratch.particles.data(), list.entries().data(), list.first_offsets().data(), 0,
-                           std::int64_t(list.pair_count()), box.L, box.offset, gammadot, scratch.positions.data()};
+  const PairKernelInput in{scratch.particles.data(),
+                           list.entries().data(),
+                           list.first_offsets().data(),
+                           0,
+                           std::int64_t(list.pair_count()),
+                           box.L,
+                           box.offset,
+                           gammadot,
+                           scratch.positions.data()};
   if constexpr (!Law::uses_velocity) {
     two_pass_forces(team, p, list, law, in, follow_up, with_sums);
     return;
@@ -395,13 +412,19 @@ void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairLi
   if (lo > 0) detail::subtract_pairs_from_below(law, in, list, f, lo, hi);
   static_assert(sizeof(Vec<D>) == D * sizeof(double), "forces are D packed doubles per particle");
   const std::int64_t lead = std::int64_t(detail::kPrefetchLead * double(list.forward_reach()));
-  detail::OwnedForces<D> sink{reinterpret_cast<double*>(f), in.entry, std::uint32_t(hi),
+  detail::OwnedForces<D> sink{reinterpret_cast<double*>(f),
+                              in.entry,
+                              std::uint32_t(hi),
                               n * sizeof(records[0]) > detail::kPrefetchFromBytes ? records.data() : nullptr,
-                              sizeof(records[0]), std::uint32_t(lead), std::uint32_t(n)};
+                              sizeof(records[0]),
+                              std::uint32_t(lead),
+                              std::uint32_t(n)};
   for (std::int64_t b = blocks.begin; b < blocks.end; ++b) {
     const PairKernelInput part = detail::block_input(in, list, b);
-    if (with_sums) sink = pair_forces<D, true>(law, part, sink, &scratch.block_sums[b]);
-    else sink = pair_forces<D, false>(law, part, sink);
+    if (with_sums)
+      sink = pair_forces<D, true>(law, part, sink, &scratch.block_sums[b]);
+    else
+      sink = pair_forces<D, false>(law, part, sink);
     // The block's forces are final (its own pairs and all that reach it from
     // below are in): its follow-up runs now, while they are in cache.
     sink.flush();
@@ -466,8 +489,15 @@ ContactSums<D> contact_sums(const Particles<D>& p, const Box<D>& box, const Pair
   records.resize(p.size());
   scratch.resize(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) pack_particle(p, std::int64_t(i), records[i]);
-  const PairKernelInput in{scratch.particles.data(), list.entries().data(), list.first_offsets().data(), 0,
-                           std::int64_t(list.pair_count()), box.L, box.offset, gammadot, scratch.positions.data()};
+  const PairKernelInput in{scratch.particles.data(),
+                           list.entries().data(),
+                           list.first_offsets().data(),
+                           0,
+                           std::int64_t(list.pair_count()),
+                           box.L,
+                           box.offset,
+                           gammadot,
+                           scratch.positions.data()};
   const auto ignore_force = [](std::int64_t, std::uint32_t, const double*) {};
   run_team([&](const Team& team) {
     const auto [first, last] = team.share(detail::particle_blocks(std::int64_t(p.size())));
@@ -482,7 +512,8 @@ ContactSums<D> contact_sums(const Particles<D>& p, const Box<D>& box, const Pair
 // packed pair by pair rather than an array of them (peak memory: this runs
 // beside a frame's output). For the rattler analysis.
 template <int D>
-void contact_flags(const Particles<D>& p, const Box<D>& box, const PairList<D>& list, std::vector<std::uint8_t>& in_contact) {
+void contact_flags(const Particles<D>& p, const Box<D>& box, const PairList<D>& list,
+                   std::vector<std::uint8_t>& in_contact) {
   const std::int64_t n = std::int64_t(p.size());
   const std::uint32_t* start = list.start().data();
   const std::uint32_t* entry = list.entries().data();

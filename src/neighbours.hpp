@@ -93,7 +93,10 @@ inline std::array<Vec<D>, kImageCodes<D>> image_shift_table(const Box<D>& box) {
 template <int D>
 inline Image<D> stencil_offset(int k) {
   Image<D> n;
-  for (int a = 0; a < D; ++a) { n[a] = k % 3 - 1; k /= 3; }
+  for (int a = 0; a < D; ++a) {
+    n[a] = k % 3 - 1;
+    k /= 3;
+  }
   return n;
 }
 
@@ -101,8 +104,7 @@ template <int D>
 class PairList {
  public:
   // max_contact_distance: the largest R_i + R_j in the system.
-  PairList(double skin, double max_contact_distance)
-      : skin_(skin), max_contact_(max_contact_distance) {}
+  PairList(double skin, double max_contact_distance) : skin_(skin), max_contact_(max_contact_distance) {}
 
   double skin() const { return skin_; }
   double list_cutoff() const { return max_contact_ + skin_; }
@@ -150,8 +152,8 @@ class PairList {
   }
 
   // Restores the build state of a checkpoint and rebuilds the same list.
-  void restore(const Particles<D>& p, const std::vector<Vec<D>>& build_position,
-               double build_offset, double build_strain, const Box<D>& box) {
+  void restore(const Particles<D>& p, const std::vector<Vec<D>>& build_position, double build_offset,
+               double build_strain, const Box<D>& box) {
     Particles<D> at_build = p;
     at_build.position = build_position;
     Box<D> b = box;
@@ -187,8 +189,8 @@ class PairList {
   std::size_t memory_bytes() const {
     const auto b = [](const auto& v) { return v.capacity() * sizeof(v[0]); };
     return b(cell_of_) + b(cell_start_) + b(cell_members_) + b(start_) + b(entry_) + b(first_offset_) + b(long_pairs_) +
-           b(reverse_start_) + b(reverse_pair_) + b(build_position_) + b(scratch_.particles) +
-           b(scratch_.positions) + b(scratch_.pair_force);
+           b(reverse_start_) + b(reverse_pair_) + b(build_position_) + b(scratch_.particles) + b(scratch_.positions) +
+           b(scratch_.pair_force);
   }
   std::int64_t builds() const { return builds_; }
   // How far past particle i, in sorted index, the partners of i typically
@@ -369,7 +371,10 @@ class PairList {
           cells_of = cell_of_[i];
           Image<D> k;
           int c = cells_of;
-          for (int m = 0; m < D; ++m) { k[m] = c % ncell_[m]; c /= ncell_[m]; }
+          for (int m = 0; m < D; ++m) {
+            k[m] = c % ncell_[m];
+            c /= ncell_[m];
+          }
           stencil(k, cells);
           stencil_runs(cells, runs);
         }
@@ -398,8 +403,8 @@ class PairList {
             len = append_candidates<D>(p.position.data(), p.radius.data(), std::uint32_t(i), ri, reach_i, s, code, q,
                                        run.end, out, len);
           else
-            len = append_candidates_scalar<D>(p.position.data(), p.radius.data(), std::uint32_t(i), ri, reach_i, s, code,
-                                              q, run.end, out, len, cell_members_.data());
+            len = append_candidates_scalar<D>(p.position.data(), p.radius.data(), std::uint32_t(i), ri, reach_i, s,
+                                              code, q, run.end, out, len, cell_members_.data());
         }
         start_[i + 1] = std::uint32_t(len - before);
       }
@@ -412,7 +417,8 @@ class PairList {
     const bool all_in_room = std::all_of(in_room.begin(), in_room.end(), [](std::uint8_t r) { return r != 0; });
     for (int t = 0; t < nthreads && !all_in_room; ++t) {
       const auto [lo, hi] = range[t];
-      if (in_room[t]) spilled[t].assign(entry_.begin() + room_start(lo), entry_.begin() + room_start(lo) + count_of(lo, hi));
+      if (in_room[t])
+        spilled[t].assign(entry_.begin() + room_start(lo), entry_.begin() + room_start(lo) + count_of(lo, hi));
     }
     if (entry_.size() < start_[n]) resize_discarding(entry_, start_[n]);
     for (int t = 0; t < nthreads; ++t) {

@@ -61,7 +61,8 @@ double kinetic_energy(const Particles<D>& p) {
 // Iteratively removes rattlers (particles with fewer than d+1 contacts among
 // the remaining ones) and returns the coordination of what stays, 2 N_c / N'.
 template <int D>
-double coordination_without_rattlers(std::size_t n, const PairList<D>& list, const std::vector<std::uint8_t>& in_contact) {
+double coordination_without_rattlers(std::size_t n, const PairList<D>& list,
+                                     const std::vector<std::uint8_t>& in_contact) {
   const auto& start = list.start();
   const auto& entry = list.entries();
   std::vector<bool> alive(n, true);
@@ -73,15 +74,24 @@ double coordination_without_rattlers(std::size_t n, const PairList<D>& list, con
       if (!alive[i]) continue;
       for (std::uint32_t q = start[i]; q < start[i + 1]; ++q) {
         const std::uint32_t j = PairEntry::index(entry[q]);
-        if (in_contact[q] && alive[j]) { ++z[i]; ++z[j]; }
+        if (in_contact[q] && alive[j]) {
+          ++z[i];
+          ++z[j];
+        }
       }
     }
     for (std::size_t i = 0; i < n; ++i)
-      if (alive[i] && z[i] < D + 1) { alive[i] = false; changed = true; }
+      if (alive[i] && z[i] < D + 1) {
+        alive[i] = false;
+        changed = true;
+      }
   }
   std::int64_t kept = 0, contacts = 0;
   for (std::size_t i = 0; i < n; ++i)
-    if (alive[i]) { ++kept; contacts += z[i]; }
+    if (alive[i]) {
+      ++kept;
+      contacts += z[i];
+    }
   return kept > 0 ? double(contacts) / double(kept) : 0.0;
 }
 

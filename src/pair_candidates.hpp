@@ -28,9 +28,8 @@ struct CandidateRun {
 // `members` (particles not sorted by cell) j = members[q] for those q.
 template <int D>
 inline std::size_t append_candidates_scalar(const Vec<D>* position, const double* radius, std::uint32_t i,
-                                            const Vec<D>& ri, double reach_i, const Vec<D>& shift,
-                                            std::uint32_t code, std::uint32_t q0, std::uint32_t q1,
-                                            std::uint32_t* out, std::size_t len,
+                                            const Vec<D>& ri, double reach_i, const Vec<D>& shift, std::uint32_t code,
+                                            std::uint32_t q0, std::uint32_t q1, std::uint32_t* out, std::size_t len,
                                             const std::uint32_t* members = nullptr) {
   for (std::uint32_t q = q0; q < q1; ++q) {
     const std::uint32_t j = members ? members[q] : q;
@@ -95,8 +94,8 @@ inline std::size_t append_candidates(const Vec<D>* position, const double* radiu
     }
     const __m512d reach = _mm512_add_pd(reach_iv, _mm512_maskz_loadu_pd(live, radius + q));
     const __m256i j = _mm256_add_epi32(_mm256_set1_epi32(int(q)), lane);
-    const __mmask8 keep = _mm512_mask_cmp_pd_mask(live, d2, _mm512_mul_pd(reach, reach), _CMP_LT_OQ) &
-                          _mm256_cmpgt_epu32_mask(j, iv);
+    const __mmask8 keep =
+        _mm512_mask_cmp_pd_mask(live, d2, _mm512_mul_pd(reach, reach), _CMP_LT_OQ) & _mm256_cmpgt_epu32_mask(j, iv);
     _mm256_mask_compressstoreu_epi32(out + len, keep, _mm256_or_si256(j, codev));
     len += std::size_t(__builtin_popcount(keep));
   }

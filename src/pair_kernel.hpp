@@ -31,15 +31,15 @@ namespace granflow {
 
 struct PairKernelInput {
   const PackedParticle* particles;  // the records of a law with velocities
-  const std::uint32_t* entry;  // packed partner + image code
+  const std::uint32_t* entry;       // packed partner + image code
   // Each pair's first member less first_particle (PairList::first_offsets:
   // the range's first members lie in one block of kSumParticles particles).
   const std::uint8_t* first_offset;
-  std::int64_t begin, end;     // pair range
-  double L, offset;            // lattice: shift = (n0 L + n1 offset, n1 L, n2 L)
+  std::int64_t begin, end;  // pair range
+  double L, offset;         // lattice: shift = (n0 L + n1 offset, n1 L, n2 L)
   double gammadot;
   const PackedPosition* positions = nullptr;  // the records of a velocity-free law
-  std::int64_t first_particle = 0;  // the first particle of the range's block
+  std::int64_t first_particle = 0;            // the first particle of the range's block
   // Pairs listed out of the list's order (forces.hpp's pairs from below)
   // name their first members here instead.
   const std::uint32_t* first = nullptr;
@@ -52,22 +52,29 @@ struct PairKernelInput {
 
 // Those of pairs [q0, q1) into out.
 inline void first_members(const PairKernelInput& in, std::int64_t q0, std::int64_t q1, std::uint32_t* out) {
-  if (in.first) std::copy(in.first + q0, in.first + q1, out);
-  else for (std::int64_t q = q0; q < q1; ++q) out[q - q0] = std::uint32_t(in.first_particle + in.first_offset[q]);
+  if (in.first)
+    std::copy(in.first + q0, in.first + q1, out);
+  else
+    for (std::int64_t q = q0; q < q1; ++q) out[q - q0] = std::uint32_t(in.first_particle + in.first_offset[q]);
 }
 
 // The records law `Law` reads.
 template <ContactLaw Law>
 const auto* records_of(const PairKernelInput& in) {
-  if constexpr (Law::uses_velocity) return in.particles;
-  else return in.positions;
+  if constexpr (Law::uses_velocity)
+    return in.particles;
+  else
+    return in.positions;
 }
 
 template <class T>
 struct SumLanes {
   T energy{0.0}, elastic_force{0.0}, contacts{0.0};
   std::array<T, kSymmetric> elastic, damping;
-  SumLanes() { elastic.fill(T(0.0)); damping.fill(T(0.0)); }
+  SumLanes() {
+    elastic.fill(T(0.0));
+    damping.fill(T(0.0));
+  }
 };
 
 template <ContactLaw Law, class T>
@@ -215,7 +222,8 @@ template <int D, bool kSums, ContactLaw Law, class V>
   const V contact_distance = first_lanes(lanes, ci[3] + cj[3], V(-1.0));
   const PairGeometry<V> g = pair_geometry(dx, dy, dz, contact_distance, ci[3], cj[3]);
   V vn(0.0);
-  if constexpr (Law::uses_velocity) vn = normal_velocity(g, ci[4] - cj[4], ci[5] - cj[5], ci[6] - cj[6], V(in.gammadot));
+  if constexpr (Law::uses_velocity)
+    vn = normal_velocity(g, ci[4] - cj[4], ci[5] - cj[5], ci[6] - cj[6], V(in.gammadot));
   const V fmag = where_touching(g.zeta, law.force_over_r(g, vn));
   interleave4(xyz, dx * fmag, dy * fmag, dz * fmag);
   if constexpr (kSums) accumulate_contact(acc, law, g, vn);
@@ -272,9 +280,8 @@ inline void pair_forces_to(const Law& law, const PairKernelInput& in, double* ou
   }
   if constexpr (kSums) *sum = simd::reduce_lanes(acc);
 #else
-  pair_forces_scalar<D, kSums>(law, in,
-                               [out](std::int64_t q, std::uint32_t, const double* fq) { std::copy(fq, fq + 4, out + 4 * q); },
-                               sum);
+  pair_forces_scalar<D, kSums>(
+      law, in, [out](std::int64_t q, std::uint32_t, const double* fq) { std::copy(fq, fq + 4, out + 4 * q); }, sum);
 #endif
 }
 

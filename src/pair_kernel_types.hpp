@@ -59,13 +59,17 @@ struct ForceScratch {
   // The records law Law reads.
   template <class Law>
   auto& records_for() {
-    if constexpr (Law::uses_velocity) return particles;
-    else return positions;
+    if constexpr (Law::uses_velocity)
+      return particles;
+    else
+      return positions;
   }
   template <class Law>
   const auto& records_for() const {
-    if constexpr (Law::uses_velocity) return particles;
-    else return positions;
+    if constexpr (Law::uses_velocity)
+      return particles;
+    else
+      return positions;
   }
 
   void resize(std::size_t n) {

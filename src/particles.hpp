@@ -19,13 +19,17 @@ struct Particles {
   std::vector<double> radius;
   std::vector<std::uint8_t> species;  // 0 = small, 1 = large
   std::vector<std::uint32_t> tag;
-  double mass = 1.0;             // equal masses (docs/physics.md section 1)
+  double mass = 1.0;  // equal masses (docs/physics.md section 1)
 
   std::size_t size() const { return position.size(); }
 
   void resize(std::size_t n) {
-    position.resize(n); velocity.resize(n); force.resize(n);
-    radius.resize(n); species.resize(n); tag.resize(n);
+    position.resize(n);
+    velocity.resize(n);
+    force.resize(n);
+    radius.resize(n);
+    species.resize(n);
+    tag.resize(n);
   }
 
   // Moves every array's element i to index destination[i], in place: a
@@ -33,8 +37,12 @@ struct Particles {
   // the heap a hole, and the peak RSS grew by them).
   void permute_to(const std::vector<int>& destination) {
     std::vector<bool> moved(destination.size());
-    apply(position, destination, moved); apply(velocity, destination, moved); apply(force, destination, moved);
-    apply(radius, destination, moved); apply(species, destination, moved); apply(tag, destination, moved);
+    apply(position, destination, moved);
+    apply(velocity, destination, moved);
+    apply(force, destination, moved);
+    apply(radius, destination, moved);
+    apply(species, destination, moved);
+    apply(tag, destination, moved);
   }
 
   // Bytes held by the arrays (capacity), for memory accounting.
@@ -51,7 +59,9 @@ struct Particles {
 
  private:
   template <class T>
-  static std::size_t bytes(const std::vector<T>& v) { return v.capacity() * sizeof(T); }
+  static std::size_t bytes(const std::vector<T>& v) {
+    return v.capacity() * sizeof(T);
+  }
 
   // Follows each cycle of the permutation: the value carried from the
   // cycle's start goes to its destination, and that slot's old value on.

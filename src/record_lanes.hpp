@@ -18,7 +18,9 @@ constexpr __mmask8 kAll8 = 0xFF;
 inline __m512d unpacklo(__m512d a, __m512d b) { return _mm512_maskz_unpacklo_pd(kAll8, a, b); }
 inline __m512d unpackhi(__m512d a, __m512d b) { return _mm512_maskz_unpackhi_pd(kAll8, a, b); }
 template <int kImm>
-inline __m512d shuffle_f64x2(__m512d a, __m512d b) { return _mm512_maskz_shuffle_f64x2(kAll8, a, b, kImm); }
+inline __m512d shuffle_f64x2(__m512d a, __m512d b) {
+  return _mm512_maskz_shuffle_f64x2(kAll8, a, b, kImm);
+}
 
 inline void transpose_records(const PackedParticle* const rec[8], V8 col[7]) {
   __m512d a[4], b[4];
@@ -65,7 +67,8 @@ inline void transpose_records(const PackedPosition* const rec[8], V8 col[4]) {
 inline void transpose4(const double* const p[4], V4* c, int fields) {
   const __m256d r0 = _mm256_load_pd(p[0]), r1 = _mm256_load_pd(p[1]);
   const __m256d r2 = _mm256_load_pd(p[2]), r3 = _mm256_load_pd(p[3]);
-  const __m256d t0 = _mm256_unpacklo_pd(r0, r1), t1 = _mm256_unpackhi_pd(r0, r1);  // (0_0 1_0 0_2 1_2), (0_1 1_1 0_3 1_3)
+  const __m256d t0 = _mm256_unpacklo_pd(r0, r1),
+                t1 = _mm256_unpackhi_pd(r0, r1);  // (0_0 1_0 0_2 1_2), (0_1 1_1 0_3 1_3)
   const __m256d t2 = _mm256_unpacklo_pd(r2, r3), t3 = _mm256_unpackhi_pd(r2, r3);
   c[0] = V4(_mm256_permute2f128_pd(t0, t2, 0x20));
   c[1] = V4(_mm256_permute2f128_pd(t1, t3, 0x20));

@@ -8,7 +8,9 @@
 namespace granflow {
 
 template <int D>
-inline void affine_shift(Vec<D>& r, double dgamma) { r[0] += dgamma * r[1]; }
+inline void affine_shift(Vec<D>& r, double dgamma) {
+  r[0] += dgamma * r[1];
+}
 
 // Applies strain increment dgamma to positions and offset (positions stay
 // continuous: no wrap, so a pair list's stored images stay valid).

@@ -56,7 +56,8 @@ template <int kShift>
 inline V8 two_bit_field(const std::uint32_t* p, V8) {
   const __m256i w = _mm256_loadu_si256(reinterpret_cast<const __m256i*>(p));
   // Zero-masked with all lanes, as sqrt (GCC bug 105593).
-  return V8(_mm512_maskz_cvtepi32_pd(__mmask8(0xFF), _mm256_and_si256(_mm256_srli_epi32(w, kShift), _mm256_set1_epi32(3))));
+  return V8(
+      _mm512_maskz_cvtepi32_pd(__mmask8(0xFF), _mm256_and_si256(_mm256_srli_epi32(w, kShift), _mm256_set1_epi32(3))));
 }
 // Lane k of x, y, z at out[4k .. 4k + 2], out[4k + 3] = 0 (out: 32
 // doubles): each pair's force as one 4-double load for its reader.

@@ -13,14 +13,26 @@ struct Vec {
   double& operator[](int a) { return c[a]; }
   double operator[](int a) const { return c[a]; }
 
-  Vec& operator+=(const Vec& o) { for (int a = 0; a < D; ++a) c[a] += o.c[a]; return *this; }
-  Vec& operator-=(const Vec& o) { for (int a = 0; a < D; ++a) c[a] -= o.c[a]; return *this; }
-  Vec& operator*=(double s) { for (int a = 0; a < D; ++a) c[a] *= s; return *this; }
+  Vec& operator+=(const Vec& o) {
+    for (int a = 0; a < D; ++a) c[a] += o.c[a];
+    return *this;
+  }
+  Vec& operator-=(const Vec& o) {
+    for (int a = 0; a < D; ++a) c[a] -= o.c[a];
+    return *this;
+  }
+  Vec& operator*=(double s) {
+    for (int a = 0; a < D; ++a) c[a] *= s;
+    return *this;
+  }
   friend Vec operator+(Vec a, const Vec& b) { return a += b; }
   friend Vec operator-(Vec a, const Vec& b) { return a -= b; }
   friend Vec operator*(Vec a, double s) { return a *= s; }
   friend Vec operator*(double s, Vec a) { return a *= s; }
-  friend Vec operator-(Vec a) { for (int k = 0; k < D; ++k) a.c[k] = -a.c[k]; return a; }
+  friend Vec operator-(Vec a) {
+    for (int k = 0; k < D; ++k) a.c[k] = -a.c[k];
+    return a;
+  }
   friend bool operator==(const Vec&, const Vec&) = default;
 };
 
@@ -32,6 +44,8 @@ inline double dot(const Vec<D>& a, const Vec<D>& b) {
 }
 
 template <int D>
-inline double norm2(const Vec<D>& a) { return dot(a, a); }
+inline double norm2(const Vec<D>& a) {
+  return dot(a, a);
+}
 
 }  // namespace granflow

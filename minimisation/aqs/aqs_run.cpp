@@ -49,10 +49,11 @@ struct Totals {
 // residual and the key that raises the budget.
 void require_converged(const MinimiserResult& r, const Context& ctx, const std::string& where) {
   if (r.status == Status::converged) return;
-  const std::string what = fmt::format("{}: the {} minimisation ended {} after {} iterations ({} force evaluations) "
-                                       "with max|F_i| = {:.3g} (residual {:.3g}, tolerance minimise.force_tolerance = {:g})",
-                                       where, choice_name(ctx.config.aqs.minimiser), to_string(r.status), r.iterations,
-                                       r.force_evaluations, r.max_force, r.residual, ctx.config.minimise.force_tolerance);
+  const std::string what = fmt::format(
+      "{}: the {} minimisation ended {} after {} iterations ({} force evaluations) "
+      "with max|F_i| = {:.3g} (residual {:.3g}, tolerance minimise.force_tolerance = {:g})",
+      where, choice_name(ctx.config.aqs.minimiser), to_string(r.status), r.iterations, r.force_evaluations, r.max_force,
+      r.residual, ctx.config.minimise.force_tolerance);
   if (r.status == Status::non_finite) throw NonFiniteError(what);
   throw MinimisationError(what + (r.status == Status::max_iterations
                                       ? "; raise minimise.max_iterations or loosen minimise.force_tolerance"
@@ -100,8 +101,11 @@ io::TableRow step_row(const AqsSystem<D>& s, std::int64_t step, const StateObser
   io::TableRow row;
   // iterations and force_evaluations: the accepted minimisation; minimisations
   // and all_force_evaluations also count the tries a bisection reverted.
-  row.counts = {{"step", step}, {"iterations", r.iterations}, {"force_evaluations", r.force_evaluations},
-                {"minimisations", tries}, {"all_force_evaluations", tried_evaluations + r.force_evaluations}};
+  row.counts = {{"step", step},
+                {"iterations", r.iterations},
+                {"force_evaluations", r.force_evaluations},
+                {"minimisations", tries},
+                {"all_force_evaluations", tried_evaluations + r.force_evaluations}};
   row.values = {{"strain", {s.strain()}, {}, "1"},
                 {"potential_energy", {o.potential_energy}, {}, "k_s length^2 (code units)"},
                 {"pressure_tensor", o.pressure_tensor, {hsize_t(D), hsize_t(D)}, "k_s / length^(d-2) (code units)"},
@@ -133,7 +137,8 @@ struct Runner {
   double frame_strain = 0;
 
   io::Frame frame(bool with_rattlers) const {
-    io::Frame f = frame_of(sys.particles(), sys.box(), steps_done, std::numeric_limits<double>::quiet_NaN(), sys.strain());
+    io::Frame f =
+        frame_of(sys.particles(), sys.box(), steps_done, std::numeric_limits<double>::quiet_NaN(), sys.strain());
     f.displacement = flatten(sys.nonaffine_displacement(frame_position, frame_strain));
     f.observables = sys.observe(with_rattlers);
     return f;
@@ -183,7 +188,8 @@ struct Runner {
     if (energy_drop >= ctx.config.aqs.field_min_drop) {
       io::TableRow field;
       field.counts = {{"event", index}};
-      field.values = {{"displacement", flatten(du), {hsize_t(du.size()), hsize_t(D)}, "length (code units), tag order"}};
+      field.values = {
+          {"displacement", flatten(du), {hsize_t(du.size()), hsize_t(D)}, "length (code units), tag order"}};
       writer.append_table_row("event_fields", field);
     }
   }
@@ -205,8 +211,9 @@ struct Runner {
       if (r.status != Status::converged) {
         sys.revert(before);
         save();  // the last good state stays checkpointed
-        require_converged(r, ctx, fmt::format("AQS step {} (strain {:.8g} -> {:.8g})", steps_done + 1, before.strain,
-                                              before.strain + dgamma));
+        require_converged(r, ctx,
+                          fmt::format("AQS step {} (strain {:.8g} -> {:.8g})", steps_done + 1, before.strain,
+                                      before.strain + dgamma));
       }
       const StateObservables o1 = sys.observe(false);
       const double drop = o0.potential_energy - o1.potential_energy;
@@ -220,8 +227,7 @@ struct Runner {
       }
       writer.append_table_row("aqs", step_row(sys, steps_done + 1, o1, r, tries + 1, tried_evaluations));
       tries = tried_evaluations = 0;
-      if (event)
-        record_event(before, drop, affine_energy - o1.potential_energy, o0.shear_stress - o1.shear_stress);
+      if (event) record_event(before, drop, affine_energy - o1.potential_energy, o0.shear_stress - o1.shear_stress);
       o0 = o1;
       h = std::min(2 * h, a.strain_step);  // after a refined event the step grows back
     }
@@ -267,8 +273,8 @@ struct Runner {
         if (elastic) {
           o1 = sys.observe(false);
           const double volume = std::pow(sys.box().L, D);
-          const double lost = 0.5 * volume * dgamma * (o0.shear_stress + o1.shear_stress) -
-                              (o1.potential_energy - o0.potential_energy);
+          const double lost =
+              0.5 * volume * dgamma * (o0.shear_stress + o1.shear_stress) - (o1.potential_energy - o0.potential_energy);
           elastic = o0.shear_stress > 0 && o1.shear_stress >= o0.shear_stress &&
                     lost <= kReleaseFraction * volume * o0.shear_stress * a.strain_step;
         }
@@ -305,8 +311,8 @@ Totals run_dimension(Context& ctx) {
   AqsSystem<D> sys = initial_system<D>(ctx);
   ctx.initial.reset();  // the system holds its own copy now
   io::RunFileWriter writer = open_run_file(ctx, [&] {
-    return run_header(sys.particles(), sys.box().L, ctx.config_toml, "aqs", io::RunContents::aqs(), ctx.options.command_line,
-                      minimisation::library_versions());
+    return run_header(sys.particles(), sys.box().L, ctx.config_toml, "aqs", io::RunContents::aqs(),
+                      ctx.options.command_line, minimisation::library_versions());
   });
   Runner<D> runner{ctx, std::move(sys), std::move(writer), 0, {}, 0};
   Totals totals;
@@ -335,7 +341,8 @@ nlohmann::json summarise(const Context& ctx, const Totals& t) {
   const auto evaluations = reader.table_counts("aqs", "force_evaluations");
   const auto strain = reader.table_column("aqs", "strain");
   const auto sigma = reader.table_column("aqs", "shear_stress");
-  std::vector<double> drops = reader.has_table("events") ? reader.table_column("events", "energy_drop") : std::vector<double>{};
+  std::vector<double> drops =
+      reader.has_table("events") ? reader.table_column("events", "energy_drop") : std::vector<double>{};
   std::vector<double> steady;
   for (std::size_t i = 0; i < sigma.size(); ++i)
     if (strain[i] > ctx.config.output.steady_strain) steady.push_back(sigma[i]);
@@ -351,11 +358,13 @@ nlohmann::json summarise(const Context& ctx, const Totals& t) {
              ctx.config.aqs.max_strain_step > 0
                  ? fmt::format("adaptive step up to {:g}, events refined", ctx.config.aqs.max_strain_step)
                  : (ctx.config.aqs.refine ? "events refined" : "events at step resolution"));
-  fmt::print("  {} steps in {:.1f} s ({:.3g} s per step), {:.1f} iterations and {:.1f} force evaluations per minimisation\n",
-             t.steps, t.seconds, per_step, mean(iterations), mean(evaluations));
+  fmt::print(
+      "  {} steps in {:.1f} s ({:.3g} s per step), {:.1f} iterations and {:.1f} force evaluations per minimisation\n",
+      t.steps, t.seconds, per_step, mean(iterations), mean(evaluations));
   fmt::print("  {} events, mean energy drop {:.4g}\n", drops.size(), mean(drops));
   if (steady.empty())
-    fmt::print("  no steps with strain > {} (output.steady_strain): no steady-state stress\n", ctx.config.output.steady_strain);
+    fmt::print("  no steps with strain > {} (output.steady_strain): no steady-state stress\n",
+               ctx.config.output.steady_strain);
   else
     fmt::print("  steady state (strain > {}): shear stress sigma = {:.6g} +- {:.2g}\n", ctx.config.output.steady_strain,
                es.mean, es.stderr_);
@@ -404,7 +413,8 @@ int run_aqs(const DriverOptions& options) {
   ctx.setup = derive_aqs_setup(ctx.config, max_radius);
   ctx.minimiser = make_minimiser(ctx.config.aqs.minimiser);
   return guarded_run(
-      options, "initial minimisation", [&] { return sc.dimension == 3 ? run_dimension<3>(ctx) : run_dimension<2>(ctx); },
+      options, "initial minimisation",
+      [&] { return sc.dimension == 3 ? run_dimension<3>(ctx) : run_dimension<2>(ctx); },
       [&](const Totals& t) { return summarise(ctx, t); });
 }
 

@@ -18,9 +18,12 @@ double reachable_force_tolerance(double stiffness, double max_radius) {
 
 std::unique_ptr<minimisation::Minimiser> make_minimiser(MinimiserKind kind) {
   switch (kind) {
-    case MinimiserKind::fire: return std::make_unique<minimisation::Fire>();
-    case MinimiserKind::lbfgs: return std::make_unique<minimisation::Lbfgs>();
-    case MinimiserKind::gradient_flow: return std::make_unique<minimisation::GradientFlow>();
+    case MinimiserKind::fire:
+      return std::make_unique<minimisation::Fire>();
+    case MinimiserKind::lbfgs:
+      return std::make_unique<minimisation::Lbfgs>();
+    case MinimiserKind::gradient_flow:
+      return std::make_unique<minimisation::GradientFlow>();
   }
   throw std::logic_error("unknown MinimiserKind");
 }
@@ -32,32 +35,36 @@ AqsSetup derive_aqs_setup(const Config& c, double max_radius) {
   s.law = Harmonic{c.contact.stiffness};
   s.contact_law = contact_law_kind(c.contact.law);
   if (a.refine && a.min_strain_step >= a.strain_step)
-    throw ConfigError(fmt::format("aqs.min_strain_step = {} must be smaller than aqs.strain_step = {} when aqs.refine "
-                                  "= true (the refinement bisects the step down to it)",
-                                  a.min_strain_step, a.strain_step));
+    throw ConfigError(
+        fmt::format("aqs.min_strain_step = {} must be smaller than aqs.strain_step = {} when aqs.refine "
+                    "= true (the refinement bisects the step down to it)",
+                    a.min_strain_step, a.strain_step));
   if (a.max_strain_step > 0 && a.max_strain_step < a.strain_step)
     throw ConfigError(fmt::format("aqs.max_strain_step = {} must be 0 (no adaptive step) or >= aqs.strain_step = {}",
                                   a.max_strain_step, a.strain_step));
   if (a.max_strain_step > 0 && !a.refine)
-    throw ConfigError(fmt::format("aqs.max_strain_step = {} (the adaptive step) needs aqs.refine = true: it bisects "
-                                  "the events down to aqs.min_strain_step",
-                                  a.max_strain_step));
+    throw ConfigError(
+        fmt::format("aqs.max_strain_step = {} (the adaptive step) needs aqs.refine = true: it bisects "
+                    "the events down to aqs.min_strain_step",
+                    a.max_strain_step));
   if (a.tolerance_kind == ToleranceBasis::absolute) {
     const double reachable = reachable_force_tolerance(c.contact.stiffness, max_radius);
     if (m.force_tolerance < reachable)
-      throw ConfigError(fmt::format("minimise.force_tolerance = {:g} is below what double precision can reach for this "
-                                    "system (about {:.2g} = 16 eps k_s 2 R_max): use a value >= {:.2g}",
-                                    m.force_tolerance, reachable, reachable));
+      throw ConfigError(
+          fmt::format("minimise.force_tolerance = {:g} is below what double precision can reach for this "
+                      "system (about {:.2g} = 16 eps k_s 2 R_max): use a value >= {:.2g}",
+                      m.force_tolerance, reachable, reachable));
   } else if (m.force_tolerance < 16.0 * std::numeric_limits<double>::epsilon()) {
-    throw ConfigError(fmt::format("minimise.force_tolerance = {:g} (relative) is below what double precision can reach "
-                                  "(about {:.2g} of the mean contact force): use a value >= that",
-                                  m.force_tolerance, 16.0 * std::numeric_limits<double>::epsilon()));
+    throw ConfigError(
+        fmt::format("minimise.force_tolerance = {:g} (relative) is below what double precision can reach "
+                    "(about {:.2g} of the mean contact force): use a value >= that",
+                    m.force_tolerance, 16.0 * std::numeric_limits<double>::epsilon()));
   }
   s.settings.convergence.tolerance = m.force_tolerance;
-  s.settings.convergence.kind =
-      a.tolerance_kind == ToleranceBasis::relative ? minimisation::ToleranceKind::relative : minimisation::ToleranceKind::absolute;
-  s.settings.convergence.measure =
-      a.force_norm == ForceNorm::two_norm ? minimisation::ForceMeasure::two_norm : minimisation::ForceMeasure::max_particle;
+  s.settings.convergence.kind = a.tolerance_kind == ToleranceBasis::relative ? minimisation::ToleranceKind::relative
+                                                                             : minimisation::ToleranceKind::absolute;
+  s.settings.convergence.measure = a.force_norm == ForceNorm::two_norm ? minimisation::ForceMeasure::two_norm
+                                                                       : minimisation::ForceMeasure::max_particle;
   s.settings.max_iterations = m.max_iterations;
   s.settings.max_force_evaluations = std::max<std::int64_t>(m.max_iterations, 10 * m.max_iterations);
   // A strain step's minimisation starts one small affine step from a
@@ -73,7 +80,8 @@ AqsSetup derive_aqs_setup(const Config& c, double max_radius) {
   s.step_settings.fire.alpha_start = 0.1;
   s.steps = std::int64_t(std::ceil(a.strain / a.strain_step - 1e-9));
   if (a.max_strain_step > 0)  // the adaptive step's largest: strain_step * 2^k <= max_strain_step
-    while (a.strain_step * double(2 * s.max_steps_per_move) <= a.max_strain_step * (1 + 1e-12)) s.max_steps_per_move *= 2;
+    while (a.strain_step * double(2 * s.max_steps_per_move) <= a.max_strain_step * (1 + 1e-12))
+      s.max_steps_per_move *= 2;
   if (s.steps <= 0) throw ConfigError(fmt::format("aqs.strain = {}: gives no AQS step; must be > 0", a.strain));
   return s;
 }

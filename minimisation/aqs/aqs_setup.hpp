@@ -17,7 +17,7 @@ struct AqsSetup {
   ContactLawKind contact_law = ContactLawKind::linear;
   minimisation::MinimiserSettings settings;       // the initial minimum (FIRE's random-start defaults)
   minimisation::MinimiserSettings step_settings;  // each strain step: the same test, FIRE tuned for near-minimum starts
-  std::int64_t steps = 0;  // full strain steps of the run
+  std::int64_t steps = 0;                         // full strain steps of the run
   // The adaptive step (aqs.max_strain_step > 0) moves by 2^j full steps from
   // multiples of 2^j, up to max_steps_per_move (the largest 2^j with
   // strain_step * 2^j <= max_strain_step).

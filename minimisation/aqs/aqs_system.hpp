@@ -35,7 +35,12 @@ class AqsSystem {
   // `law` holds k; `kind` picks its form (contact.law: Harmonic or Hertz).
   AqsSystem(Particles<D> particles, Box<D> box, double skin, Harmonic law, double strain = 0,
             ContactLawKind kind = ContactLawKind::linear)
-      : p_(std::move(particles)), box_(box), law_(law), kind_(kind), list_(skin, 2.0 * max_radius(p_)), strain_(strain) {
+      : p_(std::move(particles)),
+        box_(box),
+        law_(law),
+        kind_(kind),
+        list_(skin, 2.0 * max_radius(p_)),
+        strain_(strain) {
     for (auto& v : p_.velocity) v = Vec<D>{};
   }
 
@@ -76,8 +81,8 @@ class AqsSystem {
   // team size (ThreadCap): on a loaded machine each of its few OpenMP
   // regions on two threads cost milliseconds.
   minimisation::MinimiserResult minimise(minimisation::Minimiser& m, const minimisation::MinimiserSettings& s) {
-    const auto r = with_law(kind_, law_,
-                            [&](const auto& law) { return minimise_energy(p_, box_, list_, law, strain_, m, s, &sums_); });
+    const auto r = with_law(
+        kind_, law_, [&](const auto& law) { return minimise_energy(p_, box_, list_, law, strain_, m, s, &sums_); });
     threads_ = m.team_size(omp_get_max_threads());
     return r;
   }

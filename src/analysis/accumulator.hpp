@@ -29,8 +29,8 @@ struct AnalysisSetup {
   double box_length = 0;
   std::int64_t particles = 0;
   double mean_diameter = kMeanDiameter;
-  int shells = 0;      // spectrum shells up to max(k_max, fit_k_max)
-  double r_max = 0;    // range of C(r)
+  int shells = 0;    // spectrum shells up to max(k_max, fit_k_max)
+  double r_max = 0;  // range of C(r)
 };
 
 // One snapshot and what the pipeline derived from it once for all

@@ -24,8 +24,8 @@ using Maker = std::unique_ptr<Accumulator> (*)(const AnalysisSetup&);
 // One line per analysis. Order matters: an accumulator reads the results of
 // those before it (the correlation the spectrum's, the vorticity the PDFs').
 const std::pair<Part, Maker> kList[] = {
-    {Part::spectrum, make<SpectrumAccumulator>},   {Part::correlation, make<CorrelationAccumulator>},
-    {Part::pdf, make<PdfAccumulator>},             {Part::vorticity, make<VorticityAccumulator>},
+    {Part::spectrum, make<SpectrumAccumulator>}, {Part::correlation, make<CorrelationAccumulator>},
+    {Part::pdf, make<PdfAccumulator>},           {Part::vorticity, make<VorticityAccumulator>},
     {Part::clusters, make<ClusterAccumulator>},
 };
 

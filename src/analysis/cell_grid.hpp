@@ -50,7 +50,10 @@ class CellGrid {
   template <class F>
   void for_each_stencil_cell(int a, bool half, F&& f) const {
     Image<D> k;
-    for (int m = 0, c = a; m < D; ++m) { k[m] = c % nc_[m]; c /= nc_[m]; }
+    for (int m = 0, c = a; m < D; ++m) {
+      k[m] = c % nc_[m];
+      c /= nc_[m];
+    }
     for (const Image<D>& o : half ? half_ : full_) {
       Image<D> n{};
       int b = 0, scale = 1;
@@ -126,11 +129,17 @@ class CellGrid {
         full_.push_back(o);
         bool positive = false;  // lexicographically after 0 (last axis most significant)
         for (int m = D - 1; m >= 0; --m)
-          if (o[m] != 0) { positive = o[m] > 0; break; }
+          if (o[m] != 0) {
+            positive = o[m] > 0;
+            break;
+          }
         if (positive) half_.push_back(o);
       }
       int m = 0;
-      while (m < D && ++o[m] > span_[m]) { o[m] = -span_[m]; ++m; }
+      while (m < D && ++o[m] > span_[m]) {
+        o[m] = -span_[m];
+        ++m;
+      }
       if (m == D) break;
     }
   }

@@ -45,7 +45,8 @@ void ClusterAccumulator::finish(const Accumulators&) {
   ClusterResults& r = r_;
   // Log bins on the integers: edges grow by 10^(1/10), at least by one.
   std::vector<std::int64_t> edges{1};
-  while (edges.back() <= n) edges.push_back(std::max(edges.back() + 1, std::int64_t(std::ceil(edges.back() * 1.2589254))));
+  while (edges.back() <= n)
+    edges.push_back(std::max(edges.back() + 1, std::int64_t(std::ceil(edges.back() * 1.2589254))));
   std::int64_t total = 0;
   double size_sum = 0;
   for (std::int64_t s = 1; s <= n; ++s) {
@@ -90,9 +91,10 @@ void ClusterAccumulator::write(hid_t root) const {
   io::h5::write_attribute(g, "nu_stderr", f.nu_stderr);
   io::h5::write_attribute(g, "fit_converged", int(f.converged));
   io::h5::write_attribute(g, "fit_min_size", r.clusters.n_min);
-  io::h5::write_attribute(g, "fit_min_size_method",
-                      std::string(r.clusters.n_min_chosen ? "Kolmogorov-Smirnov distance (Clauset, Shalizi and Newman 2009)"
-                                                          : "given (--cluster-min-size)"));
+  io::h5::write_attribute(
+      g, "fit_min_size_method",
+      std::string(r.clusters.n_min_chosen ? "Kolmogorov-Smirnov distance (Clauset, Shalizi and Newman 2009)"
+                                          : "given (--cluster-min-size)"));
   io::h5::write_attribute(g, "ks_distance", r.clusters.ks_distance);
   io::h5::write_attribute(g, "alpha_bootstrap_stderr", r.clusters.alpha_bootstrap_stderr);
   io::h5::write_attribute(g, "nu_bootstrap_stderr", r.clusters.nu_bootstrap_stderr);
@@ -101,7 +103,8 @@ void ClusterAccumulator::write(hid_t root) const {
   io::h5::write_attribute(g, "theta_c", o.theta_c);
   io::h5::write_attribute(g, "psi_c", std::cos(o.theta_c));
   io::h5::write_attribute(g, "multiaxial_fraction", r.multiaxial_fraction);
-  io::h5::write_attribute(g, "multiaxial_definition", std::string("fraction of clusters with N_C >= 2 and psi < psi_c"));
+  io::h5::write_attribute(g, "multiaxial_definition",
+                          std::string("fraction of clusters with N_C >= 2 and psi < psi_c"));
   io::h5::write_attribute(g, "multiaxial_count", multiaxial_);
   io::h5::write_attribute(g, "clusters_2plus", clusters_2plus_);
   io::h5::write_attribute(g, "clusters", r.cluster_count);

@@ -42,9 +42,9 @@ class ClusterAccumulator : public AccumulatorOf<ClusterAccumulator> {
   void add_clusters(const Clusters& cl);
 
   AnalysisSetup setup_;
-  std::vector<std::int64_t> size_count_;    // clusters of each size 0..N
-  std::vector<double> psi_sum_;             // sum of psi over the clusters of each size
-  std::vector<SizeCounts> snapshot_sizes_;  // per snapshot, for the bootstrap
+  std::vector<std::int64_t> size_count_;              // clusters of each size 0..N
+  std::vector<double> psi_sum_;                       // sum of psi over the clusters of each size
+  std::vector<SizeCounts> snapshot_sizes_;            // per snapshot, for the bootstrap
   std::int64_t multiaxial_ = 0, clusters_2plus_ = 0;  // clusters with N_C >= 2 and psi < psi_c / with N_C >= 2
   ClusterResults r_;
 };

@@ -46,7 +46,8 @@ double ks_distance(const std::vector<std::int64_t>& count, const CutoffPowerLawF
     top = std::max(top, -fit.alpha * std::log(double(k)) - double(k) / fit.nu);
     total += double(count[k]);
   }
-  for (std::int64_t k = n_min; k <= n_max; ++k) z += std::exp(-fit.alpha * std::log(double(k)) - double(k) / fit.nu - top);
+  for (std::int64_t k = n_min; k <= n_max; ++k)
+    z += std::exp(-fit.alpha * std::log(double(k)) - double(k) / fit.nu - top);
   double model = 0, data = 0, worst = 0;
   for (std::int64_t k = n_min; k <= n_max; ++k) {
     model += std::exp(-fit.alpha * std::log(double(k)) - double(k) / fit.nu - top) / z;

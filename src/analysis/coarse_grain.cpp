@@ -16,8 +16,10 @@ namespace {
 // a x b: three components in 3D, the z component in 2D.
 template <int D>
 std::array<double, kOmegaComponents<D>> cross(const Vec<D>& a, const Vec<D>& b) {
-  if constexpr (D == 3) return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
-  else return {a[0] * b[1] - a[1] * b[0]};
+  if constexpr (D == 3)
+    return {a[1] * b[2] - a[2] * b[1], a[2] * b[0] - a[0] * b[2], a[0] * b[1] - a[1] * b[0]};
+  else
+    return {a[0] * b[1] - a[1] * b[0]};
 }
 
 }  // namespace
@@ -118,7 +120,8 @@ CoarseFields<D> coarse_grain(const Snapshot<D>& s, double width, double cut) {
         f.rho[i] = rho_i;
         f.du[i] = flux_i * (1 / rho_i);
         const auto gx = cross<D>(grad_i, flux_i);
-        for (int a = 0; a < W; ++a) f.omega[i * W + a] = (rho_i * _mm512_reduce_add_pd(curl[a]) - gx[a]) / (rho_i * rho_i);
+        for (int a = 0; a < W; ++a)
+          f.omega[i * W + a] = (rho_i * _mm512_reduce_add_pd(curl[a]) - gx[a]) / (rho_i * rho_i);
       }
     }
   }

@@ -52,7 +52,8 @@ PairSums pair_sums(const Snapshot<D>& s, double r_max, double dr) {
       for (int m = 0; m < D; ++m) k |= (int(std::floor(f[m] * 2 * grid.cells_per_axis()[m])) & 1) << m;
       return k;
     };
-    std::stable_sort(within.begin(), within.end(), [&](std::uint32_t i, std::uint32_t j) { return octant(i) < octant(j); });
+    std::stable_sort(within.begin(), within.end(),
+                     [&](std::uint32_t i, std::uint32_t j) { return octant(i) < octant(j); });
     for (std::size_t k = 0; k < within.size(); ++k)
       for (int a = 0; a < D; ++a) {
         x[a][first[c] + k] = s.position[within[k]][a];

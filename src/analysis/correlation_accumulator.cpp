@@ -81,13 +81,15 @@ void CorrelationAccumulator::write(hid_t root) const {
   io::h5::write_attribute(g, "xi_s_points", r.xi.points);
   io::h5::write_attribute(g, "xi_s_r_min", r.xi.r_min);
   io::h5::write_attribute(g, "xi_s_r_max", r.xi.r_max);
-  io::h5::write_attribute(g, "xi_s_method", std::string("exponential fit of C(r) weighted by the bin errors, from "
-                                                    "--xi-r-min to where C falls below 2 standard errors"));
+  io::h5::write_attribute(g, "xi_s_method",
+                          std::string("exponential fit of C(r) weighted by the bin errors, from "
+                                      "--xi-r-min to where C falls below 2 standard errors"));
   io::h5::write_attribute(g, "xi_s_pair", r.xi_pair.xi);
   io::h5::write_attribute(g, "xi_s_pair_stderr", r.xi_pair.xi_stderr);
-  io::h5::write_attribute(g, "C_definition", std::string("sum_(i!=j) du_i . du_j delta(r - r_ij) / (N rho V_shell <|du|^2>)"));
+  io::h5::write_attribute(g, "C_definition",
+                          std::string("sum_(i!=j) du_i . du_j delta(r - r_ij) / (N rho V_shell <|du|^2>)"));
   io::h5::write_attribute(g, "C_field_definition",
-                      std::string("inverse transform of |du_hat|^2 - N <|du|^2> over the shells, normalised as C"));
+                          std::string("inverse transform of |du_hat|^2 - N <|du|^2> over the shells, normalised as C"));
   io::h5::write_attribute(g, "xi_s_field", r.xi_field.xi);
   io::h5::write_attribute(g, "xi_s_field_stderr", r.xi_field.xi_stderr);
   io::h5::write_attribute(g, "r_max", setup_.r_max);

@@ -71,8 +71,10 @@ AnalyzeOutcome run_analyze(AnalyzeRequest q, const SnapshotProgress& progress) {
   const AnalysisOptions options = with_mean_diameter(q.options, first.mean_diameter, q.lengths_given);
   AnalyzeOutcome out{Pipeline(options, first.dimension, first.box_length, first.particles, first.mean_diameter),
                      q.output, 0};
-  if (first.dimension == 3) add_all<3>(out.pipeline, inputs, progress);
-  else add_all<2>(out.pipeline, inputs, progress);
+  if (first.dimension == 3)
+    add_all<3>(out.pipeline, inputs, progress);
+  else
+    add_all<2>(out.pipeline, inputs, progress);
   out.pipeline.finish();
 
   OutputMeta meta;
@@ -85,7 +87,8 @@ AnalyzeOutcome run_analyze(AnalyzeRequest q, const SnapshotProgress& progress) {
   for (auto& v : library_versions()) meta.provenance.push_back(std::move(v));
   out.seconds = std::chrono::duration<double>(std::chrono::steady_clock::now() - t0).count();
   write_analysis_file(q.output, out.pipeline, meta);
-  if (!q.summary_json.empty()) io::write_text_atomically(q.summary_json, analysis_summary(out.pipeline, out.seconds).dump(2) + "\n");
+  if (!q.summary_json.empty())
+    io::write_text_atomically(q.summary_json, analysis_summary(out.pipeline, out.seconds).dump(2) + "\n");
   return out;
 }
 

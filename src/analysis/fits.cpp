@@ -88,8 +88,7 @@ double objective(unsigned, const double* x, double* grad, void* data) {
 
 }  // namespace
 
-CutoffPowerLawFit fit_cutoff_power_law(const std::vector<std::int64_t>& count, std::int64_t n_min,
-                                       std::int64_t n_max) {
+CutoffPowerLawFit fit_cutoff_power_law(const std::vector<std::int64_t>& count, std::int64_t n_min, std::int64_t n_max) {
   if (n_min < 1 || n_max < n_min || std::int64_t(count.size()) <= n_max)
     throw std::invalid_argument("fit_cutoff_power_law: bad support");
   Likelihood L;

@@ -26,7 +26,6 @@ struct CutoffPowerLawFit {
 
 // P(N) = N^-alpha exp(-N / nu) / Z on the integers n_min..n_max, fitted
 // by maximum likelihood to the histogram count[N] (count.size() > n_max).
-CutoffPowerLawFit fit_cutoff_power_law(const std::vector<std::int64_t>& count, std::int64_t n_min,
-                                       std::int64_t n_max);
+CutoffPowerLawFit fit_cutoff_power_law(const std::vector<std::int64_t>& count, std::int64_t n_min, std::int64_t n_max);
 
 }  // namespace granflow::analysis

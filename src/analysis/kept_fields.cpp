@@ -16,8 +16,10 @@ void KeptFieldsAccumulator::write(hid_t root) const {
     const io::h5::Group f = io::h5::create_group(g, fmt::format("snapshot_{:05}", s));
     io::h5::write_dataset<double>(f, "rho", {n}, k.rho);
     io::h5::write_dataset<double>(f, "du", {n, hsize_t(d)}, k.du);
-    if (d == 3) io::h5::write_dataset<double>(f, "omega", {n, 3}, k.omega);
-    else io::h5::write_dataset<double>(f, "omega", {n}, k.omega);
+    if (d == 3)
+      io::h5::write_dataset<double>(f, "omega", {n, 3}, k.omega);
+    else
+      io::h5::write_dataset<double>(f, "omega", {n}, k.omega);
     io::h5::write_dataset<std::int64_t>(f, "cluster_label", {n}, k.label);
   }
 }

@@ -89,8 +89,7 @@ Nufft1<D>::Nufft1(const std::array<int, D>& nmax, double tolerance, int sets) : 
   const double sigma = kUpsampling;
   w_ = std::clamp(int(std::ceil(-std::log(tolerance) / (M_PI * std::sqrt(1 - 1 / sigma)))), 2, 16);
   beta_ = 0.97 * M_PI * (1 - 0.5 / sigma) * w_;
-  for (int m = 0; m < D; ++m)
-    grid_[m] = smooth_size(std::max(int(std::ceil(sigma * (2 * nmax[m] + 1))), 2 * w_));
+  for (int m = 0; m < D; ++m) grid_[m] = smooth_size(std::max(int(std::ceil(sigma * (2 * nmax[m] + 1))), 2 * w_));
   // Phi(n) = int_{-1}^{1} phi(z) cos(pi n w z / M) dz by Gauss-Legendre;
   // phi(+-1) = e^-beta is below the tolerance, so the kink there is harmless.
   std::vector<double> zq, wq;
@@ -100,8 +99,8 @@ Nufft1<D>::Nufft1(const std::array<int, D>& nmax, double tolerance, int sets) : 
     for (int n = -nmax[m]; n <= nmax[m]; ++n) {
       double phi_hat = 0;
       for (std::size_t q = 0; q < zq.size(); ++q)
-        phi_hat += wq[q] * std::exp(beta_ * (std::sqrt(1 - zq[q] * zq[q]) - 1)) *
-                   std::cos(M_PI * n * w_ * zq[q] / grid_[m]);
+        phi_hat +=
+            wq[q] * std::exp(beta_ * (std::sqrt(1 - zq[q] * zq[q]) - 1)) * std::cos(M_PI * n * w_ * zq[q] / grid_[m]);
       correction_[m][n + nmax[m]] = 2.0 / (w_ * phi_hat);
     }
   }
@@ -121,8 +120,9 @@ Nufft1<D>::Nufft1(const std::array<int, D>& nmax, double tolerance, int sets) : 
   plan_->real = plan_->buffer.data();
   plan_->spectrum = reinterpret_cast<fftw_complex*>(plan_->real);
   fftw_plan_with_nthreads(omp_get_max_threads());
-  plan_->plan = fftw_plan_many_dft_r2c(D, grid_.data(), sets, plan_->real, real_embed.data(), 1, int(plan_->real_size),
-                                       plan_->spectrum, complex_embed.data(), 1, int(plan_->complex_size), FFTW_ESTIMATE);
+  plan_->plan =
+      fftw_plan_many_dft_r2c(D, grid_.data(), sets, plan_->real, real_embed.data(), 1, int(plan_->real_size),
+                             plan_->spectrum, complex_embed.data(), 1, int(plan_->complex_size), FFTW_ESTIMATE);
   if (!plan_->plan) throw std::runtime_error("FFTW: cannot plan the transform");
 }
 
@@ -258,9 +258,12 @@ template <int W, class F>
 void with_width(int w, int s, F&& f) {
   if constexpr (W <= 16) {
     if (w != W) return with_width<W + 1>(w, s, f);
-    if (s == 1) f(std::integral_constant<int, W>{}, std::integral_constant<int, 1>{});
-    else if (s == 2) f(std::integral_constant<int, W>{}, std::integral_constant<int, 2>{});
-    else f(std::integral_constant<int, W>{}, std::integral_constant<int, 3>{});
+    if (s == 1)
+      f(std::integral_constant<int, W>{}, std::integral_constant<int, 1>{});
+    else if (s == 2)
+      f(std::integral_constant<int, W>{}, std::integral_constant<int, 2>{});
+    else
+      f(std::integral_constant<int, W>{}, std::integral_constant<int, 3>{});
   }
 }
 }  // namespace

@@ -55,7 +55,8 @@ void check_options(const AnalysisOptions& o) {
   for (const NumericOption& opt : numeric_options())
     if (opt.valid && !opt.valid(opt.value(o)))
       throw UsageError(fmt::format("{} must be {}, got {:g}", opt.flag, opt.requirement, opt.value(o)));
-  if (!(o.cg_width > 0)) throw UsageError(fmt::format("the coarse-graining width must be positive, got {:g}", o.cg_width));
+  if (!(o.cg_width > 0))
+    throw UsageError(fmt::format("the coarse-graining width must be positive, got {:g}", o.cg_width));
   if (o.pdf_bins < 2) throw UsageError("the PDF needs at least 2 bins");
 }
 

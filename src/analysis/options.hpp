@@ -26,23 +26,23 @@ struct AnalysisOptions {
   Parts parts = all_parts();
   bool keep_fields = false;
   // spectrum
-  double k_max = 2 * M_PI / kMeanDiameter;      // largest shell centre
-  double fit_k_min = kDefault;                  // default 2 pi / L
+  double k_max = 2 * M_PI / kMeanDiameter;  // largest shell centre
+  double fit_k_min = kDefault;              // default 2 pi / L
   double fit_k_max = 2 * M_PI / (3 * kMeanDiameter);
-  double nufft_tolerance = 1e-8;                // worst wavevector within ~1.5e-7 of the direct sum (test_nufft_margin)
-  bool direct_spectrum = false;                 // the reference sum instead of the NUFFT
+  double nufft_tolerance = 1e-8;  // worst wavevector within ~1.5e-7 of the direct sum (test_nufft_margin)
+  bool direct_spectrum = false;   // the reference sum instead of the NUFFT
   // correlation
-  double r_max = kDefault;                      // default L / 2
+  double r_max = kDefault;  // default L / 2
   double dr = 0.05;
   double xi_r_min = 2 * kMeanDiameter;
-  double xi_r_max = kDefault;                   // default r_max
+  double xi_r_max = kDefault;  // default r_max
   // coarse-grained fields and clusters
   double cg_width = kMeanDiameter;
   double cg_cut = 3 * kMeanDiameter;
   double theta_c = M_PI / 6;
   int pdf_bins = 101;
-  int cluster_min_size = 0;                     // smallest size in the likelihood fit; 0: by the KS distance
-  int cluster_bootstrap = 50;                   // bootstrap replicates over snapshots for the fit's errors
+  int cluster_min_size = 0;    // smallest size in the likelihood fit; 0: by the KS distance
+  int cluster_bootstrap = 50;  // bootstrap replicates over snapshots for the fit's errors
 
   bool wants(Part part) const { return parts.count(part) > 0; }
 };
@@ -51,14 +51,14 @@ struct AnalysisOptions {
 enum class Scaling { none, length, wavenumber };
 
 struct NumericOption {
-  const char* flag;   // command-line flag, also the name in error messages
-  const char* key;    // key of the stored options JSON
+  const char* flag;  // command-line flag, also the name in error messages
+  const char* key;   // key of the stored options JSON
   const char* help;
   std::variant<double AnalysisOptions::*, int AnalysisOptions::*> member;
   bool show_default;  // a default that does not depend on the box
   Scaling scaling;
-  bool (*valid)(double);     // nullptr: any value
-  const char* requirement;   // what `valid` asks, for the message: "{flag} must be {requirement}"
+  bool (*valid)(double);    // nullptr: any value
+  const char* requirement;  // what `valid` asks, for the message: "{flag} must be {requirement}"
 
   double value(const AnalysisOptions& o) const;
 };

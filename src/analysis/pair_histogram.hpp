@@ -88,7 +88,8 @@ class PairHistogram {
       const __m512d lo = _mm512_unpacklo_pd(dot, dot2), hi = _mm512_unpackhi_pd(dot, dot2);
       const auto update = [&](int l, __m128d pair) {
         double* h = &hist[bin[l] + l % kCopies].dot;  // one 32-byte load and store per pair
-        _mm256_store_pd(h, _mm256_add_pd(_mm256_load_pd(h), _mm256_insertf128_pd(_mm256_castpd128_pd256(pair), one_zero, 1)));
+        _mm256_store_pd(
+            h, _mm256_add_pd(_mm256_load_pd(h), _mm256_insertf128_pd(_mm256_castpd128_pd256(pair), one_zero, 1)));
       };
       update(0, _mm512_castpd512_pd128(lo));
       update(1, _mm512_castpd512_pd128(hi));

@@ -16,11 +16,16 @@ inline constexpr std::array<Part, 5> kAllParts{Part::spectrum, Part::correlation
 
 inline std::string_view part_name(Part p) {
   switch (p) {
-    case Part::spectrum: return "spectrum";
-    case Part::correlation: return "correlation";
-    case Part::pdf: return "pdf";
-    case Part::vorticity: return "vorticity";
-    case Part::clusters: return "clusters";
+    case Part::spectrum:
+      return "spectrum";
+    case Part::correlation:
+      return "correlation";
+    case Part::pdf:
+      return "pdf";
+    case Part::vorticity:
+      return "vorticity";
+    case Part::clusters:
+      return "clusters";
   }
   return "";
 }

@@ -14,7 +14,10 @@ struct PowerSums {
   std::array<double, 5> s{};
   void add(double x) {
     double p = 1;
-    for (double& v : s) { v += p; p *= x; }
+    for (double& v : s) {
+      v += p;
+      p *= x;
+    }
   }
   void add(const PowerSums& o) {
     for (int i = 0; i < 5; ++i) s[i] += o.s[i];
@@ -22,7 +25,7 @@ struct PowerSums {
 };
 
 struct Pdf {
-  std::vector<double> centre, density, gaussian;                      // raw values
+  std::vector<double> centre, density, gaussian;                       // raw values
   std::vector<double> scaled_centre, scaled_density, scaled_gaussian;  // x / std
   double mean = 0, std = 0, kurtosis = 0;
   std::int64_t count = 0;

@@ -26,8 +26,9 @@ AnalysisSetup checked_setup(const AnalysisOptions& o, int d, double L, std::int6
   s.r_max = std::isnan(o.r_max) ? L / 2 : o.r_max;
   require(s.r_max > 0 && s.r_max <= L, fmt::format("--r-max must be in (0, L = {:g}], got {:g}", L, s.r_max));
   constexpr double kMaxBins = 1e7;  // C(r) bins: beyond this --dr is a typo, not a resolution
-  require(s.r_max / o.dr <= kMaxBins, fmt::format("--dr {:g} gives {:.3g} bins of C(r) up to r = {:g}; use at most {:g}",
-                                                  o.dr, s.r_max / o.dr, s.r_max, kMaxBins));
+  require(s.r_max / o.dr <= kMaxBins,
+          fmt::format("--dr {:g} gives {:.3g} bins of C(r) up to r = {:g}; use at most {:g}", o.dr, s.r_max / o.dr,
+                      s.r_max, kMaxBins));
   require(o.cg_cut <= L, fmt::format("--cg-cut {:g} exceeds the box length L = {:g}", o.cg_cut, L));
   s.shells = shell_count(std::max(o.k_max, o.fit_k_max), L);
   require(s.shells >= 1, fmt::format("--k-max {:g} is below the first shell 2 pi / L = {:g}", o.k_max, 2 * M_PI / L));
@@ -60,7 +61,8 @@ void Pipeline::add(const Snapshot<D>& s, const SnapshotRecord& record) {
   records_.push_back(record);
   std::optional<CoarseFields<D>> fields;
   std::optional<Clusters> clusters;
-  if (need_fields_) timed(seconds_["vorticity"], [&] { fields = coarse_grain(s, setup_.options.cg_width, setup_.options.cg_cut); });
+  if (need_fields_)
+    timed(seconds_["vorticity"], [&] { fields = coarse_grain(s, setup_.options.cg_width, setup_.options.cg_cut); });
   if (need_clusters_)
     timed(seconds_["clusters"], [&] { clusters = vortex_clusters(s, fields->omega, setup_.options.theta_c); });
   const SnapshotView<D> view{s, fields ? &*fields : nullptr, clusters ? &*clusters : nullptr};

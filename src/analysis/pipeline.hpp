@@ -39,7 +39,9 @@ class Pipeline {
   const std::vector<SnapshotRecord>& records() const { return records_; }
   const Accumulators& accumulators() const { return list_; }
   template <class T>
-  const T* find() const { return find_accumulator<T>(list_); }
+  const T* find() const {
+    return find_accumulator<T>(list_);
+  }
   // Seconds spent in one timing (spectrum, correlation, vorticity, clusters, pdf).
   double seconds(const std::string& timing) const;
 

@@ -19,7 +19,7 @@ std::string pick_field_path(hid_t file, const std::string& name) {
     if (io::h5::exists(file, path)) return path;
   }
   throw io::IoError(fmt::format("'{}' has neither {}/velocity nor {}/displacement: no field to analyse", name,
-                            kParticles, kParticles));
+                                kParticles, kParticles));
 }
 
 RunInput open_run_input(const std::filesystem::path& path, double from_strain, double to_strain) {
@@ -40,9 +40,10 @@ RunInput open_run_input(const std::filesystem::path& path, double from_strain, d
   if (!(std::isfinite(in.box_length) && in.box_length > 0))
     throw io::IoError(fmt::format("'{}': /granflow@box_length {} is not a positive length", name, in.box_length));
   if (header.radius.empty() || !(*small > 0) || !(*large < in.box_length / 2))
-    throw io::IoError(fmt::format("'{}': {}/radius must hold positive radii below half the box length {:g} (found {:g} to "
-                              "{:g})",
-                              name, kParticles, in.box_length, *small, *large));
+    throw io::IoError(
+        fmt::format("'{}': {}/radius must hold positive radii below half the box length {:g} (found {:g} to "
+                    "{:g})",
+                    name, kParticles, in.box_length, *small, *large));
   in.mean_diameter = *small + *large;
   const io::h5::File file = io::h5::open_file(path, false);
   in.field_path = pick_field_path(file, name);
@@ -50,8 +51,9 @@ RunInput open_run_input(const std::filesystem::path& path, double from_strain, d
   // provenance must agree with what the frames hold.
   const bool displacement = in.field_path.find("/displacement") != std::string::npos;
   if ((in.mode == "md" && displacement) || (in.mode == "aqs" && !displacement))
-    throw io::IoError(fmt::format("'{}': its provenance says mode '{}' but its frames hold {}; the file is inconsistent",
-                              name, in.mode, in.field_path));
+    throw io::IoError(
+        fmt::format("'{}': its provenance says mode '{}' but its frames hold {}; the file is inconsistent", name,
+                    in.mode, in.field_path));
   const std::int64_t count = reader.frame_count();
   const auto strain = io::h5::read_all<double>(file, "/observables/strain/value");
   const auto field_rows = static_cast<std::int64_t>(io::h5::rows(io::h5::open_dataset(file, in.field_path)));
@@ -63,7 +65,7 @@ RunInput open_run_input(const std::filesystem::path& path, double from_strain, d
     }
   if (in.frames.empty())
     throw io::IoError(fmt::format("'{}': no frame with strain in [{:g}, {:g}] ({} frames in the file)", name,
-                              from_strain, to_strain, usable));
+                                  from_strain, to_strain, usable));
   return in;
 }
 
@@ -97,11 +99,12 @@ Snapshot<D> read_snapshot(const RunInput& input, std::size_t which) {
   // What the kernels assume, checked here: a finite offset and field (the
   // NUFFT's spreading indexes by them) and positions inside the cell.
   if (!std::isfinite(s.box.offset))
-    throw io::IoError(fmt::format("'{}': frame {} has a non-finite /observables/lees_edwards_offset ({})", name, row,
-                              s.box.offset));
+    throw io::IoError(
+        fmt::format("'{}': frame {} has a non-finite /observables/lees_edwards_offset ({})", name, row, s.box.offset));
   for (const auto& u : s.field)
     for (int a = 0; a < D; ++a)
-      if (!std::isfinite(u[a])) throw io::IoError(fmt::format("'{}': frame {} has a non-finite {}", name, row, input.field_path));
+      if (!std::isfinite(u[a]))
+        throw io::IoError(fmt::format("'{}': frame {} has a non-finite {}", name, row, input.field_path));
   // Positions are stored wrapped; wrap again so round-off at a face cannot
   // put one outside [0, 1) in fractional coordinates.
   for (auto& r : s.position) {

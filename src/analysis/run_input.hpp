@@ -13,12 +13,12 @@ namespace granflow::analysis {
 // One input run file: its shape and the frames inside a strain window.
 struct RunInput {
   std::filesystem::path path;
-  std::string mode;            // "md" or "aqs" (provenance attribute)
+  std::string mode;  // "md" or "aqs" (provenance attribute)
   int dimension = 3;
   std::int64_t particles = 0;
   double box_length = 0;
-  double mean_diameter = 0;    // d_m = R_S + R_L, from the file's radii
-  std::string field_path;      // the dataset the nonaffine field is read from
+  double mean_diameter = 0;          // d_m = R_S + R_L, from the file's radii
+  std::string field_path;            // the dataset the nonaffine field is read from
   std::vector<std::int64_t> frames;  // frame indices with strain in the window
   std::vector<double> strains;       // their strains
 };

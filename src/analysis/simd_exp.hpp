@@ -13,19 +13,9 @@ inline __m512d exp_pd(__m512d x) {
   __m512d f = _mm512_fnmadd_pd(k, _mm512_set1_pd(6.93147180369123816490e-01), x);
   f = _mm512_fnmadd_pd(k, _mm512_set1_pd(1.90821492927058770002e-10), f);
   // Horner from 1/12! down to 1.
-  constexpr double kInvFactorial[13] = {1.0,
-                                        1.0,
-                                        1.0 / 2,
-                                        1.0 / 6,
-                                        1.0 / 24,
-                                        1.0 / 120,
-                                        1.0 / 720,
-                                        1.0 / 5040,
-                                        1.0 / 40320,
-                                        1.0 / 362880,
-                                        1.0 / 3628800,
-                                        1.0 / 39916800,
-                                        1.0 / 479001600};
+  constexpr double kInvFactorial[13] = {
+      1.0,        1.0,         1.0 / 2,      1.0 / 6,       1.0 / 24,       1.0 / 120,      1.0 / 720,
+      1.0 / 5040, 1.0 / 40320, 1.0 / 362880, 1.0 / 3628800, 1.0 / 39916800, 1.0 / 479001600};
   __m512d p = _mm512_set1_pd(kInvFactorial[12]);
   for (int n = 11; n >= 0; --n) p = _mm512_fmadd_pd(p, f, _mm512_set1_pd(kInvFactorial[n]));
   return _mm512_scalef_pd(p, k);

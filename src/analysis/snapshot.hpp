@@ -12,7 +12,7 @@ namespace granflow::analysis {
 
 template <int D>
 struct Snapshot {
-  Box<D> box;                  // offset = the frame's (folded) Lees-Edwards offset
+  Box<D> box;                    // offset = the frame's (folded) Lees-Edwards offset
   std::vector<Vec<D>> position;  // wrapped into the primary cell
   std::vector<Vec<D>> field;     // du: nonaffine velocity or displacement
   std::vector<double> radius;

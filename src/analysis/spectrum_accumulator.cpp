@@ -42,17 +42,18 @@ SpectrumAccumulator::SpectrumAccumulator(const AnalysisSetup& setup) : setup_(se
   const double lo = std::isnan(setup.options.fit_k_min) ? dk : setup.options.fit_k_min;
   fit_ = shells_in(dk, setup.shells, lo, setup.options.fit_k_max);
   if (fit_.size() < 3)
-    throw UsageError(fmt::format("--fit-k-min/--fit-k-max: the fit range [{:g}, {:g}] holds {} shell(s) of width 2 pi "
-                                  "/ L = {:g}; it needs at least 3",
-                                  lo, setup.options.fit_k_max, fit_.size(), dk));
+    throw UsageError(
+        fmt::format("--fit-k-min/--fit-k-max: the fit range [{:g}, {:g}] holds {} shell(s) of width 2 pi "
+                    "/ L = {:g}; it needs at least 3",
+                    lo, setup.options.fit_k_max, fit_.size(), dk));
 }
 
 template <int D>
 void SpectrumAccumulator::add_snapshot(const SnapshotView<D>& v) {
   const Snapshot<D>& s = v.snapshot;
   const ShellWavevectors<D> k = shell_wavevectors(s.box, setup_.shells);
-  const auto power = setup_.options.direct_spectrum ? mode_power_direct(s, k)
-                                                    : mode_power_fast(s, k, setup_.options.nufft_tolerance);
+  const auto power =
+      setup_.options.direct_spectrum ? mode_power_direct(s, k) : mode_power_fast(s, k, setup_.options.nufft_tolerance);
   rows_.push_back(shell_sums(s, k, power));
 }
 
@@ -128,7 +129,8 @@ void SpectrumAccumulator::write(hid_t root) const {
     const io::h5::Group l = io::h5::create_group(g, "local_slope", true);
     write_vector(l, "k", r.local_k);
     write_vector(l, "slope", r.local_slope);
-    io::h5::write_attribute(l, "definition", std::string("primary estimator over shells m - 1, m, m + 1; k of shell m"));
+    io::h5::write_attribute(l, "definition",
+                            std::string("primary estimator over shells m - 1, m, m + 1; k of shell m"));
   }
   std::vector<double> e_sum, q_sum, bin_q_sum;
   std::vector<std::int64_t> count, bin_count;
@@ -156,7 +158,8 @@ void SpectrumAccumulator::write(hid_t root) const {
   io::h5::write_attribute(g, "fit_k_min", r.fit_k_min);
   io::h5::write_attribute(g, "fit_k_max", r.fit_k_max);
   io::h5::write_attribute(g, "fit_shells", r.fit_shells);
-  io::h5::write_attribute(g, "method", std::string(o.direct_spectrum ? "direct sum" : "type-1 NUFFT (ES kernel, FFTW)"));
+  io::h5::write_attribute(g, "method",
+                          std::string(o.direct_spectrum ? "direct sum" : "type-1 NUFFT (ES kernel, FFTW)"));
   io::h5::write_attribute(g, "nufft_tolerance", o.nufft_tolerance);
   io::h5::write_attribute(g, "E_definition", std::string(setup_.dimension == 3 ? "4 pi k^2 e(k)" : "2 pi k e(k)"));
 }
@@ -173,7 +176,9 @@ void SpectrumAccumulator::summarise(nlohmann::json& j) const {
   j["spectrum_fit_k_max"] = json_number(r.fit_k_max);
   nlohmann::json windows = nlohmann::json::array();
   for (std::size_t w = 0; w < r.window_beta.size(); ++w)
-    windows.push_back({{"k_min", r.window_k_min[w]}, {"k_max", r.window_k_max[w]}, {"shells", r.window_shells[w]},
+    windows.push_back({{"k_min", r.window_k_min[w]},
+                       {"k_max", r.window_k_max[w]},
+                       {"shells", r.window_shells[w]},
                        {"exponent", json_number(r.window_beta[w])},
                        {"exponent_stderr", json_number(r.window_beta_stderr[w])}});
   j["spectrum_windows"] = windows;

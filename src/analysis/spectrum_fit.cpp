@@ -14,8 +14,7 @@ constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 // Weighted least-squares misfit of ln e_m against ln A + ln <|k|^p>_m, with
 // ln A eliminated (its optimum is the weighted mean residual).
-double shell_average_misfit(const PooledShells& s, int first, int last, const std::vector<double>& w,
-                            double beta) {
+double shell_average_misfit(const PooledShells& s, int first, int last, const std::vector<double>& w, double beta) {
   const double p = beta - (s.dimension - 1);
   double sw = 0, swr = 0, swrr = 0;
   for (int m = first; m <= last; ++m) {
@@ -99,9 +98,12 @@ double spectrum_exponent(const PooledShells& p, SpectrumEstimator how, int first
   for (int m = first; m <= last; ++m)
     if (!(p.count[m] > 0.5) || !(p.e(m) > 0) || !std::isfinite(p.e(m))) return kNaN;
   switch (how) {
-    case SpectrumEstimator::shell_average: return shell_average_exponent(p, first, last, weights);
-    case SpectrumEstimator::shell_mean_k: return placed_exponent(p, first, last, true);
-    case SpectrumEstimator::shell_centre: return placed_exponent(p, first, last, false);
+    case SpectrumEstimator::shell_average:
+      return shell_average_exponent(p, first, last, weights);
+    case SpectrumEstimator::shell_mean_k:
+      return placed_exponent(p, first, last, true);
+    case SpectrumEstimator::shell_centre:
+      return placed_exponent(p, first, last, false);
   }
   return kNaN;
 }
@@ -154,9 +156,12 @@ ExponentFit jackknife_exponent(const std::vector<ShellSums>& rows, int dimension
 
 std::string estimator_name(SpectrumEstimator how) {
   switch (how) {
-    case SpectrumEstimator::shell_average: return "fit of the shell-averaged power law";
-    case SpectrumEstimator::shell_mean_k: return "straight line at each shell's mean |k|";
-    case SpectrumEstimator::shell_centre: return "straight line at shell centres (the seed's convention)";
+    case SpectrumEstimator::shell_average:
+      return "fit of the shell-averaged power law";
+    case SpectrumEstimator::shell_mean_k:
+      return "straight line at each shell's mean |k|";
+    case SpectrumEstimator::shell_centre:
+      return "straight line at shell centres (the seed's convention)";
   }
   return "";
 }

@@ -31,7 +31,8 @@ analysis::Parts parse_parts(const std::string& list) {
     const std::string name = list.substr(at, comma - at);
     const auto part = analysis::part_named(name);
     if (!part)
-      throw ConfigError(fmt::format("--only: unknown part '{}'; parts are pdf, spectrum, correlation, vorticity, clusters", name));
+      throw ConfigError(
+          fmt::format("--only: unknown part '{}'; parts are pdf, spectrum, correlation, vorticity, clusters", name));
     parts.insert(*part);
     at = comma + 1;
   }
@@ -42,15 +43,13 @@ int run(AnalyzeCli c) {
   analysis::AnalyzeRequest& q = c.request;
   if (!c.only.empty()) q.options.parts = parse_parts(c.only);
   if (q.options.from_strain > q.options.to_strain)
-    throw ConfigError(fmt::format("--from-strain {:g} is above --to-strain {:g}", q.options.from_strain,
-                                  q.options.to_strain));
+    throw ConfigError(
+        fmt::format("--from-strain {:g} is above --to-strain {:g}", q.options.from_strain, q.options.to_strain));
   if (c.threads < 0) throw ConfigError("--threads must be >= 1");
   if (c.threads > 0) omp_set_num_threads(c.threads);
   SnapshotProgressLine line(c.quiet);
-  const analysis::AnalyzeOutcome out =
-      analysis::run_analyze(q, [&](std::size_t done, std::size_t total, const std::string& where) {
-        line.update(done, total, where);
-      });
+  const analysis::AnalyzeOutcome out = analysis::run_analyze(
+      q, [&](std::size_t done, std::size_t total, const std::string& where) { line.update(done, total, where); });
   print_analysis_table(out.pipeline, out.seconds);
   fmt::print("wrote '{}'\n", out.output.string());
   return 0;
@@ -76,8 +75,8 @@ void add_analyze_command(CLI::App& app, Action& action, const std::string& comma
   cmd->add_flag("--quiet", c->quiet, "no progress lines");
   cmd->add_flag("--direct-spectrum", o.direct_spectrum, "use the direct sum over particles (slow reference)");
   for (const analysis::NumericOption& opt : analysis::numeric_options()) {
-    CLI::Option* added = std::visit([&](auto member) { return cmd->add_option(opt.flag, o.*member, opt.help); },
-                                    opt.member);
+    CLI::Option* added =
+        std::visit([&](auto member) { return cmd->add_option(opt.flag, o.*member, opt.help); }, opt.member);
     if (opt.show_default) added->capture_default_str();
   }
   cmd->callback([&action, c, cmd] {

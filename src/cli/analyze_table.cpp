@@ -18,8 +18,10 @@ void SnapshotProgressLine::update(std::size_t done, std::size_t total, const std
   if (!tty_ && done < total && std::chrono::duration<double>(now - last_).count() < 5.0) return;
   last_ = now;
   const std::string text = fmt::format("analyze: snapshot {}/{} ({})  {:.1f} s", done, total, where, elapsed);
-  if (tty_) std::fprintf(stderr, "\r%-100s%s", text.c_str(), done == total ? "\n" : "");
-  else std::fprintf(stderr, "%s\n", text.c_str());
+  if (tty_)
+    std::fprintf(stderr, "\r%-100s%s", text.c_str(), done == total ? "\n" : "");
+  else
+    std::fprintf(stderr, "%s\n", text.c_str());
   std::fflush(stderr);
 }
 

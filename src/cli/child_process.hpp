@@ -7,7 +7,7 @@
 namespace granflow::cli {
 
 struct ChildResult {
-  int exit_code = 0;    // the child's exit code, or 128 + signal when it was killed
+  int exit_code = 0;  // the child's exit code, or 128 + signal when it was killed
   bool signalled = false;
   int signal = 0;
 };

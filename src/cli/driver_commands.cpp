@@ -18,7 +18,8 @@ void add_driver_command(CLI::App& app, Action& action, const std::string& comman
   opt->command_line = command_line;
   opt->output = "granflow_" + name + ".h5";
   CLI::App* sub = app.add_subcommand(name, description);
-  sub->add_option("-c,--config", opt->config_file, fmt::format("TOML config file (keys: granflow {} --print-config)", name));
+  sub->add_option("-c,--config", opt->config_file,
+                  fmt::format("TOML config file (keys: granflow {} --print-config)", name));
   sub->add_option("-o,--output", opt->output, "run file (HDF5/H5MD) to write")->capture_default_str();
   sub->add_option("--set", opt->overrides, "override a config key: key=value (TOML value; strings quoted)")
       ->allow_extra_args(false);
@@ -27,7 +28,8 @@ void add_driver_command(CLI::App& app, Action& action, const std::string& comman
   sub->add_flag("--overwrite", opt->overwrite, "replace an existing run file, checkpoint and summary");
   sub->add_option("--summary-json", opt->summary_json, "write the run summary as JSON to this file");
   sub->add_flag("--quiet", opt->quiet, "no progress or log lines");
-  sub->add_flag("--print-config", *print_config, "print the full default config (with -c/--set: the resolved one) and exit");
+  sub->add_flag("--print-config", *print_config,
+                "print the full default config (with -c/--set: the resolved one) and exit");
   sub->callback([&action, opt, print_config, run] {
     action = [opt, print_config, run] {
       if (*print_config) {
@@ -42,7 +44,8 @@ void add_driver_command(CLI::App& app, Action& action, const std::string& comman
 }  // namespace
 
 void add_md_command(CLI::App& app, Action& action, const std::string& command_line) {
-  add_driver_command(app, action, command_line, "md", "Sheared molecular dynamics with Lees-Edwards boundaries", run_md);
+  add_driver_command(app, action, command_line, "md", "Sheared molecular dynamics with Lees-Edwards boundaries",
+                     run_md);
 }
 
 void add_aqs_command(CLI::App& app, Action& action, const std::string& command_line) {

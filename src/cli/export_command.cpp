@@ -46,7 +46,8 @@ void add_export_command(CLI::App& app, Action& action) {
   auto opt = std::make_shared<ExportOptions>();
   CLI::App* cmd = app.add_subcommand("export", "Export a frame of a run file to extended XYZ (OVITO)");
   cmd->add_option("run_file", opt->run_file, "granflow run file (.h5)")->required();
-  cmd->add_option("--frame", opt->frame, "frame index; negative counts from the end (-1 = last)")->capture_default_str();
+  cmd->add_option("--frame", opt->frame, "frame index; negative counts from the end (-1 = last)")
+      ->capture_default_str();
   cmd->add_option("-o,--output", opt->output, "extended XYZ file to write")->required();
   cmd->add_flag("--overwrite", opt->overwrite, "replace an existing output file");
   cmd->callback([&action, opt] { action = [opt] { return export_frame(*opt); }; });

@@ -26,7 +26,7 @@ struct FssaCliOptions {
   bool overwrite = false, quiet = false;
   av::LoadOptions load;
   av::FssaOptions fssa;
-  double threshold = 0;       // --threshold, when given
+  double threshold = 0;  // --threshold, when given
   bool threshold_given = false;
   bool steady_given = false;
   std::string command_line;

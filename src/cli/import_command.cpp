@@ -23,10 +23,11 @@ int run_import_lammps(ImportCliOptions& o, bool has_rate, bool has_timestep, boo
   if (has_initial_strain) o.lammps.initial_strain = o.initial_strain;
   const LammpsImportSummary s = import_lammps(o.lammps);
   if (!o.quiet) {
-    fmt::print("granflow import: {} frames (steps {} to {}, strain {:.6g} to {:.6g}) of '{}' ({}D, N = {}, L = {:.6g}) "
-               "and {} series samples into '{}'\n",
-               s.frames, s.first_step, s.last_step, s.first_strain, s.last_strain, o.lammps.dump.string(), s.dimension,
-               s.particles, s.box_length, s.samples, o.lammps.output.string());
+    fmt::print(
+        "granflow import: {} frames (steps {} to {}, strain {:.6g} to {:.6g}) of '{}' ({}D, N = {}, L = {:.6g}) "
+        "and {} series samples into '{}'\n",
+        s.frames, s.first_step, s.last_step, s.first_strain, s.last_strain, o.lammps.dump.string(), s.dimension,
+        s.particles, s.box_length, s.samples, o.lammps.output.string());
     for (const std::string& note : s.notes) fmt::print("note: {}\n", note);
   }
   return 0;
@@ -40,15 +41,18 @@ void add_import_command(CLI::App& app, Action& action, const std::string& comman
   auto opt = std::make_shared<ImportCliOptions>();
   opt->lammps.command_line = command_line;
   CLI::App* lmp = cmd->add_subcommand(
-      "lammps", "A LAMMPS text dump (dump custom: id, x y z | xs ys zs, vx vy vz, radius | diameter) and its thermo "
-                "log or a fix print series as an md run file (docs/importing_lammps.md)");
+      "lammps",
+      "A LAMMPS text dump (dump custom: id, x y z | xs ys zs, vx vy vz, radius | diameter) and its thermo "
+      "log or a fix print series as an md run file (docs/importing_lammps.md)");
   LammpsImportOptions& l = opt->lammps;
   lmp->add_option("dump", l.dump, "LAMMPS text dump (one or many frames)")->required();
   lmp->add_option("-o,--output", l.output, "run file to write (.h5)")->required();
   lmp->add_option("--log", l.log, "LAMMPS log: thermo columns (energy, Pxy, Xy), timestep, fix deform erate, version");
   lmp->add_option("--series", l.series, "two-column fix print file (step, potential energy) for the energy series");
-  auto* rate = lmp->add_option("--rate", opt->rate, "shear rate gammadot in the dump's 1/time (default: the log's fix deform xy erate)");
-  auto* dt = lmp->add_option("--timestep", opt->timestep, "MD time step in the dump's time (default: the log's timestep)");
+  auto* rate = lmp->add_option("--rate", opt->rate,
+                               "shear rate gammadot in the dump's 1/time (default: the log's fix deform xy erate)");
+  auto* dt =
+      lmp->add_option("--timestep", opt->timestep, "MD time step in the dump's time (default: the log's timestep)");
   lmp->add_option("--velocities", l.velocities,
                   "what the dump's velocities are: remap-v or sllod (lab frame; the affine flow at each particle's y "
                   "is subtracted), remap-x (the same, with a note), nonaffine (kept)")
@@ -63,9 +67,10 @@ void add_import_command(CLI::App& app, Action& action, const std::string& comman
                   "the energies are per atom (times N): auto (the log's thermo_modify norm), yes or no")
       ->capture_default_str();
   lmp->add_option("--dimension", l.dimension, "2 or 3 (default: the log's dimension, else 3 when the dump has z)");
-  auto* strain = lmp->add_option("--initial-strain", opt->initial_strain,
-                                 "strain of the first frame (default: its tilt xy / L)");
-  lmp->add_option("--restitution", l.restitution, "contact.restitution stored in the config (t0 = eta/k_s of shear.rate)")
+  auto* strain =
+      lmp->add_option("--initial-strain", opt->initial_strain, "strain of the first frame (default: its tilt xy / L)");
+  lmp->add_option("--restitution", l.restitution,
+                  "contact.restitution stored in the config (t0 = eta/k_s of shear.rate)")
       ->capture_default_str();
   lmp->add_option("--steady-strain", l.steady_strain, "output.steady_strain stored in the config (fssa's steady state)")
       ->capture_default_str();

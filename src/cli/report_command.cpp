@@ -44,14 +44,16 @@ std::string input_kind(const std::filesystem::path& path) {
       const auto mode = io::h5::read_attribute<std::string>(prov, "mode");
       if (mode == "md" && io::h5::exists(file, "/granflow/series")) return "md";
       if (mode == "aqs" && io::h5::exists(file, "/granflow/aqs")) return "aqs";
-      throw io::IoError(fmt::format("input '{}' is a granflow file of mode '{}' without its {} table (a checkpoint or an "
-                                "unfinished file?)",
-                                path.string(), mode, mode == "md" ? "series" : "aqs"));
+      throw io::IoError(
+          fmt::format("input '{}' is a granflow file of mode '{}' without its {} table (a checkpoint or an "
+                      "unfinished file?)",
+                      path.string(), mode, mode == "md" ? "series" : "aqs"));
     }
   }
-  throw io::IoError(fmt::format("input '{}' is HDF5 but of no known kind: expected an md or aqs run file, a granflow "
-                            "analyze output or a granflow fssa output",
-                            path.string()));
+  throw io::IoError(
+      fmt::format("input '{}' is HDF5 but of no known kind: expected an md or aqs run file, a granflow "
+                  "analyze output or a granflow fssa output",
+                  path.string()));
 }
 
 std::string env_or(const char* name, const std::string& fallback) {
@@ -73,17 +75,19 @@ int run_report(const ReportOptions& o) {
   // The page and its PNG figures replace what is there: never an input.
   for (const auto& p : o.inputs) {
     const std::string ext = p.extension().string();
-    if (p.filename() == "index.html" || ext == ".png") io::refuse_clashes({{o.output / p.filename(), "the report's page or figure"}}, {{p, "an input"}});
+    if (p.filename() == "index.html" || ext == ".png")
+      io::refuse_clashes({{o.output / p.filename(), "the report's page or figure"}}, {{p, "an input"}});
   }
   std::vector<std::pair<std::string, std::string>> inputs;
   for (const auto& p : o.inputs) inputs.emplace_back(input_kind(p), p.string());
   if (access(python.c_str(), X_OK) != 0)
-    throw io::IoError(fmt::format("python '{}' is not an executable (set GRANFLOW_PYTHON, or install python3 "
-                              "python3-matplotlib python3-h5py)",
-                              python));
+    throw io::IoError(
+        fmt::format("python '{}' is not an executable (set GRANFLOW_PYTHON, or install python3 "
+                    "python3-matplotlib python3-h5py)",
+                    python));
   if (!std::filesystem::is_regular_file(script, ec))
-    throw io::IoError(fmt::format("report script '{}' not found (set GRANFLOW_REPORT_SCRIPT to scripts/report/report.py)",
-                              script));
+    throw io::IoError(
+        fmt::format("report script '{}' not found (set GRANFLOW_REPORT_SCRIPT to scripts/report/report.py)", script));
   argv = {python, script, "--output", o.output.string()};
   if (o.overwrite) argv.push_back("--overwrite");
   if (o.quiet) argv.push_back("--quiet");

@@ -20,11 +20,11 @@ using ConfigError = UsageError;
 
 // The choice keys, parsed once here: the rest of granflow compares these
 // enums; the TOML text keeps the names in choice_name.
-enum class InitialStrain { continue_count, zero };           // "continue" | "zero"
-enum class RelaxMethod { dynamics, minimise };                // "dynamics" | "minimise"
-enum class MinimiserKind { fire, lbfgs, gradient_flow };      // "fire" | "lbfgs" | "gradient-flow"
-enum class ToleranceBasis { absolute, relative };             // "absolute" | "relative"
-enum class ForceNorm { max_particle, two_norm };              // "max" | "two"
+enum class InitialStrain { continue_count, zero };        // "continue" | "zero"
+enum class RelaxMethod { dynamics, minimise };            // "dynamics" | "minimise"
+enum class MinimiserKind { fire, lbfgs, gradient_flow };  // "fire" | "lbfgs" | "gradient-flow"
+enum class ToleranceBasis { absolute, relative };         // "absolute" | "relative"
+enum class ForceNorm { max_particle, two_norm };          // "max" | "two"
 
 // The TOML name of a choice ("affine-remap" for ShearScheme::affine_remap).
 std::string_view choice_name(ShearScheme choice);
@@ -40,21 +40,21 @@ struct SystemConfig {
   double volume_fraction = 0.66;  // phi
   double size_ratio = 1.4;        // R_L / R_S (R_S = 0.5)
   std::uint64_t seed = 1;
-  std::string initial = "random"; // "random" or a file (xyz, LAMMPS data, granflow .h5)
+  std::string initial = "random";                                // "random" or a file (xyz, LAMMPS data, granflow .h5)
   InitialStrain initial_strain = InitialStrain::continue_count;  // continue the file's strain, or count from zero
 
   bool random_start() const { return initial == "random"; }
 };
 
 struct ContactConfig {
-  double stiffness = 1.0;    // k_s
-  double restitution = 0.7;  // e in (0, 1]; sets eta
+  double stiffness = 1.0;      // k_s
+  double restitution = 0.7;    // e in (0, 1]; sets eta
   std::string law = "linear";  // "linear" (spring-dashpot) | "hertz" (both times sqrt(zeta R_eff))
 };
 
 struct ShearConfig {
-  double rate = 2.5e-5;         // gammadot * t0
-  double strain = 2.0;          // total strain of the run
+  double rate = 2.5e-5;  // gammadot * t0
+  double strain = 2.0;   // total strain of the run
   ShearScheme scheme = ShearScheme::sllod;
 };
 
@@ -65,7 +65,8 @@ struct MdConfig {
 };
 
 struct PackingConfig {
-  RelaxMethod relax = RelaxMethod::dynamics;  // md's random start: dissipative MD or an energy minimum (FIRE); aqs always minimises
+  RelaxMethod relax =
+      RelaxMethod::dynamics;  // md's random start: dissipative MD or an energy minimum (FIRE); aqs always minimises
   double relax_kinetic_energy = 1e-7;  // stop relaxing when K/N falls below this
   std::int64_t relax_max_steps = 200000;
 };
@@ -73,22 +74,23 @@ struct PackingConfig {
 // The energy minimisations both drivers run: md's minimised random start
 // (packing.relax = "minimise") and every AQS minimisation.
 struct MinimiseConfig {
-  double force_tolerance = 1e-11;         // converged when max_i |F_i| <= this (absolute) or this * mean contact force (relative)
+  double force_tolerance =
+      1e-11;  // converged when max_i |F_i| <= this (absolute) or this * mean contact force (relative)
   std::int64_t max_iterations = 1000000;  // iteration budget of one minimisation
 };
 
 struct AqsConfig {
-  double strain_step = 1e-4;        // dgamma of one AQS step
-  double strain = 0.1;              // total strain of the run
+  double strain_step = 1e-4;  // dgamma of one AQS step
+  double strain = 0.1;        // total strain of the run
   MinimiserKind minimiser = MinimiserKind::fire;
   ToleranceBasis tolerance_kind = ToleranceBasis::absolute;  // minimise.force_tolerance absolute or relative
   ForceNorm force_norm = ForceNorm::max_particle;  // max_i |F_i|, or |F|_2 of the whole vector (LAMMPS's ftol)
-  bool refine = false;              // bisect a step holding an event down to min_strain_step
+  bool refine = false;                             // bisect a step holding an event down to min_strain_step
   double min_strain_step = 1e-7;
-  double max_strain_step = 0;       // > 0: the adaptive step (grows up to this on elastic branches); 0 = off
-  double event_threshold = 1e-12;   // an energy drop counts as an event above this (code units)
-  double moved_threshold = 0.01;    // |nonaffine displacement| above which a particle moved in an event
-  double field_min_drop = 0.0;      // events with energy_drop >= this store their displacement field
+  double max_strain_step = 0;         // > 0: the adaptive step (grows up to this on elastic branches); 0 = off
+  double event_threshold = 1e-12;     // an energy drop counts as an event above this (code units)
+  double moved_threshold = 0.01;      // |nonaffine displacement| above which a particle moved in an event
+  double field_min_drop = 0.0;        // events with energy_drop >= this store their displacement field
   std::int64_t snapshot_every = 100;  // AQS steps between frames; 0 = only the last
 };
 
@@ -127,7 +129,8 @@ std::string to_toml(const Config& config, bool with_docs);
 // renamed since (aqs.force_tolerance, now minimise.force_tolerance) is read
 // under its new name, and "old -> new" appended to `renamed` when given;
 // user input (load_config) refuses old names, naming the new one.
-Config config_from_toml(const std::string& text, const std::string& origin, std::vector<std::string>* renamed = nullptr);
+Config config_from_toml(const std::string& text, const std::string& origin,
+                        std::vector<std::string>* renamed = nullptr);
 
 // Dotted names of the keys whose values differ between a and b.
 std::vector<std::string> differing_keys(const Config& a, const Config& b);

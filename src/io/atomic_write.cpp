@@ -64,8 +64,8 @@ void refuse_clashes(const std::vector<NamedPath>& outputs, const std::vector<Nam
                                   outputs[i].what, outputs[i].path.string(), in.what, in.path.string()));
     for (std::size_t j = i + 1; j < outputs.size(); ++j)
       if (same(outputs[i].path, outputs[j].path))
-        throw IoError(fmt::format("{} '{}' is also {}; choose another file", outputs[j].what,
-                                  outputs[j].path.string(), outputs[i].what));
+        throw IoError(fmt::format("{} '{}' is also {}; choose another file", outputs[j].what, outputs[j].path.string(),
+                                  outputs[i].what));
   }
 }
 

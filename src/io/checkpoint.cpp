@@ -63,12 +63,11 @@ constexpr CountField kCountFields[] = {
 
 void validate(const Checkpoint& c, const CheckpointArrays& a, const std::string& name) {
   if (c.dimension != 2 && c.dimension != 3)
-    throw IoError(fmt::format("cannot write checkpoint '{}': dimension is {}, must be 2 or 3",
-                              name, c.dimension));
+    throw IoError(fmt::format("cannot write checkpoint '{}': dimension is {}, must be 2 or 3", name, c.dimension));
   for (const auto& [field, member, view] : kVectorFields)
     if ((a.*view).size() % static_cast<std::size_t>(c.dimension) != 0)
-      throw IoError(fmt::format("cannot write checkpoint '{}': {} has {} values, not a multiple of {}",
-                                name, field, (a.*view).size(), c.dimension));
+      throw IoError(fmt::format("cannot write checkpoint '{}': {} has {} values, not a multiple of {}", name, field,
+                                (a.*view).size(), c.dimension));
 }
 
 void write_contents(hid_t file, const Checkpoint& c, const CheckpointArrays& a) {
@@ -110,8 +109,10 @@ std::vector<To> narrowed(const std::vector<From>& wide, const char* field, const
   std::vector<To> out(wide.size());
   for (std::size_t i = 0; i < wide.size(); ++i) {
     if (wide[i] < 0 || wide[i] > From(std::numeric_limits<To>::max()))
-      throw IoError(fmt::format("checkpoint '{}' is damaged or was edited: {} {} at index {} is out of range; resume "
-                                "from another checkpoint or start again with --overwrite", name, field, wide[i], i));
+      throw IoError(
+          fmt::format("checkpoint '{}' is damaged or was edited: {} {} at index {} is out of range; resume "
+                      "from another checkpoint or start again with --overwrite",
+                      name, field, wide[i], i));
     out[i] = To(wide[i]);
   }
   return out;
@@ -121,8 +122,10 @@ std::vector<To> narrowed(const std::vector<From>& wide, const char* field, const
 // state must agree with each other before a run continues from it.
 void check_consistent(const Checkpoint& c, const std::string& name) {
   const auto bad = [&](const std::string& why) {
-    throw IoError(fmt::format("checkpoint '{}' is damaged or was edited: {}; resume from another checkpoint or "
-                              "start again with --overwrite", name, why));
+    throw IoError(
+        fmt::format("checkpoint '{}' is damaged or was edited: {}; resume from another checkpoint or "
+                    "start again with --overwrite",
+                    name, why));
   };
   if (c.dimension != 2 && c.dimension != 3) bad(fmt::format("dimension {}", c.dimension));
   const std::size_t n = c.tag.size(), d = std::size_t(c.dimension);
@@ -140,7 +143,8 @@ void check_consistent(const Checkpoint& c, const std::string& name) {
   }
   for (std::size_t i = 0; i < n; ++i) {
     if (c.species[i] != 0 && c.species[i] != 1) bad(fmt::format("species {} of tag {}", c.species[i], c.tag[i]));
-    if (!(std::isfinite(c.radius[i]) && c.radius[i] > 0)) bad(fmt::format("radius {} of tag {}", c.radius[i], c.tag[i]));
+    if (!(std::isfinite(c.radius[i]) && c.radius[i] > 0))
+      bad(fmt::format("radius {} of tag {}", c.radius[i], c.tag[i]));
   }
   if (!(std::isfinite(c.box_length) && c.box_length > 0)) bad(fmt::format("box_length {}", c.box_length));
   if (c.step < 0 || c.frames_written < 0 || c.samples_written < 0) bad("negative counters");
@@ -160,8 +164,7 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   Checkpoint c;
   c.dimension = h5::read_attribute<int>(g, "dimension");
   for (const auto& [field, member] : kDoubleFields) c.*member = h5::read_attribute<double>(g, field);
-  for (const auto& [field, member] : kCountFields)
-    c.*member = h5::read_attribute<std::int64_t>(g, field);
+  for (const auto& [field, member] : kCountFields) c.*member = h5::read_attribute<std::int64_t>(g, field);
   c.config_toml = h5::read_string_dataset(g, "config");
   c.tag = narrowed<std::uint32_t>(h5::read_all<std::int64_t>(g, "tag"), "tag", name);
   c.species = narrowed<std::uint8_t>(h5::read_all<int>(g, "species"), "species", name);
@@ -169,7 +172,8 @@ Checkpoint read_checkpoint(const std::filesystem::path& path) {
   for (const auto& [field, member, view] : kVectorFields) c.*member = h5::read_all<double>(g, field);
   const std::string prefix = kTableRowsPrefix;
   for (const std::string& attr : h5::attribute_names(g))
-    if (attr.rfind(prefix, 0) == 0) c.table_rows.emplace_back(attr.substr(prefix.size()), h5::read_attribute<std::int64_t>(g, attr));
+    if (attr.rfind(prefix, 0) == 0)
+      c.table_rows.emplace_back(attr.substr(prefix.size()), h5::read_attribute<std::int64_t>(g, attr));
   check_consistent(c, name);
   return c;
 }

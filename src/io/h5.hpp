@@ -140,8 +140,7 @@ inline std::string object_name(hid_t obj) {
 // Throws "'<file>': cannot <verb> <object path> (<detail>)" for an open object.
 [[noreturn]] inline void fail_on(hid_t obj, std::string_view verb) {
   const std::string detail = error_detail();
-  std::string message =
-      fmt::format("'{}': cannot {} {}", file_name(obj), verb, object_name(obj));
+  std::string message = fmt::format("'{}': cannot {} {}", file_name(obj), verb, object_name(obj));
   if (!detail.empty()) message += fmt::format(" ({})", detail);
   throw IoError(message);
 }
@@ -154,25 +153,35 @@ inline void check(herr_t status, hid_t loc, std::string_view what) {
 
 template <class T>
 concept Number = std::is_same_v<T, double> || std::is_same_v<T, int> || std::is_same_v<T, std::int64_t> ||
-                 std::is_same_v<T, std::uint32_t> || std::is_same_v<T, std::uint8_t>;
+    std::is_same_v<T, std::uint32_t> || std::is_same_v<T, std::uint8_t>;
 
 template <Number T>
 hid_t memory_type() {
-  if constexpr (std::is_same_v<T, double>) return H5T_NATIVE_DOUBLE;
-  else if constexpr (std::is_same_v<T, int>) return H5T_NATIVE_INT;
-  else if constexpr (std::is_same_v<T, std::uint32_t>) return H5T_NATIVE_UINT32;
-  else if constexpr (std::is_same_v<T, std::uint8_t>) return H5T_NATIVE_UINT8;
-  else return H5T_NATIVE_INT64;
+  if constexpr (std::is_same_v<T, double>)
+    return H5T_NATIVE_DOUBLE;
+  else if constexpr (std::is_same_v<T, int>)
+    return H5T_NATIVE_INT;
+  else if constexpr (std::is_same_v<T, std::uint32_t>)
+    return H5T_NATIVE_UINT32;
+  else if constexpr (std::is_same_v<T, std::uint8_t>)
+    return H5T_NATIVE_UINT8;
+  else
+    return H5T_NATIVE_INT64;
 }
 
 // Fixed little-endian file types, so files are identical across machines.
 template <Number T>
 hid_t file_type() {
-  if constexpr (std::is_same_v<T, double>) return H5T_IEEE_F64LE;
-  else if constexpr (std::is_same_v<T, int>) return H5T_STD_I32LE;
-  else if constexpr (std::is_same_v<T, std::uint32_t>) return H5T_STD_U32LE;
-  else if constexpr (std::is_same_v<T, std::uint8_t>) return H5T_STD_U8LE;
-  else return H5T_STD_I64LE;
+  if constexpr (std::is_same_v<T, double>)
+    return H5T_IEEE_F64LE;
+  else if constexpr (std::is_same_v<T, int>)
+    return H5T_STD_I32LE;
+  else if constexpr (std::is_same_v<T, std::uint32_t>)
+    return H5T_STD_U32LE;
+  else if constexpr (std::is_same_v<T, std::uint8_t>)
+    return H5T_STD_U8LE;
+  else
+    return H5T_STD_I64LE;
 }
 
 inline Datatype string_type(std::size_t size) {
@@ -194,10 +203,8 @@ inline Datatype fixed_string_type(const std::string& text) {
 
 // ---- dataspaces ----------------------------------------------------------
 
-inline Dataspace simple_space(const std::vector<hsize_t>& dims,
-                              const std::vector<hsize_t>* max_dims = nullptr) {
-  return Dataspace(H5Screate_simple(static_cast<int>(dims.size()), dims.data(),
-                                    max_dims ? max_dims->data() : nullptr));
+inline Dataspace simple_space(const std::vector<hsize_t>& dims, const std::vector<hsize_t>* max_dims = nullptr) {
+  return Dataspace(H5Screate_simple(static_cast<int>(dims.size()), dims.data(), max_dims ? max_dims->data() : nullptr));
 }
 
 inline Dataspace scalar_space() { return Dataspace(H5Screate(H5S_SCALAR)); }
@@ -231,8 +238,7 @@ inline PropList file_access() {
   // a read ignores the flags, a writable open clears them.
   hbool_t clear_status_flags = true;
   if (H5Pexist(fapl, "clear_status_flags") > 0) H5Pset(fapl, "clear_status_flags", &clear_status_flags);
-#if (H5_VERS_MAJOR == 1 && H5_VERS_MINOR == 10 && H5_VERS_RELEASE >= 7) || \
-    H5_VERSION_GE(1, 12, 1)
+#if (H5_VERS_MAJOR == 1 && H5_VERS_MINOR == 10 && H5_VERS_RELEASE >= 7) || H5_VERSION_GE(1, 12, 1)
   // Keep locking, but do not fail on file systems without flock (NFS, Lustre).
   H5Pset_file_locking(fapl, true, true);
 #endif
@@ -243,19 +249,13 @@ inline File open_file(const std::filesystem::path& path, bool writable) {
   silence_errors();
   const std::string name = path.string();
   std::error_code ec;
-  if (!std::filesystem::exists(path, ec))
-    throw IoError(fmt::format("cannot open '{}': no such file", name));
+  if (!std::filesystem::exists(path, ec)) throw IoError(fmt::format("cannot open '{}': no such file", name));
   const htri_t is_hdf5 = H5Fis_hdf5(name.c_str());
-  if (is_hdf5 == 0)
-    throw IoError(fmt::format("cannot open '{}': not an HDF5 file", name));
-  if (is_hdf5 < 0)
-    throw IoError(fmt::format("cannot open '{}': cannot read it ({})", name,
-                              error_detail()));
+  if (is_hdf5 == 0) throw IoError(fmt::format("cannot open '{}': not an HDF5 file", name));
+  if (is_hdf5 < 0) throw IoError(fmt::format("cannot open '{}': cannot read it ({})", name, error_detail()));
   PropList fapl = file_access();
   File file(H5Fopen(name.c_str(), writable ? H5F_ACC_RDWR : H5F_ACC_RDONLY, fapl));
-  if (!file)
-    throw IoError(fmt::format("cannot open '{}'{}: {}", name,
-                              writable ? " for writing" : "", error_detail()));
+  if (!file) throw IoError(fmt::format("cannot open '{}'{}: {}", name, writable ? " for writing" : "", error_detail()));
   return file;
 }
 
@@ -296,13 +296,11 @@ inline bool exists(hid_t loc, std::string_view path) {
 
 // Creates the group and any missing parents. track_attribute_order keeps
 // attributes in creation order (HDF5 lists them by name otherwise).
-inline Group create_group(hid_t loc, const std::string& path,
-                          bool track_attribute_order = false) {
+inline Group create_group(hid_t loc, const std::string& path, bool track_attribute_order = false) {
   PropList lcpl(H5Pcreate(H5P_LINK_CREATE));
   H5Pset_create_intermediate_group(lcpl, 1);
   PropList gcpl(H5Pcreate(H5P_GROUP_CREATE));
-  if (track_attribute_order)
-    H5Pset_attr_creation_order(gcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
+  if (track_attribute_order) H5Pset_attr_creation_order(gcpl, H5P_CRT_ORDER_TRACKED | H5P_CRT_ORDER_INDEXED);
   Group group(H5Gcreate2(loc, path.c_str(), lcpl, gcpl, H5P_DEFAULT));
   if (!group) fail(loc, fmt::format("cannot create group {}", path));
   return group;
@@ -316,8 +314,8 @@ inline Group open_group(hid_t loc, const std::string& path) {
 
 // ---- attributes ----------------------------------------------------------
 
-inline void write_attribute_raw(hid_t loc, const std::string& name, hid_t file_t,
-                                hid_t space, hid_t mem_t, const void* data) {
+inline void write_attribute_raw(hid_t loc, const std::string& name, hid_t file_t, hid_t space, hid_t mem_t,
+                                const void* data) {
   Attribute attr(H5Acreate2(loc, name.c_str(), file_t, space, H5P_DEFAULT, H5P_DEFAULT));
   if (!attr) fail(loc, fmt::format("cannot create attribute '{}'", name));
   check(H5Awrite(attr, mem_t, data), loc, fmt::format("cannot write attribute '{}'", name));
@@ -341,8 +339,7 @@ inline void write_attribute(hid_t loc, const std::string& name, const std::strin
 }
 
 // A fixed-length string array (H5MD's "boundary" is one).
-inline void write_attribute(hid_t loc, const std::string& name,
-                            const std::vector<std::string>& values) {
+inline void write_attribute(hid_t loc, const std::string& name, const std::vector<std::string>& values) {
   std::size_t width = 1;
   for (const auto& v : values) width = std::max(width, v.size());
   std::string packed(width * values.size(), '\0');
@@ -353,9 +350,7 @@ inline void write_attribute(hid_t loc, const std::string& name,
   write_attribute_raw(loc, name, type, space, type, packed.data());
 }
 
-inline bool has_attribute(hid_t loc, const std::string& name) {
-  return H5Aexists(loc, name.c_str()) > 0;
-}
+inline bool has_attribute(hid_t loc, const std::string& name) { return H5Aexists(loc, name.c_str()) > 0; }
 
 // Reads a scalar string stored either variable- or fixed-length; `read`
 // does the H5Aread/H5Dread with the given memory type.
@@ -424,8 +419,7 @@ T read_attribute(hid_t loc, const std::string& name) {
     return value;
   } else {
     T value{};
-    check(H5Aread(attr, memory_type<T>(), &value), loc,
-          fmt::format("cannot read attribute '{}'", name));
+    check(H5Aread(attr, memory_type<T>(), &value), loc, fmt::format("cannot read attribute '{}'", name));
     return value;
   }
 }
@@ -460,8 +454,7 @@ inline std::vector<std::string> attribute_names(hid_t loc) {
     static_cast<std::vector<std::string>*>(data)->emplace_back(name);
     return 0;
   };
-  if (H5Aiterate2(loc, H5_INDEX_CRT_ORDER, H5_ITER_INC, nullptr, collect, &names) >= 0)
-    return names;
+  if (H5Aiterate2(loc, H5_INDEX_CRT_ORDER, H5_ITER_INC, nullptr, collect, &names) >= 0) return names;
   names.clear();
   check(H5Aiterate2(loc, H5_INDEX_NAME, H5_ITER_INC, nullptr, collect, &names), loc,
         fmt::format("cannot list attributes of {}", object_name(loc)));
@@ -493,8 +486,7 @@ inline hsize_t rows(hid_t dset) {
 // An empty dataset of shape [0, row...] that grows along the first axis,
 // stored in chunks of chunk_rows rows.
 template <Number T>
-Dataset create_extendible(hid_t loc, const std::string& path,
-                          const std::vector<hsize_t>& row, hsize_t chunk_rows) {
+Dataset create_extendible(hid_t loc, const std::string& path, const std::vector<hsize_t>& row, hsize_t chunk_rows) {
   std::vector<hsize_t> dims{0}, max_dims{H5S_UNLIMITED}, chunk{chunk_rows};
   for (hsize_t r : row) {
     dims.push_back(r);
@@ -509,8 +501,7 @@ Dataset create_extendible(hid_t loc, const std::string& path,
   // with one, HDF5 stages a new chunk larger than its cache (a frame) in a
   // buffer its free lists keep, instead of writing it from the caller's array.
   check(H5Pset_fill_time(dcpl, H5D_FILL_TIME_NEVER), loc, fmt::format("cannot set the fill time of {}", path));
-  Dataset dset(H5Dcreate2(loc, path.c_str(), file_type<T>(), space, H5P_DEFAULT, dcpl,
-                          H5P_DEFAULT));
+  Dataset dset(H5Dcreate2(loc, path.c_str(), file_type<T>(), space, H5P_DEFAULT, dcpl, H5P_DEFAULT));
   if (!dset) fail(loc, fmt::format("cannot create dataset {}", path));
   return dset;
 }
@@ -525,21 +516,21 @@ inline void resize_rows(hid_t dset, hsize_t rows) {
 // The file and memory dataspaces selecting rows [first, first+count) and,
 // with part_count > 0, of each only entries [part_first, part_first +
 // part_count) along axis 1 (one block of a frame's particles).
-inline std::pair<Dataspace, Dataspace> row_selection(hid_t dset, hsize_t first, hsize_t count,
-                                                     hsize_t part_first = 0, hsize_t part_count = 0) {
+inline std::pair<Dataspace, Dataspace> row_selection(hid_t dset, hsize_t first, hsize_t count, hsize_t part_first = 0,
+                                                     hsize_t part_count = 0) {
   Dataspace file_space(H5Dget_space(dset));
   if (!file_space) fail_on(dset, "get the shape of");
   std::vector<hsize_t> start(extent(file_space).size(), 0), size = extent(file_space);
   if (size.empty() || (part_count > 0 && size.size() < 2))
-    fail(dset, fmt::format("{} holds a single value or too few axes; rows of an array are expected", object_name(dset)));
+    fail(dset,
+         fmt::format("{} holds a single value or too few axes; rows of an array are expected", object_name(dset)));
   start.at(0) = first;
   size.at(0) = count;
   if (part_count > 0) {
     start.at(1) = part_first;
     size.at(1) = part_count;
   }
-  if (H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start.data(), nullptr, size.data(),
-                          nullptr) < 0)
+  if (H5Sselect_hyperslab(file_space, H5S_SELECT_SET, start.data(), nullptr, size.data(), nullptr) < 0)
     fail_on(dset, "select rows of");
   return {std::move(file_space), simple_space(size)};
 }
@@ -551,8 +542,7 @@ void write_rows(hid_t dset, hsize_t first, const T* data, hsize_t count, hsize_t
                 hsize_t part_count = 0) {
   if (count == 0) return;
   const auto [file_space, mem_space] = row_selection(dset, first, count, part_first, part_count);
-  if (H5Dwrite(dset, memory_type<T>(), mem_space, file_space, H5P_DEFAULT, data) < 0)
-    fail_on(dset, "write");
+  if (H5Dwrite(dset, memory_type<T>(), mem_space, file_space, H5P_DEFAULT, data) < 0) fail_on(dset, "write");
 }
 
 template <Number T>
@@ -575,8 +565,7 @@ std::vector<T> read_rows(hid_t dset, hsize_t first, hsize_t count) {
   require_fits_in_file(dset, element_count(extent(mem_space)), stored_element_bytes(dset), "a row selection");
   std::vector<T> values(element_count(extent(mem_space)));
   if (values.empty()) return values;
-  if (H5Dread(dset, memory_type<T>(), mem_space, file_space, H5P_DEFAULT, values.data()) < 0)
-    fail_on(dset, "read");
+  if (H5Dread(dset, memory_type<T>(), mem_space, file_space, H5P_DEFAULT, values.data()) < 0) fail_on(dset, "read");
   return values;
 }
 
@@ -585,8 +574,7 @@ std::vector<T> read_all(hid_t dset) {
   require_fits_in_file(dset, element_count(shape(dset)), stored_element_bytes(dset), "the dataset");
   std::vector<T> values(element_count(shape(dset)));
   if (values.empty()) return values;
-  if (H5Dread(dset, memory_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0)
-    fail_on(dset, "read");
+  if (H5Dread(dset, memory_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()) < 0) fail_on(dset, "read");
   return values;
 }
 
@@ -607,11 +595,9 @@ inline PropList small_transfer() {
 // A fixed-size (contiguous) dataset of file type FileT (HDF5 converts the
 // values); values.size() must equal prod(dims).
 template <Number FileT, Number T>
-void write_dataset_as(hid_t loc, const std::string& path, const std::vector<hsize_t>& dims,
-                      std::span<const T> values) {
+void write_dataset_as(hid_t loc, const std::string& path, const std::vector<hsize_t>& dims, std::span<const T> values) {
   const Dataspace space = simple_space(dims);
-  Dataset dset(H5Dcreate2(loc, path.c_str(), file_type<FileT>(), space, H5P_DEFAULT,
-                          H5P_DEFAULT, H5P_DEFAULT));
+  Dataset dset(H5Dcreate2(loc, path.c_str(), file_type<FileT>(), space, H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
   if (!dset) fail(loc, fmt::format("cannot create dataset {}", path));
   if (values.empty()) return;
   // Only a conversion uses the transfer buffer (small_transfer).
@@ -620,13 +606,11 @@ void write_dataset_as(hid_t loc, const std::string& path, const std::vector<hsiz
     fail_on(dset, "write");
 }
 template <Number T>
-void write_dataset(hid_t loc, const std::string& path, const std::vector<hsize_t>& dims,
-                   std::span<const T> values) {
+void write_dataset(hid_t loc, const std::string& path, const std::vector<hsize_t>& dims, std::span<const T> values) {
   write_dataset_as<T>(loc, path, dims, values);
 }
 template <Number T>
-void write_dataset(hid_t loc, const std::string& path, const std::vector<hsize_t>& dims,
-                   const std::vector<T>& values) {
+void write_dataset(hid_t loc, const std::string& path, const std::vector<hsize_t>& dims, const std::vector<T>& values) {
   write_dataset(loc, path, dims, std::span<const T>(values));
 }
 
@@ -634,8 +618,7 @@ void write_dataset(hid_t loc, const std::string& path, const std::vector<hsize_t
 // attribute, such as the full config).
 inline void write_string_dataset(hid_t loc, const std::string& path, const std::string& value) {
   const Datatype type = fixed_string_type(value);
-  Dataset dset(H5Dcreate2(loc, path.c_str(), type, scalar_space(), H5P_DEFAULT, H5P_DEFAULT,
-                          H5P_DEFAULT));
+  Dataset dset(H5Dcreate2(loc, path.c_str(), type, scalar_space(), H5P_DEFAULT, H5P_DEFAULT, H5P_DEFAULT));
   if (!dset) fail(loc, fmt::format("cannot create dataset {}", path));
   const std::string text = value.empty() ? std::string(1, '\0') : value;
   if (H5Dwrite(dset, type, H5S_ALL, H5S_ALL, small_transfer(), text.data()) < 0) fail_on(dset, "write");

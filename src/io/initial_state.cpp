@@ -46,9 +46,10 @@ bool looks_like_xyz(const std::filesystem::path& file) {
 // wanted 0: the file's own dimension (a granflow file records it).
 void check_dimension_of(const std::filesystem::path& file, int found, int wanted) {
   if (wanted != 0 && found != wanted)
-    throw UsageError(fmt::format("system.dimension = {} but '{}' holds a {}D state; leave system.dimension unset to "
-                                  "take the file's",
-                                  wanted, file.string(), found));
+    throw UsageError(
+        fmt::format("system.dimension = {} but '{}' holds a {}D state; leave system.dimension unset to "
+                    "take the file's",
+                    wanted, file.string(), found));
 }
 
 InitialState from_checkpoint(const std::filesystem::path& file, int dimension) {
@@ -109,14 +110,17 @@ InitialState checked(InitialState s, const std::filesystem::path& file) {
   if (s.position.size() != n * d || s.velocity.size() != n * d)
     bad(fmt::format("{} particles but {} position and {} velocity values (expected {} each)", n, s.position.size(),
                     s.velocity.size(), n * d));
-  if (!(std::isfinite(s.box_length) && s.box_length > 0)) bad(fmt::format("box length {} is not positive", s.box_length));
-  if (!std::isfinite(s.lees_edwards_offset)) bad(fmt::format("Lees-Edwards offset {} is not finite", s.lees_edwards_offset));
+  if (!(std::isfinite(s.box_length) && s.box_length > 0))
+    bad(fmt::format("box length {} is not positive", s.box_length));
+  if (!std::isfinite(s.lees_edwards_offset))
+    bad(fmt::format("Lees-Edwards offset {} is not finite", s.lees_edwards_offset));
   if (!std::isfinite(s.strain)) bad(fmt::format("strain {} is not finite", s.strain));
   for (std::size_t i = 0; i < n; ++i) {
     if (!(std::isfinite(s.radius[i]) && s.radius[i] > 0 && s.radius[i] < s.box_length))
       bad(fmt::format("particle {} has radius {}; radii must be positive and below the box length {}", i, s.radius[i],
                       s.box_length));
-    if (s.species[i] != 0 && s.species[i] != 1) bad(fmt::format("particle {} has species {}; it must be 0 or 1", i, s.species[i]));
+    if (s.species[i] != 0 && s.species[i] != 1)
+      bad(fmt::format("particle {} has species {}; it must be 0 or 1", i, s.species[i]));
     for (std::size_t a = 0; a < d; ++a) {
       if (!std::isfinite(s.position[i * d + a])) bad(fmt::format("particle {} has a non-finite position", i));
       if (!std::isfinite(s.velocity[i * d + a])) bad(fmt::format("particle {} has a non-finite velocity", i));
@@ -126,7 +130,8 @@ InitialState checked(InitialState s, const std::filesystem::path& file) {
 }
 
 InitialState read_any(const std::filesystem::path& file, int dimension, int text_dimension) {
-  if (is_hdf5(file)) return is_checkpoint_file(file) ? from_checkpoint(file, dimension) : from_run_file(file, dimension);
+  if (is_hdf5(file))
+    return is_checkpoint_file(file) ? from_checkpoint(file, dimension) : from_run_file(file, dimension);
   if (looks_like_xyz(file)) return read_xyz(file, text_dimension);
   return read_lammps_data(file, text_dimension);
 }
@@ -135,8 +140,7 @@ InitialState read_any(const std::filesystem::path& file, int dimension, int text
 
 InitialState read_initial_state(const std::filesystem::path& file, int dimension, int text_dimension) {
   std::error_code ec;
-  if (!std::filesystem::exists(file, ec))
-    throw IoError("system.initial = '" + file.string() + "': no such file");
+  if (!std::filesystem::exists(file, ec)) throw IoError("system.initial = '" + file.string() + "': no such file");
   if (std::filesystem::is_directory(file, ec))
     throw IoError("system.initial = '" + file.string() + "': is a directory, not a state file");
   std::ifstream probe(file);

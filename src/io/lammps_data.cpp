@@ -23,9 +23,9 @@ using text_io::fail;
 
 // One line of the file, split at the first '#'.
 struct Line {
-  std::size_t number = 0;   // 1-based
-  std::string_view text;    // before '#', trimmed
-  std::string_view comment; // after '#', trimmed
+  std::size_t number = 0;    // 1-based
+  std::string_view text;     // before '#', trimmed
+  std::string_view comment;  // after '#', trimmed
 };
 
 std::string_view trim(std::string_view s) {
@@ -76,18 +76,29 @@ struct HeaderKeyword {
 
 // Header keywords LAMMPS writes; counts we do not use still size sections.
 constexpr HeaderKeyword kHeaderKeywords[] = {
-    {"atoms", 1, true},          {"atom types", 1, true},
-    {"bonds", 1, true},          {"bond types", 1, true},
-    {"angles", 1, true},         {"angle types", 1, true},
-    {"dihedrals", 1, true},      {"dihedral types", 1, true},
-    {"impropers", 1, true},      {"improper types", 1, true},
-    {"ellipsoids", 1, true},     {"lines", 1, true},
-    {"triangles", 1, true},      {"bodies", 1, true},
-    {"extra bond per atom", 1, true},     {"extra angle per atom", 1, true},
-    {"extra dihedral per atom", 1, true}, {"extra improper per atom", 1, true},
+    {"atoms", 1, true},
+    {"atom types", 1, true},
+    {"bonds", 1, true},
+    {"bond types", 1, true},
+    {"angles", 1, true},
+    {"angle types", 1, true},
+    {"dihedrals", 1, true},
+    {"dihedral types", 1, true},
+    {"impropers", 1, true},
+    {"improper types", 1, true},
+    {"ellipsoids", 1, true},
+    {"lines", 1, true},
+    {"triangles", 1, true},
+    {"bodies", 1, true},
+    {"extra bond per atom", 1, true},
+    {"extra angle per atom", 1, true},
+    {"extra dihedral per atom", 1, true},
+    {"extra improper per atom", 1, true},
     {"extra special per atom", 1, true},
-    {"xlo xhi", 2, false},       {"ylo yhi", 2, false},
-    {"zlo zhi", 2, false},       {"xy xz yz", 3, false},
+    {"xlo xhi", 2, false},
+    {"ylo yhi", 2, false},
+    {"zlo zhi", 2, false},
+    {"xy xz yz", 3, false},
 };
 
 struct HeaderEntry {
@@ -111,30 +122,32 @@ void parse_header_line(const fs::path& file, const Line& line, Header& header) {
   const auto tokens = text_io::split_whitespace(line.text);
   const HeaderKeyword* keyword = match_keyword(tokens);
   if (!keyword)
-    fail(file, line.number, fmt::format("unknown header line '{}', expected e.g. 'N atoms', "
-                                        "'M atom types', 'xlo xhi', 'xy xz yz'", line.text));
+    fail(file, line.number,
+         fmt::format("unknown header line '{}', expected e.g. 'N atoms', "
+                     "'M atom types', 'xlo xhi', 'xy xz yz'",
+                     line.text));
   const std::size_t words = text_io::split_whitespace(keyword->name).size();
   const std::size_t nvalues = tokens.size() - words;
   if (nvalues != keyword->values)
-    fail(file, line.number, fmt::format("header line '{}' has {} values, '{}' needs {}",
-                                        line.text, nvalues, keyword->name, keyword->values));
+    fail(file, line.number,
+         fmt::format("header line '{}' has {} values, '{}' needs {}", line.text, nvalues, keyword->name,
+                     keyword->values));
   const std::string name(keyword->name);
   if (const auto seen = header.find(name); seen != header.end())
-    fail(file, line.number, fmt::format("header '{}' given twice (first on line {})", name,
-                                        seen->second.line));
+    fail(file, line.number, fmt::format("header '{}' given twice (first on line {})", name, seen->second.line));
   HeaderEntry entry{{}, line.number};
   for (std::size_t k = 0; k < nvalues; ++k) {
     const auto integer = text_io::parse_integer(tokens[k]);
     const auto real = text_io::parse_real(tokens[k]);
     if (keyword->integer ? !integer || *integer < 0 : !real)
-      fail(file, line.number, fmt::format("'{}' value '{}' is not a {}", name, tokens[k],
-                                          keyword->integer ? "non-negative integer"
-                                                           : "finite number"));
+      fail(file, line.number,
+           fmt::format("'{}' value '{}' is not a {}", name, tokens[k],
+                       keyword->integer ? "non-negative integer" : "finite number"));
     // Counts beyond 32 bits are typos or damage; they would overflow the section lengths.
     constexpr long long kMaxCount = 2147483647;
     if (keyword->integer && *integer > kMaxCount)
-      fail(file, line.number, fmt::format("'{}' value {} is larger than granflow reads (at most {})", name,
-                                          tokens[k], kMaxCount));
+      fail(file, line.number,
+           fmt::format("'{}' value {} is larger than granflow reads (at most {})", name, tokens[k], kMaxCount));
     entry.values.push_back(keyword->integer ? static_cast<double>(*integer) : *real);
   }
   header.emplace(name, std::move(entry));
@@ -186,12 +199,10 @@ const SectionKind* section_kind(std::string_view text) {
   return nullptr;
 }
 
-long long section_length(const fs::path& file, const Line& line, const SectionKind& kind,
-                         const Header& header) {
+long long section_length(const fs::path& file, const Line& line, const SectionKind& kind, const Header& header) {
   const auto count = header_count(header, kind.count_keyword);
   if (!count)
-    fail(file, line.number, fmt::format("{} section but the header has no '{}' line", kind.name,
-                                        kind.count_keyword));
+    fail(file, line.number, fmt::format("{} section but the header has no '{}' line", kind.name, kind.count_keyword));
   if (kind.name == "PairIJ Coeffs") return *count * (*count + 1) / 2;
   return *count;
 }
@@ -209,8 +220,7 @@ std::array<double, 2> bounds(const fs::path& file, const Header& header, std::st
   if (found == header.end()) fail(file, 0, fmt::format("header has no '{}' line", name));
   const auto& v = found->second.values;
   if (!(v[1] > v[0]))
-    fail(file, found->second.line, fmt::format("'{}' bounds {} {} are empty, expected lo < hi",
-                                               name, v[0], v[1]));
+    fail(file, found->second.line, fmt::format("'{}' bounds {} {} are empty, expected lo < hi", name, v[0], v[1]));
   return {v[0], v[1]};
 }
 
@@ -221,24 +231,28 @@ Box parse_box(const fs::path& file, const Header& header, int dimension) {
   box.length = x[1] - x[0];
   box.origin = {x[0], y[0], 0.0};
   const double tol = 1e-9 * box.length;
-  const auto same_length = [&](const std::array<double, 2>& b) {
-    return std::abs((b[1] - b[0]) - box.length) <= tol;
-  };
+  const auto same_length = [&](const std::array<double, 2>& b) { return std::abs((b[1] - b[0]) - box.length) <= tol; };
   if (dimension == 2 && !same_length(y))
-    fail(file, 0, fmt::format("box is not a square: x and y lengths are {} and {}, they must "
-                              "agree within 1e-9 relative", box.length, y[1] - y[0]));
+    fail(file, 0,
+         fmt::format("box is not a square: x and y lengths are {} and {}, they must "
+                     "agree within 1e-9 relative",
+                     box.length, y[1] - y[0]));
   if (dimension == 3) {
     const auto z = bounds(file, header, "zlo zhi");
     box.origin[2] = z[0];
     if (!same_length(y) || !same_length(z))
-      fail(file, 0, fmt::format("box is not a cube: x, y, z lengths are {}, {}, {}, they must "
-                                "agree within 1e-9 relative", box.length, y[1] - y[0], z[1] - z[0]));
+      fail(file, 0,
+           fmt::format("box is not a cube: x, y, z lengths are {}, {}, {}, they must "
+                       "agree within 1e-9 relative",
+                       box.length, y[1] - y[0], z[1] - z[0]));
   }
   if (const auto tilt = header.find("xy xz yz"); tilt != header.end()) {
     const auto& t = tilt->second.values;
     if (std::abs(t[1]) > tol || std::abs(t[2]) > tol)
-      fail(file, tilt->second.line, fmt::format("tilt xz = {}, yz = {}, Lees-Edwards shear "
-                                                "needs xz = yz = 0", t[1], t[2]));
+      fail(file, tilt->second.line,
+           fmt::format("tilt xz = {}, yz = {}, Lees-Edwards shear "
+                       "needs xz = yz = 0",
+                       t[1], t[2]));
     box.offset = t[0];
   }
   return box;
@@ -259,15 +273,14 @@ struct Velocity {
   std::size_t line = 0;
 };
 
-double real_at(const fs::path& file, const Line& line, std::string_view what,
-               std::string_view token) {
+double real_at(const fs::path& file, const Line& line, std::string_view what, std::string_view token) {
   const auto value = text_io::parse_real(token);
   if (!value) fail(file, line.number, fmt::format("{} '{}' is not a finite number", what, token));
   return *value;
 }
 
-long long integer_at(const fs::path& file, const Line& line, std::string_view what,
-                     std::string_view token, long long lo, long long hi) {
+long long integer_at(const fs::path& file, const Line& line, std::string_view what, std::string_view token,
+                     long long lo, long long hi) {
   const auto value = text_io::parse_integer(token);
   if (!value || *value < lo || *value > hi)
     fail(file, line.number, fmt::format("{} '{}' is not an integer in [{}, {}]", what, token, lo, hi));
@@ -277,17 +290,17 @@ long long integer_at(const fs::path& file, const Line& line, std::string_view wh
 Atom parse_atom(const fs::path& file, const Line& line, long long types) {
   const auto t = text_io::split_whitespace(line.text);
   if (t.size() != 7 && t.size() != 10)
-    fail(file, line.number, fmt::format("Atoms line has {} columns, atom_style sphere needs 7 or "
-                                        "10 (id type diameter density x y z [ix iy iz])",
-                                        t.size()));
+    fail(file, line.number,
+         fmt::format("Atoms line has {} columns, atom_style sphere needs 7 or "
+                     "10 (id type diameter density x y z [ix iy iz])",
+                     t.size()));
   constexpr long long kMax = std::numeric_limits<long long>::max();
   Atom atom;
   atom.line = line.number;
   atom.id = integer_at(file, line, "atom id", t[0], 1, kMax);
   integer_at(file, line, "atom type", t[1], 1, types);  // species come from the radii
   atom.diameter = real_at(file, line, "diameter", t[2]);
-  if (!(atom.diameter > 0))
-    fail(file, line.number, fmt::format("diameter {} must be positive", atom.diameter));
+  if (!(atom.diameter > 0)) fail(file, line.number, fmt::format("diameter {} must be positive", atom.diameter));
   real_at(file, line, "density", t[3]);
   for (int a = 0; a < 3; ++a) atom.x[a] = real_at(file, line, "coordinate", t[4 + a]);
   // Image flags are checked for syntax only: the engine wraps positions itself.
@@ -298,8 +311,10 @@ Atom parse_atom(const fs::path& file, const Line& line, long long types) {
 Velocity parse_velocity(const fs::path& file, const Line& line, int dimension) {
   const auto t = text_io::split_whitespace(line.text);
   if (t.size() != 4 && t.size() != 7)
-    fail(file, line.number, fmt::format("Velocities line has {} columns, atom_style sphere needs "
-                                        "4 or 7 (id vx vy vz [wx wy wz])", t.size()));
+    fail(file, line.number,
+         fmt::format("Velocities line has {} columns, atom_style sphere needs "
+                     "4 or 7 (id vx vy vz [wx wy wz])",
+                     t.size()));
   Velocity vel;
   vel.line = line.number;
   vel.id = integer_at(file, line, "atom id", t[0], 1, std::numeric_limits<long long>::max());
@@ -313,14 +328,12 @@ Velocity parse_velocity(const fs::path& file, const Line& line, int dimension) {
 
 template <class Record>
 void sort_by_id(const fs::path& file, std::string_view section, std::vector<Record>& records) {
-  std::sort(records.begin(), records.end(),
-            [](const Record& a, const Record& b) { return a.id < b.id; });
+  std::sort(records.begin(), records.end(), [](const Record& a, const Record& b) { return a.id < b.id; });
   for (std::size_t k = 1; k < records.size(); ++k)
     if (records[k].id == records[k - 1].id)
       fail(file, std::max(records[k].line, records[k - 1].line),
            fmt::format("atom id {} appears twice in {} (lines {} and {})", records[k].id, section,
-                       std::min(records[k].line, records[k - 1].line),
-                       std::max(records[k].line, records[k - 1].line)));
+                       std::min(records[k].line, records[k - 1].line), std::max(records[k].line, records[k - 1].line)));
 }
 
 // Each atom of Atoms has exactly one line in Velocities (both sorted by id):
@@ -328,8 +341,7 @@ void sort_by_id(const fs::path& file, std::string_view section, std::vector<Reco
 void check_velocity_ids(const fs::path& file, const std::vector<Atom>& atoms, const std::vector<Velocity>& velocities) {
   for (std::size_t k = 0; k < atoms.size(); ++k) {
     if (velocities[k].id < atoms[k].id)
-      fail(file, velocities[k].line,
-           fmt::format("Velocities has atom id {}, which is not in Atoms", velocities[k].id));
+      fail(file, velocities[k].line, fmt::format("Velocities has atom id {}, which is not in Atoms", velocities[k].id));
     if (velocities[k].id > atoms[k].id)
       fail(file, atoms[k].line, fmt::format("atom id {} has no line in Velocities", atoms[k].id));
   }
@@ -339,9 +351,10 @@ void check_velocity_ids(const fs::path& file, const std::vector<Atom>& atoms, co
 void check_flat(const fs::path& file, const std::vector<Atom>& atoms) {
   for (const Atom& atom : atoms)
     if (atom.x[2] != atoms.front().x[2])
-      fail(file, atom.line, fmt::format("z = {} differs from z = {} on line {}, a 2D state needs "
-                                        "all z equal", atom.x[2], atoms.front().x[2],
-                                        atoms.front().line));
+      fail(file, atom.line,
+           fmt::format("z = {} differs from z = {} on line {}, a 2D state needs "
+                       "all z equal",
+                       atom.x[2], atoms.front().x[2], atoms.front().line));
 }
 
 InitialState build_state(const fs::path& file, const Box& box, const std::vector<Atom>& atoms,
@@ -380,8 +393,8 @@ ParsedSections parse_sections(const fs::path& file, LineStream& lines, Line line
   const long long types = header_count(header, "atom types").value_or(0);
   // Room for the declared atoms, but no more than the file could hold (a
   // line is at least 8 bytes), so a wrong count cannot allocate wildly.
-  const auto expected = std::size_t(std::min<std::uintmax_t>(std::uintmax_t(header_count(header, "atoms").value_or(0)),
-                                                             file_bytes / 8 + 1));
+  const auto expected = std::size_t(
+      std::min<std::uintmax_t>(std::uintmax_t(header_count(header, "atoms").value_or(0)), file_bytes / 8 + 1));
   std::map<std::string, std::size_t, std::less<>> seen;  // section -> its line
   std::string previous;
   while (have_line) {
@@ -391,10 +404,11 @@ ParsedSections parse_sections(const fs::path& file, LineStream& lines, Line line
     }
     const SectionKind* kind = section_kind(line.text);
     if (!kind)
-      fail(file, line.number,
-           fmt::format("'{}' is not a section keyword (Atoms, Velocities, Masses, ...){}", line.text,
-                       previous.empty() ? "" : ", or the " + previous +
-                                                   " section above has more lines than the header counts"));
+      fail(
+          file, line.number,
+          fmt::format(
+              "'{}' is not a section keyword (Atoms, Velocities, Masses, ...){}", line.text,
+              previous.empty() ? "" : ", or the " + previous + " section above has more lines than the header counts"));
     const std::string name(kind->name);
     if (const auto first = seen.find(name); first != seen.end())
       fail(file, line.number, fmt::format("second {} section (first on line {})", name, first->second));
@@ -402,8 +416,7 @@ ParsedSections parse_sections(const fs::path& file, LineStream& lines, Line line
     const std::size_t section_line = line.number;
     const bool atoms = name == "Atoms", velocities = name == "Velocities";
     if (atoms && !line.comment.empty() && text_io::split_whitespace(line.comment)[0] != "sphere")
-      fail(file, line.number,
-           fmt::format("Atoms section is marked '# {}', expected atom_style sphere", line.comment));
+      fail(file, line.number, fmt::format("Atoms section is marked '# {}', expected atom_style sphere", line.comment));
     if (atoms) out.atoms.reserve(expected);
     if (velocities) out.velocities.reserve(expected);
     const long long length = section_length(file, line, *kind, header);
@@ -420,8 +433,9 @@ ParsedSections parse_sections(const fs::path& file, LineStream& lines, Line line
       ++body;
     }
     if (body < length)
-      fail(file, section_line, fmt::format("{} section has {} lines, the header's '{}' count needs {}", kind->name,
-                                           body, kind->count_keyword, length));
+      fail(file, section_line,
+           fmt::format("{} section has {} lines, the header's '{}' count needs {}", kind->name, body,
+                       kind->count_keyword, length));
     if (!have_line) have_line = lines.next(line);
     out.has_atoms = out.has_atoms || atoms;
     previous = name;
@@ -444,14 +458,13 @@ InitialState read_lammps_data(const std::filesystem::path& file, int dimension) 
   const auto atom_count = header_count(header, "atoms");
   if (!atom_count) fail(file, 0, "header has no 'N atoms' line");
   if (*atom_count < 2)
-    fail(file, header.at("atoms").line,
-         fmt::format("header declares {} atoms, need at least 2", *atom_count));
+    fail(file, header.at("atoms").line, fmt::format("header declares {} atoms, need at least 2", *atom_count));
   if (!header_count(header, "atom types")) fail(file, 0, "header has no 'M atom types' line");
   const Box box = parse_box(file, header, dimension);
   std::error_code unknown_size;
   const std::uintmax_t bytes = std::filesystem::file_size(file, unknown_size);
-  ParsedSections parsed = parse_sections(file, lines, line, have_line, header, dimension,
-                                         unknown_size ? std::uintmax_t(1) << 20 : bytes);
+  ParsedSections parsed =
+      parse_sections(file, lines, line, have_line, header, dimension, unknown_size ? std::uintmax_t(1) << 20 : bytes);
   if (!parsed.has_atoms) fail(file, 0, "no Atoms section, expected 'Atoms # sphere'");
   sort_by_id(file, "Atoms", parsed.atoms);
   if (dimension == 2) check_flat(file, parsed.atoms);

@@ -62,10 +62,10 @@ bool LammpsDumpReader::next(DumpFrame& f) {
     if (!line(text)) return false;
   } while (trimmed(text).empty());
   const auto expect_item = [&](std::string_view item, const char* after) {
-    if (!line(text))
-      fail(number_, fmt::format("the file ends after {}; expected '{}'", after, item));
+    if (!line(text)) fail(number_, fmt::format("the file ends after {}; expected '{}'", after, item));
     if (!starts_with(trimmed(text), item))
-      fail(number_, fmt::format("expected '{}' ({}), found '{}'", item, after, std::string(trimmed(text)).substr(0, 60)));
+      fail(number_,
+           fmt::format("expected '{}' ({}), found '{}'", item, after, std::string(trimmed(text)).substr(0, 60)));
   };
   const auto number_line = [&](const char* what) {
     if (!line(text)) fail(number_, fmt::format("the file ends before the {}", what));
@@ -89,7 +89,8 @@ bool LammpsDumpReader::next(DumpFrame& f) {
     if (!line(text)) fail(number_, "the file ends inside the frame header; expected 'ITEM: NUMBER OF ATOMS'");
   }
   if (!starts_with(trimmed(text), "ITEM: NUMBER OF ATOMS"))
-    fail(number_, fmt::format("expected 'ITEM: NUMBER OF ATOMS', found '{}'", std::string(trimmed(text)).substr(0, 60)));
+    fail(number_,
+         fmt::format("expected 'ITEM: NUMBER OF ATOMS', found '{}'", std::string(trimmed(text)).substr(0, 60)));
   const std::int64_t n = number_line("number of atoms");
   if (n < 2) fail(number_, fmt::format("the frame has {} atoms, need at least 2", n));
   if (frames_ > 0 && static_cast<std::size_t>(n) != first_ids_.size())
@@ -103,10 +104,13 @@ bool LammpsDumpReader::next(DumpFrame& f) {
   std::vector<std::string> boundary;
   for (std::size_t i = 3; i < box_tokens.size(); ++i) {
     const std::string_view t = box_tokens[i];
-    if (t == "xy" || t == "xz" || t == "yz") f.triclinic = true;
+    if (t == "xy" || t == "xz" || t == "yz")
+      f.triclinic = true;
     else if (t == "abc" || t == "origin")
-      fail(box_line, "a general triclinic box (abc origin) is not supported; granflow needs a box sheared along x (xy tilt)");
-    else boundary.emplace_back(t);
+      fail(box_line,
+           "a general triclinic box (abc origin) is not supported; granflow needs a box sheared along x (xy tilt)");
+    else
+      boundary.emplace_back(t);
   }
   if (boundary.size() != 3)
     fail(box_line, fmt::format("expected three boundary flags after 'ITEM: BOX BOUNDS', found {}", boundary.size()));
@@ -163,13 +167,16 @@ bool LammpsDumpReader::next(DumpFrame& f) {
         if (name == std::string(prefix) + axes[a] + std::string(suffix)) return a;
       return -1;
     };
-    if (name == "id") c.id = k;
-    else if (name == "type") c.type = k;
+    if (name == "id")
+      c.id = k;
+    else if (name == "type")
+      c.type = k;
     else if (name == "radius" || name == "diameter") {
       if (c.radius >= 0) fail(atoms_line, "the dump has both radius and diameter columns");
       c.radius = k;
       c.diameter = name == "diameter";
-    } else if (int a = axis("v", ""); a >= 0) c.velocity[a] = k;
+    } else if (int a = axis("v", ""); a >= 0)
+      c.velocity[a] = k;
     else {
       for (const char* kind : {"", "s", "u"}) {
         const int p = axis("", kind);
@@ -193,17 +200,17 @@ bool LammpsDumpReader::next(DumpFrame& f) {
   }
   if (c.radius < 0) missing.emplace_back("radius or diameter");
   if (!missing.empty())
-    fail(atoms_line, fmt::format("the ATOMS columns have no {} (a {}D import needs id, {} {}{}, vx vy{} and radius or "
-                                 "diameter)",
-                                 fmt::join(missing, ", "), dimension_, pk, std::string("y") + pk.substr(1),
-                                 dimension_ == 3 ? " " + std::string("z") + pk.substr(1) : "",
-                                 dimension_ == 3 ? " vz" : ""));
+    fail(atoms_line,
+         fmt::format("the ATOMS columns have no {} (a {}D import needs id, {} {}{}, vx vy{} and radius or "
+                     "diameter)",
+                     fmt::join(missing, ", "), dimension_, pk, std::string("y") + pk.substr(1),
+                     dimension_ == 3 ? " " + std::string("z") + pk.substr(1) : "", dimension_ == 3 ? " vz" : ""));
   if (frames_ == 0) {
     position_kind_ = c.position_kind;
     radius_kind_ = c.diameter ? "diameter" : "radius";
   } else if (c.position_kind != position_kind_)
-    fail(atoms_line, fmt::format("positions are '{}' columns here and '{}' in the first frame", c.position_kind,
-                                 position_kind_));
+    fail(atoms_line,
+         fmt::format("positions are '{}' columns here and '{}' in the first frame", c.position_kind, position_kind_));
 
   const auto count = static_cast<std::size_t>(n);
   std::vector<std::int64_t> id(count);
@@ -218,8 +225,8 @@ bool LammpsDumpReader::next(DumpFrame& f) {
     const auto tokens = text_io::split_whitespace(text);
     if (tokens.size() != values.size()) {
       if (!tokens.empty() && starts_with(tokens[0], "ITEM:"))
-        fail(number_, fmt::format("'{}' after {} of the frame's {} atoms (step {}): atoms are missing", text.substr(0, 40),
-                                  i, count, f.step));
+        fail(number_, fmt::format("'{}' after {} of the frame's {} atoms (step {}): atoms are missing",
+                                  text.substr(0, 40), i, count, f.step));
       fail(number_, fmt::format("expected {} columns ({}), found {}", values.size(),
                                 fmt::join(names.begin() + 2, names.end(), " "), tokens.size()));
     }
@@ -251,7 +258,9 @@ bool LammpsDumpReader::next(DumpFrame& f) {
     }
     rad[i] = real(c.radius, c.diameter ? "diameter" : "radius");
     if (c.diameter) rad[i] /= 2;
-    if (!(rad[i] > 0)) fail(number_, fmt::format("{} {} is not positive", c.diameter ? "diameter" : "radius", rad[i] * (c.diameter ? 2 : 1)));
+    if (!(rad[i] > 0))
+      fail(number_,
+           fmt::format("{} {} is not positive", c.diameter ? "diameter" : "radius", rad[i] * (c.diameter ? 2 : 1)));
   }
   // Atoms in ascending id.
   std::vector<std::size_t> order(count);
@@ -274,7 +283,8 @@ bool LammpsDumpReader::next(DumpFrame& f) {
     if (k > 0 && f.id[k] == f.id[k - 1])
       fail(atoms_line, fmt::format("atom id {} appears twice in the frame at step {}", f.id[k], f.step));
   }
-  if (frames_ == 0) first_ids_ = f.id;
+  if (frames_ == 0)
+    first_ids_ = f.id;
   else if (f.id != first_ids_) {
     std::size_t k = 0;
     while (f.id[k] == first_ids_[k]) ++k;

@@ -21,10 +21,10 @@ namespace granflow::io {
 
 struct DumpFrame {
   std::int64_t step = 0;
-  std::size_t line = 0;          // line of its ITEM: TIMESTEP (1-based)
-  double lo[3] = {0, 0, 0};      // box origin (xlo, ylo, zlo), tilt corrected
-  double length[3] = {0, 0, 0};  // xhi - xlo, yhi - ylo, zhi - zlo
-  double xy = 0, xz = 0, yz = 0; // tilt factors (0 for an orthogonal box)
+  std::size_t line = 0;           // line of its ITEM: TIMESTEP (1-based)
+  double lo[3] = {0, 0, 0};       // box origin (xlo, ylo, zlo), tilt corrected
+  double length[3] = {0, 0, 0};   // xhi - xlo, yhi - ylo, zhi - zlo
+  double xy = 0, xz = 0, yz = 0;  // tilt factors (0 for an orthogonal box)
   bool triclinic = false;
   std::vector<std::int64_t> id;  // ascending
   std::vector<int> type;         // 0 when the dump has no type column

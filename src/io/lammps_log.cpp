@@ -41,7 +41,7 @@ std::optional<std::vector<double>> numbers(const std::vector<std::string_view>& 
     }
     // LAMMPS prints non-finite thermo values as nan / inf / -nan.
     if (t == "nan" || t == "-nan" || t == "NaN" || t == "inf" || t == "-inf") {
-      v.push_back(t[0] == '-' && t != "-nan" ? -std::numeric_limits<double>::infinity()
+      v.push_back(t[0] == '-' && t != "-nan"                ? -std::numeric_limits<double>::infinity()
                   : t.find("inf") != std::string_view::npos ? std::numeric_limits<double>::infinity()
                                                             : std::numeric_limits<double>::quiet_NaN());
       continue;
@@ -97,7 +97,8 @@ LammpsLog read_lammps_log(const fs::path& file) {
     const auto real = [&](std::size_t k) -> std::optional<double> {
       return k < tokens.size() ? text_io::parse_real(tokens[k]) : std::nullopt;
     };
-    if (tokens[0] == "units" && tokens.size() == 2) log.units = word(1);
+    if (tokens[0] == "units" && tokens.size() == 2)
+      log.units = word(1);
     else if (tokens[0] == "dimension" && tokens.size() == 2) {
       if (const auto d = text_io::parse_integer(tokens[1])) log.dimension = static_cast<int>(*d);
     } else if (tokens[0] == "timestep" && tokens.size() == 2) {
@@ -115,7 +116,8 @@ LammpsLog read_lammps_log(const fs::path& file) {
     }
   }
   if (log.blocks.empty())
-    text_io::fail(file, 0, "no thermo output: no header line of thermo columns starting with 'Step' (is it a LAMMPS log?)");
+    text_io::fail(file, 0,
+                  "no thermo output: no header line of thermo columns starting with 'Step' (is it a LAMMPS log?)");
   return log;
 }
 

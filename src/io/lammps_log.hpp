@@ -21,7 +21,7 @@
 namespace granflow::io {
 
 struct ThermoBlock {
-  std::size_t header_line = 0;        // 1-based line of the column names
+  std::size_t header_line = 0;  // 1-based line of the column names
   std::vector<std::string> columns;
   std::vector<std::vector<double>> rows;
   std::vector<std::size_t> row_line;  // line of each row
@@ -31,12 +31,12 @@ struct ThermoBlock {
 };
 
 struct LammpsLog {
-  std::string version;                // "29 Sep 2021 - Update 2"; empty when the log has no version line
+  std::string version;  // "29 Sep 2021 - Update 2"; empty when the log has no version line
   std::optional<std::string> units;
   std::optional<int> dimension;
-  std::optional<double> timestep;     // the last timestep command
-  std::optional<bool> norm;           // the last thermo_modify norm
-  std::optional<double> erate;        // xy erate of the last fix deform that has one
+  std::optional<double> timestep;  // the last timestep command
+  std::optional<bool> norm;        // the last thermo_modify norm
+  std::optional<double> erate;     // xy erate of the last fix deform that has one
   std::size_t erate_line = 0;
   std::vector<ThermoBlock> blocks;
 

@@ -34,11 +34,11 @@ struct ResumeRecord {
 struct RunHeader {
   int dimension = 3;
   RunContents contents;
-  double box_length = 0;             // L
-  std::vector<int> species;          // tag order; 0 = small, 1 = large
-  std::vector<double> radius;        // tag order
-  std::string config_toml;           // full resolved config
-  std::string mode;                  // "md", later "aqs"
+  double box_length = 0;                                        // L
+  std::vector<int> species;                                     // tag order; 0 = small, 1 = large
+  std::vector<double> radius;                                   // tag order
+  std::string config_toml;                                      // full resolved config
+  std::string mode;                                             // "md", later "aqs"
   std::vector<std::pair<std::string, std::string>> provenance;  // name -> value
 };
 
@@ -52,10 +52,10 @@ struct Frame {
   std::int64_t step = 0;
   double time = 0;
   double strain = 0;
-  double lees_edwards_offset = 0;   // wrapped into [-L/2, L/2)
-  std::vector<double> position;     // wrapped, tag order
-  std::vector<double> velocity;     // nonaffine velocity, tag order (md)
-  std::vector<double> displacement; // nonaffine displacement since the previous frame, tag order (aqs)
+  double lees_edwards_offset = 0;    // wrapped into [-L/2, L/2)
+  std::vector<double> position;      // wrapped, tag order
+  std::vector<double> velocity;      // nonaffine velocity, tag order (md)
+  std::vector<double> displacement;  // nonaffine displacement since the previous frame, tag order (aqs)
   // Set instead of the array of the same name (which then stays empty).
   ParticleRows position_rows, velocity_rows;
   StateObservables observables;
@@ -85,16 +85,16 @@ struct Checkpoint {
   std::int64_t step = 0;
   double time = 0;
   double strain = 0;
-  double continuous_offset = 0;     // the offset as the engine holds it (not folded)
+  double continuous_offset = 0;  // the offset as the engine holds it (not folded)
   std::vector<std::uint32_t> tag;
   std::vector<std::uint8_t> species;
   std::vector<double> radius;
-  std::vector<double> position;     // N*d
-  std::vector<double> velocity;     // N*d
-  std::vector<double> force;        // N*d
+  std::vector<double> position;        // N*d
+  std::vector<double> velocity;        // N*d
+  std::vector<double> force;           // N*d
   std::vector<double> build_position;  // N*d, positions at the last pair-list build
-  double build_offset = 0;          // offset at the last build
-  double build_strain = 0;          // strain at the last build
+  double build_offset = 0;             // offset at the last build
+  double build_strain = 0;             // strain at the last build
   std::int64_t frames_written = 0;
   std::int64_t samples_written = 0;
   // Driver-defined reference state (aqs: positions of the last frame, tag
@@ -135,8 +135,14 @@ inline Checkpoint with_arrays(Checkpoint c, const CheckpointArrays& a) {
 // file's reopen reads), once a driver's state is built from them.
 inline void drop_arrays(Checkpoint& c) {
   const auto drop = [](auto& v) { std::remove_reference_t<decltype(v)>().swap(v); };
-  drop(c.tag); drop(c.species); drop(c.radius); drop(c.position); drop(c.velocity); drop(c.force);
-  drop(c.build_position); drop(c.reference_position);
+  drop(c.tag);
+  drop(c.species);
+  drop(c.radius);
+  drop(c.position);
+  drop(c.velocity);
+  drop(c.force);
+  drop(c.build_position);
+  drop(c.reference_position);
 }
 
 // An initial state read from a file (xyz, LAMMPS data, granflow run/checkpoint).
@@ -145,8 +151,8 @@ struct InitialState {
   double box_length = 0;
   double lees_edwards_offset = 0;
   double strain = 0;
-  std::vector<double> position;   // N*d
-  std::vector<double> velocity;   // N*d, nonaffine
+  std::vector<double> position;  // N*d
+  std::vector<double> velocity;  // N*d, nonaffine
   std::vector<double> radius;
   std::vector<int> species;
 };

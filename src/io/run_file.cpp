@@ -85,16 +85,21 @@ std::vector<double> box_edges(int d, double box_length, double offset) {
 }
 
 FrameElement frame_scalar(const std::string& path, double Frame::*member) {
-  return {path, {}, kFrameChunk,
+  return {path,
+          {},
+          kFrameChunk,
           [member](const Frame& f, std::vector<double>& v) -> const std::vector<double>& { return v = {f.*member}; },
           [member](Frame& f, std::vector<double>&& v) { f.*member = v.at(0); }};
 }
 
 FrameElement frame_array(const std::string& path, std::vector<hsize_t> row, hsize_t chunk_rows,
                          std::vector<double> Frame::*member, ParticleRows Frame::*rows = nullptr) {
-  return {path, std::move(row), chunk_rows,
+  return {path,
+          std::move(row),
+          chunk_rows,
           [member](const Frame& f, std::vector<double>&) -> const std::vector<double>& { return f.*member; },
-          [member](Frame& f, std::vector<double>&& v) { f.*member = std::move(v); }, rows};
+          [member](Frame& f, std::vector<double>&& v) { f.*member = std::move(v); },
+          rows};
 }
 
 // The datasets of each frame element: H5MD's value and step, and time where
@@ -105,16 +110,18 @@ std::vector<std::string> element_parts(const RunContents& contents) {
   return parts;
 }
 
-std::vector<FrameElement> frame_elements(int d, std::int64_t particles, double box_length, const RunContents& contents) {
+std::vector<FrameElement> frame_elements(int d, std::int64_t particles, double box_length,
+                                         const RunContents& contents) {
   const auto ud = static_cast<hsize_t>(d);
   const auto n = static_cast<hsize_t>(particles);
   std::vector<FrameElement> elements;
-  elements.push_back(
-      {kParticles + "/box/edges", {ud, ud}, kFrameChunk,
-       [d, box_length](const Frame& f, std::vector<double>& v) -> const std::vector<double>& {
-         return v = box_edges(d, box_length, f.lees_edwards_offset);
-       },
-       [](Frame&, std::vector<double>&&) {}});  // the offset is read from its observable
+  elements.push_back({kParticles + "/box/edges",
+                      {ud, ud},
+                      kFrameChunk,
+                      [d, box_length](const Frame& f, std::vector<double>& v) -> const std::vector<double>& {
+                        return v = box_edges(d, box_length, f.lees_edwards_offset);
+                      },
+                      [](Frame&, std::vector<double>&&) {}});  // the offset is read from its observable
   // One frame per chunk: frames are large and read one at a time.
   elements.push_back(frame_array(kParticles + "/position", {n, ud}, 1, &Frame::position, &Frame::position_rows));
   if (contents.velocity)
@@ -124,16 +131,19 @@ std::vector<FrameElement> frame_elements(int d, std::int64_t particles, double b
   elements.push_back(frame_scalar("/observables/strain", &Frame::strain));
   elements.push_back(frame_scalar("/observables/lees_edwards_offset", &Frame::lees_edwards_offset));
   for (const auto& [name, member] : kScalarMembers) {
-    elements.push_back(
-        {std::string("/observables/") + name, {}, kFrameChunk,
-         [m = member](const Frame& f, std::vector<double>& v) -> const std::vector<double>& {
-           return v = {f.observables.*m};
-         },
-         [m = member](Frame& f, std::vector<double>&& v) { f.observables.*m = v.at(0); }});
+    elements.push_back({std::string("/observables/") + name,
+                        {},
+                        kFrameChunk,
+                        [m = member](const Frame& f, std::vector<double>& v) -> const std::vector<double>& {
+                          return v = {f.observables.*m};
+                        },
+                        [m = member](Frame& f, std::vector<double>&& v) { f.observables.*m = v.at(0); }});
   }
   for (const auto& [name, member] : kTensorMembers) {
     elements.push_back(
-        {std::string("/observables/") + name, {ud, ud}, kFrameChunk,
+        {std::string("/observables/") + name,
+         {ud, ud},
+         kFrameChunk,
          [m = member](const Frame& f, std::vector<double>&) -> const std::vector<double>& { return f.observables.*m; },
          [m = member](Frame& f, std::vector<double>&& v) { f.observables.*m = std::move(v); }});
   }
@@ -143,7 +153,7 @@ std::vector<FrameElement> frame_elements(int d, std::int64_t particles, double b
 // One double-valued column of /granflow/series (step is int64, handled apart).
 struct SeriesField {
   std::string name;
-  std::size_t width;  // values per sample
+  std::size_t width;                                             // values per sample
   std::function<void(const Sample&, std::vector<double>&)> put;  // appends
   std::function<void(Sample&, const double*)> take;
 };
@@ -156,18 +166,16 @@ std::vector<SeriesField> series_fields(int d, const RunContents& contents) {
   fields.push_back({"strain", 1, [](const Sample& s, std::vector<double>& out) { out.push_back(s.strain); },
                     [](Sample& s, const double* v) { s.strain = *v; }});
   for (const auto& [name, member] : kScalarMembers) {
-    fields.push_back(
-        {name, 1,
-         [m = member](const Sample& s, std::vector<double>& out) { out.push_back(s.observables.*m); },
-         [m = member](Sample& s, const double* v) { s.observables.*m = *v; }});
+    fields.push_back({name, 1,
+                      [m = member](const Sample& s, std::vector<double>& out) { out.push_back(s.observables.*m); },
+                      [m = member](Sample& s, const double* v) { s.observables.*m = *v; }});
   }
   const auto dd = static_cast<std::size_t>(d * d);
-  fields.push_back(
-      {"pressure_tensor", dd,
-       [](const Sample& s, std::vector<double>& out) {
-         out.insert(out.end(), s.observables.pressure_tensor.begin(), s.observables.pressure_tensor.end());
-       },
-       [dd](Sample& s, const double* v) { s.observables.pressure_tensor.assign(v, v + dd); }});
+  fields.push_back({"pressure_tensor", dd,
+                    [](const Sample& s, std::vector<double>& out) {
+                      out.insert(out.end(), s.observables.pressure_tensor.begin(), s.observables.pressure_tensor.end());
+                    },
+                    [dd](Sample& s, const double* v) { s.observables.pressure_tensor.assign(v, v + dd); }});
   return fields;
 }
 
@@ -193,8 +201,7 @@ void validate_header(const RunHeader& h, const std::string& name) {
   auto refuse = [&](const std::string& why) {
     throw IoError(fmt::format("cannot create run file '{}': {}", name, why));
   };
-  if (h.dimension != 2 && h.dimension != 3)
-    refuse(fmt::format("dimension is {}, must be 2 or 3", h.dimension));
+  if (h.dimension != 2 && h.dimension != 3) refuse(fmt::format("dimension is {}, must be 2 or 3", h.dimension));
   if (h.species.empty()) refuse("the header has no particles");
   if (h.species.size() != h.radius.size())
     refuse(fmt::format("{} species but {} radii", h.species.size(), h.radius.size()));
@@ -216,8 +223,7 @@ void write_h5md_metadata(hid_t file, const RunHeader& header) {
   h5::write_attribute(author, "name", user_name());
   const h5::Group creator = h5::create_group(h5md, "creator");
   h5::write_attribute(creator, "name", std::string("granflow"));
-  h5::write_attribute(creator, "version",
-                      provenance_value(header, "code_version").value_or("unknown"));
+  h5::write_attribute(creator, "version", provenance_value(header, "code_version").value_or("unknown"));
 }
 
 void write_particle_constants(hid_t file, const RunHeader& header) {
@@ -268,10 +274,10 @@ void write_layout(hid_t file, const RunHeader& header) {
     describe(file, kParticles + "/velocity",
              "nonaffine velocity: particle velocity minus the affine shear flow (rate * y along x)");
   if (header.contents.displacement)
-    describe(file, kParticles + "/displacement",
-             "nonaffine displacement since the previous frame: displacement minus the affine strain (dgamma * y along x)");
-  describe(file, kParticles + "/box/edges",
-           "rows are the lattice vectors; a2 = (lees_edwards_offset, L[, 0])");
+    describe(
+        file, kParticles + "/displacement",
+        "nonaffine displacement since the previous frame: displacement minus the affine strain (dgamma * y along x)");
+  describe(file, kParticles + "/box/edges", "rows are the lattice vectors; a2 = (lees_edwards_offset, L[, 0])");
   create_series(file, header.dimension, header.contents);
   write_provenance(file, header);
   write_format_version(file);
@@ -284,11 +290,10 @@ void require_run_layout(hid_t file, const std::string& name) {
   const std::string position = kParticles + "/position";
   if (h5::exists(file, kCheckpointGroup) && !h5::exists(file, position))
     throw IoError(fmt::format("'{}' is a granflow checkpoint, not a run file", name));
-  const std::string required[] = {"/h5md", kParticles + "/box", position,
-                                  kParticles + "/species", kProvenance, kSeries + "/step"};
+  const std::string required[] = {"/h5md",     kParticles + "/box", position, kParticles + "/species",
+                                  kProvenance, kSeries + "/step"};
   for (const std::string& path : required)
-    if (!h5::exists(file, path))
-      throw IoError(fmt::format("'{}' has no {}: not a granflow run file", name, path));
+    if (!h5::exists(file, path)) throw IoError(fmt::format("'{}' has no {}: not a granflow run file", name, path));
   check_format_version(file, name, "run file");
 }
 
@@ -314,15 +319,12 @@ RunShape read_shape(hid_t file, const std::string& name) {
   s.dimension = h5::read_attribute<int>(h5::open_group(file, kParticles + "/box"), "dimension");
   if (s.dimension != 2 && s.dimension != 3)
     throw IoError(fmt::format("'{}': box dimension is {}, must be 2 or 3", name, s.dimension));
-  s.particles = static_cast<std::int64_t>(
-      h5::rows(h5::open_dataset(file, kParticles + "/species")));
+  s.particles = static_cast<std::int64_t>(h5::rows(h5::open_dataset(file, kParticles + "/species")));
   s.box_length = h5::read_attribute<double>(h5::open_group(file, "/granflow"), "box_length");
   return s;
 }
 
-hsize_t rows(hid_t file, const std::string& path) {
-  return h5::rows(h5::open_dataset(file, path));
-}
+hsize_t rows(hid_t file, const std::string& path) { return h5::rows(h5::open_dataset(file, path)); }
 
 // Frames fully present: the shortest of every element's value/step/time.
 std::int64_t complete_frames(hid_t file, const std::vector<FrameElement>& elements, const RunContents& contents) {
@@ -341,9 +343,10 @@ std::int64_t complete_samples(hid_t file, int d, const RunContents& contents) {
 
 void check_keep(const std::string& name, const char* what, std::int64_t keep, std::int64_t have) {
   if (keep < 0 || keep > have)
-    throw IoError(fmt::format("cannot resume '{}': it has {} {}, cannot keep {} "
-                              "(is the checkpoint from this run?)",
-                              name, have, what, keep));
+    throw IoError(
+        fmt::format("cannot resume '{}': it has {} {}, cannot keep {} "
+                    "(is the checkpoint from this run?)",
+                    name, have, what, keep));
 }
 
 void truncate_frames(hid_t file, const std::vector<FrameElement>& elements, const RunContents& contents,
@@ -383,8 +386,7 @@ void put_row_blocks(hid_t file, const std::string& path, hsize_t index, const Pa
 }
 
 template <h5::Number T>
-void put_rows(hid_t file, const std::string& path, hsize_t first, const std::vector<T>& data,
-              hsize_t count) {
+void put_rows(hid_t file, const std::string& path, hsize_t first, const std::vector<T>& data, hsize_t count) {
   const h5::Dataset dset = h5::open_dataset(file, path);
   h5::resize_rows(dset, first + count);
   h5::write_rows(dset, first, data.data(), count);
@@ -421,7 +423,8 @@ std::int64_t table_length(hid_t file, const std::string& table) {
 void truncate_table(hid_t file, const std::string& table, std::int64_t keep, const std::string& name) {
   const std::string path = table_path(table);
   if (!h5::exists(file, path)) {
-    if (keep != 0) throw IoError(fmt::format("cannot resume '{}': its checkpoint needs {} rows of {} it lacks", name, keep, path));
+    if (keep != 0)
+      throw IoError(fmt::format("cannot resume '{}': its checkpoint needs {} rows of {} it lacks", name, keep, path));
     return;
   }
   check_keep(name, path.c_str(), keep, table_length(file, table));
@@ -430,8 +433,9 @@ void truncate_table(hid_t file, const std::string& table, std::int64_t keep, con
 }
 
 void append_resume(hid_t file, const ResumeRecord& r) {
-  const h5::Group resumes = h5::exists(file, kResumes) ? h5::open_group(file, kResumes)
-                                                       : h5::create_group(file, kResumes, /*track_attribute_order=*/true);
+  const h5::Group resumes = h5::exists(file, kResumes)
+                                ? h5::open_group(file, kResumes)
+                                : h5::create_group(file, kResumes, /*track_attribute_order=*/true);
   const std::string key = std::to_string(h5::attribute_names(resumes).size() / 3 + 1);
   h5::write_attribute(resumes, key + "_time", r.time);
   h5::write_attribute(resumes, key + "_command_line", r.command_line);
@@ -467,8 +471,7 @@ void RunFileWriter::writing(Write&& write) {
   if (!file_.close()) throw IoError(fmt::format("cannot close '{}'", name_));
 }
 
-RunFileWriter RunFileWriter::create(const std::filesystem::path& path, const RunHeader& header,
-                                    bool overwrite) {
+RunFileWriter RunFileWriter::create(const std::filesystem::path& path, const RunHeader& header, bool overwrite) {
   const std::string name = path.string();
   validate_header(header, name);
   std::error_code ec;
@@ -488,7 +491,8 @@ RunFileWriter RunFileWriter::create(const std::filesystem::path& path, const Run
                        header.contents, 0, 0);
 }
 
-RunFileWriter RunFileWriter::reopen(const std::filesystem::path& path, const Checkpoint& at, const ResumeRecord& resume) {
+RunFileWriter RunFileWriter::reopen(const std::filesystem::path& path, const Checkpoint& at,
+                                    const ResumeRecord& resume) {
   const std::string name = path.string();
   h5::File file = h5::open_file(path, /*writable=*/true);
   require_run_layout(file, name);
@@ -549,8 +553,8 @@ void RunFileWriter::write_frame(const Frame& frame) {
     values.push_back(given_as_rows(e) ? nullptr : &e.get(frame, scratch[i]));
     const hsize_t expected = h5::element_count(e.row);
     if (values.back() && values.back()->size() != expected)
-      throw IoError(fmt::format("'{}': frame at step {}: {} needs {} values, got {}", name_,
-                                frame.step, e.path, expected, values.back()->size()));
+      throw IoError(fmt::format("'{}': frame at step {}: {} needs {} values, got {}", name_, frame.step, e.path,
+                                expected, values.back()->size()));
   }
   const auto index = static_cast<hsize_t>(frames_);
   writing([&] {
@@ -558,7 +562,8 @@ void RunFileWriter::write_frame(const Frame& frame) {
     for (std::size_t i = 0; i < elements.size(); ++i) {
       if (given_as_rows(elements[i]))
         put_row_blocks(file_, elements[i].path + "/value", index, frame.*elements[i].rows, particles_, dimension_);
-      else put_row(file_, elements[i].path + "/value", index, values[i]->data());
+      else
+        put_row(file_, elements[i].path + "/value", index, values[i]->data());
       put_row(file_, elements[i].path + "/step", index, &frame.step);
       if (contents_.time) put_row(file_, elements[i].path + "/time", index, &frame.time);
     }
@@ -569,8 +574,8 @@ void RunFileWriter::write_frame(const Frame& frame) {
 void RunFileWriter::append_sample(const Sample& sample) {
   const auto dd = static_cast<std::size_t>(dimension_ * dimension_);
   if (sample.observables.pressure_tensor.size() != dd)
-    throw IoError(fmt::format("'{}': sample at step {}: pressure_tensor needs {} values, got {}",
-                              name_, sample.step, dd, sample.observables.pressure_tensor.size()));
+    throw IoError(fmt::format("'{}': sample at step {}: pressure_tensor needs {} values, got {}", name_, sample.step,
+                              dd, sample.observables.pressure_tensor.size()));
   pending_.push_back(sample);
   if (pending_.size() >= kSampleBlock) flush();
 }
@@ -715,15 +720,15 @@ Frame RunFileReader::frame(std::int64_t index) const {
   const std::int64_t at = index < 0 ? index + count : index;
   if (count == 0) throw IoError(fmt::format("'{}' has no frames", name_));
   if (at < 0 || at >= count)
-    throw IoError(fmt::format("'{}': frame {} out of range; valid are 0..{} or -{}..-1", name_,
-                              index, count - 1, count));
+    throw IoError(
+        fmt::format("'{}': frame {} out of range; valid are 0..{} or -{}..-1", name_, index, count - 1, count));
   const auto row = static_cast<hsize_t>(at);
   Frame frame;
   for (FrameElement& e : frame_elements(dimension_, particles_, box_length_, contents_)) {
     std::vector<double> values = h5::read_rows<double>(h5::open_dataset(file_, e.path + "/value"), row, 1);
     if (values.size() != h5::element_count(e.row))
-      throw IoError(fmt::format("'{}': {}/value has {} values per frame, expected {}", name_,
-                                e.path, values.size(), h5::element_count(e.row)));
+      throw IoError(fmt::format("'{}': {}/value has {} values per frame, expected {}", name_, e.path, values.size(),
+                                h5::element_count(e.row)));
     e.set(frame, std::move(values));
   }
   const std::string position = kParticles + "/position";
@@ -744,8 +749,8 @@ std::vector<Sample> RunFileReader::samples() const {
     const std::string path = kSeries + "/" + field.name;
     const auto values = h5::read_all<double>(file_, path);
     if (values.size() != samples.size() * field.width)
-      throw IoError(fmt::format("'{}': {} has {} values, expected {} ({} samples)", name_, path,
-                                values.size(), samples.size() * field.width, samples.size()));
+      throw IoError(fmt::format("'{}': {} has {} values, expected {} ({} samples)", name_, path, values.size(),
+                                samples.size() * field.width, samples.size()));
     for (std::size_t i = 0; i < samples.size(); ++i) field.take(samples[i], &values[i * field.width]);
   }
   return samples;

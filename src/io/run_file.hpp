@@ -56,8 +56,7 @@ class RunFileWriter {
  public:
   // Creates a new run file and writes the header. An existing path is
   // refused (left untouched) unless overwrite is true.
-  static RunFileWriter create(const std::filesystem::path& path, const RunHeader& header,
-                              bool overwrite);
+  static RunFileWriter create(const std::filesystem::path& path, const RunHeader& header, bool overwrite);
 
   // Reopens a run file to continue after checkpoint `at`: keeps the frames,
   // samples and table rows it counted, drops what came after, and records
@@ -74,18 +73,16 @@ class RunFileWriter {
   void append_sample(const Sample& sample);  // buffered, written in blocks
   // Appends a row to /granflow/<table>, created with the first row's columns.
   void append_table_row(const std::string& table, const TableRow& row);
-  void flush();                              // writes the buffered samples and table rows
+  void flush();  // writes the buffered samples and table rows
 
   std::int64_t frames_written() const { return frames_; }
-  std::int64_t samples_written() const {
-    return samples_on_disk_ + static_cast<std::int64_t>(pending_.size());
-  }
+  std::int64_t samples_written() const { return samples_on_disk_ + static_cast<std::int64_t>(pending_.size()); }
   std::vector<std::pair<std::string, std::int64_t>> table_rows() const;
   std::int64_t table_rows(const std::string& table) const;
 
  private:
-  RunFileWriter(std::string name, int dimension, std::int64_t particles, double box_length,
-                RunContents contents, std::int64_t frames, std::int64_t samples);
+  RunFileWriter(std::string name, int dimension, std::int64_t particles, double box_length, RunContents contents,
+                std::int64_t frames, std::int64_t samples);
   // Opens the file, runs write, flushes and closes it (also on a throw).
   template <class Write>
   void writing(Write&& write);
@@ -93,7 +90,7 @@ class RunFileWriter {
   void write_table_row(const std::string& table, const TableRow& row, hsize_t index);
   void close_quietly() noexcept;
 
-  h5::File file_;  // open only inside writing()
+  h5::File file_;     // open only inside writing()
   std::string name_;  // for messages
   int dimension_ = 3;
   std::int64_t particles_ = 0;

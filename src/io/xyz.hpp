@@ -33,8 +33,7 @@ InitialState read_xyz(const std::filesystem::path& file, int dimension);
 namespace text_io {
 
 // Throws IoError "file:line: what" (or "file: what" when line == 0).
-[[noreturn]] void fail(const std::filesystem::path& file, std::size_t line,
-                       std::string_view what);
+[[noreturn]] void fail(const std::filesystem::path& file, std::size_t line, std::string_view what);
 
 // A whole text file in one buffer and its lines as views into it (trailing
 // '\r' removed): one allocation for the text, 16 bytes per line, where a
@@ -57,8 +56,7 @@ std::optional<long long> parse_integer(std::string_view token);
 
 // Binary mixture from radii: the smaller radius is species 0, the larger 1.
 // Throws if there are more than two distinct radii.
-std::vector<int> species_from_radius(const std::vector<double>& radius,
-                                     const std::filesystem::path& file);
+std::vector<int> species_from_radius(const std::vector<double>& radius, const std::filesystem::path& file);
 
 }  // namespace text_io
 }  // namespace granflow::io

@@ -30,8 +30,10 @@ void DriverContext::prepare_outputs() {
     for (const char* key : kStateFileKeys)
       if (!given.count(key)) may_differ.emplace_back(key);
   resume_from = granflow::prepare_outputs(options, config, may_differ);
-  if (!resume_from) initial = load_initial_state(config, given);
-  else if (from_file) adopt_stored_state_keys(config, given, config_from_toml(resume_from->config_toml, checkpoint.string()));
+  if (!resume_from)
+    initial = load_initial_state(config, given);
+  else if (from_file)
+    adopt_stored_state_keys(config, given, config_from_toml(resume_from->config_toml, checkpoint.string()));
   config_toml = to_toml(config, false);
 }
 

@@ -52,8 +52,9 @@ LoopTotals run_steps(S& s, const DriverContext& ctx, const char* label, std::int
     if (StopSignals::requested()) {
       s.save();
       progress.finish();
-      log_line(ctx.options, fmt::format("stopped by signal {} at step {}: checkpoint '{}' written; continue with --resume",
-                                        StopSignals::requested(), s.step(), ctx.checkpoint.string()));
+      log_line(ctx.options,
+               fmt::format("stopped by signal {} at step {}: checkpoint '{}' written; continue with --resume",
+                           StopSignals::requested(), s.step(), ctx.checkpoint.string()));
       t.exit_code = kStoppedExitCode;
       break;
     }

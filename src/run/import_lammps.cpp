@@ -27,7 +27,8 @@ namespace fs = std::filesystem;
 constexpr double kNaN = std::numeric_limits<double>::quiet_NaN();
 
 double positive(double v, const char* option) {
-  if (!(std::isfinite(v) && v > 0)) throw ConfigError(fmt::format("{} {}: must be a positive finite number", option, v));
+  if (!(std::isfinite(v) && v > 0))
+    throw ConfigError(fmt::format("{} {}: must be a positive finite number", option, v));
   return v;
 }
 
@@ -82,24 +83,25 @@ LogSeries log_series(const io::LammpsLog& log, const fs::path& file, const std::
   for (std::size_t k = 0; k < log.blocks.size(); ++k)
     for (std::size_t i = start; i < blocks.size(); ++i)
       if (blocks[i] == &log.blocks[k]) used.push_back(k + 1);
-  out.blocks = fmt::format("thermo blocks {} of {} (header lines {})", fmt::join(used, ", "), log.blocks.size(),
-                           [&] {
-                             std::vector<std::size_t> lines;
-                             for (std::size_t i = start; i < blocks.size(); ++i) lines.push_back(blocks[i]->header_line);
-                             return fmt::format("{}", fmt::join(lines, ", "));
-                           }());
+  out.blocks = fmt::format("thermo blocks {} of {} (header lines {})", fmt::join(used, ", "), log.blocks.size(), [&] {
+    std::vector<std::size_t> lines;
+    for (std::size_t i = start; i < blocks.size(); ++i) lines.push_back(blocks[i]->header_line);
+    return fmt::format("{}", fmt::join(lines, ", "));
+  }());
   if (start > 0)
-    notes.push_back(fmt::format("'{}': thermo blocks before line {} are not used: the step goes back there "
-                                "(reset_timestep); the series is {}",
-                                file.string(), blocks[start]->header_line, out.blocks));
+    notes.push_back(
+        fmt::format("'{}': thermo blocks before line {} are not used: the step goes back there "
+                    "(reset_timestep); the series is {}",
+                    file.string(), blocks[start]->header_line, out.blocks));
   out.has_energy = out.has_xy = out.has_pxy = out.has_press = out.has_tensor = true;
   for (std::size_t i = start; i < blocks.size(); ++i) {
     const io::ThermoBlock& b = *blocks[i];
     const int e = b.column(energy_column);
     if (e < 0 && need_energy)
-      io::text_io::fail(file, b.header_line, fmt::format("the thermo columns ({}) have no '{}' (the potential energy; name "
-                                                     "another column with --energy-column)",
-                                                     fmt::join(b.columns, " "), energy_column));
+      io::text_io::fail(file, b.header_line,
+                        fmt::format("the thermo columns ({}) have no '{}' (the potential energy; name "
+                                    "another column with --energy-column)",
+                                    fmt::join(b.columns, " "), energy_column));
     const int xy = b.column("Xy"), ly = b.column("Ly"), press = b.column("Press"), pxy = b.column("Pxy");
     const char* names[3][3] = {{"Pxx", "Pxy", "Pxz"}, {"Pxy", "Pyy", "Pyz"}, {"Pxz", "Pyz", "Pzz"}};
     int tensor[3][3];
@@ -109,8 +111,8 @@ LogSeries log_series(const io::LammpsLog& log, const fs::path& file, const std::
     out.has_xy = out.has_xy && xy >= 0;
     out.has_pxy = out.has_pxy && pxy >= 0;
     out.has_press = out.has_press && press >= 0;
-    out.has_tensor = out.has_tensor && tensor[0][0] >= 0 && tensor[1][1] >= 0 && tensor[2][2] >= 0 && tensor[0][1] >= 0 &&
-                     tensor[0][2] >= 0 && tensor[1][2] >= 0;
+    out.has_tensor = out.has_tensor && tensor[0][0] >= 0 && tensor[1][1] >= 0 && tensor[2][2] >= 0 &&
+                     tensor[0][1] >= 0 && tensor[0][2] >= 0 && tensor[1][2] >= 0;
     for (std::size_t r = 0; r < b.rows.size(); ++r) {
       const auto& row = b.rows[r];
       const double step = row[0];
@@ -218,7 +220,8 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
     length_unit = 2 * *std::min_element(frame.radius.begin(), frame.radius.end());
   } else {
     const auto v = io::text_io::parse_real(o.length_unit);
-    if (!v) throw ConfigError(fmt::format("--length-unit {}: must be a positive number or small-diameter", o.length_unit));
+    if (!v)
+      throw ConfigError(fmt::format("--length-unit {}: must be a positive number or small-diameter", o.length_unit));
     length_unit = positive(*v, "--length-unit");
   }
   const double energy_unit = o.energy_unit > 0 ? o.energy_unit : length_unit * length_unit;
@@ -228,11 +231,12 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
   const auto check_box = [&](const io::DumpFrame& f) {
     for (int a = 0; a < d; ++a)
       if (std::abs(f.length[a] - L_dump) > 1e-12 * L_dump)
-        io::text_io::fail(o.dump, f.line,
-                      fmt::format("frame at step {}: the box is {} along {}, {} along x: granflow needs a {} box of "
-                                  "one side length (a {} only tilted in xy)",
-                                  f.step, f.length[a], "xyz"[a], L_dump, d == 3 ? "cubic" : "square",
-                                  d == 3 ? "cube" : "square"));
+        io::text_io::fail(
+            o.dump, f.line,
+            fmt::format("frame at step {}: the box is {} along {}, {} along x: granflow needs a {} box of "
+                        "one side length (a {} only tilted in xy)",
+                        f.step, f.length[a], "xyz"[a], L_dump, d == 3 ? "cubic" : "square",
+                        d == 3 ? "cube" : "square"));
   };
   check_box(frame);
   const double L = L_dump / length_unit;
@@ -243,9 +247,10 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
   const double r_small = *std::min_element(radius.begin(), radius.end());
   const double r_large = *std::max_element(radius.begin(), radius.end());
   if (std::abs(r_small - 0.5) > 1e-9)
-    notes.push_back(fmt::format("the small radius is {:.6g} code lengths, not 0.5 (2 R_S = 1): pass --length-unit "
-                                "small-diameter to make the small diameter the unit",
-                                r_small));
+    notes.push_back(
+        fmt::format("the small radius is {:.6g} code lengths, not 0.5 (2 R_S = 1): pass --length-unit "
+                    "small-diameter to make the small diameter the unit",
+                    r_small));
 
   // ---- rate and time step
   std::optional<double> rate = o.rate;
@@ -262,10 +267,11 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
   }
   const bool lab = o.velocities != "nonaffine";
   if (lab && !rate)
-    throw ConfigError(fmt::format("'{}': the shear rate is unknown, and lab-frame velocities need it: pass --rate "
-                                  "(gammadot in the dump's 1/time) or --log with a fix deform xy erate command (or "
-                                  "--velocities nonaffine)",
-                                  o.dump.string()));
+    throw ConfigError(
+        fmt::format("'{}': the shear rate is unknown, and lab-frame velocities need it: pass --rate "
+                    "(gammadot in the dump's 1/time) or --log with a fix deform xy erate command (or "
+                    "--velocities nonaffine)",
+                    o.dump.string()));
   if (rate && *rate < 0)
     throw ConfigError(fmt::format("shear rate {} ({}) is negative: granflow shears along +x", *rate, rate_source));
   const double gammadot = rate ? *rate * time_unit : kNaN;  // per code time
@@ -299,10 +305,10 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
     const LogSeries ls = log_series(*log, o.log, o.energy_column, true, notes);
     raw = ls.samples;
     per_atom = o.energy_per_atom == "yes" || (o.energy_per_atom == "auto" && log_normalised);
-    series_source = fmt::format("the thermo log '{}', {}: {} as potential_energy{}, -Pxy as shear_stress, Press as "
-                                "pressure, Xy / Ly as strain",
-                                o.log.string(), ls.blocks, o.energy_column,
-                                per_atom ? " (normalised output, times N)" : "");
+    series_source = fmt::format(
+        "the thermo log '{}', {}: {} as potential_energy{}, -Pxy as shear_stress, Press as "
+        "pressure, Xy / Ly as strain",
+        o.log.string(), ls.blocks, o.energy_column, per_atom ? " (normalised output, times N)" : "");
   }
   const auto code_time = [&](std::int64_t step) { return dt ? double(step) * *dt / time_unit : kNaN; };
   bool series_xy = !raw.empty(), series_pxy = !raw.empty(), series_press = !raw.empty(), series_tensor = !raw.empty();
@@ -313,7 +319,8 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
     for (int a = 0; a < d; ++a)
       for (int c = 0; c < d; ++c) series_tensor = series_tensor && std::isfinite(s.p[a][c]);
   }
-  if (raw.empty()) unknown.emplace_back("the energy series (no --log or --series: /granflow/series is empty)");
+  if (raw.empty())
+    unknown.emplace_back("the energy series (no --log or --series: /granflow/series is empty)");
   else {
     if (!series_pxy) unknown.emplace_back("series shear_stress (no Pxy column)");
     if (!series_press) unknown.emplace_back("series pressure (no Press column)");
@@ -352,9 +359,12 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
       io::Sample s;
       s.step = r.step;
       s.time = code_time(r.step);
-      if (series_xy) s.strain = cont[i] / (std::isfinite(r.ly) ? r.ly : L_dump) + strain_shift;
-      else if (rate && dt) s.strain = xy0 / L_dump + strain_shift + *rate * *dt * double(r.step - frame.step);
-      else s.strain = kNaN;
+      if (series_xy)
+        s.strain = cont[i] / (std::isfinite(r.ly) ? r.ly : L_dump) + strain_shift;
+      else if (rate && dt)
+        s.strain = xy0 / L_dump + strain_shift + *rate * *dt * double(r.step - frame.step);
+      else
+        s.strain = kNaN;
       s.observables.potential_energy = r.energy * (per_atom ? double(n) : 1.0) / energy_unit;
       s.observables.kinetic_energy = kNaN;
       s.observables.pressure = r.press / stress_unit;
@@ -363,7 +373,8 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
       s.observables.coordination_no_rattlers = kNaN;
       s.observables.pressure_tensor.assign(static_cast<std::size_t>(d * d), kNaN);
       for (int a = 0; a < d; ++a)
-        for (int c = 0; c < d; ++c) s.observables.pressure_tensor[static_cast<std::size_t>(a * d + c)] = r.p[a][c] / stress_unit;
+        for (int c = 0; c < d; ++c)
+          s.observables.pressure_tensor[static_cast<std::size_t>(a * d + c)] = r.p[a][c] / stress_unit;
       samples.push_back(std::move(s));
     }
   }
@@ -382,21 +393,24 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
     while (check.next(g)) {
       check_box(g);
       if (g.step <= prev_step)
-        io::text_io::fail(o.dump, g.line, fmt::format("frame {} has step {}, not after the previous frame's {}: a frame is "
-                                                  "repeated or out of order",
-                                                  check.frames_read(), g.step, prev_step));
+        io::text_io::fail(o.dump, g.line,
+                          fmt::format("frame {} has step {}, not after the previous frame's {}: a frame is "
+                                      "repeated or out of order",
+                                      check.frames_read(), g.step, prev_step));
       if (g.radius != dump_radius)
         io::text_io::fail(o.dump, g.line, fmt::format("the radii at step {} differ from the first frame's", g.step));
       // Frames of one dump come every N steps: a gap of 2N, 3N, ... is a
       // missing frame (another gap, such as a last frame written at the
       // end of a run, is not).
       const std::int64_t gap = g.step - prev_step;
-      if (check.frames_read() == 2) interval = gap;
+      if (check.frames_read() == 2)
+        interval = gap;
       else if (gap > interval && gap % interval == 0 && !o.allow_gaps)
-        io::text_io::fail(o.dump, g.line, fmt::format("frame {} is at step {}, {} steps after the previous frame, but the "
-                                                  "frames before came every {} steps: a frame is missing (pass "
-                                                  "--allow-gaps to import it anyway)",
-                                                  check.frames_read(), g.step, g.step - prev_step, interval));
+        io::text_io::fail(o.dump, g.line,
+                          fmt::format("frame {} is at step {}, {} steps after the previous frame, but the "
+                                      "frames before came every {} steps: a frame is missing (pass "
+                                      "--allow-gaps to import it anyway)",
+                                      check.frames_read(), g.step, g.step - prev_step, interval));
       const double expected = rate && dt ? *rate * L_dump * *dt * double(g.step - prev_step) : 0.0;
       prev_cont = unwrap_tilt(prev_raw, prev_cont, g.xy, L_dump, expected);
       prev_raw = g.xy;
@@ -420,9 +434,10 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
   config.output.steady_strain = o.steady_strain;
   config.shear.strain = std::max(0.0, frame_strain.back());  // the strain the dump reaches
   if (!(config.system.volume_fraction > 0 && config.system.volume_fraction < 1))
-    io::text_io::fail(o.dump, frame.line, fmt::format("the volume fraction of the particles in the box is {:.6g}, not in "
-                                                   "(0, 1): check --length-unit and the radius column",
-                                                   config.system.volume_fraction));
+    io::text_io::fail(o.dump, frame.line,
+                      fmt::format("the volume fraction of the particles in the box is {:.6g}, not in "
+                                  "(0, 1): check --length-unit and the radius column",
+                                  config.system.volume_fraction));
   io::RunHeader header;
   header.dimension = d;
   header.contents = io::RunContents::md();
@@ -445,22 +460,24 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
   }
   p.emplace_back("lammps_version", log ? (log->version.empty() ? "unknown (no version line in the log)" : log->version)
                                        : "unknown (no log)");
-  p.emplace_back("import_units",
-                 fmt::format("granflow's units in the dump's: length (2 R_S) {:.17g}, time (sqrt(m/k_s)) {:.17g}, energy "
-                             "(k_s (2 R_S)^2) {:.17g}, stress {:.17g}; positions shifted by the box origin ({:.17g}, {:.17g}, "
-                             "{:.17g}); {} and {} columns",
-                             length_unit, time_unit, energy_unit, stress_unit, frame.lo[0], frame.lo[1], frame.lo[2],
-                             reader.position_columns(), reader.radius_column()));
+  p.emplace_back(
+      "import_units",
+      fmt::format("granflow's units in the dump's: length (2 R_S) {:.17g}, time (sqrt(m/k_s)) {:.17g}, energy "
+                  "(k_s (2 R_S)^2) {:.17g}, stress {:.17g}; positions shifted by the box origin ({:.17g}, {:.17g}, "
+                  "{:.17g}); {} and {} columns",
+                  length_unit, time_unit, energy_unit, stress_unit, frame.lo[0], frame.lo[1], frame.lo[2],
+                  reader.position_columns(), reader.radius_column()));
   const std::string velocity_note =
-      lab ? fmt::format("lab-frame velocities ({}): the affine flow gammadot (y - ylo) e_x at each particle's own "
-                        "dumped y was subtracted, gammadot = {:.17g} per dump time{}",
-                        o.velocities == "sllod" ? "fix nvt/sllod, lab frame" : "fix deform remap " +
-                            std::string(o.velocities == "remap-v" ? "v" : "x"),
-                        *rate,
-                        o.velocities == "remap-x"
-                            ? "; with remap x a particle that crossed the y boundary keeps a velocity off by "
-                              "gammadot L until collisions relax it"
-                            : "")
+      lab ? fmt::format(
+                "lab-frame velocities ({}): the affine flow gammadot (y - ylo) e_x at each particle's own "
+                "dumped y was subtracted, gammadot = {:.17g} per dump time{}",
+                o.velocities == "sllod" ? "fix nvt/sllod, lab frame"
+                                        : "fix deform remap " + std::string(o.velocities == "remap-v" ? "v" : "x"),
+                *rate,
+                o.velocities == "remap-x"
+                    ? "; with remap x a particle that crossed the y boundary keeps a velocity off by "
+                      "gammadot L until collisions relax it"
+                    : "")
           : "the dump's velocities are already nonaffine (--velocities nonaffine): stored as they are";
   p.emplace_back("import_velocities", velocity_note);
   p.emplace_back("import_rate", rate ? fmt::format("{:.17g} per dump time, from {}; shear.rate = gammadot t0 with t0 = "
@@ -469,11 +486,12 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
                                      : "unknown");
   p.emplace_back("import_timestep", dt ? fmt::format("{:.17g} dump time, from {}", *dt, dt_source) : "unknown");
   p.emplace_back("import_strain",
-                 o.initial_strain ? fmt::format("xy tilt / L unwrapped across flips, the first frame's strain set to {:.17g} "
-                                                "(--initial-strain)",
-                                                *o.initial_strain)
-                                  : "xy tilt / L unwrapped across flips (a flip changes xy by +-L); flips before the first "
-                                    "frame are unknown");
+                 o.initial_strain
+                     ? fmt::format("xy tilt / L unwrapped across flips, the first frame's strain set to {:.17g} "
+                                   "(--initial-strain)",
+                                   *o.initial_strain)
+                     : "xy tilt / L unwrapped across flips (a flip changes xy by +-L); flips before the first "
+                       "frame are unknown");
   p.emplace_back("import_energy_series", series_source.empty() ? "none" : series_source);
   p.emplace_back("import_unknown", fmt::format("{}", fmt::join(unknown, "; ")));
   header.config_toml = to_toml(config, false);
@@ -513,8 +531,10 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
           for (int a = 0; a < D; ++a) out.position[k * D + a] = r[a];
         }
       };
-      if (d == 3) place.template operator()<3>();
-      else place.template operator()<2>();
+      if (d == 3)
+        place.template operator()<3>();
+      else
+        place.template operator()<2>();
       const auto e = energy_at.find(frame.step);
       out.observables.potential_energy = e == energy_at.end() ? kNaN : e->second;
       out.observables.kinetic_energy = kNaN;

@@ -15,13 +15,17 @@ Progress::Progress(std::string label, std::int64_t total_steps, std::int64_t par
 static std::string clock_text(double seconds) {
   if (!(seconds >= 0) || seconds > 1e8) return "--:--";
   const auto s = static_cast<long long>(seconds + 0.5);
-  return s >= 3600 ? fmt::format("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60) : fmt::format("{}:{:02}", s / 60, s % 60);
+  return s >= 3600 ? fmt::format("{}:{:02}:{:02}", s / 3600, s / 60 % 60, s % 60)
+                   : fmt::format("{}:{:02}", s / 60, s % 60);
 }
 
 void Progress::update(std::int64_t step, double strain) {
   if (quiet_) return;
   const auto now = std::chrono::steady_clock::now();
-  if (first_step_ < 0) { first_step_ = step; start_ = now; }
+  if (first_step_ < 0) {
+    first_step_ = step;
+    start_ = now;
+  }
   const double since_last = std::chrono::duration<double>(now - last_).count();
   if (since_last < (tty_ ? 0.5 : 10.0) && step < total_) return;
   last_ = now;
@@ -31,8 +35,10 @@ void Progress::update(std::int64_t step, double strain) {
   const double eta = done > 0 ? elapsed * double(total_ - step) / done : -1.0;
   const std::string text = fmt::format("{}: step {}/{}  strain {:.4f}  {:.3g} atom-steps/s  ETA {}", label_, step,
                                        total_, strain, rate, clock_text(eta));
-  if (tty_) std::fprintf(stderr, "\r%-100s", text.c_str());
-  else std::fprintf(stderr, "%s\n", text.c_str());
+  if (tty_)
+    std::fprintf(stderr, "\r%-100s", text.c_str());
+  else
+    std::fprintf(stderr, "%s\n", text.c_str());
   std::fflush(stderr);
   printed_ = true;
 }

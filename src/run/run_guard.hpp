@@ -21,9 +21,10 @@ std::string kept_checkpoint_note(const std::filesystem::path& checkpoint);
 template <int D>
 void check_finite_state(const Particles<D>& p, std::int64_t step, const std::filesystem::path& checkpoint) {
   if (auto i = first_non_finite(p))
-    throw NonFiniteError(fmt::format("the run went non-finite at step {}: particle {} (tag) has a non-finite "
-                                     "position, velocity or force; {}",
-                                     step, p.tag[*i], kept_checkpoint_note(checkpoint)));
+    throw NonFiniteError(
+        fmt::format("the run went non-finite at step {}: particle {} (tag) has a non-finite "
+                    "position, velocity or force; {}",
+                    step, p.tag[*i], kept_checkpoint_note(checkpoint)));
 }
 
 // The same for the sampled energies and pressure (a runaway particle
@@ -36,9 +37,10 @@ void check_finite_sums(const Particles<D>& p, std::int64_t step, const std::file
   std::size_t fastest = 0;
   for (std::size_t i = 0; i < p.size(); ++i)
     if (norm2(p.velocity[i]) > norm2(p.velocity[fastest])) fastest = i;
-  throw NonFiniteError(fmt::format("the run went non-finite at step {}: the energies overflowed (fastest particle {} "
-                                   "(tag)); {}",
-                                   step, p.tag[fastest], kept_checkpoint_note(checkpoint)));
+  throw NonFiniteError(
+      fmt::format("the run went non-finite at step {}: the energies overflowed (fastest particle {} "
+                  "(tag)); {}",
+                  step, p.tag[fastest], kept_checkpoint_note(checkpoint)));
 }
 
 // Flushes the run file, then writes checkpoint c with the particle arrays

@@ -32,8 +32,8 @@ namespace {
 void require_folder(const fs::path& file, const char* what) {
   const fs::path parent = fs::absolute(file).parent_path();
   if (!fs::is_directory(parent))
-    throw io::IoError(fmt::format("cannot create {} '{}': directory '{}' does not exist", what, file.string(),
-                              parent.string()));
+    throw io::IoError(
+        fmt::format("cannot create {} '{}': directory '{}' does not exist", what, file.string(), parent.string()));
 }
 
 // No output may be another output or the input, whatever --overwrite says:
@@ -43,21 +43,23 @@ void refuse_clashing_outputs(const DriverOptions& o, const Config& config, const
     throw ConfigError(fmt::format("-o '{}': give the run file's name", o.output.string()));
   const fs::path initial = config.system.random_start() ? fs::path() : fs::path(config.system.initial);
   std::vector<io::NamedPath> inputs;
-  if (!initial.empty()) inputs = {{initial, "system.initial"}, {checkpoint_path_for(initial), "the checkpoint of system.initial"}};
+  if (!initial.empty())
+    inputs = {{initial, "system.initial"}, {checkpoint_path_for(initial), "the checkpoint of system.initial"}};
   refuse_clashes({{o.output, "-o"}, {checkpoint, "the checkpoint"}, {o.summary_json, "--summary-json"}}, inputs);
 }
 
 }  // namespace
 
 std::optional<io::Checkpoint> prepare_outputs(const DriverOptions& o, const Config& config,
-                                          const std::vector<std::string>& ignored) {
+                                              const std::vector<std::string>& ignored) {
   const fs::path checkpoint = checkpoint_path_for(o.output);
   refuse_clashing_outputs(o, config, checkpoint);
   require_folder(o.output, "the run file");
   if (!o.summary_json.empty()) require_folder(o.summary_json, "the summary");
   if (o.resume) {
     if (!fs::exists(checkpoint))
-      throw io::IoError(fmt::format("--resume: no checkpoint '{}' next to '{}'", checkpoint.string(), o.output.string()));
+      throw io::IoError(
+          fmt::format("--resume: no checkpoint '{}' next to '{}'", checkpoint.string(), o.output.string()));
     if (!fs::exists(o.output))
       throw io::IoError(fmt::format("--resume: run file '{}' is missing (its checkpoint exists)", o.output.string()));
     io::Checkpoint c = io::read_checkpoint(checkpoint);
@@ -70,14 +72,16 @@ std::optional<io::Checkpoint> prepare_outputs(const DriverOptions& o, const Conf
     for (auto& k : differing_keys(stored, config))
       if (std::find(ignored.begin(), ignored.end(), k) == ignored.end()) diff.push_back(k);
     if (!diff.empty())
-      throw ConfigError(fmt::format("--resume: '{}' was made by another config (differs in {}); use its config or a new -o",
-                                    o.output.string(), fmt::join(diff, ", ")));
+      throw ConfigError(
+          fmt::format("--resume: '{}' was made by another config (differs in {}); use its config or a new -o",
+                      o.output.string(), fmt::join(diff, ", ")));
     return c;
   }
   if (o.overwrite) return std::nullopt;
   for (const fs::path& p : {o.output, checkpoint, o.summary_json})
     if (!p.empty() && fs::exists(p))
-      throw io::IoError(fmt::format("'{}' exists; pass --overwrite to replace it or --resume to continue the run", p.string()));
+      throw io::IoError(
+          fmt::format("'{}' exists; pass --overwrite to replace it or --resume to continue the run", p.string()));
   return std::nullopt;
 }
 

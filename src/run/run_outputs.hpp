@@ -24,11 +24,10 @@ void apply_thread_option(const DriverOptions& options);
 // another config (ConfigError naming the keys); with --resume returns the
 // checkpoint to continue from. Keys in `ignored` may differ on resume.
 std::optional<io::Checkpoint> prepare_outputs(const DriverOptions& options, const Config& config,
-                                          const std::vector<std::string>& ignored = {"output.checkpoint_every"});
+                                              const std::vector<std::string>& ignored = {"output.checkpoint_every"});
 
 // The record a resumed run adds to its provenance.
 io::ResumeRecord resume_record(const DriverOptions& options);
-
 
 // One log line on stderr unless quiet.
 void log_line(const DriverOptions& options, const std::string& text);

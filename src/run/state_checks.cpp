@@ -66,7 +66,7 @@ std::optional<io::InitialState> load_initial_state(Config& c, const std::set<std
   if (!c.system.random_start()) {
     // A granflow file records its dimension; text formats are read in system.dimension.
     s = io::read_initial_state(c.system.initial, given.count("system.dimension") ? c.system.dimension : 0,
-                           c.system.dimension);
+                               c.system.dimension);
     adopt_state_file(c, given, *s);
   }
   check_initial_state(c, s ? &*s : nullptr);

@@ -22,8 +22,8 @@ void agree(const std::set<std::string>& given, const char* key, double value, do
   if (!given.count(key)) return;
   const bool same = exact ? value == file_value : std::abs(value - file_value) <= 1e-3 * std::abs(file_value);
   if (!same)
-    throw ConfigError(fmt::format("{} = {:g} but '{}' holds {:.6g}; leave {} unset to take the file's", key, value, file,
-                                  file_value, key));
+    throw ConfigError(fmt::format("{} = {:g} but '{}' holds {:.6g}; leave {} unset to take the file's", key, value,
+                                  file, file_value, key));
 }
 
 }  // namespace

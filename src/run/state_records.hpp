@@ -44,9 +44,9 @@ std::vector<Vec<D>> unflatten(const std::vector<double>& v) {
 
 template <int D>
 // `libraries`: the driver's own library versions, added to the provenance.
-io::RunHeader run_header(const Particles<D>& p, double box_length, const std::string& config_toml, const std::string& mode,
-                     const io::RunContents& contents, const std::string& command_line,
-                     const std::vector<std::pair<std::string, std::string>>& libraries = {}) {
+io::RunHeader run_header(const Particles<D>& p, double box_length, const std::string& config_toml,
+                         const std::string& mode, const io::RunContents& contents, const std::string& command_line,
+                         const std::vector<std::pair<std::string, std::string>>& libraries = {}) {
   io::RunHeader h;
   h.dimension = D;
   h.contents = contents;
@@ -91,7 +91,7 @@ io::ParticleRows tag_order_rows(const std::vector<Vec<D>>& v, TagIndex index, Ma
 // written, so it must be written before p changes.
 template <int D>
 io::Frame frame_of(const Particles<D>& p, const Box<D>& box, std::int64_t step, double time, double strain,
-               TagIndex index = nullptr) {
+                   TagIndex index = nullptr) {
   io::Frame fr;
   fr.step = step;
   fr.time = time;
@@ -99,8 +99,8 @@ io::Frame frame_of(const Particles<D>& p, const Box<D>& box, std::int64_t step, 
   Box<D> folded = box;
   folded.offset = box.wrapped_offset();
   fr.lees_edwards_offset = folded.offset;
-  fr.position_rows = tag_order_rows(p.position, index ? index : tag_index(p),
-                                    [folded](const Vec<D>& r) { return folded.wrap(r); });
+  fr.position_rows =
+      tag_order_rows(p.position, index ? index : tag_index(p), [folded](const Vec<D>& r) { return folded.wrap(r); });
   return fr;
 }
 

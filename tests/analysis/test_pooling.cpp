@@ -95,11 +95,13 @@ void expect_same(const Pipeline& pa, const Pipeline& pb) {
 
 template <int D>
 void expect_pooling_exact() {
-  const fs::path dir = fs::temp_directory_path() / ("granflow_pool_" + std::to_string(D) + "_" + std::to_string(getpid()));
+  const fs::path dir =
+      fs::temp_directory_path() / ("granflow_pool_" + std::to_string(D) + "_" + std::to_string(getpid()));
   fs::create_directories(dir);
   const double L = 8;
   std::vector<Snapshot<D>> snaps;
-  for (int k = 0; k < 4; ++k) snaps.push_back(test::random_snapshot<D>(D == 3 ? 400 : 150, L, (0.3 * k - 0.5) * L / 2, 40 + k));
+  for (int k = 0; k < 4; ++k)
+    snaps.push_back(test::random_snapshot<D>(D == 3 ? 400 : 150, L, (0.3 * k - 0.5) * L / 2, 40 + k));
   write_run<D>(dir / "a.h5", {snaps[0], snaps[1]}, 0);
   write_run<D>(dir / "b.h5", {snaps[2], snaps[3]}, 2);
   write_run<D>(dir / "both.h5", snaps, 0);

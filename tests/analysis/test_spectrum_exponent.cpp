@@ -45,8 +45,8 @@ Snapshot<D> power_law_snapshot(double beta, double offset, int shells, int per_s
     if (lead < 0) continue;
     const double e = std::pow(k.q[q] * dk, beta - (D - 1));
     const double amplitude = std::sqrt(8 * e / (rho * n * n));
-    const std::complex<double> shift = std::polar(1.0, phase(rng) + 2 * M_PI * 0.25 / per_side *
-                                                                        (k.n[q][0] + k.n[q][1] + (D == 3 ? k.n[q][D - 1] : 0)));
+    const std::complex<double> shift = std::polar(
+        1.0, phase(rng) + 2 * M_PI * 0.25 / per_side * (k.n[q][0] + k.n[q][1] + (D == 3 ? k.n[q][D - 1] : 0)));
     for (std::size_t i = 0; i < s.size(); ++i) {
       std::complex<double> p = shift;
       for (int a = 0; a < D; ++a) p *= root[((k.n[q][a] * site[i][a]) % per_side + per_side) % per_side];

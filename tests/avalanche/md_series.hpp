@@ -20,11 +20,11 @@ inline constexpr double kTestMeanDiameter = 1.2;  // d_m of the default mixture,
 struct SeriesSpec {
   Truth truth;
   int dimension = 3;
-  double noise0 = 0.1;        // noise std at L = L0, in units of the smallest avalanche
+  double noise0 = 0.1;  // noise std at L = L0, in units of the smallest avalanche
   double l0 = 8;
-  double rate = 0.05;         // avalanches per sample
+  double rate = 0.05;  // avalanches per sample
   std::size_t samples = 20000;
-  double strain_end = 2.0;    // strain grows linearly from 0
+  double strain_end = 2.0;  // strain grows linearly from 0
 };
 
 inline EnergySeries md_like_series(double box_length, const SeriesSpec& spec, std::mt19937_64& rng) {

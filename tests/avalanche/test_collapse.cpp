@@ -23,9 +23,9 @@ TEST(Collapse, FitRecoversTruthWithinInterval) {
   const auto fit = fit_collapse(fit_curves(data, edges, settings), settings.bounds);
   ASSERT_TRUE(fit);
   const auto boot = bootstrap_collapse(data, edges, settings, 100, 11, 0.95, Start{fit->tau, fit->d_f});
-  std::printf("tau %.4f [%.4f, %.4f]  d_f %.4f [%.4f, %.4f]  quality %.3f  used %zu evals %zu fail %d\n",
-              fit->tau, boot.tau_low, boot.tau_high, fit->d_f, boot.d_f_low, boot.d_f_high, fit->quality,
-              fit->points_used, fit->evaluations, boot.failures);
+  std::printf("tau %.4f [%.4f, %.4f]  d_f %.4f [%.4f, %.4f]  quality %.3f  used %zu evals %zu fail %d\n", fit->tau,
+              boot.tau_low, boot.tau_high, fit->d_f, boot.d_f_low, boot.d_f_high, fit->quality, fit->points_used,
+              fit->evaluations, boot.failures);
   EXPECT_EQ(boot.failures, 0);
   EXPECT_LE(boot.tau_low, truth.tau);
   EXPECT_GE(boot.tau_high, truth.tau);
@@ -37,7 +37,6 @@ TEST(Collapse, FitRecoversTruthWithinInterval) {
   // A good collapse scores about 1 (residuals of the size of the errors).
   EXPECT_LT(fit->quality, 2.0);
 }
-
 
 // Over repeated draws the 95% intervals must cover the truth at about their
 // nominal rate. With 40 draws and true coverage 0.95 the count is 38 +- 1.4;
@@ -61,8 +60,8 @@ TEST(Collapse, IntervalsCoverTruthAtNominalRate) {
     tau_width += (boot.tau_high - boot.tau_low) / kDraws;
     d_f_width += (boot.d_f_high - boot.d_f_low) / kDraws;
   }
-  std::printf("coverage over %d draws: tau %d (mean width %.3f), d_f %d (mean width %.3f)\n", kDraws,
-              tau_covered, tau_width, d_f_covered, d_f_width);
+  std::printf("coverage over %d draws: tau %d (mean width %.3f), d_f %d (mean width %.3f)\n", kDraws, tau_covered,
+              tau_width, d_f_covered, d_f_width);
   EXPECT_GE(tau_covered, 33);
   EXPECT_GE(d_f_covered, 33);
   EXPECT_LT(tau_width, 0.25);

@@ -107,15 +107,15 @@ TEST(FssaThreshold, PerRunThresholdsBiasTheJointFit) {
     const RouteResult r = analyse_route(runs, o);
     ASSERT_TRUE(r.fit);
     const Fit own = per_run_fit(r.runs, o.fit);
-    std::printf("draw %d: common tau %.3f d_f %.3f   per-run tau %.3f d_f %.3f\n", k, r.fit->best.tau,
-                r.fit->best.d_f, own.tau, own.d_f);
+    std::printf("draw %d: common tau %.3f d_f %.3f   per-run tau %.3f d_f %.3f\n", k, r.fit->best.tau, r.fit->best.d_f,
+                own.tau, own.d_f);
     common_tau += (r.fit->best.tau - 1.3) / kDraws;
     common_d_f += (r.fit->best.d_f - 2.5) / kDraws;
     own_tau += (own.tau - 1.3) / kDraws;
     own_d_f += (own.d_f - 2.5) / kDraws;
   }
-  std::printf("mean bias: common tau %+.3f d_f %+.3f   per-run tau %+.3f d_f %+.3f\n", common_tau, common_d_f,
-              own_tau, own_d_f);
+  std::printf("mean bias: common tau %+.3f d_f %+.3f   per-run tau %+.3f d_f %+.3f\n", common_tau, common_d_f, own_tau,
+              own_d_f);
   EXPECT_LT(std::abs(common_tau), 0.05);
   EXPECT_LT(std::abs(common_d_f), 0.15);
   EXPECT_LT(own_tau, -0.15);

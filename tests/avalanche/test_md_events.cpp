@@ -122,8 +122,8 @@ TEST(MdEvents, RelativeThresholdFollowsTheNoise) {
 }
 
 TEST(MdEvents, StepNoiseIsTheMedianAbsoluteIncrement) {
-  EXPECT_DOUBLE_EQ(step_noise({0, 1, 3, 6}), 2.0);         // |dU| = 1, 2, 3
-  EXPECT_DOUBLE_EQ(step_noise({0, 1, 3, 6, 10}), 2.5);     // 1, 2, 3, 4
+  EXPECT_DOUBLE_EQ(step_noise({0, 1, 3, 6}), 2.0);      // |dU| = 1, 2, 3
+  EXPECT_DOUBLE_EQ(step_noise({0, 1, 3, 6, 10}), 2.5);  // 1, 2, 3, 4
   EXPECT_DOUBLE_EQ(step_noise({5}), 0.0);
 }
 
@@ -152,7 +152,7 @@ TEST(MdEvents, MergeJoinsDropsAcrossSmallRises) {
   ASSERT_EQ(merged.size(), 1u);
   EXPECT_NEAR(merged.energy_drop[0], 1.75, 1e-12);
   EXPECT_EQ(merged.step[0], 1000);
-  EXPECT_DOUBLE_EQ(merged.duration[0], 0.5 * 5);  // samples 10 to 15
+  EXPECT_DOUBLE_EQ(merged.duration[0], 0.5 * 5);   // samples 10 to 15
   EXPECT_EQ(find_drops(s, 0.0, 0.04).size(), 2u);  // the rise 0.05 is above 0.04
   // The cut applies to the merged size: 1.5 keeps the merged drop only.
   EXPECT_EQ(find_drops(s, 1.5, 0.1).size(), 1u);

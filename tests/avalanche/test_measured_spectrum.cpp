@@ -53,7 +53,7 @@ TEST(MeasuredSpectrum, ReadsTheAnalyzeAttribute) {
     io::h5::File mixed = io::h5::create_file(dir / "mixed.h5", false);
     io::h5::write_attribute(io::h5::create_group(mixed, "/analysis/spectrum"), "exponent", 0.4);
     io::h5::write_attribute(io::h5::create_group(mixed, "/granflow/provenance"), "input_modes",
-                        std::vector<std::string>{"md", "aqs"});
+                            std::vector<std::string>{"md", "aqs"});
     io::h5::File e = io::h5::create_file(dir / "noexp.h5", false);
     io::h5::create_group(e, "/analysis/spectrum");
     io::h5::File old = io::h5::create_file(dir / "old.h5", false);

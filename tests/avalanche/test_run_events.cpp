@@ -152,10 +152,14 @@ TEST_F(RunEventsTest, MdDropsComeFromTheSeries) {
     // two samples) and 0.2 at sample 150; strain 0.01 per sample.
     double u = 1, sigma = 0.1;
     for (int i = 0; i < 200; ++i) {
-      if (i == 121 || i == 122) u -= 0.2, sigma -= 0.01;
-      else if (i == 151) u -= 0.2, sigma -= 0.005;
-      else if (i == 31) u -= 0.3;  // before the steady state: not counted
-      else if (i > 0) u += 0.01, sigma += 0.0001;
+      if (i == 121 || i == 122)
+        u -= 0.2, sigma -= 0.01;
+      else if (i == 151)
+        u -= 0.2, sigma -= 0.005;
+      else if (i == 31)
+        u -= 0.3;  // before the steady state: not counted
+      else if (i > 0)
+        u += 0.01, sigma += 0.0001;
       io::Sample s;
       s.step = 10 * i;
       s.time = 0.1 * i;

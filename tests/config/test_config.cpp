@@ -54,15 +54,44 @@ void expect_same(const Config& a, const Config& b) {
   EXPECT_EQ(a.output.steady_strain, b.output.steady_strain);
 }
 
-const std::vector<std::string> kAllKeys = {
-    "system.dimension", "system.particles", "system.volume_fraction", "system.size_ratio",
-    "system.seed", "system.initial", "system.initial_strain", "contact.stiffness", "contact.restitution",
-    "contact.law", "shear.rate", "shear.strain", "shear.scheme", "md.dt", "md.skin", "md.steps",
-    "packing.relax", "packing.relax_kinetic_energy", "packing.relax_max_steps",
-    "minimise.force_tolerance", "minimise.max_iterations",
-    "aqs.strain_step", "aqs.strain", "aqs.minimiser", "aqs.tolerance_kind", "aqs.force_norm", "aqs.refine", "aqs.min_strain_step", "aqs.max_strain_step", "aqs.event_threshold", "aqs.moved_threshold",
-    "aqs.field_min_drop", "aqs.snapshot_every", "output.sample_every",
-    "output.rattler_every", "output.snapshot_every", "output.checkpoint_every", "output.steady_strain"};
+const std::vector<std::string> kAllKeys = {"system.dimension",
+                                           "system.particles",
+                                           "system.volume_fraction",
+                                           "system.size_ratio",
+                                           "system.seed",
+                                           "system.initial",
+                                           "system.initial_strain",
+                                           "contact.stiffness",
+                                           "contact.restitution",
+                                           "contact.law",
+                                           "shear.rate",
+                                           "shear.strain",
+                                           "shear.scheme",
+                                           "md.dt",
+                                           "md.skin",
+                                           "md.steps",
+                                           "packing.relax",
+                                           "packing.relax_kinetic_energy",
+                                           "packing.relax_max_steps",
+                                           "minimise.force_tolerance",
+                                           "minimise.max_iterations",
+                                           "aqs.strain_step",
+                                           "aqs.strain",
+                                           "aqs.minimiser",
+                                           "aqs.tolerance_kind",
+                                           "aqs.force_norm",
+                                           "aqs.refine",
+                                           "aqs.min_strain_step",
+                                           "aqs.max_strain_step",
+                                           "aqs.event_threshold",
+                                           "aqs.moved_threshold",
+                                           "aqs.field_min_drop",
+                                           "aqs.snapshot_every",
+                                           "output.sample_every",
+                                           "output.rattler_every",
+                                           "output.snapshot_every",
+                                           "output.checkpoint_every",
+                                           "output.steady_strain"};
 
 // Every field differs from its default; floats chosen to need all 17 digits.
 Config non_default() {
@@ -115,8 +144,10 @@ std::vector<std::string> printed_keys(const std::string& text) {
   std::string line, section;
   while (std::getline(in, line)) {
     if (line.empty() || line[0] == '#') continue;
-    if (line[0] == '[') section = line.substr(1, line.size() - 2);
-    else keys.push_back(section + "." + line.substr(0, line.find(" = ")));
+    if (line[0] == '[')
+      section = line.substr(1, line.size() - 2);
+    else
+      keys.push_back(section + "." + line.substr(0, line.find(" = ")));
   }
   return keys;
 }
@@ -210,12 +241,12 @@ TEST_F(ConfigFiles, OverridesApplyAfterFileAndLaterOnesWin) {
   auto file = write("run.toml",
                     "[system]\nparticles = 100\ninitial = \"from_file.xyz\"\n"
                     "[shear]\nrate = 0.001\n");
-  Config c = load_config(file, {"system.particles=200", "md.steps = 5", "system.particles=300",
-                                "system.initial=\"state.xyz\""});
+  Config c = load_config(
+      file, {"system.particles=200", "md.steps = 5", "system.particles=300", "system.initial=\"state.xyz\""});
   EXPECT_EQ(c.system.particles, 300);
   EXPECT_EQ(c.md.steps, 5);
   EXPECT_EQ(c.system.initial, "state.xyz");
-  EXPECT_EQ(c.shear.rate, 0.001);  // from the file, not overridden
+  EXPECT_EQ(c.shear.rate, 0.001);                                  // from the file, not overridden
   EXPECT_EQ(c.contact.restitution, Config{}.contact.restitution);  // default
 }
 
@@ -239,24 +270,49 @@ TEST_F(ConfigFiles, RejectionsNameTheKey) {
   struct Bad {
     std::string key, value;
   };
-  const std::vector<Bad> cases = {
-      {"system.dimension", "1"}, {"system.dimension", "4"}, {"system.dimension", "\"3\""},
-      {"system.particles", "7"}, {"system.particles", "2"}, {"system.particles", "\"many\""},
-      {"system.volume_fraction", "0"}, {"system.volume_fraction", "1"},
-      {"system.volume_fraction", "nan"}, {"system.size_ratio", "0.99"},
-      {"system.size_ratio", "inf"}, {"system.seed", "-1"}, {"system.seed", "1.0"},
-      {"system.initial", "\"\""}, {"system.initial", "3"}, {"system.initial", "true"},
-      {"contact.stiffness", "0"}, {"contact.stiffness", "-inf"}, {"contact.stiffness", "[1.0]"},
-      {"contact.restitution", "0"}, {"contact.restitution", "1.01"},
-      {"contact.law", "\"hooke\""}, {"contact.law", "\"Hertz\""}, {"contact.law", "1"},
-      {"shear.rate", "-1e-5"}, {"shear.rate", "+inf"}, {"shear.strain", "-1"},
-      {"shear.scheme", "\"SLLOD\""}, {"shear.scheme", "\"lees-edwards\""}, {"shear.scheme", "1"},
-      {"md.dt", "-0.001"}, {"md.dt", "nan"}, {"md.skin", "0"}, {"md.skin", "{ a = 1 }"},
-      {"md.steps", "-1"}, {"packing.relax_kinetic_energy", "0"},
-      {"packing.relax_kinetic_energy", "inf"}, {"packing.relax_max_steps", "0"},
-      {"output.sample_every", "0"}, {"output.snapshot_every", "-0.1"},
-      {"output.checkpoint_every", "-1"}, {"output.steady_strain", "-1"},
-      {"output.steady_strain", "1979-05-27"}};
+  const std::vector<Bad> cases = {{"system.dimension", "1"},
+                                  {"system.dimension", "4"},
+                                  {"system.dimension", "\"3\""},
+                                  {"system.particles", "7"},
+                                  {"system.particles", "2"},
+                                  {"system.particles", "\"many\""},
+                                  {"system.volume_fraction", "0"},
+                                  {"system.volume_fraction", "1"},
+                                  {"system.volume_fraction", "nan"},
+                                  {"system.size_ratio", "0.99"},
+                                  {"system.size_ratio", "inf"},
+                                  {"system.seed", "-1"},
+                                  {"system.seed", "1.0"},
+                                  {"system.initial", "\"\""},
+                                  {"system.initial", "3"},
+                                  {"system.initial", "true"},
+                                  {"contact.stiffness", "0"},
+                                  {"contact.stiffness", "-inf"},
+                                  {"contact.stiffness", "[1.0]"},
+                                  {"contact.restitution", "0"},
+                                  {"contact.restitution", "1.01"},
+                                  {"contact.law", "\"hooke\""},
+                                  {"contact.law", "\"Hertz\""},
+                                  {"contact.law", "1"},
+                                  {"shear.rate", "-1e-5"},
+                                  {"shear.rate", "+inf"},
+                                  {"shear.strain", "-1"},
+                                  {"shear.scheme", "\"SLLOD\""},
+                                  {"shear.scheme", "\"lees-edwards\""},
+                                  {"shear.scheme", "1"},
+                                  {"md.dt", "-0.001"},
+                                  {"md.dt", "nan"},
+                                  {"md.skin", "0"},
+                                  {"md.skin", "{ a = 1 }"},
+                                  {"md.steps", "-1"},
+                                  {"packing.relax_kinetic_energy", "0"},
+                                  {"packing.relax_kinetic_energy", "inf"},
+                                  {"packing.relax_max_steps", "0"},
+                                  {"output.sample_every", "0"},
+                                  {"output.snapshot_every", "-0.1"},
+                                  {"output.checkpoint_every", "-1"},
+                                  {"output.steady_strain", "-1"},
+                                  {"output.steady_strain", "1979-05-27"}};
   for (const Bad& bad : cases) {
     std::string section = bad.key.substr(0, bad.key.find('.'));
     std::string leaf = bad.key.substr(bad.key.find('.') + 1);
@@ -264,8 +320,10 @@ TEST_F(ConfigFiles, RejectionsNameTheKey) {
     for (bool from_file : {true, false}) {
       SCOPED_TRACE(bad.key + " = " + bad.value + (from_file ? " (file)" : " (--set)"));
       std::string message = error_of([&] {
-        if (from_file) load_config(file, {});
-        else load_config({}, {bad.key + "=" + bad.value});
+        if (from_file)
+          load_config(file, {});
+        else
+          load_config({}, {bad.key + "=" + bad.value});
       });
       EXPECT_NE(message.find(bad.key), std::string::npos) << message;
       EXPECT_NE(message.find("must be"), std::string::npos) << message;
@@ -314,8 +372,8 @@ TEST(Config, TopLevelValueIsRejected) {
 }
 
 TEST(Config, MalformedOverrideNamesTextAndQuotes) {
-  for (std::string text : {"system.initial=state.xyz", "system.particles", "system.particles=",
-                           "md.steps=1\nmd.dt=2"}) {
+  for (std::string text :
+       {"system.initial=state.xyz", "system.particles", "system.particles=", "md.steps=1\nmd.dt=2"}) {
     SCOPED_TRACE(text);
     std::string message = error_of([&] { load_config({}, {text}); });
     EXPECT_NE(message.find(text.substr(0, text.find('\n'))), std::string::npos) << message;
@@ -344,8 +402,7 @@ TEST(Config, DifferingKeysInTableOrder) {
   b.shear.scheme = ShearScheme::affine_remap;
   b.system.seed = 2;
   b.system.particles = 8;
-  std::vector<std::string> expected = {"system.particles", "system.seed", "shear.scheme",
-                                       "output.steady_strain"};
+  std::vector<std::string> expected = {"system.particles", "system.seed", "shear.scheme", "output.steady_strain"};
   EXPECT_EQ(differing_keys(a, b), expected);
   EXPECT_EQ(differing_keys(b, a), expected);
 }
@@ -362,7 +419,8 @@ TEST(Config, RenamedKeysAreRefusedInInputNamingTheNewKey) {
 
 TEST(Config, StoredConfigWithOldNamesReadsUnderTheNewNames) {
   std::vector<std::string> renamed;
-  const Config c = config_from_toml("[aqs]\nstrain = 0.2\nforce_tolerance = 1e-9\nmax_iterations = 7\n", "stored", &renamed);
+  const Config c =
+      config_from_toml("[aqs]\nstrain = 0.2\nforce_tolerance = 1e-9\nmax_iterations = 7\n", "stored", &renamed);
   EXPECT_EQ(c.aqs.strain, 0.2);
   EXPECT_EQ(c.minimise.force_tolerance, 1e-9);
   EXPECT_EQ(c.minimise.max_iterations, 7);

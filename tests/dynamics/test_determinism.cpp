@@ -63,8 +63,8 @@ struct ThreadCount {
 };
 
 struct RunResult {
-  io::Frame frame;                 // positions / velocities in tag order
-  std::vector<double> force;   // in tag order
+  io::Frame frame;            // positions / velocities in tag order
+  std::vector<double> force;  // in tag order
   std::int64_t builds = 0;
   double offset = 0;
   double box_length = 0;
@@ -144,7 +144,8 @@ TEST(DeterminismThreads, SameTrajectoryFor1And2And3Threads) {
   EXPECT_GT(one.builds, 20) << "the run must rebuild the list many times";
   // The offset must have been folded at a rebuild at least once (strain
   // ~0.7 > 0.5): the continuous offset then differs from strain L by L.
-  EXPECT_GT(std::abs(one.offset - one.frame.strain * one.box_length), 0.5 * one.box_length) << "no offset flip in the run";
+  EXPECT_GT(std::abs(one.offset - one.frame.strain * one.box_length), 0.5 * one.box_length)
+      << "no offset flip in the run";
   for (int threads : {2, 3}) {
     const RunResult other = run_with_threads(threads, kThreadsN, kPhi, 101, kThreadsSteps, par);
     const Difference dx = position_difference(one, other);
@@ -215,9 +216,10 @@ void expect_same_state(const MdSystem<3>& a, const MdSystem<3>& b, const std::st
   EXPECT_EQ(a.strain(), b.strain());
   EXPECT_EQ(a.box().offset, b.box().offset);
   EXPECT_EQ(a.particles().tag, b.particles().tag);
-  for (const auto& [name, m] : {std::pair{"position", compare_exact("position", a.particles().position, b.particles().position)},
-                                std::pair{"velocity", compare_exact("velocity", a.particles().velocity, b.particles().velocity)},
-                                std::pair{"force", compare_exact("force", a.particles().force, b.particles().force)}})
+  for (const auto& [name, m] :
+       {std::pair{"position", compare_exact("position", a.particles().position, b.particles().position)},
+        std::pair{"velocity", compare_exact("velocity", a.particles().velocity, b.particles().velocity)},
+        std::pair{"force", compare_exact("force", a.particles().force, b.particles().force)}})
     EXPECT_EQ(m.count, 0u) << name << " differs, first: " << m.first;
 }
 
@@ -254,7 +256,10 @@ TEST_F(DeterminismCheckpoint, ResumeIsBitIdentical) {
   std::int64_t k_quiet = -1, k_fresh = -1, best = 0;
   for (std::int64_t s0 = 500, last = -1; s0 <= 1200; ++s0) {
     if (!rebuilt_at[s0]) continue;
-    if (last >= 0 && s0 - last > best) { best = s0 - last; k_quiet = (s0 + last) / 2; }
+    if (last >= 0 && s0 - last > best) {
+      best = s0 - last;
+      k_quiet = (s0 + last) / 2;
+    }
     last = s0;
   }
   for (std::int64_t s0 = 900; s0 <= kResumeSteps && k_fresh < 0; ++s0)
@@ -285,10 +290,9 @@ TEST_F(DeterminismCheckpoint, ResumeIsBitIdentical) {
   ASSERT_TRUE(quiet.has_value());
   ASSERT_TRUE(fresh.has_value());
   const std::int64_t builds_end = ref.pair_list().builds();
-  std::cout << "[          ] checkpoints at steps " << quiet->step << " (middle of a " << best << "-step build interval) and "
-            << fresh->step
-            << " (just rebuilt); builds " << builds_at_quiet - builds0 << ", " << builds_at_fresh - builds0 << ", "
-            << builds_end - builds0 << " (end)\n";
+  std::cout << "[          ] checkpoints at steps " << quiet->step << " (middle of a " << best
+            << "-step build interval) and " << fresh->step << " (just rebuilt); builds " << builds_at_quiet - builds0
+            << ", " << builds_at_fresh - builds0 << ", " << builds_end - builds0 << " (end)\n";
   // The resumed runs must themselves rebuild, or the restored list state is untested.
   EXPECT_GT(builds_end - builds_at_quiet, 3);
   EXPECT_GT(builds_end - builds_at_fresh, 3);
@@ -305,7 +309,8 @@ TEST_F(DeterminismCheckpoint, ResumeIsBitIdentical) {
     const std::int64_t restored_builds = r.pair_list().builds();
     while (r.step() < kResumeSteps) r.advance(false);
     expect_same_state(ref, r, label);
-    EXPECT_EQ(r.pair_list().builds() - restored_builds, builds_end - builds_at) << label << ": rebuild decisions differ";
+    EXPECT_EQ(r.pair_list().builds() - restored_builds, builds_end - builds_at)
+        << label << ": rebuild decisions differ";
   };
   resume(*quiet, builds_at_quiet, "in memory, checkpoint without rebuild");
   resume(*fresh, builds_at_fresh, "in memory, checkpoint right after a rebuild");

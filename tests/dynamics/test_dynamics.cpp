@@ -28,15 +28,24 @@ namespace {
 // The engine's results do not depend on the thread count (deterministic
 // sums), so these physics tests run single-threaded: on a shared 2-core
 // machine OpenMP barriers for 2-64 particles cost more than the physics.
-[[maybe_unused]] const int kSingleThread = [] { omp_set_num_threads(1); return 1; }();
+[[maybe_unused]] const int kSingleThread = [] {
+  omp_set_num_threads(1);
+  return 1;
+}();
 
 constexpr double kEps = 2.220446049250313e-16;
 
 template <int D>
 Vec<D> oblique_normal() {
   Vec<D> n;
-  if constexpr (D == 2) { n[0] = 0.6; n[1] = 0.8; }
-  else { n[0] = 2.0 / 3.0; n[1] = 1.0 / 3.0; n[2] = 2.0 / 3.0; }
+  if constexpr (D == 2) {
+    n[0] = 0.6;
+    n[1] = 0.8;
+  } else {
+    n[0] = 2.0 / 3.0;
+    n[1] = 1.0 / 3.0;
+    n[2] = 2.0 / 3.0;
+  }
   return n;
 }
 
@@ -65,8 +74,8 @@ double momentum_scale(const Particles<D>& p) {
 // Random 50:50 mixture at volume fraction phi with uniform random velocities
 // in [-vs/2, vs/2]^d (plus a drift), box offset `offset_fraction` L.
 template <int D>
-Particles<D> random_state(int n, double phi, double vs, std::uint64_t seed, Box<D>& box,
-                          double offset_fraction = 0.0, Vec<D> drift = {}) {
+Particles<D> random_state(int n, double phi, double vs, std::uint64_t seed, Box<D>& box, double offset_fraction = 0.0,
+                          Vec<D> drift = {}) {
   box.L = box_length_for<D>(n, 1.4, phi);
   box.offset = offset_fraction * box.L;
   Particles<D> p = random_mixture<D>(n, 1.4, box, seed);
@@ -154,7 +163,8 @@ void check_restitution() {
       sum += ek;
     }
     err[k] = std::abs(sum / M - e);
-    ::testing::Test::RecordProperty("restitution_error_tc_over_" + std::to_string(divisions[k]), std::to_string(err[k]));
+    ::testing::Test::RecordProperty("restitution_error_tc_over_" + std::to_string(divisions[k]),
+                                    std::to_string(err[k]));
   }
   // Accuracy target at dt = t_c/200: within 1e-3 (measured 2.0e-4).
   EXPECT_LT(err[2], 1e-3);
@@ -196,7 +206,6 @@ Particles<D> relaxed_state(int n, double phi, double vs, std::uint64_t seed, Box
     for (int a = 0; a < D; ++a) v[a] = vs * (unit_uniform(g) - 0.5);
   return p;
 }
-
 
 // Max over the run of |E(t) - E(0)| / E(0), E = K + U, for an elastic
 // (e = 1) dense state with random velocities, no shear, over 10 t_c. The
@@ -276,7 +285,8 @@ template <int D>
 void check_momentum_no_shear(ShearScheme scheme) {
   Box<D> box;
   Vec<D> drift;
-  drift[0] = 0.3; drift[1] = -0.2;
+  drift[0] = 0.3;
+  drift[1] = -0.2;
   if constexpr (D == 3) drift[2] = 0.1;
   Particles<D> p = random_state<D>(64, D == 2 ? 0.85 : 0.64, 0.6, 21, box, 0.0, drift);
   MdParameters par;
@@ -312,7 +322,8 @@ template <int D>
 void check_momentum_under_shear(ShearScheme scheme) {
   Box<D> box;
   Vec<D> drift;
-  drift[0] = 0.1; drift[1] = 0.25;
+  drift[0] = 0.1;
+  drift[1] = 0.25;
   if constexpr (D == 3) drift[2] = -0.15;
   Particles<D> p = random_state<D>(64, D == 2 ? 0.85 : 0.64, 0.6, 22, box, 0.47, drift);
   MdParameters par;
@@ -334,7 +345,10 @@ void check_momentum_under_shear(ShearScheme scheme) {
     for (int a = 0; a < D; ++a) ASSERT_NEAR(pk[a], expect[a], tol) << "step " << k << " component " << a;
     Vec<D> fsum;
     double fscale = 0;
-    for (const auto& f : q.force) { fsum += f; fscale += std::sqrt(norm2(f)); }
+    for (const auto& f : q.force) {
+      fsum += f;
+      fscale += std::sqrt(norm2(f));
+    }
     for (int a = 0; a < D; ++a) ASSERT_NEAR(fsum[a], 0.0, 1e2 * kEps * fscale) << "step " << k;
   }
   // The run crosses the shear boundary often enough to matter: strain 0.67.
@@ -370,13 +384,26 @@ struct StraddlingPair {
   static constexpr double L = 10.0, delta = 3.0, gd = 0.05, k = 1.0, eta = 0.5;
   Vec<D> ra, rb, dua, dub, n;
   StraddlingPair() {
-    ra[0] = 2.0; ra[1] = 0.2;
-    dua[0] = 0.1; dua[1] = 0.2;
-    dub[0] = -0.3; dub[1] = 0.05;
-    if constexpr (D == 2) { n[0] = 0.6; n[1] = -0.8; }
-    else { n[0] = 0.48; n[1] = -0.64; n[2] = 0.6; ra[2] = 4.0; dua[2] = 0.07; dub[2] = -0.02; }
+    ra[0] = 2.0;
+    ra[1] = 0.2;
+    dua[0] = 0.1;
+    dua[1] = 0.2;
+    dub[0] = -0.3;
+    dub[1] = 0.05;
+    if constexpr (D == 2) {
+      n[0] = 0.6;
+      n[1] = -0.8;
+    } else {
+      n[0] = 0.48;
+      n[1] = -0.64;
+      n[2] = 0.6;
+      ra[2] = 4.0;
+      dua[2] = 0.07;
+      dub[2] = -0.02;
+    }
     Vec<D> a2;
-    a2[0] = delta; a2[1] = L;
+    a2[0] = delta;
+    a2[1] = L;
     rb = ra + a2 + n;
   }
   // The hand value, from the definitions (true velocities and the image's
@@ -429,8 +456,8 @@ void check_straddling_pair() {
   // start() folds it) and positions given outside the cell: same forces.
   {
     Particles<D> p = s.particles();
-    p.position[0][0] += s.L;           // A one period to the right
-    p.position[1][0] -= 2 * s.L;       // B two periods to the left
+    p.position[0][0] += s.L;      // A one period to the right
+    p.position[1][0] -= 2 * s.L;  // B two periods to the left
     MdParameters par;
     par.law = law;
     par.gammadot = s.gd;

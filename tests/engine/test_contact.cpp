@@ -24,7 +24,10 @@ namespace {
 
 // Results do not depend on the thread count (deterministic sums); the tiny
 // systems here run single-threaded, which is much faster on a shared machine.
-[[maybe_unused]] const int kSingleThread = [] { omp_set_num_threads(1); return 1; }();
+[[maybe_unused]] const int kSingleThread = [] {
+  omp_set_num_threads(1);
+  return 1;
+}();
 
 // Machine epsilon; round-off tolerances below are stated as multiples of it
 // times the magnitude of the quantity compared.
@@ -34,7 +37,8 @@ template <int D>
 Vec<D> make_vec(std::initializer_list<double> v) {
   Vec<D> r;
   int a = 0;
-  for (double x : v) if (a < D) r[a++] = x;
+  for (double x : v)
+    if (a < D) r[a++] = x;
   return r;
 }
 
@@ -42,8 +46,10 @@ Vec<D> make_vec(std::initializer_list<double> v) {
 // exercised: (0.6, 0.8) in 2D, (2, 1, 2)/3 in 3D.
 template <int D>
 Vec<D> oblique_normal() {
-  if constexpr (D == 2) return make_vec<2>({0.6, 0.8});
-  else return make_vec<3>({2.0 / 3.0, 1.0 / 3.0, 2.0 / 3.0});
+  if constexpr (D == 2)
+    return make_vec<2>({0.6, 0.8});
+  else
+    return make_vec<3>({2.0 / 3.0, 1.0 / 3.0, 2.0 / 3.0});
 }
 
 // Two particles: i (radius ri) at c + dist * n, j (radius rj) at c.
@@ -67,7 +73,9 @@ Particles<D> pair_state(double ri, double rj, double dist, const Vec<D>& n, cons
 template <typename T>
 class ContactTest : public ::testing::Test {};
 template <int D>
-struct Dim { static constexpr int value = D; };
+struct Dim {
+  static constexpr int value = D;
+};
 using Dims = ::testing::Types<Dim<2>, Dim<3>>;
 TYPED_TEST_SUITE(ContactTest, Dims);
 
@@ -117,8 +125,10 @@ TYPED_TEST(ContactTest, DashpotUsesNormalRelativeVelocityOnly) {
   const Vec<D> n = oblique_normal<D>();
   // A tangential vector t perpendicular to n.
   Vec<D> t;
-  if constexpr (D == 2) t = make_vec<2>({-0.8, 0.6});
-  else t = make_vec<3>({1.0 / 3.0, 2.0 / 3.0, -2.0 / 3.0});
+  if constexpr (D == 2)
+    t = make_vec<2>({-0.8, 0.6});
+  else
+    t = make_vec<3>({1.0 / 3.0, 2.0 / 3.0, -2.0 / 3.0});
   ASSERT_NEAR(dot(n, t), 0.0, 1e-15);
   // Split the relative velocity between the two particles, with a common drift.
   Vec<D> drift;
@@ -196,8 +206,7 @@ TYPED_TEST(ContactTest, SeparatingPairIsSlightlyAttractiveNotClipped) {
   const ContactSums<D> s = contact_sums(p, box, list, law, 0.0);
   EXPECT_EQ(s.contacts, 1);
   for (int a = 0; a < D; ++a)
-    for (int b = 0; b < D; ++b)
-      EXPECT_NEAR(s.virial_damping[a * D + b], 1.19 * n[a] * (-0.25) * n[b], 1e-13);
+    for (int b = 0; b < D; ++b) EXPECT_NEAR(s.virial_damping[a * D + b], 1.19 * n[a] * (-0.25) * n[b], 1e-13);
 }
 
 // eta and t_c for the seed's e = 0.7 (m = k = 1), against values worked out
@@ -307,22 +316,36 @@ TYPED_TEST(ContactTest, PairForceIsAntisymmetricAcrossShearBoundary) {
   Box<D> box{L, offset};
   // A near the bottom (y = 0.2), B near the top; B meets A's upper image A + a2.
   Vec<D> ra, rb, va, vb;
-  ra[0] = 1.0; ra[1] = 0.2;
-  rb[0] = 1.0 + offset + 0.5; rb[1] = L - 0.55;
-  va[0] = 0.1; va[1] = -0.2;
-  vb[0] = -0.3; vb[1] = 0.15;
-  if constexpr (D == 3) { ra[2] = 4.0; rb[2] = 4.3; va[2] = 0.05; vb[2] = -0.12; }
+  ra[0] = 1.0;
+  ra[1] = 0.2;
+  rb[0] = 1.0 + offset + 0.5;
+  rb[1] = L - 0.55;
+  va[0] = 0.1;
+  va[1] = -0.2;
+  vb[0] = -0.3;
+  vb[1] = 0.15;
+  if constexpr (D == 3) {
+    ra[2] = 4.0;
+    rb[2] = 4.3;
+    va[2] = 0.05;
+    vb[2] = -0.12;
+  }
   const SpringDashpot law{1.0, 0.6};
   Vec<D> f_on_a[2], f_on_b[2];
   for (int order = 0; order < 2; ++order) {
     Particles<D> p;
     p.resize(2);
     const int ia = order, ib = 1 - order;
-    p.position[ia] = ra; p.position[ib] = rb;
-    p.velocity[ia] = va; p.velocity[ib] = vb;
-    p.radius[ia] = 0.5; p.radius[ib] = 0.7;
-    p.species[ia] = 0; p.species[ib] = 1;
-    p.tag[ia] = 0; p.tag[ib] = 1;
+    p.position[ia] = ra;
+    p.position[ib] = rb;
+    p.velocity[ia] = va;
+    p.velocity[ib] = vb;
+    p.radius[ia] = 0.5;
+    p.radius[ib] = 0.7;
+    p.species[ia] = 0;
+    p.species[ib] = 1;
+    p.tag[ia] = 0;
+    p.tag[ib] = 1;
     PairList<D> list(0.3, 1.4);
     list.build(p, box, 0.0);
     ASSERT_EQ(list.pair_count(), 1u);
@@ -355,7 +378,10 @@ void check_force_sum(int n, double phi) {
   compute_forces(p, box, list, SpringDashpot{1.0, 0.5}, 0.2);
   Vec<D> sum;
   double scale = 0;
-  for (const auto& f : p.force) { sum += f; scale += std::sqrt(norm2(f)); }
+  for (const auto& f : p.force) {
+    sum += f;
+    scale += std::sqrt(norm2(f));
+  }
   ASSERT_GT(scale, 1.0);
   for (int a = 0; a < D; ++a) EXPECT_NEAR(sum[a], 0.0, 1e2 * kEps * scale);
 }
@@ -430,8 +456,10 @@ void check_hertz_gradient(const Law& law, int n, double phi, std::uint64_t seed)
   PairList<D> list(0.3, 2 * max_radius(p));
   list.build(p, box, 0.0);
   const auto energy = [&] {
-    if constexpr (Law::uses_velocity) return contact_sums(p, box, list, law, 0.0).energy;
-    else return energy_and_forces(p, box, list, law).energy;
+    if constexpr (Law::uses_velocity)
+      return contact_sums(p, box, list, law, 0.0).energy;
+    else
+      return energy_and_forces(p, box, list, law).energy;
   };
   compute_forces(p, box, list, law, 0.0);
   const std::vector<Vec<D>> force = p.force;
@@ -454,8 +482,12 @@ void check_hertz_gradient(const Law& law, int n, double phi, std::uint64_t seed)
   EXPECT_GT(fmax, 0.02) << "the state should be dense enough for the test to mean something";
 }
 
-TEST(Contact, HertzForceIsMinusGradientOfEnergy2D) { check_hertz_gradient<2>(HertzSpringDashpot{1.3, 0.7}, 24, 0.9, 11); }
-TEST(Contact, HertzForceIsMinusGradientOfEnergy3D) { check_hertz_gradient<3>(HertzSpringDashpot{1.3, 0.7}, 32, 0.7, 12); }
+TEST(Contact, HertzForceIsMinusGradientOfEnergy2D) {
+  check_hertz_gradient<2>(HertzSpringDashpot{1.3, 0.7}, 24, 0.9, 11);
+}
+TEST(Contact, HertzForceIsMinusGradientOfEnergy3D) {
+  check_hertz_gradient<3>(HertzSpringDashpot{1.3, 0.7}, 32, 0.7, 12);
+}
 TEST(Contact, HertzMinimiserForceIsMinusGradientOfEnergy2D) { check_hertz_gradient<2>(Hertz{0.8}, 24, 0.9, 13); }
 TEST(Contact, HertzMinimiserForceIsMinusGradientOfEnergy3D) { check_hertz_gradient<3>(Hertz{0.8}, 32, 0.7, 14); }
 
@@ -483,8 +515,8 @@ TEST(Contact, WithLawPicksTheConfiguredForm) {
     using L = std::remove_cvref_t<decltype(law)>;
     EXPECT_TRUE((std::is_same_v<L, Hertz>));
     EXPECT_EQ(law.stiffness, 0.9);
-    EXPECT_TRUE((std::is_same_v<decltype(energy_only(law)), std::conditional_t<std::is_same_v<L, Hertz>, HertzEnergyOnly,
-                                                                                HarmonicEnergyOnly>>));
+    EXPECT_TRUE((std::is_same_v<decltype(energy_only(law)),
+                                std::conditional_t<std::is_same_v<L, Hertz>, HertzEnergyOnly, HarmonicEnergyOnly>>));
     ++calls;
   });
   EXPECT_EQ(calls, 3);

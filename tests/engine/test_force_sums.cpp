@@ -146,12 +146,15 @@ void forces_follow_the_documented_order(const Law& law) {
   compute_forces(f.p, f.box, f.list, law, f.gammadot);  // packs the records
   const ForceScratch& s = f.list.force_scratch();
   const std::int64_t npairs = std::int64_t(f.list.pair_count());
-  const PairKernelInput in{s.particles.data(), f.list.entries().data(), f.list.first_offsets().data(), 0, npairs,
-                           f.box.L, f.box.offset, f.gammadot, s.positions.data()};
+  const PairKernelInput in{
+      s.particles.data(), f.list.entries().data(), f.list.first_offsets().data(), 0, npairs, f.box.L, f.box.offset,
+      f.gammadot,         s.positions.data()};
   std::vector<std::array<double, 3>> pair(npairs);
   for (std::int64_t b = 0; b < detail::particle_blocks(std::int64_t(f.p.size())); ++b)
     pair_forces_scalar<D, false>(law, detail::block_input(in, f.list, b),
-                                 [&](std::int64_t q, std::uint32_t, const double* fq) { pair[q] = {fq[0], fq[1], fq[2]}; });
+                                 [&](std::int64_t q, std::uint32_t, const double* fq) {
+                                   pair[q] = {fq[0], fq[1], fq[2]};
+                                 });
   std::vector<Vec<D>> want(f.p.size());
   if constexpr (Law::uses_velocity) {
     for (std::uint32_t i = 0; i < f.p.size(); ++i)

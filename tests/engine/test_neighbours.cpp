@@ -74,7 +74,10 @@ std::vector<Image<D>> unit_images() {
   for (int k = 0; k < total; ++k) {
     Image<D> n;
     int r = k;
-    for (int a = 0; a < D; ++a) { n[a] = r % 3 - 1; r /= 3; }
+    for (int a = 0; a < D; ++a) {
+      n[a] = r % 3 - 1;
+      r /= 3;
+    }
     out.push_back(n);
   }
   return out;
@@ -143,9 +146,9 @@ void assert_near_primary_cell(const Particles<D>& p, const Box<D>& box) {
 // The stored list read back as (i, j, image) keys, with structural checks.
 struct ListContents {
   std::unordered_set<std::uint64_t> keys;
-  std::size_t duplicate_entries = 0;     // same (i, j, image) stored twice
-  std::size_t duplicate_pairs = 0;       // same (i, j) stored with two images
-  std::vector<std::string> errors;       // broken invariants
+  std::size_t duplicate_entries = 0;  // same (i, j, image) stored twice
+  std::size_t duplicate_pairs = 0;    // same (i, j) stored with two images
+  std::vector<std::string> errors;    // broken invariants
 };
 
 template <int D>
@@ -153,22 +156,34 @@ ListContents read_list(const PairList<D>& list, std::size_t N) {
   ListContents c;
   const auto& start = list.start();
   const auto& entries = list.entries();
-  auto fail = [&](const std::string& s) { if (c.errors.size() < 5) c.errors.push_back(s); };
-  if (start.size() != N + 1) { fail("start().size() != N + 1"); return c; }
+  auto fail = [&](const std::string& s) {
+    if (c.errors.size() < 5) c.errors.push_back(s);
+  };
+  if (start.size() != N + 1) {
+    fail("start().size() != N + 1");
+    return c;
+  }
   if (start[0] != 0 || start[N] != entries.size()) fail("start() does not span entries()");
   if (list.pair_count() != entries.size()) fail("pair_count() != entries().size()");
   std::unordered_set<std::uint64_t> pairs;
   for (std::uint32_t i = 0; i < N; ++i) {
-    if (start[i + 1] < start[i]) { fail("start() not monotone"); continue; }
+    if (start[i + 1] < start[i]) {
+      fail("start() not monotone");
+      continue;
+    }
     for (std::uint32_t q = start[i]; q < start[i + 1] && q < entries.size(); ++q) {
       const std::uint32_t e = entries[q];
       const std::uint32_t j = PairEntry::index(e);
       const int code = PairEntry::code(e);
-      if (j <= i || j >= N) fail("entry " + std::to_string(q) + " has partner " + std::to_string(j) + " for i = " + std::to_string(i));
+      if (j <= i || j >= N)
+        fail("entry " + std::to_string(q) + " has partner " + std::to_string(j) + " for i = " + std::to_string(i));
       const Image<D> n = image_of_code<D>(code);
       bool valid = code >= 0 && code < kImageCodes<D> && image_code<D>(n) == code;
       for (int a = 0; a < D; ++a) valid = valid && std::abs(n[a]) <= 1;
-      if (!valid) { fail("entry " + std::to_string(q) + " has image code " + std::to_string(code)); continue; }
+      if (!valid) {
+        fail("entry " + std::to_string(q) + " has image code " + std::to_string(code));
+        continue;
+      }
       if (!c.keys.insert(pair_key<D>(i, j, n)).second) ++c.duplicate_entries;
       if (!pairs.insert(unordered_key(i, j)).second) ++c.duplicate_pairs;
     }
@@ -193,7 +208,7 @@ MissReport missed_contacts(const Particles<D>& p, const Box<D>& box, const ListC
       if (rep.missed == 0) {
         std::ostringstream s;
         s << "pair (" << c.i << ", " << c.j << ") image " << image_string<D>(c.n) << " at r = " << c.r
-              << " < R_i + R_j = " << p.radius[c.i] + p.radius[c.j];
+          << " < R_i + R_j = " << p.radius[c.i] + p.radius[c.j];
         rep.first_miss = s.str();
       }
       ++rep.missed;
@@ -264,7 +279,8 @@ void check_sheared_run(std::int64_t n, double phi, ShearScheme scheme, std::uint
     dup_pairs += list.duplicate_pairs;
     broken += list.errors.size();
     if (rep.missed && first_miss.empty()) first_miss = "step " + std::to_string(step) + ": " + rep.first_miss;
-    if (!list.errors.empty() && first_error.empty()) first_error = "step " + std::to_string(step) + ": " + list.errors[0];
+    if (!list.errors.empty() && first_error.empty())
+      first_error = "step " + std::to_string(step) + ": " + list.errors[0];
     missed += rep.missed;
   }
   const std::int64_t builds = sys.pair_list().builds() - builds0;
@@ -286,9 +302,13 @@ void check_sheared_run(std::int64_t n, double phi, ShearScheme scheme, std::uint
 }
 
 TEST(PairListSheared, NoMissedContacts3DSllod) { check_sheared_run<3>(800, 0.64, ShearScheme::sllod, 11, 900); }
-TEST(PairListSheared, NoMissedContacts3DAffineRemap) { check_sheared_run<3>(800, 0.64, ShearScheme::affine_remap, 12, 900); }
+TEST(PairListSheared, NoMissedContacts3DAffineRemap) {
+  check_sheared_run<3>(800, 0.64, ShearScheme::affine_remap, 12, 900);
+}
 TEST(PairListSheared, NoMissedContacts2DSllod) { check_sheared_run<2>(500, 0.84, ShearScheme::sllod, 13, 900); }
-TEST(PairListSheared, NoMissedContacts2DAffineRemap) { check_sheared_run<2>(500, 0.84, ShearScheme::affine_remap, 14, 900); }
+TEST(PairListSheared, NoMissedContacts2DAffineRemap) {
+  check_sheared_run<2>(500, 0.84, ShearScheme::affine_remap, 14, 900);
+}
 
 // ---------------------------------------------------------------------------
 // (b) Negative control: a plain rectangular cell list with ordinary periodic
@@ -443,7 +463,7 @@ template <int D>
 struct CriterionSetup {
   Box<D> box;
   Particles<D> p;  // state at the build (wrapped, sorted)
-  PairList<D> list{kSkin, 2 * kRatio * kSmallRadius};
+  PairList<D> list{kSkin, 2 * kRatio* kSmallRadius};
   double strain0 = 0.37;
 };
 
@@ -511,7 +531,8 @@ void check_criterion_thresholds(std::int64_t n, double phi, std::uint64_t seed) 
     std::vector<Vec<D>> d(s.p.size());
     d[3] = random_unit<D>(g) * (f * 0.5 * budget);
     deformed(s, gamma, d, q, box);
-    EXPECT_EQ(s.list.needs_rebuild(q, s.strain0 + gamma), f > 1) << "strain gmax/2 with displacement " << f << " budget/2";
+    EXPECT_EQ(s.list.needs_rebuild(q, s.strain0 + gamma), f > 1)
+        << "strain gmax/2 with displacement " << f << " budget/2";
   }
 }
 
@@ -644,7 +665,12 @@ void check_face_particles(std::uint64_t seed, int trials) {
     }
     Particles<D> p;
     p.resize(5);
-    for (int k = 0; k < 5; ++k) { p.tag[k] = k; p.radius[k] = 0.5; p.species[k] = 0; p.position[k] = ra; }
+    for (int k = 0; k < 5; ++k) {
+      p.tag[k] = k;
+      p.radius[k] = 0.5;
+      p.species[k] = 0;
+      p.position[k] = ra;
+    }
     p.position[1][0] += 0.7;
     p.position[2][0] -= 0.7;
     p.position[3][1] += 0.7;
@@ -727,7 +753,10 @@ void check_minimum_image(std::uint64_t seed, double max_offset_fraction) {
           k[1] = ky;
           if constexpr (D == 3) k[2] = kzz;
           const double r2 = norm2(dr - box.shift(k));
-          if (r2 < best2) { best2 = r2; best = k; }
+          if (r2 < best2) {
+            best2 = r2;
+            best = k;
+          }
         }
 
     Image<D> n;

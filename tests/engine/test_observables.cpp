@@ -25,7 +25,10 @@ namespace {
 
 // Results do not depend on the thread count; single-threaded keeps the small
 // systems fast on a shared machine.
-[[maybe_unused]] const int kSingleThread = [] { omp_set_num_threads(1); return 1; }();
+[[maybe_unused]] const int kSingleThread = [] {
+  omp_set_num_threads(1);
+  return 1;
+}();
 
 // Brute-force observables from the definitions: every pair i < j and every
 // lattice image n in {-1, 0, 1}^d of j (positions must lie in the cell, so
@@ -61,7 +64,10 @@ BruteForce<D> brute_force(const Particles<D>& p, const Box<D>& box, const Spring
       for (int code = 0; code < images; ++code) {
         Image<D> n;
         int c = code;
-        for (int a = 0; a < D; ++a) { n[a] = c % 3 - 1; c /= 3; }
+        for (int a = 0; a < D; ++a) {
+          n[a] = c % 3 - 1;
+          c /= 3;
+        }
         const Vec<D> rj = p.position[j] + box.shift(n);
         const Vec<D> dr = p.position[i] - rj;
         const double r = std::sqrt(norm2(dr));

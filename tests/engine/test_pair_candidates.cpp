@@ -40,10 +40,10 @@ void check_matches_scalar(unsigned seed) {
     }
     const std::uint32_t code = std::uint32_t(trial % 7) << 26;
     std::vector<std::uint32_t> scalar(32, 0), tested(32, 0);
-    const std::size_t a =
-        append_candidates_scalar<D>(position.data(), radius.data(), i, position[i], reach_i, shift, code, q0, q1, scalar.data(), 3);
-    const std::size_t b =
-        append_candidates<D>(position.data(), radius.data(), i, position[i], reach_i, shift, code, q0, q1, tested.data(), 3);
+    const std::size_t a = append_candidates_scalar<D>(position.data(), radius.data(), i, position[i], reach_i, shift,
+                                                      code, q0, q1, scalar.data(), 3);
+    const std::size_t b = append_candidates<D>(position.data(), radius.data(), i, position[i], reach_i, shift, code, q0,
+                                               q1, tested.data(), 3);
     ASSERT_EQ(a, b) << "trial " << trial;
     for (std::size_t k = 3; k < a; ++k) ASSERT_EQ(scalar[k], tested[k]) << "trial " << trial << " entry " << k;
     kept += int(a - 3);

@@ -34,8 +34,9 @@ void compare_kernels(const Law& law, double phi, double offset_fraction) {
   ForceScratch& s = list.force_scratch();
   const std::int64_t npairs = std::int64_t(list.pair_count());
   ASSERT_GT(npairs, 8 * 20);
-  const PairKernelInput in{s.particles.data(), list.entries().data(), list.first_offsets().data(), 0, npairs,
-                           box.L, box.offset, 0.01, s.positions.data()};
+  const PairKernelInput in{
+      s.particles.data(), list.entries().data(), list.first_offsets().data(), 0, npairs, box.L, box.offset, 0.01,
+      s.positions.data()};
   ASSERT_EQ(s.records_for<Law>().size(), std::size_t(n)) << "the law's records";
   // Each pair's force, and the sums per block of particles, by each path.
   std::vector<double> f(3 * npairs, -1.0), g(3 * npairs, -1.0);
@@ -58,9 +59,11 @@ void compare_kernels(const Law& law, double phi, double offset_fraction) {
     EXPECT_NEAR(simd_sums[b].energy, scalar_sums[b].energy, 1e-12 * std::abs(scalar_sums[b].energy)) << "block " << b;
     for (int k = 0; k < kSymmetric; ++k) {
       EXPECT_NEAR(simd_sums[b].virial_elastic[k], scalar_sums[b].virial_elastic[k],
-                  1e-12 * std::abs(scalar_sums[b].virial_elastic[0]) + 1e-300) << "block " << b;
+                  1e-12 * std::abs(scalar_sums[b].virial_elastic[0]) + 1e-300)
+          << "block " << b;
       EXPECT_NEAR(simd_sums[b].virial_damping[k], scalar_sums[b].virial_damping[k],
-                  1e-10 * std::abs(scalar_sums[b].virial_elastic[0]) + 1e-300) << "block " << b;
+                  1e-10 * std::abs(scalar_sums[b].virial_elastic[0]) + 1e-300)
+          << "block " << b;
     }
   }
   int contacts = 0;
@@ -75,8 +78,12 @@ void compare_kernels(const Law& law, double phi, double offset_fraction) {
 
 }  // namespace
 
-TEST(PairKernel, VectorisedMatchesScalar3D) { compare_kernels<3>(SpringDashpot::from_restitution(1.0, 0.7), 0.64, 0.37); }
-TEST(PairKernel, VectorisedMatchesScalar2D) { compare_kernels<2>(SpringDashpot::from_restitution(1.0, 0.7), 0.84, -0.45); }
+TEST(PairKernel, VectorisedMatchesScalar3D) {
+  compare_kernels<3>(SpringDashpot::from_restitution(1.0, 0.7), 0.64, 0.37);
+}
+TEST(PairKernel, VectorisedMatchesScalar2D) {
+  compare_kernels<2>(SpringDashpot::from_restitution(1.0, 0.7), 0.84, -0.45);
+}
 TEST(PairKernel, VectorisedMatchesScalarHarmonic3D) { compare_kernels<3>(Harmonic{1.0}, 0.64, 0.37); }
 TEST(PairKernel, VectorisedMatchesScalarHarmonic2D) { compare_kernels<2>(Harmonic{1.0}, 0.84, -0.45); }
 // The Hertzian law reads the radii of both records (R_eff) and takes a root:
@@ -134,7 +141,9 @@ void compare_with_all_pairs(double phi, double offset_fraction) {
       double dv[3] = {0, 0, 0};
       for (int a = 0; a < D; ++a) dv[a == D - 1 && D == 3 ? 2 : a] = p.velocity[i][a] - p.velocity[j][a];
       const double fr = law.force_over_r(g, normal_velocity(g, dv[0], dv[1], dv[2], 0.0));
-      f[0] += g.dx * fr; f[1] += g.dy * fr; f[2] += g.dz * fr;
+      f[0] += g.dx * fr;
+      f[1] += g.dy * fr;
+      f[2] += g.dz * fr;
     }
     for (int a = 0; a < D; ++a) {
       const double want = f[a == D - 1 && D == 3 ? 2 : a];

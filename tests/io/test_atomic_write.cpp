@@ -26,13 +26,16 @@ std::string read(const fs::path& p) {
 class AtomicWrite : public ::testing::Test {
  protected:
   void SetUp() override {
-    dir_ = fs::temp_directory_path() / ("granflow_atomic_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
-                                        ::testing::UnitTest::GetInstance()->current_test_info()->name());
+    dir_ = fs::temp_directory_path() /
+           ("granflow_atomic_" + std::to_string(::testing::UnitTest::GetInstance()->random_seed()) +
+            ::testing::UnitTest::GetInstance()->current_test_info()->name());
     fs::remove_all(dir_);
     fs::create_directories(dir_);
   }
   void TearDown() override { fs::remove_all(dir_); }
-  std::size_t entries() const { return std::size_t(std::distance(fs::directory_iterator(dir_), fs::directory_iterator())); }
+  std::size_t entries() const {
+    return std::size_t(std::distance(fs::directory_iterator(dir_), fs::directory_iterator()));
+  }
   fs::path dir_;
 };
 
@@ -48,10 +51,10 @@ TEST_F(AtomicWrite, FailureLeavesTheTargetAndNoTemporary) {
   const fs::path target = dir_ / "out.h5";
   io::write_text_atomically(target, "kept\n");
   EXPECT_THROW(io::write_atomically(target,
-                                [](const fs::path& tmp) {
-                                  std::ofstream(tmp) << "half";
-                                  throw std::runtime_error("disk full");
-                                }),
+                                    [](const fs::path& tmp) {
+                                      std::ofstream(tmp) << "half";
+                                      throw std::runtime_error("disk full");
+                                    }),
                std::runtime_error);
   EXPECT_EQ(read(target), "kept\n");
   EXPECT_EQ(entries(), 1u);

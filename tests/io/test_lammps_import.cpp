@@ -183,7 +183,8 @@ TEST(LammpsLog, VersionCommandsAndThermoBlocks) {
   EXPECT_NEAR(*log.erate, 1e-2 / 0.15953, 1e-4);  // gammadot t0 = 1e-2, t0 = eta = 0.15953
   ASSERT_EQ(log.blocks.size(), 3u);               // the quench and the two shear runs
   const io::ThermoBlock& b = log.blocks[1];
-  EXPECT_EQ(b.columns, (std::vector<std::string>{"Step", "Time", "PotEng", "KinEng", "Press", "Pxy", "Lx", "Ly", "Xy"}));
+  EXPECT_EQ(b.columns,
+            (std::vector<std::string>{"Step", "Time", "PotEng", "KinEng", "Press", "Pxy", "Lx", "Ly", "Xy"}));
   EXPECT_EQ(log.blocks[0].rows.size(), 101u);  // 2000 steps, thermo 20
   ASSERT_EQ(b.rows.size(), 13u);               // 120 steps, thermo 10
   EXPECT_EQ(b.rows.front()[0], 0);

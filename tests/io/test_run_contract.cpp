@@ -174,8 +174,14 @@ TEST_F(RunContract, DamagedCheckpointsAreRefusedByName) {
     void (*edit)(io::Checkpoint&);
   };
   const Damage damages[] = {
-      {"tags", [](io::Checkpoint& c) { c.tag = {0, 0, 1}; }},
-      {"species", [](io::Checkpoint& c) { c.species = {0, 1}; }},
+      {"tags",
+       [](io::Checkpoint& c) {
+         c.tag = {0, 0, 1};
+       }},
+      {"species",
+       [](io::Checkpoint& c) {
+         c.species = {0, 1};
+       }},
       {"position", [](io::Checkpoint& c) { c.position.resize(4); }},
       {"radius", [](io::Checkpoint& c) { c.radius[1] = -1; }},
       {"species", [](io::Checkpoint& c) { c.species[0] = 7; }},
@@ -203,7 +209,8 @@ TEST_F(RunContract, StoredIntegersOutsideTheEnginesTypesAreRefused) {
     ASSERT_GE(H5Dwrite(d, io::h5::memory_type<T>(), H5S_ALL, H5S_ALL, H5P_DEFAULT, values.data()), 0);
   };
   overwrite("tag", std::vector<std::int64_t>{2, -1, 1});
-  EXPECT_NE(io_error_of([&] { io::read_checkpoint(path); }).find("tag -1 at index 1 is out of range"), std::string::npos);
+  EXPECT_NE(io_error_of([&] { io::read_checkpoint(path); }).find("tag -1 at index 1 is out of range"),
+            std::string::npos);
   overwrite("tag", std::vector<std::int64_t>{2, 0, std::int64_t(1) << 32});
   EXPECT_NE(io_error_of([&] { io::read_checkpoint(path); }).find("tag 4294967296 at index 2"), std::string::npos);
   overwrite("species", std::vector<int>{0, 256, 0});

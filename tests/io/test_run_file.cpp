@@ -53,9 +53,7 @@ std::string slurp(const fs::path& path) {
   return {std::istreambuf_iterator<char>(in), std::istreambuf_iterator<char>()};
 }
 
-void write_text(const fs::path& path, const std::string& text) {
-  std::ofstream(path, std::ios::binary) << text;
-}
+void write_text(const fs::path& path, const std::string& text) { std::ofstream(path, std::ios::binary) << text; }
 
 constexpr int kParticles = 5;
 constexpr double kBox = 7.5;
@@ -240,8 +238,7 @@ TEST_P(RunFileDims, BoxEdgesHoldOffsetInSecondLatticeVector) {
 
   const io::h5::File f = io::h5::open_file(path, false);
   const io::h5::Dataset edges = io::h5::open_dataset(f, "/particles/all/box/edges/value");
-  EXPECT_EQ(io::h5::shape(edges),
-            (std::vector<hsize_t>{3, static_cast<hsize_t>(d), static_cast<hsize_t>(d)}));
+  EXPECT_EQ(io::h5::shape(edges), (std::vector<hsize_t>{3, static_cast<hsize_t>(d), static_cast<hsize_t>(d)}));
   const std::vector<double> m = io::h5::read_all<double>(edges);
   for (int k = 0; k < 3; ++k) {
     const double* a = &m[static_cast<std::size_t>(k * d * d)];
@@ -280,8 +277,7 @@ TEST_F(RunFileTest, CreateRefusesExistingFileAndLeavesItUntouched) {
   write_run(path, 3, 2, 10);
   const std::string before = slurp(path);
 
-  const std::string message =
-      io_error_of([&] { io::RunFileWriter::create(path, make_header(3), false); });
+  const std::string message = io_error_of([&] { io::RunFileWriter::create(path, make_header(3), false); });
   EXPECT_NE(message.find(path.string()), std::string::npos) << message;
   EXPECT_NE(message.find("--overwrite"), std::string::npos) << message;
   EXPECT_EQ(slurp(path), before);
@@ -370,8 +366,9 @@ TEST_F(RunFileTest, ReopenRefusesToKeepMoreThanStored) {
   write_run(path, 2, 2, 100);
   EXPECT_NE(io_error_of([&] { io::RunFileWriter::reopen(path, kept(3, 10), io::ResumeRecord{}); }).find("has 2 frames"),
             std::string::npos);
-  EXPECT_NE(io_error_of([&] { io::RunFileWriter::reopen(path, kept(1, 101), io::ResumeRecord{}); }).find("has 100 samples"),
-            std::string::npos);
+  EXPECT_NE(
+      io_error_of([&] { io::RunFileWriter::reopen(path, kept(1, 101), io::ResumeRecord{}); }).find("has 100 samples"),
+      std::string::npos);
   EXPECT_EQ(io::RunFileReader(path).frame_count(), 2);
 }
 
@@ -393,8 +390,7 @@ TEST_F(RunFileTest, WriteFrameRejectsWrongSizes) {
   io::RunFileWriter w = io::RunFileWriter::create(path, make_header(3), false);
   io::Frame f = make_frame(3, 0);
   f.position.pop_back();
-  EXPECT_NE(io_error_of([&] { w.write_frame(f); }).find("/particles/all/position"),
-            std::string::npos);
+  EXPECT_NE(io_error_of([&] { w.write_frame(f); }).find("/particles/all/position"), std::string::npos);
   io::Sample s = make_sample(3, 0);
   s.observables.pressure_tensor.resize(4);
   EXPECT_NE(io_error_of([&] { w.append_sample(s); }).find("pressure_tensor"), std::string::npos);
@@ -518,15 +514,12 @@ TEST_F(RunFileTest, WrongKindOfGranflowFileIsRefused) {
   const fs::path ckpt = file("ckpt.h5");
   write_run(run, 3, 1, 1);
   io::write_checkpoint(ckpt, make_checkpoint(3, 0.0));
-  EXPECT_NE(io_error_of([&] { io::RunFileReader r(ckpt); }).find("checkpoint, not a run file"),
-            std::string::npos);
-  EXPECT_NE(io_error_of([&] { io::read_checkpoint(run); }).find("not a granflow checkpoint"),
-            std::string::npos);
+  EXPECT_NE(io_error_of([&] { io::RunFileReader r(ckpt); }).find("checkpoint, not a run file"), std::string::npos);
+  EXPECT_NE(io_error_of([&] { io::read_checkpoint(run); }).find("not a granflow checkpoint"), std::string::npos);
 
   // Some other HDF5 file.
   { io::h5::File other = io::h5::create_file(file("other.h5"), true); }
-  EXPECT_NE(io_error_of([&] { io::RunFileReader r(file("other.h5")); })
-                .find("has no /h5md: not a granflow run file"),
+  EXPECT_NE(io_error_of([&] { io::RunFileReader r(file("other.h5")); }).find("has no /h5md: not a granflow run file"),
             std::string::npos);
 }
 

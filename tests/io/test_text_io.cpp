@@ -31,8 +31,7 @@ fs::path data_dir() {
 struct TempFile {
   fs::path path;
   TempFile(const std::string& name, const std::string& content) {
-    const fs::path dir = fs::temp_directory_path() / ("granflow_test_text_io_" +
-                                                      std::to_string(::getpid()));
+    const fs::path dir = fs::temp_directory_path() / ("granflow_test_text_io_" + std::to_string(::getpid()));
     fs::create_directories(dir);
     path = dir / name;
     std::ofstream(path) << content;
@@ -55,8 +54,7 @@ std::string io_error_of(const std::function<void()>& call) {
 }
 
 void expect_mentions(const std::string& message, const std::string& text) {
-  EXPECT_NE(message.find(text), std::string::npos) << "message: " << message
-                                                   << "\nexpected to contain: " << text;
+  EXPECT_NE(message.find(text), std::string::npos) << "message: " << message << "\nexpected to contain: " << text;
 }
 
 // Header and frame with awkward doubles (full 17-digit mantissas, tiny and huge).
@@ -209,26 +207,23 @@ const BadInput kBadXyz[] = {
     {"inf_value", xyz("2", kGood, "S 1 1 1 0 0 0 0.5\nL 2 2 inf 0 0 0 0.7\n"), 3, "finite"},
     {"wrong_columns", xyz("2", kGood, "S 1 1 1 0 0 0.5\nL 2 2 2 0 0 0 0.7\n"), 3, "7 columns"},
     {"missing_lattice", xyz("2", kProps, kRows), 3, "missing Lattice"},
-    {"lattice_not_cubic", xyz("2", "Lattice=\"4 0 0 1 4 0 0 0 5\" " + kProps, kRows), 3,
-     "not a cubic box"},
-    {"lattice_tilt_in_z", xyz("2", "Lattice=\"4 0 0 1 4 0.5 0 0 4\" " + kProps, kRows), 3,
-     "not a cubic box"},
-    {"lattice_rectangle_2d", xyz("2", "Lattice=\"4 0 0 1 3 0 0 0 1\" " + kProps, kRows), 2,
-     "not a square box"},
-    {"missing_pos", xyz("2", "Lattice=\"4 0 0 1 4 0 0 0 4\" Properties=radius:R:1",
-                        "0.5\n0.7\n"), 3, "must include pos"},
-    {"missing_radius", xyz("2", "Lattice=\"4 0 0 1 4 0 0 0 4\" Properties=pos:R:3",
-                           "1 1 1\n2 2 2\n"), 3, "must include pos"},
-    {"bad_species_label", xyz("2", kGood, "S 1 1 1 0 0 0 0.5\nXe 2 2 2 0 0 0 0.7\n"), 3,
-     "species 'Xe'"},
-    {"species_radius_swapped", xyz("2", kGood, "L 1 1 1 0 0 0 0.5\nS 2 2 2 0 0 0 0.7\n"), 3,
-     "S to be the smaller"},
-    {"three_radii", xyz("3", "Lattice=\"4 0 0 1 4 0 0 0 4\" Properties=pos:R:3:radius:R:1",
-                        "1 1 1 0.5\n2 2 2 0.6\n3 3 3 0.7\n"), 3, "3 distinct radii"},
-    {"nonzero_z_in_2d", xyz("2", "Lattice=\"4 0 0 1 4 0 0 0 1\" " + kProps,
-                            "S 1 1 0.25 0 0 0 0.5\nL 2 2 0 0 0 0 0.7\n"), 2, "needs z = 0"},
-    {"pos_width_2_in_3d", xyz("2", "Lattice=\"4 0 0 1 4 0 0 0 4\" Properties=pos:R:2:radius:R:1",
-                              "1 1 0.5\n2 2 0.7\n"), 3, "pos:R:2"},
+    {"lattice_not_cubic", xyz("2", "Lattice=\"4 0 0 1 4 0 0 0 5\" " + kProps, kRows), 3, "not a cubic box"},
+    {"lattice_tilt_in_z", xyz("2", "Lattice=\"4 0 0 1 4 0.5 0 0 4\" " + kProps, kRows), 3, "not a cubic box"},
+    {"lattice_rectangle_2d", xyz("2", "Lattice=\"4 0 0 1 3 0 0 0 1\" " + kProps, kRows), 2, "not a square box"},
+    {"missing_pos", xyz("2", "Lattice=\"4 0 0 1 4 0 0 0 4\" Properties=radius:R:1", "0.5\n0.7\n"), 3,
+     "must include pos"},
+    {"missing_radius", xyz("2", "Lattice=\"4 0 0 1 4 0 0 0 4\" Properties=pos:R:3", "1 1 1\n2 2 2\n"), 3,
+     "must include pos"},
+    {"bad_species_label", xyz("2", kGood, "S 1 1 1 0 0 0 0.5\nXe 2 2 2 0 0 0 0.7\n"), 3, "species 'Xe'"},
+    {"species_radius_swapped", xyz("2", kGood, "L 1 1 1 0 0 0 0.5\nS 2 2 2 0 0 0 0.7\n"), 3, "S to be the smaller"},
+    {"three_radii",
+     xyz("3", "Lattice=\"4 0 0 1 4 0 0 0 4\" Properties=pos:R:3:radius:R:1", "1 1 1 0.5\n2 2 2 0.6\n3 3 3 0.7\n"), 3,
+     "3 distinct radii"},
+    {"nonzero_z_in_2d",
+     xyz("2", "Lattice=\"4 0 0 1 4 0 0 0 1\" " + kProps, "S 1 1 0.25 0 0 0 0.5\nL 2 2 0 0 0 0 0.7\n"), 2,
+     "needs z = 0"},
+    {"pos_width_2_in_3d", xyz("2", "Lattice=\"4 0 0 1 4 0 0 0 4\" Properties=pos:R:2:radius:R:1", "1 1 0.5\n2 2 0.7\n"),
+     3, "pos:R:2"},
     {"offset_key_disagrees", xyz("2", kGood + " LeesEdwardsOffset=2", kRows), 3, "disagrees"},
     {"not_periodic", xyz("2", kGood + " pbc=\"T F T\"", kRows), 3, "pbc"},
 };
@@ -262,33 +257,28 @@ TEST(LammpsData, TinyFileExact) {
   EXPECT_EQ(r.lees_edwards_offset, 1.25);
   EXPECT_EQ(r.strain, 0.3125);
   // Sorted by id (2, 5, 7, 10), shifted by the origin (-1.5, 0.5, -2).
-  EXPECT_EQ(r.position, (std::vector<double>{0.25, 3.75, 3.5, 5.0, 2.0, 1.5, 1.75, 1.0, 0.25,
-                                             3.5, 0.25, 2.0}));
-  EXPECT_EQ(r.velocity, (std::vector<double>{1.5, -2.25, 0.75, 0, 0, 0, -0.375, 0.0625, 1e-3,
-                                             0.125, -0.5, 0.25}));
+  EXPECT_EQ(r.position, (std::vector<double>{0.25, 3.75, 3.5, 5.0, 2.0, 1.5, 1.75, 1.0, 0.25, 3.5, 0.25, 2.0}));
+  EXPECT_EQ(r.velocity, (std::vector<double>{1.5, -2.25, 0.75, 0, 0, 0, -0.375, 0.0625, 1e-3, 0.125, -0.5, 0.25}));
   EXPECT_EQ(r.radius, (std::vector<double>{0.5, 0.7, 0.7, 0.5}));
   EXPECT_EQ(r.species, (std::vector<int>{0, 1, 1, 0}));
 }
 
 namespace {
 
-std::string data_file(const std::string& header, const std::string& atoms,
-                      const std::string& rest = "") {
+std::string data_file(const std::string& header, const std::string& atoms, const std::string& rest = "") {
   return "title line\n\n" + header + "\nAtoms # sphere\n\n" + atoms + rest;
 }
 
-const std::string kHeader2 =
-    "2 atoms\n1 atom types\n0 3 xlo xhi\n0 3 ylo yhi\n0 3 zlo zhi\n";
+const std::string kHeader2 = "2 atoms\n1 atom types\n0 3 xlo xhi\n0 3 ylo yhi\n0 3 zlo zhi\n";
 const std::string kAtoms2 = "1 1 1 1 0.5 0.5 0.5\n2 1 1.4 1 1.5 1.5 1.5\n";
 
 }  // namespace
 
 TEST(LammpsData, TwoDimensionalDropsZ) {
-  const TempFile file("disks.data",
-                      data_file("3 atoms\n2 atom types\n1 5 xlo xhi\n-1 3 ylo yhi\n"
-                                "-0.5 0.5 zlo zhi\n-2 0 0 xy xz yz\n",
-                                "3 1 1 1 1.5 0 0\n1 2 1.4 1 2 -0.5 0\n2 1 1 1 4.5 2 0\n",
-                                "\nVelocities\n\n2 0.5 0.25 0\n3 -1 1 0\n1 2 4 0\n"));
+  const TempFile file("disks.data", data_file("3 atoms\n2 atom types\n1 5 xlo xhi\n-1 3 ylo yhi\n"
+                                              "-0.5 0.5 zlo zhi\n-2 0 0 xy xz yz\n",
+                                              "3 1 1 1 1.5 0 0\n1 2 1.4 1 2 -0.5 0\n2 1 1 1 4.5 2 0\n",
+                                              "\nVelocities\n\n2 0.5 0.25 0\n3 -1 1 0\n1 2 4 0\n"));
   const io::InitialState r = io::read_lammps_data(file.path, 2);
   EXPECT_EQ(r.dimension, 2);
   EXPECT_EQ(r.box_length, 4.0);
@@ -319,8 +309,7 @@ TEST(LammpsData, RealShearedState) {
   EXPECT_EQ(std::count(r.radius.begin(), r.radius.end(), 0.5), 128);
   EXPECT_EQ(std::count(r.radius.begin(), r.radius.end(), 0.7), 128);
   EXPECT_EQ(std::count(r.species.begin(), r.species.end(), 1), 128);
-  for (std::size_t i = 0; i < r.radius.size(); ++i)
-    ASSERT_EQ(r.species[i], r.radius[i] == 0.7 ? 1 : 0) << i;
+  for (std::size_t i = 0; i < r.radius.size(); ++i) ASSERT_EQ(r.species[i], r.radius[i] == 0.7 ? 1 : 0) << i;
   // Atom id 1 (line 225 of the Atoms section) and its Velocities line.
   EXPECT_EQ(r.position[0], 4.669459809282596);
   EXPECT_EQ(r.position[1], 6.658725947874685);
@@ -333,42 +322,34 @@ namespace {
 const BadInput kBadData[] = {
     {"atoms_columns", data_file(kHeader2, "1 1 1 1 0.5 0.5\n2 1 1.4 1 1.5 1.5 1.5\n"), 3,
      ":11: Atoms line has 6 columns, atom_style sphere needs 7 or 10"},
-    {"not_cube", data_file("2 atoms\n1 atom types\n0 3 xlo xhi\n0 3 ylo yhi\n0 4 zlo zhi\n",
-                           kAtoms2), 3, "not a cube"},
-    {"not_square_2d", data_file("2 atoms\n1 atom types\n0 3 xlo xhi\n0 3.1 ylo yhi\n", kAtoms2),
-     2, "not a square"},
+    {"not_cube", data_file("2 atoms\n1 atom types\n0 3 xlo xhi\n0 3 ylo yhi\n0 4 zlo zhi\n", kAtoms2), 3, "not a cube"},
+    {"not_square_2d", data_file("2 atoms\n1 atom types\n0 3 xlo xhi\n0 3.1 ylo yhi\n", kAtoms2), 2, "not a square"},
     {"xz_tilt", data_file(kHeader2 + "0.5 0.25 0 xy xz yz\n", kAtoms2), 3, "xz = yz = 0"},
-    {"too_few_atoms", data_file("3 atoms\n1 atom types\n0 3 xlo xhi\n0 3 ylo yhi\n0 3 zlo zhi\n",
-                                kAtoms2), 3, "Atoms section has 2 lines"},
-    {"too_many_atoms", data_file(kHeader2, kAtoms2 + "3 1 1 1 1 1 1\n"), 3,
-     "not a section keyword"},
+    {"too_few_atoms", data_file("3 atoms\n1 atom types\n0 3 xlo xhi\n0 3 ylo yhi\n0 3 zlo zhi\n", kAtoms2), 3,
+     "Atoms section has 2 lines"},
+    {"too_many_atoms", data_file(kHeader2, kAtoms2 + "3 1 1 1 1 1 1\n"), 3, "not a section keyword"},
     {"velocities_short", data_file(kHeader2, kAtoms2, "\nVelocities\n\n1 0 0 0\n"), 3,
      "Velocities section has 1 lines"},
-    {"velocities_missing_id", data_file(kHeader2, kAtoms2, "\nVelocities\n\n1 0 0 0\n3 0 0 0\n"),
-     3, ":12: atom id 2 has no line in Velocities"},
+    {"velocities_missing_id", data_file(kHeader2, kAtoms2, "\nVelocities\n\n1 0 0 0\n3 0 0 0\n"), 3,
+     ":12: atom id 2 has no line in Velocities"},
     {"velocities_unknown_id",
-     data_file(kHeader2, "3 1 1 1 0.5 0.5 0.5\n2 1 1.4 1 1.5 1.5 1.5\n",
-               "\nVelocities\n\n1 0 0 0\n3 0 0 0\n"),
-     3, ":16: Velocities has atom id 1, which is not in Atoms"},
-    {"duplicate_id", data_file(kHeader2, "1 1 1 1 0.5 0.5 0.5\n1 1 1.4 1 1.5 1.5 1.5\n"), 3,
-     "appears twice"},
-    {"type_out_of_range", data_file(kHeader2, "1 2 1 1 0.5 0.5 0.5\n2 1 1.4 1 1.5 1.5 1.5\n"), 3,
-     "atom type '2'"},
-    {"non_numeric", data_file(kHeader2, "1 1 1 1 0.5 abc 0.5\n2 1 1.4 1 1.5 1.5 1.5\n"), 3,
-     "'abc'"},
-    {"nan_coordinate", data_file(kHeader2, "1 1 1 1 0.5 0.5 nan\n2 1 1.4 1 1.5 1.5 1.5\n"), 3,
-     "finite"},
+     data_file(kHeader2, "3 1 1 1 0.5 0.5 0.5\n2 1 1.4 1 1.5 1.5 1.5\n", "\nVelocities\n\n1 0 0 0\n3 0 0 0\n"), 3,
+     ":16: Velocities has atom id 1, which is not in Atoms"},
+    {"duplicate_id", data_file(kHeader2, "1 1 1 1 0.5 0.5 0.5\n1 1 1.4 1 1.5 1.5 1.5\n"), 3, "appears twice"},
+    {"type_out_of_range", data_file(kHeader2, "1 2 1 1 0.5 0.5 0.5\n2 1 1.4 1 1.5 1.5 1.5\n"), 3, "atom type '2'"},
+    {"non_numeric", data_file(kHeader2, "1 1 1 1 0.5 abc 0.5\n2 1 1.4 1 1.5 1.5 1.5\n"), 3, "'abc'"},
+    {"nan_coordinate", data_file(kHeader2, "1 1 1 1 0.5 0.5 nan\n2 1 1.4 1 1.5 1.5 1.5\n"), 3, "finite"},
     {"unknown_header", data_file(kHeader2 + "7 widgets\n", kAtoms2), 3, "unknown header line"},
-    {"unknown_section", data_file(kHeader2, kAtoms2, "\nGadgets\n\n1 2\n"), 3,
-     "not a section keyword"},
+    {"unknown_section", data_file(kHeader2, kAtoms2, "\nGadgets\n\n1 2\n"), 3, "not a section keyword"},
     {"no_atoms_section", "title\n\n" + kHeader2 + "\nMasses\n\n1 1.0\n", 3, "no Atoms section"},
-    {"one_atom", data_file("1 atoms\n1 atom types\n0 3 xlo xhi\n0 3 ylo yhi\n0 3 zlo zhi\n",
-                           "1 1 1 1 0.5 0.5 0.5\n"), 3, "at least 2"},
+    {"one_atom", data_file("1 atoms\n1 atom types\n0 3 xlo xhi\n0 3 ylo yhi\n0 3 zlo zhi\n", "1 1 1 1 0.5 0.5 0.5\n"),
+     3, "at least 2"},
     {"other_atom_style", "title\n\n" + kHeader2 + "\nAtoms # atomic\n\n1 1 0 0 0\n2 1 1 1 1\n", 3,
      "expected atom_style sphere"},
     {"uneven_z_2d", data_file(kHeader2, kAtoms2), 2, "all z equal"},
-    {"nonzero_vz_2d", data_file(kHeader2, "1 1 1 1 0.5 0.5 0\n2 1 1.4 1 1.5 1.5 0\n",
-                                "\nVelocities\n\n1 0 0 0\n2 0 0 0.5\n"), 2, "vz = 0"},
+    {"nonzero_vz_2d",
+     data_file(kHeader2, "1 1 1 1 0.5 0.5 0\n2 1 1.4 1 1.5 1.5 0\n", "\nVelocities\n\n1 0 0 0\n2 0 0 0.5\n"), 2,
+     "vz = 0"},
 };
 
 }  // namespace

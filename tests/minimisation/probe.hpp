@@ -28,8 +28,10 @@ class Probe final : public Objective {
     last_x.assign(x.begin(), x.end());
     double u = inner_.evaluate(x, force);
     if (fault_ != Fault::none && calls >= fault_from_) {
-      if (fault_ == Fault::energy) u = std::numeric_limits<double>::quiet_NaN();
-      else force[force.size() / 2] = std::numeric_limits<double>::quiet_NaN();
+      if (fault_ == Fault::energy)
+        u = std::numeric_limits<double>::quiet_NaN();
+      else
+        force[force.size() / 2] = std::numeric_limits<double>::quiet_NaN();
     }
     last_energy = u;
     return u;

@@ -94,10 +94,10 @@ TEST_P(Agreement, ThreeMinimisersReachTheSameMinimum) {
   for (std::size_t a = 0; a + 1 < results.size(); ++a) {
     std::vector<double> shift(c.d, 0.0);
     for (std::size_t k = 0; k < start.size(); ++k) shift[k % c.d] += (results[a][k] - start[k]) / double(c.n);
-    for (int k = 0; k < c.d; ++k) EXPECT_LT(std::abs(shift[k]), 1e-12) << kMinimiserNames[a] << " moved the centre of mass";
+    for (int k = 0; k < c.d; ++k)
+      EXPECT_LT(std::abs(shift[k]), 1e-12) << kMinimiserNames[a] << " moved the centre of mass";
   }
 }
 
-INSTANTIATE_TEST_SUITE_P(Packings, Agreement,
-                         ::testing::Values(Case{2, 32, 0.90, 11}, Case{3, 48, 0.72, 5}),
+INSTANTIATE_TEST_SUITE_P(Packings, Agreement, ::testing::Values(Case{2, 32, 0.90, 11}, Case{3, 48, 0.72, 5}),
                          [](const auto& info) { return std::to_string(info.param.d) + "d"; });

@@ -21,9 +21,8 @@ class Landscapes : public ::testing::TestWithParam<std::string_view> {
  protected:
   MinimiserResult run(const char* landscape, Objective& objective, std::vector<double>& x) {
     const MinimiserResult r = make_minimiser(GetParam())->minimise(objective, x, settings);
-    std::cout << "[counts] " << landscape << " " << GetParam() << ": " << to_string(r.status) << ", "
-              << r.iterations << " iterations, " << r.force_evaluations << " force evaluations, residual "
-              << r.residual << "\n";
+    std::cout << "[counts] " << landscape << " " << GetParam() << ": " << to_string(r.status) << ", " << r.iterations
+              << " iterations, " << r.force_evaluations << " force evaluations, residual " << r.residual << "\n";
     EXPECT_EQ(r.status, Status::converged);
     EXPECT_LE(r.residual, settings.convergence.tolerance);
     EXPECT_GT(r.iterations, 0);  // no start here is a minimum already
@@ -86,7 +85,8 @@ TEST_P(Landscapes, QuadraticBowlConditionNumber100) {
   settings.gradient_flow.stiffness = 100;  // lambda_max
   std::vector<double> x(12, 2.0);
   const auto r = run("bowl-kappa-100", bowl, x);
-  for (std::size_t k = 0; k < x.size(); ++k) EXPECT_LE(std::abs(x[k] - bowl.centre()[k]), settings.convergence.tolerance);
+  for (std::size_t k = 0; k < x.size(); ++k)
+    EXPECT_LE(std::abs(x[k] - bowl.centre()[k]), settings.convergence.tolerance);
   EXPECT_LE(r.energy, 0.5 * 12 * 1e-22);  // U = sum F_k^2 / (2 lambda_k) <= 12 tol^2 / 2
 }
 
@@ -98,7 +98,8 @@ TEST_P(Landscapes, QuadraticBowlConditionNumber10000) {
   settings.fire.dt_max = 0.015;
   std::vector<double> x(12, -1.0);
   run("bowl-kappa-1e4", bowl, x);
-  for (std::size_t k = 0; k < x.size(); ++k) EXPECT_LE(std::abs(x[k] - bowl.centre()[k]), settings.convergence.tolerance);
+  for (std::size_t k = 0; k < x.size(); ++k)
+    EXPECT_LE(std::abs(x[k] - bowl.centre()[k]), settings.convergence.tolerance);
 }
 
 TEST_P(Landscapes, DimerOfDisksMovesApartUntilTouching) {
@@ -140,9 +141,9 @@ TEST_P(Landscapes, TetramerOfSpheres) {
   expect_symmetric_expansion(x, start, 3, settings.convergence.tolerance, GetParam());
 }
 
-INSTANTIATE_TEST_SUITE_P(AllMinimisers, Landscapes, ::testing::ValuesIn(kMinimiserNames),
-                         [](const auto& info) {
-                           std::string s(info.param);
-                           for (char& c : s) if (c == '-') c = '_';
-                           return s;
-                         });
+INSTANTIATE_TEST_SUITE_P(AllMinimisers, Landscapes, ::testing::ValuesIn(kMinimiserNames), [](const auto& info) {
+  std::string s(info.param);
+  for (char& c : s)
+    if (c == '-') c = '_';
+  return s;
+});

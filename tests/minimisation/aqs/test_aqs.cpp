@@ -130,7 +130,8 @@ void affine_step_of_crystal(const Crystal<D>& c) {
     const double scale = std::abs(analytic(c, 1e-3).shear_stress);
     EXPECT_NEAR(o.shear_stress, want.shear_stress, 1e-10 * scale) << gamma;
     EXPECT_NEAR(o.shear_stress - sigma_before, want.shear_stress - analytic(c, gamma - dgamma).shear_stress,
-                1e-8 * scale) << gamma;
+                1e-8 * scale)
+        << gamma;
   }
   // Shearing forward loads the crystal: sigma > 0 for gamma > 0.
   EXPECT_GT(analytic(c, 1e-3).shear_stress, 0.0);
@@ -151,7 +152,8 @@ void minimisers_agree(int n, double phi) {
   AqsSystem<D> reference(start, box, 0.2, Harmonic{1.0});
   reference.start();
   // A common start: a minimum, then a small strain step (no instability at this size, checked below).
-  ASSERT_EQ(reference.minimise(*minimisation::make_minimiser("fire"), settings).status, minimisation::Status::converged);
+  ASSERT_EQ(reference.minimise(*minimisation::make_minimiser("fire"), settings).status,
+            minimisation::Status::converged);
   reference.apply_strain(1e-5);
   for (const char* name : {"fire", "lbfgs", "gradient-flow"}) {
     AqsSystem<D> s = reference;
