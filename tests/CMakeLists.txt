@@ -95,6 +95,9 @@ endif()
 add_test(NAME python_pyflakes COMMAND /usr/bin/python3 -m pyflakes scripts workflow bench tests examples
   WORKING_DIRECTORY ${CMAKE_SOURCE_DIR})
 set_tests_properties(python_pyflakes PROPERTIES TIMEOUT 120)
+# The C++ follows .clang-format (clang-format from Debian, by scripts/setup.sh).
+add_test(NAME cpp_format COMMAND bash ${CMAKE_CURRENT_SOURCE_DIR}/format_check.sh)
+set_tests_properties(cpp_format PROPERTIES TIMEOUT 300)
 
 # The Python module (python/): pytest on tests/python with the built module
 # first on the path, and the example that plots E(k) from a run's arrays.
