@@ -27,10 +27,12 @@ test: setup
 # The unit tests, the CLI tests and the fuzz corpus again, built with
 # AddressSanitizer and UBSan (any report fails the test). Left out: the long
 # runs (the default run, the study, the signal and SIGKILL tests, about 10x
-# slower here) and the regression reference (its hashes are those of the
-# optimised build's bits).
+# slower here), the regression reference (its hashes are those of the
+# optimised build's bits) and the Python module's tests (an instrumented
+# module cannot load into the uninstrumented /usr/bin/python3: ASan's
+# runtime must come first; make test runs them).
 SANITIZE_FLAGS = -fsanitize=address,undefined -fno-omit-frame-pointer -fno-sanitize-recover=undefined
-SANITIZE_SKIP = cli_test_default_run|cli_test_study|cli_test_checkpoint|cli_test_kill|regression_reference
+SANITIZE_SKIP = cli_test_default_run|cli_test_study|cli_test_checkpoint|cli_test_kill|regression_reference|python_module|python_example
 test-sanitize: setup
 	cmake -S . -B $(BUILD)-sanitize -DCMAKE_BUILD_TYPE=RelWithDebInfo -DGRANFLOW_TESTS=ON \
 	  -DCMAKE_CXX_FLAGS="$(SANITIZE_FLAGS)" -DCMAKE_EXE_LINKER_FLAGS="$(SANITIZE_FLAGS)"
