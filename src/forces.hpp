@@ -154,6 +154,20 @@ void resize_in_team(const Team& team, Vector& v, std::size_t size) {
 
 inline std::int64_t particle_blocks(std::int64_t n) { return (n + kSumParticles - 1) / kSumParticles; }
 
+// The kernel's input for the whole list, from the packed records.
+template <int D>
+PairKernelInput whole_list_input(ForceScratch& scratch, const PairList<D>& list, const Box<D>& box, double gammadot) {
+  return {scratch.particles.data(),
+          list.entries().data(),
+          list.first_offsets().data(),
+          0,
+          std::int64_t(list.pair_count()),
+          box.L,
+          box.offset,
+          gammadot,
+          scratch.positions.data()};
+}
+
 // The stored pairs of particle block b: those whose first member is in it.
 template <int D>
 PairKernelInput block_input(PairKernelInput in, const PairList<D>& list, std::int64_t b) {
@@ -391,15 +405,7 @@ void forces_in_team(const Team& team, Particles<D>& p, const Box<D>& box, PairLi
     for_each_in_share(team, n, [&](std::int64_t i) { pack_particle(p, i, records[i]); });
     team.barrier();
   }
-  const PairKernelInput in{scratch.particles.data(),
-                           list.entries().data(),
-                           list.first_offsets().data(),
-                           0,
-                           std::int64_t(list.pair_count()),
-                           box.L,
-                           box.offset,
-                           gammadot,
-                           scratch.positions.data()};
+  const PairKernelInput in = detail::whole_list_input(scratch, list, box, gammadot);
   if constexpr (!Law::uses_velocity) {
     two_pass_forces(team, p, list, law, in, follow_up, with_sums);
     return;
@@ -489,15 +495,7 @@ ContactSums<D> contact_sums(const Particles<D>& p, const Box<D>& box, const Pair
   records.resize(p.size());
   scratch.resize(p.size());
   for (std::size_t i = 0; i < p.size(); ++i) pack_particle(p, std::int64_t(i), records[i]);
-  const PairKernelInput in{scratch.particles.data(),
-                           list.entries().data(),
-                           list.first_offsets().data(),
-                           0,
-                           std::int64_t(list.pair_count()),
-                           box.L,
-                           box.offset,
-                           gammadot,
-                           scratch.positions.data()};
+  const PairKernelInput in = detail::whole_list_input(scratch, list, box, gammadot);
   const auto ignore_force = [](std::int64_t, std::uint32_t, const double*) {};
   run_team([&](const Team& team) {
     const auto [first, last] = team.share(detail::particle_blocks(std::int64_t(p.size())));
