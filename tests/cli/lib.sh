@@ -209,3 +209,24 @@ wait_for_file() {
   done
   return 2
 }
+
+# interrupt_at_checkpoint LABEL CHECKPOINT ARGS...: runs granflow ARGS in the
+# background, sends SIGINT once CHECKPOINT exists and checks the exit code
+# 130 (a run that finished first is noted: the resume check that follows
+# then compares a finished run).
+interrupt_at_checkpoint() {
+  local label=$1 checkpoint=$2
+  shift 2
+  "$GRANFLOW" "$@" >"$WORK/logs/$label.out" 2>"$WORK/logs/$label.err" &
+  local pid=$!
+  BG_PIDS="$pid"
+  wait_for_file "$checkpoint" "$pid" 120
+  kill -INT "$pid" 2>/dev/null
+  wait "$pid"
+  local rc=$?
+  if [ "$rc" -eq 0 ]; then
+    note "$label: the run finished before the signal; the resume check compares a finished run"
+  else
+    check "$label: SIGINT: exit code 130 (got $rc)" test "$rc" -eq 130
+  fi
+}

@@ -38,18 +38,7 @@ check "after a refined event the sub-step grows back" $AQS regrowth refined.h5 2
 # Resume: interrupt by SIGINT after the first checkpoint, resume, compare.
 LONG=("${SMALL_AQS[@]}" --set aqs.strain=0.06 --set output.checkpoint_every=0.2)
 expect_ok long-ref aqs "${LONG[@]}" -o ref.h5 --threads 2
-"$GRANFLOW" aqs "${LONG[@]}" -o cut.h5 --threads 2 >"$WORK/logs/cut.out" 2>"$WORK/logs/cut.err" &
-pid=$!
-BG_PIDS="$pid"
-wait_for_file cut.checkpoint.h5 "$pid" 120
-kill -INT "$pid" 2>/dev/null
-wait "$pid"
-rc=$?
-if [ "$rc" -eq 0 ]; then
-  note "the run finished before the signal; the resume check compares a finished run"
-else
-  check "SIGINT: exit code 130 (got $rc)" test "$rc" -eq 130
-fi
+interrupt_at_checkpoint cut cut.checkpoint.h5 aqs "${LONG[@]}" -o cut.h5 --threads 2
 expect_ok resume aqs "${LONG[@]}" -o cut.h5 --threads 2 --resume
 check "resumed run equals the uninterrupted one bit for bit" $AQS same ref.h5 cut.h5
 
