@@ -201,8 +201,10 @@ void run_team(Body&& body, int max_threads = std::numeric_limits<int>::max()) {
 // 0.13 ms on one thread and 0.3-1.4 ms on a team of two, each barrier
 // waiting for a partner that had lost its core. So no fixed threshold in N
 // holds, and the choice is measured as the run goes: the first two runs
-// time both sizes, then the slower one is tried again after 4 runs, 8,
-// 16, ... up to 64 while it keeps losing (every 4 again once it wins).
+// the caller records (FIRE leaves out runs too short to tell) time both
+// sizes, then the slower one is tried again after 4 runs, 8, 16, ... up to
+// 64 while it keeps losing (every 4 again once it wins; after 64 at once
+// when it lost by more than kClearMargin).
 class TeamSizeChoice {
  public:
   // The size for the next run, given the full team's size.
@@ -229,7 +231,10 @@ class TeamSizeChoice {
     }
     const bool won = rate < rate_[1 - k];
     rate_[k] = rate;  // the retried size: its newest figure
-    interval_ = won ? kFirstInterval : std::min(2 * interval_, kLongestInterval);
+    // A clear loss is not retried soon: each retry of a size that is 2x
+    // slower costs a whole run at half speed.
+    const bool clear_loss = rate > kClearMargin * rate_[1 - k];
+    interval_ = won ? kFirstInterval : clear_loss ? kLongestInterval : std::min(2 * interval_, kLongestInterval);
     until_retry_ = interval_;
   }
 
@@ -245,6 +250,7 @@ class TeamSizeChoice {
 
  private:
   static constexpr int kFirstInterval = 4, kLongestInterval = 64;
+  static constexpr double kClearMargin = 1.25;
   double rate_[2] = {0, 0};
   int interval_ = kFirstInterval, until_retry_ = 0;
 };

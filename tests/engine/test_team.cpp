@@ -5,6 +5,7 @@
 #include <gtest/gtest.h>
 #include <omp.h>
 
+#include <algorithm>
 #include <atomic>
 #include <stdexcept>
 #include <vector>
@@ -179,6 +180,34 @@ TEST(BalancedShares, TeamsOfOtherSizesFromOtherCodeStillAgree) {
   int wrong = 0;
   for (const auto& h : hits) wrong += h != 1;
   EXPECT_EQ(wrong, 0);
+}
+
+// The runs each size gets: both timed first, then the faster one, the
+// slower tried again after 4 runs while close, after 64 once clearly slower.
+std::vector<int> sizes_chosen(TeamSizeChoice& choice, int runs, double one_rate, double team_rate) {
+  std::vector<int> sizes;
+  for (int k = 0; k < runs; ++k) {
+    const int size = choice.next(2);
+    sizes.push_back(size);
+    choice.record(size, (size > 1 ? team_rate : one_rate) * 1000, 1000);
+  }
+  return sizes;
+}
+
+TEST(TeamSizeChoice, TimesBothThenKeepsTheFasterAndRetriesTheOther) {
+  TeamSizeChoice close;  // the team 10% faster: one thread retried every 4 runs, then 8
+  const std::vector<int> c = sizes_chosen(close, 20, 1.0, 0.9);
+  EXPECT_EQ(c, (std::vector<int>{2, 1, 2, 2, 2, 1, 2, 2, 2, 2, 2, 2, 2, 1, 2, 2, 2, 2, 2, 2}));
+  TeamSizeChoice clear;  // the team 2x faster: after the first retry, not again for 64 runs
+  const std::vector<int> s = sizes_chosen(clear, 70, 1.0, 0.5);
+  EXPECT_EQ(std::count(s.begin(), s.end(), 1), 3);
+  EXPECT_EQ(s[5], 1);
+  EXPECT_EQ(s[69], 1);
+  TeamSizeChoice alone;  // one thread faster: the team is retried after 4 runs
+  const std::vector<int> a = sizes_chosen(alone, 8, 1.0, 1.1);
+  EXPECT_EQ(a, (std::vector<int>{2, 1, 1, 1, 1, 2, 1, 1}));
+  EXPECT_EQ(alone.preferred(2), 1);
+  EXPECT_EQ(clear.preferred(2), 2);
 }
 
 }  // namespace

@@ -247,6 +247,25 @@ TEST(AqsThreads, FireTeamOfTwoGivesTheBitsOfOne) {
   expect_same_bits(one, aqs_trace(2, Policy::chosen, 4));
 }
 
+// Minimisations shorter than the team's probe step are not timed for the
+// team-size choice: on an already minimised state the first (one
+// evaluation, on a team that must first start its threads) would otherwise
+// make one thread look faster than two.
+TEST(AqsThreads, ShortMinimisationsLeaveTheTeamSizeOpen) {
+  const int saved = omp_get_max_threads();
+  omp_set_num_threads(2);
+  Box<3> box{box_length_for<3>(1024, 1.4, 0.66), 0.0};
+  AqsSystem<3> s(random_mixture<3>(1024, 1.4, box, 5), box, 0.2, Harmonic{1.0});
+  s.start();
+  minimisation::MinimiserSettings settings;
+  minimisation::Fire first;
+  s.minimise(first, settings);
+  minimisation::Fire fire;
+  for (int k = 0; k < 3; ++k) EXPECT_LT(s.minimise(fire, settings).force_evaluations, 48) << k;
+  EXPECT_EQ(fire.team_size(2), 2);
+  omp_set_num_threads(saved);
+}
+
 // A non-finite position found at a pair-list rebuild is the engine's
 // NonFiniteError (exit code 4 at the CLI), not a generic exception.
 TEST(Aqs, NonFinitePositionAtARebuildIsNonFiniteError) {
