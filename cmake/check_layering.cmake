@@ -15,7 +15,7 @@ cmake_minimum_required(VERSION 3.25)
 # file is there, else the engine, which every layer may include.
 set(allowed_engine "")
 set(allowed_minimisers "")
-set(allowed_config "")
+set(allowed_config "minimisers")  # minimiser_kind.hpp: the names of aqs.minimiser
 set(allowed_io "")
 set(allowed_run "io;config")
 set(allowed_analysis "io;config")

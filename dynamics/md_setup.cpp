@@ -11,7 +11,7 @@ MdSetup derive_md_setup(const Config& c) {
   s.law = SpringDashpot::from_restitution(c.contact.stiffness, c.contact.restitution);
   // The Hertzian law takes the same k and eta; its contact is softer than the
   // linear one wherever zeta R_eff < 1, so the linear t_c bounds its time step.
-  s.contact_law = contact_law_kind(c.contact.law);
+  s.contact_law = c.contact.law;
   s.collision_time = s.law.collision_time();
   s.time_unit = s.law.damping / s.law.stiffness;
   s.dt = c.md.dt > 0 ? c.md.dt : s.collision_time / 50.0;

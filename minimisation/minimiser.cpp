@@ -9,10 +9,21 @@
 
 namespace granflow::minimisation {
 
+std::unique_ptr<Minimiser> make_minimiser(MinimiserKind kind) {
+  switch (kind) {
+    case MinimiserKind::fire:
+      return std::make_unique<Fire>();
+    case MinimiserKind::lbfgs:
+      return std::make_unique<Lbfgs>();
+    case MinimiserKind::gradient_flow:
+      return std::make_unique<GradientFlow>();
+  }
+  throw std::logic_error("unknown MinimiserKind");
+}
+
 std::unique_ptr<Minimiser> make_minimiser(std::string_view name) {
-  if (name == "fire") return std::make_unique<Fire>();
-  if (name == "lbfgs") return std::make_unique<Lbfgs>();
-  if (name == "gradient-flow") return std::make_unique<GradientFlow>();
+  for (std::size_t k = 0; k < kMinimiserNames.size(); ++k)
+    if (name == kMinimiserNames[k]) return make_minimiser(MinimiserKind(k));
   std::string choices;
   for (auto c : kMinimiserNames) choices += (choices.empty() ? "\"" : ", \"") + std::string(c) + "\"";
   throw std::invalid_argument("unknown minimiser \"" + std::string(name) + "\" (choices: " + choices + ")");

@@ -1,5 +1,5 @@
 // One interface for the three minimisers and the factory that picks one by
-// its name (the value of aqs.minimiser).
+// its kind or its name (minimiser_kind.hpp).
 #pragma once
 #include <array>
 #include <memory>
@@ -7,6 +7,7 @@
 #include <string_view>
 
 #include "convergence.hpp"
+#include "minimiser_kind.hpp"
 #include "objective.hpp"
 #include "settings.hpp"
 
@@ -29,10 +30,10 @@ class Minimiser {
   virtual int team_size(int full) const { return full; }
 };
 
-inline constexpr std::array<std::string_view, 3> kMinimiserNames{"fire", "lbfgs", "gradient-flow"};
+std::unique_ptr<Minimiser> make_minimiser(MinimiserKind kind);
 
-// "fire" | "lbfgs" | "gradient-flow"; any other name throws
-// std::invalid_argument naming the value and the choices.
+// One of kMinimiserNames; any other name throws std::invalid_argument
+// naming the value and the choices.
 std::unique_ptr<Minimiser> make_minimiser(std::string_view name);
 
 namespace detail {

@@ -10,7 +10,6 @@
 #pragma once
 #include <cmath>
 #include <concepts>
-#include <string_view>
 #include <type_traits>
 
 #include "simd.hpp"
@@ -229,13 +228,8 @@ concept ContactLaw = std::copyable<L> && requires(const L& law, const PairGeomet
 static_assert(ContactLaw<SpringDashpot> && ContactLaw<Harmonic> && ContactLaw<HarmonicEnergyOnly>);
 static_assert(ContactLaw<HertzSpringDashpot> && ContactLaw<Hertz> && ContactLaw<HertzEnergyOnly>);
 
-// The law of `contact.law` (ContactConfig::law).
+// The law of `contact.law` (ContactConfig::law; its names are the config's).
 enum class ContactLawKind { linear, hertz };
-
-inline ContactLawKind contact_law_kind(std::string_view name) {
-  return name == "hertz" ? ContactLawKind::hertz : ContactLawKind::linear;
-}
-inline const char* to_string(ContactLawKind k) { return k == ContactLawKind::hertz ? "hertz" : "linear"; }
 
 // Calls f(law) with the law of `kind` made of the linear law's parameters
 // (k and eta; k alone for the velocity-free form): the one place a run's law

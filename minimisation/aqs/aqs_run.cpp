@@ -411,7 +411,7 @@ int run_aqs(const DriverOptions& options) {
   if (ctx.initial)
     for (double r : ctx.initial->radius) max_radius = std::max(max_radius, r);
   ctx.setup = derive_aqs_setup(ctx.config, max_radius);
-  ctx.minimiser = make_minimiser(ctx.config.aqs.minimiser);
+  ctx.minimiser = minimisation::make_minimiser(ctx.config.aqs.minimiser);
   return guarded_run(
       options, "initial minimisation",
       [&] { return sc.dimension == 3 ? run_dimension<3>(ctx) : run_dimension<2>(ctx); },

@@ -6,26 +6,10 @@
 #include <limits>
 #include <stdexcept>
 
-#include "minimisation/fire.hpp"
-#include "minimisation/gradient_flow.hpp"
-#include "minimisation/lbfgs.hpp"
-
 namespace granflow {
 
 double reachable_force_tolerance(double stiffness, double max_radius) {
   return 16.0 * std::numeric_limits<double>::epsilon() * stiffness * 2.0 * max_radius;
-}
-
-std::unique_ptr<minimisation::Minimiser> make_minimiser(MinimiserKind kind) {
-  switch (kind) {
-    case MinimiserKind::fire:
-      return std::make_unique<minimisation::Fire>();
-    case MinimiserKind::lbfgs:
-      return std::make_unique<minimisation::Lbfgs>();
-    case MinimiserKind::gradient_flow:
-      return std::make_unique<minimisation::GradientFlow>();
-  }
-  throw std::logic_error("unknown MinimiserKind");
 }
 
 AqsSetup derive_aqs_setup(const Config& c, double max_radius) {
@@ -33,7 +17,7 @@ AqsSetup derive_aqs_setup(const Config& c, double max_radius) {
   const MinimiseConfig& m = c.minimise;
   AqsSetup s;
   s.law = Harmonic{c.contact.stiffness};
-  s.contact_law = contact_law_kind(c.contact.law);
+  s.contact_law = c.contact.law;
   if (a.refine && a.min_strain_step >= a.strain_step)
     throw ConfigError(
         fmt::format("aqs.min_strain_step = {} must be smaller than aqs.strain_step = {} when aqs.refine "

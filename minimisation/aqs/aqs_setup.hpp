@@ -32,7 +32,4 @@ double reachable_force_tolerance(double stiffness, double max_radius);
 
 AqsSetup derive_aqs_setup(const Config& config, double max_radius);
 
-// The minimiser aqs.minimiser names.
-std::unique_ptr<minimisation::Minimiser> make_minimiser(MinimiserKind kind);
-
 }  // namespace granflow

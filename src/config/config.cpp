@@ -48,6 +48,10 @@ struct ChoiceNames<ShearScheme> {
   static constexpr std::array<std::string_view, 2> names = {"sllod", "affine-remap"};
 };
 template <>
+struct ChoiceNames<ContactLawKind> {
+  static constexpr std::array<std::string_view, 2> names = {"linear", "hertz"};
+};
+template <>
 struct ChoiceNames<InitialStrain> {
   static constexpr std::array<std::string_view, 2> names = {"continue", "zero"};
 };
@@ -57,7 +61,7 @@ struct ChoiceNames<RelaxMethod> {
 };
 template <>
 struct ChoiceNames<MinimiserKind> {
-  static constexpr std::array<std::string_view, 3> names = {"fire", "lbfgs", "gradient-flow"};
+  static constexpr auto names = minimisation::kMinimiserNames;
 };
 template <>
 struct ChoiceNames<ToleranceBasis> {
@@ -160,9 +164,9 @@ const std::vector<Key>& registry() {
               "and dashpot times sqrt(zeta R_eff), R_eff = R_i R_j/(R_i + R_j) (LAMMPS's gran/hertz/history without "
               "friction; energy 2/5 k_s sqrt(R_eff) zeta^(5/2)); used by md and by the minimisers",
        .allowed = "\"linear\" or \"hertz\"",
-       .valid = [](const Value& v) { return as_string(v) == "linear" || as_string(v) == "hertz"; },
-       .get = [](const Config& c) -> Value { return c.contact.law; },
-       .set = [](Config& c, const Value& v) { c.contact.law = as_string(v); }},
+       .valid = [](const Value& v) { return parse_choice<ContactLawKind>(v).has_value(); },
+       .get = [](const Config& c) { return choice_value(c.contact.law); },
+       .set = [](Config& c, const Value& v) { c.contact.law = *parse_choice<ContactLawKind>(v); }},
 
       {.name = "shear.rate",
        .type = Type::floating,

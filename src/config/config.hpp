@@ -9,7 +9,9 @@
 #include <string_view>
 #include <vector>
 
+#include "contact.hpp"
 #include "errors.hpp"
+#include "minimisation/minimiser_kind.hpp"
 #include "shear_scheme.hpp"
 
 namespace granflow {
@@ -20,11 +22,11 @@ using ConfigError = UsageError;
 
 // The choice keys, parsed once here: the rest of granflow compares these
 // enums; the TOML text keeps the names in choice_name.
-enum class InitialStrain { continue_count, zero };        // "continue" | "zero"
-enum class RelaxMethod { dynamics, minimise };            // "dynamics" | "minimise"
-enum class MinimiserKind { fire, lbfgs, gradient_flow };  // "fire" | "lbfgs" | "gradient-flow"
-enum class ToleranceBasis { absolute, relative };         // "absolute" | "relative"
-enum class ForceNorm { max_particle, two_norm };          // "max" | "two"
+enum class InitialStrain { continue_count, zero };  // "continue" | "zero"
+enum class RelaxMethod { dynamics, minimise };      // "dynamics" | "minimise"
+using minimisation::MinimiserKind;                  // minimisation/minimiser_kind.hpp
+enum class ToleranceBasis { absolute, relative };   // "absolute" | "relative"
+enum class ForceNorm { max_particle, two_norm };    // "max" | "two"
 
 // The TOML name of a choice ("affine-remap" for ShearScheme::affine_remap).
 std::string_view choice_name(ShearScheme choice);
@@ -47,9 +49,9 @@ struct SystemConfig {
 };
 
 struct ContactConfig {
-  double stiffness = 1.0;      // k_s
-  double restitution = 0.7;    // e in (0, 1]; sets eta
-  std::string law = "linear";  // "linear" (spring-dashpot) | "hertz" (both times sqrt(zeta R_eff))
+  double stiffness = 1.0;                       // k_s
+  double restitution = 0.7;                     // e in (0, 1]; sets eta
+  ContactLawKind law = ContactLawKind::linear;  // "linear" (spring-dashpot) | "hertz" (both times sqrt(zeta R_eff))
 };
 
 struct ShearConfig {

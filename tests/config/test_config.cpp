@@ -105,7 +105,7 @@ Config non_default() {
   c.system.initial_strain = InitialStrain::zero;
   c.contact.stiffness = 1.0 / 3.0;
   c.contact.restitution = 1.0;
-  c.contact.law = "hertz";
+  c.contact.law = ContactLawKind::hertz;
   c.shear.rate = 1e-300;
   c.shear.strain = 12.0;
   c.shear.scheme = ShearScheme::affine_remap;
@@ -191,7 +191,7 @@ TEST(Config, DefaultsMatchStruct) {
   Config c = load_config({}, {});
   EXPECT_EQ(c.system.particles, 4096);
   EXPECT_EQ(c.shear.scheme, ShearScheme::sllod);
-  EXPECT_EQ(c.contact.law, "linear");  // today's law, so no result moves
+  EXPECT_EQ(c.contact.law, ContactLawKind::linear);  // today's law, so no result moves
   EXPECT_EQ(c.output.checkpoint_every, 600.0);
 }
 

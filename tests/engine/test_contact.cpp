@@ -495,8 +495,6 @@ TEST(Contact, HertzMinimiserForceIsMinusGradientOfEnergy3D) { check_hertz_gradie
 // in the chosen form.
 TEST(Contact, WithLawPicksTheConfiguredForm) {
   const SpringDashpot lin{1.3, 0.4};
-  EXPECT_EQ(contact_law_kind("hertz"), ContactLawKind::hertz);
-  EXPECT_EQ(contact_law_kind("linear"), ContactLawKind::linear);
   int calls = 0;
   with_law(ContactLawKind::hertz, lin, [&](const auto& law) {
     using L = std::remove_cvref_t<decltype(law)>;
