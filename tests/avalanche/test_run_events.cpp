@@ -2,7 +2,6 @@
 // of both routes: an AQS file laid out as the AQS driver's schema (written
 // here through io/h5.hpp) and an MD run file written by RunFileWriter.
 #include <gtest/gtest.h>
-#include <stdlib.h>
 
 #include <cmath>
 #include <filesystem>
@@ -11,26 +10,14 @@
 #include "avalanche/run_events.hpp"
 #include "io/h5.hpp"
 #include "io/run_file.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace granflow::avalanche {
 namespace {
 
 namespace fs = std::filesystem;
 
-class RunEventsTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "granflow_avalanche_XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  fs::path file(const std::string& name) const { return dir_ / name; }
-  fs::path dir_;
-};
+class RunEventsTest : public test_support::TempDirTest {};
 
 EventCatalogue sample_catalogue() {
   EventCatalogue e;

@@ -11,7 +11,6 @@
 // "close enough".
 #include <gtest/gtest.h>
 #include <omp.h>
-#include <stdlib.h>
 
 #include <bit>
 #include <cmath>
@@ -29,6 +28,7 @@
 #include "io/checkpoint.hpp"
 #include "packing.hpp"
 #include "particles.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace granflow {
 namespace {
@@ -223,19 +223,7 @@ void expect_same_state(const MdSystem<3>& a, const MdSystem<3>& b, const std::st
     EXPECT_EQ(m.count, 0u) << name << " differs, first: " << m.first;
 }
 
-class DeterminismCheckpoint : public ::testing::Test {
- protected:
-  void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "granflow_determinism_XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  fs::path dir_;
-};
+class DeterminismCheckpoint : public test_support::TempDirTest {};
 
 TEST_F(DeterminismCheckpoint, ResumeIsBitIdentical) {
   const MdParameters par = sheared_parameters();

@@ -15,6 +15,7 @@
 #include "io/format_version.hpp"
 #include "io/io_error.hpp"
 #include "io/run_file.hpp"
+#include "tests/support/temp_dir.hpp"
 
 namespace granflow {
 namespace {
@@ -22,17 +23,7 @@ namespace {
 namespace fs = std::filesystem;
 constexpr int kN = 6;
 
-class RunContract : public ::testing::Test {
- protected:
-  void SetUp() override {
-    char tmpl[] = "/tmp/granflow_contract_XXXXXX";
-    ASSERT_NE(mkdtemp(tmpl), nullptr);
-    dir_ = tmpl;
-  }
-  void TearDown() override { fs::remove_all(dir_); }
-  fs::path file(const std::string& name) const { return dir_ / name; }
-  fs::path dir_;
-};
+class RunContract : public test_support::TempDirTest {};
 
 io::RunHeader header(int d, const io::RunContents& contents, const std::string& mode) {
   io::RunHeader h;

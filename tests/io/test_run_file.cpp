@@ -1,6 +1,5 @@
 // Run-file and checkpoint I/O: round trips, resume truncation, error paths.
 #include <gtest/gtest.h>
-#include <stdlib.h>
 
 #include <bit>
 #include <cmath>
@@ -16,6 +15,7 @@
 #include "io/h5.hpp"
 #include "io/run_file.hpp"
 #include "io/format_version.hpp"
+#include "tests/support/temp_dir.hpp"
 #include <fmt/format.h>
 
 namespace granflow {
@@ -31,22 +31,7 @@ io::Checkpoint kept(std::int64_t frames, std::int64_t samples) {
 
 namespace fs = std::filesystem;
 
-// Each test gets a fresh directory, removed afterwards.
-class RunFileTest : public ::testing::Test {
- protected:
-  void SetUp() override {
-    std::string pattern = (fs::temp_directory_path() / "granflow_io_XXXXXX").string();
-    ASSERT_NE(mkdtemp(pattern.data()), nullptr);
-    dir_ = pattern;
-  }
-  void TearDown() override {
-    std::error_code ec;
-    fs::remove_all(dir_, ec);
-  }
-  fs::path file(const std::string& name) const { return dir_ / name; }
-
-  fs::path dir_;
-};
+class RunFileTest : public test_support::TempDirTest {};
 
 std::string slurp(const fs::path& path) {
   std::ifstream in(path, std::ios::binary);
