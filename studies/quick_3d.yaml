@@ -25,5 +25,6 @@ aqs_set:
   aqs.strain_step: 1.0e-3
   aqs.refine: true
   aqs.min_strain_step: 1.0e-5
+  aqs.max_strain_step: 4.0e-3      # the adaptive step: elastic loading in moves of up to 4 steps, the same events (bench/RESULTS.md)
   aqs.snapshot_every: 20
 fssa_args: ["--bootstrap", "100"]

@@ -22,4 +22,5 @@ aqs_set:
   aqs.strain_step: 1.0e-4
   aqs.refine: true             # one event = one instability (docs/physics.md 6); the step grows back after it
   aqs.min_strain_step: 1.0e-6
+  aqs.max_strain_step: 4.0e-4      # the adaptive step: elastic loading in moves of up to 4 steps, the same events (bench/RESULTS.md)
   aqs.snapshot_every: 200
