@@ -402,11 +402,9 @@ MinimiserResult Fire::minimise(Objective& objective, std::span<double> x, const 
     if (policy_ == TeamPolicy::full_then_alone) run.beat = -1;
     const auto start = std::chrono::steady_clock::now();
     const MinimiserResult r = run_fire(objective, state, settings, run);
-    // A run shorter than the probe says little but what a team costs to
-    // start (the first one also creates the threads: 0.6 ms for one
-    // evaluation at N = 4096): not counted, or one thread would be chosen
-    // on the start-up of an already minimised state.
-    if (r.force_evaluations < Probe::kProbeStep) return r;
+    // Not counted, or one thread would be chosen on the start-up of a
+    // team on an already minimised state.
+    if (r.force_evaluations < TeamSizeChoice::kFewestTimed) return r;
     if (run.lost) {
       team_size_.record(run.size, run.seconds, double(run.evaluations));
       team_size_.record(1,

@@ -109,7 +109,8 @@ T* require_ptr(T* p, const char* call) {
 
 }  // namespace
 
-MinimiserResult GradientFlow::minimise(Objective& objective, std::span<double> x, const MinimiserSettings& settings) {
+MinimiserResult GradientFlow::minimise_on_this_team(Objective& objective, std::span<double> x,
+                                                    const MinimiserSettings& settings) {
   detail::check_arguments(objective, x, settings);
   const GradientFlowSettings& g = settings.gradient_flow;
   const std::size_t n = x.size();

@@ -3,6 +3,7 @@
 #pragma once
 #include <vector>
 
+#include "chosen_team.hpp"
 #include "minimiser.hpp"
 
 namespace granflow::minimisation {
@@ -10,9 +11,15 @@ namespace granflow::minimisation {
 class GradientFlow final : public Minimiser {
  public:
   std::string_view name() const override { return "gradient-flow"; }
-  MinimiserResult minimise(Objective& objective, std::span<double> x, const MinimiserSettings& settings) override;
+  // On the team size that took less time per evaluation so far (ChosenTeam).
+  MinimiserResult minimise(Objective& objective, std::span<double> x, const MinimiserSettings& settings) override {
+    return team_.run([&] { return minimise_on_this_team(objective, x, settings); });
+  }
+  int team_size(int full) const override { return team_.preferred(full); }
 
  private:
+  MinimiserResult minimise_on_this_team(Objective& objective, std::span<double> x, const MinimiserSettings& settings);
+  ChosenTeam team_;
   std::vector<double> stop_x_;
 };
 

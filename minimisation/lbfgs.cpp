@@ -164,7 +164,8 @@ void require(nlopt_result r, const char* call) {
 
 }  // namespace
 
-MinimiserResult Lbfgs::minimise(Objective& objective, std::span<double> x, const MinimiserSettings& settings) {
+MinimiserResult Lbfgs::minimise_on_this_team(Objective& objective, std::span<double> x,
+                                             const MinimiserSettings& settings) {
   detail::check_arguments(objective, x, settings);
   const std::size_t n = x.size();
   if (n > std::numeric_limits<unsigned>::max()) throw std::invalid_argument("lbfgs: too many coordinates for NLopt");

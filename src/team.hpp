@@ -201,7 +201,7 @@ void run_team(Body&& body, int max_threads = std::numeric_limits<int>::max()) {
 // 0.13 ms on one thread and 0.3-1.4 ms on a team of two, each barrier
 // waiting for a partner that had lost its core. So no fixed threshold in N
 // holds, and the choice is measured as the run goes: the first two runs
-// the caller records (FIRE leaves out runs too short to tell) time both
+// the caller records (it leaves out runs shorter than kFewestTimed) time both
 // sizes, then the slower one is tried again after 4 runs, 8, 16, ... up to
 // 64 while it keeps losing (every 4 again once it wins; after 64 at once
 // when it lost by more than kClearMargin).
@@ -247,6 +247,11 @@ class TeamSizeChoice {
 
   // Seconds per unit of work measured for one thread and for the full team (0: not yet).
   double rate(bool full) const { return rate_[full ? 1 : 0]; }
+
+  // Runs of fewer units than this tell little but what a team costs to
+  // start (the first also creates the threads: 0.6 ms, the time of 8 FIRE
+  // evaluations at N = 4096): callers leave them out.
+  static constexpr std::int64_t kFewestTimed = 48;
 
  private:
   static constexpr int kFirstInterval = 4, kLongestInterval = 64;
