@@ -28,8 +28,8 @@
 namespace granflow {
 namespace {
 
-struct Context : DriverContext {
-  using DriverContext::DriverContext;
+struct Context : run::DriverContext {
+  using run::DriverContext::DriverContext;
   MdSetup setup;
 };
 
@@ -51,18 +51,18 @@ Particles<D> minimised_random_mixture(const Context& ctx, Box<D>& box) {
   minimisation::MinimiserSettings settings;
   settings.convergence.tolerance = ctx.config.minimise.force_tolerance;
   settings.max_iterations = ctx.config.minimise.max_iterations;
-  settings.interrupt = stop_requested;
+  settings.interrupt = run::stop_requested;
   minimisation::Fire fire;
   const auto r = with_law(ctx.setup.contact_law, Harmonic{ctx.config.contact.stiffness},
                           [&](const auto& law) { return minimise_energy(p, box, list, law, 0.0, fire, settings); });
-  if (r.status == minimisation::Status::interrupted) throw Interrupted{};
+  if (r.status == minimisation::Status::interrupted) throw run::Interrupted{};
   if (r.status != minimisation::Status::converged)
     throw MinimisationError(
         fmt::format("the energy minimisation of the random start ended {} with max|F_i| = {:.3g} "
                     "after {} iterations: raise minimise.max_iterations or loosen minimise.force_tolerance",
                     to_string(r.status), r.max_force, r.iterations));
-  log_line(ctx.options, fmt::format("minimised the random start: U/N = {:.6g} after {} FIRE iterations",
-                                    r.energy / double(p.size()), r.iterations));
+  run::log_line(ctx.options, fmt::format("minimised the random start: U/N = {:.6g} after {} FIRE iterations",
+                                         r.energy / double(p.size()), r.iterations));
   return p;
 }
 
@@ -79,9 +79,9 @@ MdSystem<D> relaxed_random_start(const Context& ctx) {
   MdSystem<D> sys(random_mixture<D>(sc.particles, sc.size_ratio, box, sc.seed), box, par);
   sys.start();
   const auto& pk = ctx.config.packing;
-  Progress progress("relax", pk.relax_max_steps, sc.particles, ctx.options.quiet);
+  run::Progress progress("relax", pk.relax_max_steps, sc.particles, ctx.options.quiet);
   double k_per_particle = 0;
-  while (sys.step() < pk.relax_max_steps && !StopSignals::requested()) {
+  while (sys.step() < pk.relax_max_steps && !run::StopSignals::requested()) {
     sys.advance(false);
     if (sys.step() % 100 == 0) {
       k_per_particle = kinetic_energy(sys.particles()) / double(sc.particles);
@@ -92,10 +92,10 @@ MdSystem<D> relaxed_random_start(const Context& ctx) {
     }
   }
   progress.finish();
-  if (StopSignals::requested()) throw Interrupted{};
-  log_line(ctx.options,
-           fmt::format("relaxed the random start in {} steps: K/N = {:.3g}{}", sys.step(), k_per_particle,
-                       k_per_particle < pk.relax_kinetic_energy ? "" : " (packing.relax_max_steps reached)"));
+  if (run::StopSignals::requested()) throw run::Interrupted{};
+  run::log_line(ctx.options,
+                fmt::format("relaxed the random start in {} steps: K/N = {:.3g}{}", sys.step(), k_per_particle,
+                            k_per_particle < pk.relax_kinetic_energy ? "" : " (packing.relax_max_steps reached)"));
   sys.set_gammadot(ctx.setup.gammadot);
   sys.reset_clock();
   return sys;
@@ -107,16 +107,16 @@ MdSystem<D> initial_system(const Context& ctx) {
   if (ctx.resume_from) return md_from_checkpoint<D>(*ctx.resume_from, par);
   if (!ctx.initial) return relaxed_random_start<D>(ctx);
   Box<D> box{ctx.initial->box_length, ctx.initial->lees_edwards_offset};
-  MdSystem<D> sys(particles_from<D>(*ctx.initial), box, par);
+  MdSystem<D> sys(run::particles_from<D>(*ctx.initial), box, par);
   if (ctx.config.system.initial_strain == InitialStrain::continue_count) sys.set_strain(ctx.initial->strain);
   return sys;
 }
 
 template <int D>
 void save(const Context& ctx, const MdSystem<D>& sys, io::RunFileWriter& writer) {
-  check_finite_state(sys.particles(), sys.step(), ctx.checkpoint);  // never checkpoint a non-finite state
-  save_checkpoint(md_checkpoint_header(sys), engine_arrays(sys.particles(), sys.pair_list()), writer, ctx.checkpoint,
-                  ctx.config_toml);
+  run::check_finite_state(sys.particles(), sys.step(), ctx.checkpoint);  // never checkpoint a non-finite state
+  run::save_checkpoint(md_checkpoint_header(sys), run::engine_arrays(sys.particles(), sys.pair_list()), writer,
+                       ctx.checkpoint, ctx.config_toml);
 }
 
 // One MD step with its samples and frames, for run_steps.
@@ -142,13 +142,13 @@ struct MdStepper {
       sums = sys.advance(sample || frame);
     } catch (const NonFiniteError& e) {  // found by the pair-list rebuild
       throw NonFiniteError(fmt::format("the run went non-finite at step {}: {}; {}", next, e.what(),
-                                       kept_checkpoint_note(ctx.checkpoint)));
+                                       run::kept_checkpoint_note(ctx.checkpoint)));
     }
     if (sums) {
       const StateObservables obs = sys.observables_from(*sums, rattlers);
       // A non-finite position is caught in the step itself (it forces a
       // rebuild, whose check names the particle); a sample checks its sums.
-      check_finite_sums(sys.particles(), sys.step(), ctx.checkpoint, obs);
+      run::check_finite_sums(sys.particles(), sys.step(), ctx.checkpoint, obs);
       if (sample) writer.append_sample(io::Sample{next, sys.time(), sys.strain(), obs});
       if (frame) {
         io::Frame f = md_frame(sys);
@@ -156,7 +156,7 @@ struct MdStepper {
         writer.write_frame(f);
       }
     }
-    if (next % 1000 == 0 || next == total) check_finite_state(sys.particles(), sys.step(), ctx.checkpoint);
+    if (next % 1000 == 0 || next == total) run::check_finite_state(sys.particles(), sys.step(), ctx.checkpoint);
   }
 };
 
@@ -170,9 +170,9 @@ RunStats run_dimension(Context& ctx) {
   stats.particles = std::int64_t(sys.particles().size());
   stats.volume_fraction = volume_fraction(sys.particles(), sys.box());
 
-  io::RunFileWriter writer = open_run_file(ctx, [&] {
-    return run_header(sys.particles(), sys.box().L, ctx.config_toml, "md", io::RunContents::md(),
-                      ctx.options.command_line, minimisation::library_versions());
+  io::RunFileWriter writer = run::open_run_file(ctx, [&] {
+    return run::run_header(sys.particles(), sys.box().L, ctx.config_toml, "md", io::RunContents::md(),
+                           ctx.options.command_line, minimisation::library_versions());
   });
   if (!ctx.resume_from) {
     // The first frame's sums come from the force evaluation of its state,
@@ -180,14 +180,14 @@ RunStats run_dimension(Context& ctx) {
     const ContactSums<D> sums = sys.start();
     io::Frame first = md_frame(sys);
     first.observables = sys.observables_from(sums, true);
-    check_finite_state(sys.particles(), sys.step(), ctx.checkpoint);
-    check_finite_sums(sys.particles(), sys.step(), ctx.checkpoint, first.observables);
+    run::check_finite_state(sys.particles(), sys.step(), ctx.checkpoint);
+    run::check_finite_sums(sys.particles(), sys.step(), ctx.checkpoint, first.observables);
     writer.write_frame(first);
   }
 
   const std::int64_t builds_before = sys.pair_list().builds();
   MdStepper<D> stepper{ctx, sys, writer};
-  const LoopTotals loop = run_steps(stepper, ctx, "md", ctx.setup.steps, stats.particles);
+  const run::LoopTotals loop = run::run_steps(stepper, ctx, "md", ctx.setup.steps, stats.particles);
   stats.wall_seconds = loop.wall_seconds;
   stats.steps_run = loop.steps_run;
   stats.exit_code = loop.exit_code;
@@ -198,7 +198,8 @@ RunStats run_dimension(Context& ctx) {
 
 // Steady-state statistics from the run file's series, printed and written.
 nlohmann::json summarise(const Context& ctx, const RunStats& stats) {
-  const SteadyState ss = steady_state(io::RunFileReader(ctx.options.output).samples(), ctx.config.output.steady_strain);
+  const run::SteadyState ss =
+      run::steady_state(io::RunFileReader(ctx.options.output).samples(), ctx.config.output.steady_strain);
   const double rate =
       stats.wall_seconds > 0 ? double(stats.steps_run) * double(stats.particles) / stats.wall_seconds : 0;
   const int d = ctx.config.system.dimension;
@@ -206,7 +207,7 @@ nlohmann::json summarise(const Context& ctx, const RunStats& stats) {
              stats.volume_fraction, ctx.config.shear.rate, choice_name(ctx.config.shear.scheme));
   fmt::print("  {} steps in {:.1f} s: {:.3g} atom-steps/s, {} pair-list builds\n", stats.steps_run, stats.wall_seconds,
              rate, stats.builds);
-  print_steady_state(ss, ctx.config.output.steady_strain);
+  run::print_steady_state(ss, ctx.config.output.steady_strain);
   fmt::print("  run file: {}\n", ctx.options.output.string());
   nlohmann::json j;
   j["dimension"] = d;
@@ -219,29 +220,29 @@ nlohmann::json summarise(const Context& ctx, const RunStats& stats) {
   j["engine_bytes_per_particle"] = double(stats.engine_bytes) / double(stats.particles);
   j["threads"] = omp_get_max_threads();
   j["steady_samples"] = ss.samples;
-  put_estimate(j, "shear_stress", ss.shear_stress);
-  put_estimate(j, "pressure", ss.pressure);
-  put_estimate(j, "coordination", ss.coordination);
+  run::put_estimate(j, "shear_stress", ss.shear_stress);
+  run::put_estimate(j, "pressure", ss.pressure);
+  run::put_estimate(j, "coordination", ss.coordination);
   j["run_file"] = ctx.options.output.string();
   return j;
 }
 
 }  // namespace
 
-int run_md(const DriverOptions& options) {
+int run_md(const run::DriverOptions& options) {
   Context ctx(options);
   ctx.setup = derive_md_setup(ctx.config);
   ctx.prepare_outputs();
   const auto& sc = ctx.config.system;
   if (ctx.initial)
-    log_line(
+    run::log_line(
         options,
         fmt::format("initial state '{}': N = {}, L = {:.6g}, offset = {:.6g}, strain = {:.6g}{}", sc.initial,
                     ctx.initial->radius.size(), ctx.initial->box_length, ctx.initial->lees_edwards_offset,
                     ctx.initial->strain,
                     sc.initial_strain == InitialStrain::zero ? " (counted from zero: system.initial_strain)" : ""));
-  for (const auto& w : ctx.setup.warnings) log_line(options, "warning: " + w);
-  return guarded_run(
+  for (const auto& w : ctx.setup.warnings) run::log_line(options, "warning: " + w);
+  return run::guarded_run(
       options, "initial relaxation", [&] { return sc.dimension == 3 ? run_dimension<3>(ctx) : run_dimension<2>(ctx); },
       [&](const RunStats& stats) { return summarise(ctx, stats); });
 }

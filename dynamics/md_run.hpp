@@ -8,6 +8,6 @@ namespace granflow {
 // Returns the exit code: 0 finished, 130 interrupted by a signal (after a
 // checkpoint). Bad input throws ConfigError / IoError before any output
 // file is created or changed.
-int run_md(const DriverOptions& options);
+int run_md(const run::DriverOptions& options);
 
 }  // namespace granflow

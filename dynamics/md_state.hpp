@@ -10,9 +10,9 @@ namespace granflow {
 
 template <int D>
 io::Frame md_frame(const MdSystem<D>& s) {
-  const TagIndex index = tag_index(s.particles());
-  io::Frame f = frame_of(s.particles(), s.box(), s.step(), s.time(), s.strain(), index);
-  f.velocity_rows = tag_order_rows(s.particles().velocity, index);
+  const run::TagIndex index = run::tag_index(s.particles());
+  io::Frame f = run::frame_of(s.particles(), s.box(), s.step(), s.time(), s.strain(), index);
+  f.velocity_rows = run::tag_order_rows(s.particles().velocity, index);
   return f;
 }
 
@@ -21,7 +21,7 @@ io::Frame md_frame(const MdSystem<D>& s) {
 template <int D>
 io::Checkpoint md_checkpoint_header(const MdSystem<D>& s) {
   io::Checkpoint c;
-  put_engine_state(c, s.box(), s.pair_list());
+  run::put_engine_state(c, s.box(), s.pair_list());
   c.step = s.step();
   c.time = s.time();
   c.strain = s.strain();
@@ -30,15 +30,15 @@ io::Checkpoint md_checkpoint_header(const MdSystem<D>& s) {
 
 template <int D>
 io::Checkpoint md_checkpoint(const MdSystem<D>& s) {
-  return with_arrays(md_checkpoint_header(s), engine_arrays(s.particles(), s.pair_list()));
+  return with_arrays(md_checkpoint_header(s), run::engine_arrays(s.particles(), s.pair_list()));
 }
 
 // Continues exactly where md_checkpoint() left off: same order, same list, same forces.
 template <int D>
 MdSystem<D> md_from_checkpoint(const io::Checkpoint& c, const MdParameters& par) {
   if (c.dimension != D) throw std::runtime_error("checkpoint dimension mismatch");
-  MdSystem<D> s(particles_from<D>(c), Box<D>{c.box_length, c.continuous_offset}, par);
-  s.restore(c.step, c.time, c.strain, unflatten<D>(c.build_position), c.build_offset, c.build_strain);
+  MdSystem<D> s(run::particles_from<D>(c), Box<D>{c.box_length, c.continuous_offset}, par);
+  s.restore(c.step, c.time, c.strain, run::unflatten<D>(c.build_position), c.build_offset, c.build_strain);
   return s;
 }
 

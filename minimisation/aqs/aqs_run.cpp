@@ -32,8 +32,8 @@ namespace {
 using minimisation::MinimiserResult;
 using minimisation::Status;
 
-struct Context : DriverContext {
-  using DriverContext::DriverContext;
+struct Context : run::DriverContext {
+  using run::DriverContext::DriverContext;
   AqsSetup setup;
   std::unique_ptr<minimisation::Minimiser> minimiser;
 };
@@ -66,16 +66,16 @@ AqsSystem<D> initial_system(const Context& ctx) {
   const double skin = ctx.config.md.skin;
   if (ctx.resume_from) {
     const io::Checkpoint& c = *ctx.resume_from;
-    AqsSystem<D> s(particles_from<D>(c), Box<D>{c.box_length, c.continuous_offset}, skin, ctx.setup.law, c.strain,
+    AqsSystem<D> s(run::particles_from<D>(c), Box<D>{c.box_length, c.continuous_offset}, skin, ctx.setup.law, c.strain,
                    ctx.setup.contact_law);
-    s.restore(c.strain, unflatten<D>(c.build_position), c.build_offset, c.build_strain);
+    s.restore(c.strain, run::unflatten<D>(c.build_position), c.build_offset, c.build_strain);
     return s;
   }
   std::optional<AqsSystem<D>> s;
   if (ctx.initial) {
     const double strain = sc.initial_strain == InitialStrain::continue_count ? ctx.initial->strain : 0.0;
-    s.emplace(particles_from<D>(*ctx.initial), Box<D>{ctx.initial->box_length, ctx.initial->lees_edwards_offset}, skin,
-              ctx.setup.law, strain, ctx.setup.contact_law);
+    s.emplace(run::particles_from<D>(*ctx.initial), Box<D>{ctx.initial->box_length, ctx.initial->lees_edwards_offset},
+              skin, ctx.setup.law, strain, ctx.setup.contact_law);
   } else {
     Box<D> box{box_length_for<D>(sc.particles, sc.size_ratio, sc.volume_fraction), 0.0};
     s.emplace(random_mixture<D>(sc.particles, sc.size_ratio, box, sc.seed), box, skin, ctx.setup.law, 0.0,
@@ -86,12 +86,12 @@ AqsSystem<D> initial_system(const Context& ctx) {
   // ends it (nothing is written yet). Each step's minimisation runs to its
   // end, and the request is taken after the step.
   minimisation::MinimiserSettings settings = ctx.setup.settings;
-  settings.interrupt = stop_requested;
+  settings.interrupt = run::stop_requested;
   const MinimiserResult r = s->minimise(*ctx.minimiser, settings);
-  if (r.status == Status::interrupted) throw Interrupted{};
+  if (r.status == Status::interrupted) throw run::Interrupted{};
   require_converged(r, ctx, "the initial state");
-  log_line(ctx.options, fmt::format("initial minimum: U/N = {:.6g} after {} iterations ({} force evaluations)",
-                                    r.energy / double(s->particles().size()), r.iterations, r.force_evaluations));
+  run::log_line(ctx.options, fmt::format("initial minimum: U/N = {:.6g} after {} iterations ({} force evaluations)",
+                                         r.energy / double(s->particles().size()), r.iterations, r.force_evaluations));
   return std::move(*s);
 }
 
@@ -138,8 +138,8 @@ struct Runner {
 
   io::Frame frame(bool with_rattlers) const {
     io::Frame f =
-        frame_of(sys.particles(), sys.box(), steps_done, std::numeric_limits<double>::quiet_NaN(), sys.strain());
-    f.displacement = flatten(sys.nonaffine_displacement(frame_position, frame_strain));
+        run::frame_of(sys.particles(), sys.box(), steps_done, std::numeric_limits<double>::quiet_NaN(), sys.strain());
+    f.displacement = run::flatten(sys.nonaffine_displacement(frame_position, frame_strain));
     f.observables = sys.observe(with_rattlers);
     return f;
   }
@@ -151,15 +151,15 @@ struct Runner {
   }
 
   void save() {
-    check_finite_state(sys.particles(), steps_done, ctx.checkpoint);
+    run::check_finite_state(sys.particles(), steps_done, ctx.checkpoint);
     io::Checkpoint c;
-    put_engine_state(c, sys.box(), sys.pair_list());
+    run::put_engine_state(c, sys.box(), sys.pair_list());
     c.step = steps_done;
     c.strain = sys.strain();
     c.reference_strain = frame_strain;
-    io::CheckpointArrays arrays = engine_arrays(sys.particles(), sys.pair_list());
-    arrays.reference_position = flat_view(frame_position);
-    save_checkpoint(c, arrays, writer, ctx.checkpoint, ctx.config_toml);
+    io::CheckpointArrays arrays = run::engine_arrays(sys.particles(), sys.pair_list());
+    arrays.reference_position = run::flat_view(frame_position);
+    run::save_checkpoint(c, arrays, writer, ctx.checkpoint, ctx.config_toml);
   }
 
   // One minimisation after an affine step dgamma from the current state;
@@ -189,7 +189,7 @@ struct Runner {
       io::TableRow field;
       field.counts = {{"event", index}};
       field.values = {
-          {"displacement", flatten(du), {hsize_t(du.size()), hsize_t(D)}, "length (code units), tag order"}};
+          {"displacement", run::flatten(du), {hsize_t(du.size()), hsize_t(D)}, "length (code units), tag order"}};
       writer.append_table_row("event_fields", field);
     }
   }
@@ -310,16 +310,16 @@ template <int D>
 Totals run_dimension(Context& ctx) {
   AqsSystem<D> sys = initial_system<D>(ctx);
   ctx.initial.reset();  // the system holds its own copy now
-  io::RunFileWriter writer = open_run_file(ctx, [&] {
-    return run_header(sys.particles(), sys.box().L, ctx.config_toml, "aqs", io::RunContents::aqs(),
-                      ctx.options.command_line, minimisation::library_versions());
+  io::RunFileWriter writer = run::open_run_file(ctx, [&] {
+    return run::run_header(sys.particles(), sys.box().L, ctx.config_toml, "aqs", io::RunContents::aqs(),
+                           ctx.options.command_line, minimisation::library_versions());
   });
   Runner<D> runner{ctx, std::move(sys), std::move(writer), 0, {}, 0};
   Totals totals;
   totals.particles = std::int64_t(runner.sys.particles().size());
   if (ctx.resume_from) {
     runner.steps_done = ctx.resume_from->step;
-    runner.frame_position = unflatten<D>(ctx.resume_from->reference_position);
+    runner.frame_position = run::unflatten<D>(ctx.resume_from->reference_position);
     runner.frame_strain = ctx.resume_from->reference_strain;
     drop_arrays(*ctx.resume_from);  // all copied: the system's state and the reference positions
   } else {
@@ -327,7 +327,7 @@ Totals run_dimension(Context& ctx) {
     runner.frame_strain = runner.sys.strain();
     runner.write_frame();  // the start: zero displacement
   }
-  const LoopTotals loop = run_steps(runner, ctx, "aqs", ctx.setup.steps, totals.particles);
+  const run::LoopTotals loop = run::run_steps(runner, ctx, "aqs", ctx.setup.steps, totals.particles);
   totals.steps = loop.steps_run;
   totals.seconds = loop.wall_seconds;
   totals.exit_code = loop.exit_code;
@@ -394,7 +394,7 @@ nlohmann::json summarise(const Context& ctx, const Totals& t) {
   j["seconds_per_step"] = value(per_step);
   j["wall_seconds"] = t.seconds;
   j["threads"] = omp_get_max_threads();
-  put_estimate(j, "shear_stress", es);
+  run::put_estimate(j, "shear_stress", es);
   j["mean_energy_drop"] = value(mean(drops));
   j["minimiser"] = choice_name(ctx.config.aqs.minimiser);
   j["run_file"] = ctx.options.output.string();
@@ -403,7 +403,7 @@ nlohmann::json summarise(const Context& ctx, const Totals& t) {
 
 }  // namespace
 
-int run_aqs(const DriverOptions& options) {
+int run_aqs(const run::DriverOptions& options) {
   Context ctx(options);
   const auto& sc = ctx.config.system;
   ctx.prepare_outputs();
@@ -412,7 +412,7 @@ int run_aqs(const DriverOptions& options) {
     for (double r : ctx.initial->radius) max_radius = std::max(max_radius, r);
   ctx.setup = derive_aqs_setup(ctx.config, max_radius);
   ctx.minimiser = make_minimiser(ctx.config.aqs.minimiser);
-  return guarded_run(
+  return run::guarded_run(
       options, "initial minimisation",
       [&] { return sc.dimension == 3 ? run_dimension<3>(ctx) : run_dimension<2>(ctx); },
       [&](const Totals& t) { return summarise(ctx, t); });

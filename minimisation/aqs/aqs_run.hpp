@@ -11,6 +11,6 @@ namespace granflow {
 // throws ConfigError / IoError before any output is touched; a failed
 // minimisation throws MinimisationError (NonFiniteError for a non-finite
 // state) after checkpointing the last good state.
-int run_aqs(const DriverOptions& options);
+int run_aqs(const run::DriverOptions& options);
 
 }  // namespace granflow

@@ -12,8 +12,8 @@ namespace granflow::cli {
 namespace {
 
 void add_driver_command(CLI::App& app, Action& action, const std::string& command_line, const std::string& name,
-                        const std::string& description, int (*run)(const DriverOptions&)) {
-  auto opt = std::make_shared<DriverOptions>();
+                        const std::string& description, int (*run_driver)(const run::DriverOptions&)) {
+  auto opt = std::make_shared<run::DriverOptions>();
   auto print_config = std::make_shared<bool>(false);
   opt->command_line = command_line;
   opt->output = "granflow_" + name + ".h5";
@@ -30,13 +30,13 @@ void add_driver_command(CLI::App& app, Action& action, const std::string& comman
   sub->add_flag("--quiet", opt->quiet, "no progress or log lines");
   sub->add_flag("--print-config", *print_config,
                 "print the full default config (with -c/--set: the resolved one) and exit");
-  sub->callback([&action, opt, print_config, run] {
-    action = [opt, print_config, run] {
+  sub->callback([&action, opt, print_config, run_driver] {
+    action = [opt, print_config, run_driver] {
       if (*print_config) {
         fmt::print("{}", to_toml(load_config(opt->config_file, opt->overrides), true));
         return 0;
       }
-      return run(*opt);
+      return run_driver(*opt);
     };
   });
 }

@@ -12,7 +12,7 @@ namespace granflow::cli {
 namespace {
 
 struct ImportCliOptions {
-  LammpsImportOptions lammps;
+  run::LammpsImportOptions lammps;
   double rate = 0, timestep = 0, initial_strain = 0;
   bool quiet = false;
 };
@@ -21,7 +21,7 @@ int run_import_lammps(ImportCliOptions& o, bool has_rate, bool has_timestep, boo
   if (has_rate) o.lammps.rate = o.rate;
   if (has_timestep) o.lammps.timestep = o.timestep;
   if (has_initial_strain) o.lammps.initial_strain = o.initial_strain;
-  const LammpsImportSummary s = import_lammps(o.lammps);
+  const run::LammpsImportSummary s = run::import_lammps(o.lammps);
   if (!o.quiet) {
     fmt::print(
         "granflow import: {} frames (steps {} to {}, strain {:.6g} to {:.6g}) of '{}' ({}D, N = {}, L = {:.6g}) "
@@ -44,7 +44,7 @@ void add_import_command(CLI::App& app, Action& action, const std::string& comman
       "lammps",
       "A LAMMPS text dump (dump custom: id, x y z | xs ys zs, vx vy vz, radius | diameter) and its thermo "
       "log or a fix print series as an md run file (docs/importing_lammps.md)");
-  LammpsImportOptions& l = opt->lammps;
+  run::LammpsImportOptions& l = opt->lammps;
   lmp->add_option("dump", l.dump, "LAMMPS text dump (one or many frames)")->required();
   lmp->add_option("-o,--output", l.output, "run file to write (.h5)")->required();
   lmp->add_option("--log", l.log, "LAMMPS log: thermo columns (energy, Pxy, Xy), timestep, fix deform erate, version");

@@ -3,7 +3,7 @@
 #include "run/state_checks.hpp"
 #include "run/state_file_config.hpp"
 
-namespace granflow {
+namespace granflow::run {
 
 namespace fs = std::filesystem;
 
@@ -29,7 +29,7 @@ void DriverContext::prepare_outputs() {
   if (from_file)  // on resume, the state keys left unset are the stored run's
     for (const char* key : kStateFileKeys)
       if (!given.count(key)) may_differ.emplace_back(key);
-  resume_from = granflow::prepare_outputs(options, config, may_differ);
+  resume_from = run::prepare_outputs(options, config, may_differ);
   if (!resume_from)
     initial = load_initial_state(config, given);
   else if (from_file)
@@ -41,4 +41,4 @@ void remove_stale_checkpoint(const DriverContext& ctx) {
   if (ctx.options.overwrite && fs::exists(ctx.checkpoint)) fs::remove(ctx.checkpoint);
 }
 
-}  // namespace granflow
+}  // namespace granflow::run

@@ -13,7 +13,7 @@
 #include "run/driver_options.hpp"
 #include "run/run_outputs.hpp"
 
-namespace granflow {
+namespace granflow::run {
 
 struct DriverContext {
   const DriverOptions& options;
@@ -48,4 +48,4 @@ io::RunFileWriter open_run_file(const DriverContext& ctx, MakeHeader make_header
   return writer;
 }
 
-}  // namespace granflow
+}  // namespace granflow::run

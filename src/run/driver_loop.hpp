@@ -17,7 +17,7 @@
 #include "run/stop_signal.hpp"
 #include "run/wall_clock.hpp"
 
-namespace granflow {
+namespace granflow::run {
 
 // What the loop drives: steps counted from 0 to a total, each advancing
 // the state (and writing its samples and frames), and a checkpoint save.
@@ -90,4 +90,4 @@ int guarded_run(const DriverOptions& options, const char* start, Run run, Summar
   return 0;
 }
 
-}  // namespace granflow
+}  // namespace granflow::run

@@ -4,7 +4,7 @@
 #include <string>
 #include <vector>
 
-namespace granflow {
+namespace granflow::run {
 
 struct DriverOptions {
   std::filesystem::path config_file;   // empty = built-in defaults
@@ -18,4 +18,4 @@ struct DriverOptions {
   std::string command_line;
 };
 
-}  // namespace granflow
+}  // namespace granflow::run

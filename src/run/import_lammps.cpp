@@ -20,7 +20,7 @@
 #include "io/sha256.hpp"
 #include "io/xyz.hpp"
 
-namespace granflow {
+namespace granflow::run {
 namespace {
 
 namespace fs = std::filesystem;
@@ -558,4 +558,4 @@ LammpsImportSummary import_lammps(const LammpsImportOptions& o) {
   return sum;
 }
 
-}  // namespace granflow
+}  // namespace granflow::run

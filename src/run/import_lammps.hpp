@@ -9,7 +9,7 @@
 #include <string>
 #include <vector>
 
-namespace granflow {
+namespace granflow::run {
 
 struct LammpsImportOptions {
   std::filesystem::path dump, log, series, output;
@@ -43,4 +43,4 @@ struct LammpsImportSummary {
 // atomically; nothing is left on an error.
 LammpsImportSummary import_lammps(const LammpsImportOptions& options);
 
-}  // namespace granflow
+}  // namespace granflow::run

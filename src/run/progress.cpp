@@ -5,7 +5,7 @@
 
 #include <cstdio>
 
-namespace granflow {
+namespace granflow::run {
 
 Progress::Progress(std::string label, std::int64_t total_steps, std::int64_t particles, bool quiet)
     : label_(std::move(label)), total_(total_steps), particles_(particles), quiet_(quiet), tty_(isatty(2) != 0) {
@@ -48,4 +48,4 @@ void Progress::finish() {
   printed_ = false;
 }
 
-}  // namespace granflow
+}  // namespace granflow::run

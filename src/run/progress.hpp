@@ -5,7 +5,7 @@
 #include <cstdint>
 #include <string>
 
-namespace granflow {
+namespace granflow::run {
 
 class Progress {
  public:
@@ -23,4 +23,4 @@ class Progress {
   bool printed_ = false;
 };
 
-}  // namespace granflow
+}  // namespace granflow::run

@@ -2,7 +2,7 @@
 
 #include "io/checkpoint.hpp"
 
-namespace granflow {
+namespace granflow::run {
 
 std::string kept_checkpoint_note(const std::filesystem::path& checkpoint) {
   return std::filesystem::exists(checkpoint) ? fmt::format("the last checkpoint '{}' is kept", checkpoint.string())
@@ -19,4 +19,4 @@ void save_checkpoint(io::Checkpoint c, const io::CheckpointArrays& arrays, io::R
   write_checkpoint(path, c, arrays);
 }
 
-}  // namespace granflow
+}  // namespace granflow::run

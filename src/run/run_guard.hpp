@@ -11,7 +11,7 @@
 #include "io/run_file.hpp"
 #include "particles.hpp"
 
-namespace granflow {
+namespace granflow::run {
 
 // What a non-finite stop leaves behind, for its message.
 std::string kept_checkpoint_note(const std::filesystem::path& checkpoint);
@@ -49,4 +49,4 @@ void check_finite_sums(const Particles<D>& p, std::int64_t step, const std::file
 void save_checkpoint(io::Checkpoint c, const io::CheckpointArrays& arrays, io::RunFileWriter& writer,
                      const std::filesystem::path& path, const std::string& config_toml);
 
-}  // namespace granflow
+}  // namespace granflow::run

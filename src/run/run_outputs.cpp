@@ -11,7 +11,7 @@
 #include "io/io_error.hpp"
 #include "io/provenance.hpp"
 
-namespace granflow {
+namespace granflow::run {
 
 namespace fs = std::filesystem;
 
@@ -98,4 +98,4 @@ void log_line(const DriverOptions& o, const std::string& text) {
   if (!o.quiet) fmt::print(stderr, "{}\n", text);
 }
 
-}  // namespace granflow
+}  // namespace granflow::run

@@ -11,7 +11,7 @@
 #include "io/records.hpp"
 #include "run/driver_options.hpp"
 
-namespace granflow {
+namespace granflow::run {
 
 // The checkpoint that belongs to a run file: RUN.h5 -> RUN.checkpoint.h5.
 std::filesystem::path checkpoint_path_for(const std::filesystem::path& output);
@@ -32,4 +32,4 @@ io::ResumeRecord resume_record(const DriverOptions& options);
 // One log line on stderr unless quiet.
 void log_line(const DriverOptions& options, const std::string& text);
 
-}  // namespace granflow
+}  // namespace granflow::run

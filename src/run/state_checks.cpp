@@ -8,7 +8,7 @@
 
 #include <cmath>
 
-namespace granflow {
+namespace granflow::run {
 
 double max_volume_fraction(int dimension) {
   return dimension == 3 ? M_PI / (3.0 * std::sqrt(2.0)) : M_PI / (2.0 * std::sqrt(3.0));
@@ -23,12 +23,12 @@ void check_box_size(const Config& c, double box_length, double large_radius) {
         box_length, needed));
 }
 
-}  // namespace granflow
+}  // namespace granflow::run
 
 #include "io/initial_state.hpp"
 #include "packing.hpp"
 
-namespace granflow {
+namespace granflow::run {
 
 // The engine takes about 230 bytes a particle at large N (bench/RESULTS.md);
 // a run that cannot fit in this machine's memory is refused before it
@@ -73,4 +73,4 @@ std::optional<io::InitialState> load_initial_state(Config& c, const std::set<std
   return s;
 }
 
-}  // namespace granflow
+}  // namespace granflow::run

@@ -2,7 +2,7 @@
 #pragma once
 #include "config/config.hpp"
 
-namespace granflow {
+namespace granflow::run {
 
 // Largest volume fraction a random start is allowed to have: the densest
 // packing of equal spheres (3D) or disks (2D); beyond it no relaxation can
@@ -12,7 +12,7 @@ double max_volume_fraction(int dimension);
 // Checks that the box holds the pair-list stencil: L >= 2 (2 R_L + skin).
 void check_box_size(const Config& config, double box_length, double large_radius);
 
-}  // namespace granflow
+}  // namespace granflow::run
 
 #include <optional>
 #include <set>
@@ -20,7 +20,7 @@ void check_box_size(const Config& config, double box_length, double large_radius
 
 #include "io/records.hpp"
 
-namespace granflow {
+namespace granflow::run {
 
 // A random start's density (below max_volume_fraction) and the box of the
 // start (random, or `from_file`) against the pair-list stencil.
@@ -31,4 +31,4 @@ void check_initial_state(const Config& config, const io::InitialState* from_file
 // file's values (state_file_config.hpp).
 std::optional<io::InitialState> load_initial_state(Config& config, const std::set<std::string>& given);
 
-}  // namespace granflow
+}  // namespace granflow::run

@@ -5,7 +5,7 @@
 #include <algorithm>
 #include <cmath>
 
-namespace granflow {
+namespace granflow::run {
 
 namespace {
 
@@ -51,4 +51,4 @@ void adopt_stored_state_keys(Config& c, const std::set<std::string>& given, cons
   if (!given.count("system.size_ratio")) c.system.size_ratio = stored.system.size_ratio;
 }
 
-}  // namespace granflow
+}  // namespace granflow::run

@@ -10,7 +10,7 @@
 #include "config/config.hpp"
 #include "io/records.hpp"
 
-namespace granflow {
+namespace granflow::run {
 
 // The keys a state file decides.
 inline constexpr std::array<const char*, 4> kStateFileKeys{"system.dimension", "system.particles",
@@ -24,4 +24,4 @@ void adopt_state_file(Config& config, const std::set<std::string>& given, const 
 // as the run stored them.
 void adopt_stored_state_keys(Config& config, const std::set<std::string>& given, const Config& stored);
 
-}  // namespace granflow
+}  // namespace granflow::run

@@ -17,7 +17,7 @@
 #include "neighbours.hpp"
 #include "particles.hpp"
 
-namespace granflow {
+namespace granflow::run {
 
 template <int D>
 std::vector<double> flatten(const std::vector<Vec<D>>& v) {
@@ -158,4 +158,4 @@ Particles<D> particles_from(const io::InitialState& s) {
   return p;
 }
 
-}  // namespace granflow
+}  // namespace granflow::run

@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-namespace granflow {
+namespace granflow::run {
 
 SteadyState steady_state(const std::vector<io::Sample>& samples, double steady_strain) {
   std::vector<double> sigma, pressure, z;
@@ -34,4 +34,4 @@ void print_steady_state(const SteadyState& s, double steady_strain) {
   fmt::print("    coordination Z     = {:.4f} +- {:.2g}\n", s.coordination.mean, s.coordination.stderr_);
 }
 
-}  // namespace granflow
+}  // namespace granflow::run

@@ -7,7 +7,7 @@
 #include "io/records.hpp"
 #include "statistics.hpp"
 
-namespace granflow {
+namespace granflow::run {
 
 struct SteadyState {
   std::size_t samples = 0;
@@ -22,4 +22,4 @@ void put_estimate(nlohmann::json& j, const char* name, const MeanEstimate& e);
 // Prints the steady-state block of a summary.
 void print_steady_state(const SteadyState& s, double steady_strain);
 
-}  // namespace granflow
+}  // namespace granflow::run

@@ -3,7 +3,7 @@
 #include <atomic>
 #include <csignal>
 
-namespace granflow {
+namespace granflow::run {
 namespace {
 
 // The one piece of global state: set by the handler, read by the loops.
@@ -25,4 +25,4 @@ StopSignals::~StopSignals() {
 
 int StopSignals::requested() { return g_stop_signal; }
 
-}  // namespace granflow
+}  // namespace granflow::run

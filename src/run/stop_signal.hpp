@@ -2,7 +2,7 @@
 // writes a checkpoint and exits with 130. Installed for a scope, restored after.
 #pragma once
 
-namespace granflow {
+namespace granflow::run {
 
 class StopSignals {
  public:
@@ -29,4 +29,4 @@ struct Interrupted {};
 // For MinimiserSettings::interrupt: whether a stop was requested.
 inline bool stop_requested() { return StopSignals::requested() != 0; }
 
-}  // namespace granflow
+}  // namespace granflow::run

@@ -2,7 +2,7 @@
 #pragma once
 #include <chrono>
 
-namespace granflow {
+namespace granflow::run {
 
 using WallClock = std::chrono::steady_clock;
 
@@ -10,4 +10,4 @@ inline double seconds_since(WallClock::time_point t) {
   return std::chrono::duration<double>(WallClock::now() - t).count();
 }
 
-}  // namespace granflow
+}  // namespace granflow::run

@@ -305,7 +305,7 @@ TEST_F(DeterminismCheckpoint, ResumeIsBitIdentical) {
     // The restored build state is the checkpoint's.
     EXPECT_EQ(r.pair_list().build_strain(), c.build_strain) << label;
     EXPECT_EQ(r.pair_list().build_offset(), c.build_offset) << label;
-    EXPECT_EQ(flatten(r.pair_list().build_position()), c.build_position) << label;
+    EXPECT_EQ(run::flatten(r.pair_list().build_position()), c.build_position) << label;
     const std::int64_t restored_builds = r.pair_list().builds();
     while (r.step() < kResumeSteps) r.advance(false);
     expect_same_state(ref, r, label);
