@@ -10,12 +10,12 @@ using namespace granflow;
 
 namespace {
 
-MdSystem<3> sheared_state(std::int64_t n) {
+dynamics::MdSystem<3> sheared_state(std::int64_t n) {
   Box<3> box{box_length_for<3>(n, 1.4, 0.66), 0};
-  MdParameters par;
+  dynamics::MdParameters par;
   par.law = SpringDashpot::from_restitution(1.0, 0.7);
   par.dt = par.law.collision_time() / 50;
-  MdSystem<3> s(random_mixture<3>(n, 1.4, box, 7), box, par);
+  dynamics::MdSystem<3> s(random_mixture<3>(n, 1.4, box, 7), box, par);
   s.start();
   for (int k = 0; k < 2000; ++k) s.advance(false);
   s.set_gammadot(2.5e-5 / par.law.time_unit());

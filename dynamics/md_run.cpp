@@ -25,7 +25,7 @@
 #include "run/steady_state.hpp"
 #include "run/stop_signal.hpp"
 
-namespace granflow {
+namespace granflow::dynamics {
 namespace {
 
 struct Context : run::DriverContext {
@@ -128,7 +128,7 @@ struct MdStepper {
 
   std::int64_t step() const { return sys.step(); }
   double strain() const { return sys.strain(); }
-  void save() { granflow::save(ctx, sys, writer); }
+  void save() { dynamics::save(ctx, sys, writer); }
 
   void advance() {
     const auto& out = ctx.config.output;
@@ -247,4 +247,4 @@ int run_md(const run::DriverOptions& options) {
       [&](const RunStats& stats) { return summarise(ctx, stats); });
 }
 
-}  // namespace granflow
+}  // namespace granflow::dynamics

@@ -3,11 +3,11 @@
 #pragma once
 #include "run/driver_options.hpp"
 
-namespace granflow {
+namespace granflow::dynamics {
 
 // Returns the exit code: 0 finished, 130 interrupted by a signal (after a
 // checkpoint). Bad input throws ConfigError / IoError before any output
 // file is created or changed.
 int run_md(const run::DriverOptions& options);
 
-}  // namespace granflow
+}  // namespace granflow::dynamics

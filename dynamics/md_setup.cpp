@@ -4,7 +4,7 @@
 
 #include <cmath>
 
-namespace granflow {
+namespace granflow::dynamics {
 
 MdSetup derive_md_setup(const Config& c) {
   MdSetup s;
@@ -55,4 +55,4 @@ MdSetup derive_md_setup(const Config& c) {
   return s;
 }
 
-}  // namespace granflow
+}  // namespace granflow::dynamics

@@ -10,7 +10,7 @@
 #include "contact.hpp"
 #include "dynamics/md_system.hpp"
 
-namespace granflow {
+namespace granflow::dynamics {
 
 struct MdSetup {
   SpringDashpot law;  // k and eta, of either law (contact_law)
@@ -29,4 +29,4 @@ struct MdSetup {
 
 MdSetup derive_md_setup(const Config& config);
 
-}  // namespace granflow
+}  // namespace granflow::dynamics

@@ -6,7 +6,7 @@
 #include "io/records.hpp"
 #include "run/state_records.hpp"
 
-namespace granflow {
+namespace granflow::dynamics {
 
 template <int D>
 io::Frame md_frame(const MdSystem<D>& s) {
@@ -42,4 +42,4 @@ MdSystem<D> md_from_checkpoint(const io::Checkpoint& c, const MdParameters& par)
   return s;
 }
 
-}  // namespace granflow
+}  // namespace granflow::dynamics

@@ -22,7 +22,7 @@
 #include "shear.hpp"
 #include "shear_scheme.hpp"
 
-namespace granflow {
+namespace granflow::dynamics {
 
 struct MdParameters {
   SpringDashpot law;  // k and eta; the law itself is contact_law's form of them
@@ -242,4 +242,4 @@ class MdSystem {
   std::int64_t kinetic_step_ = -1;
 };
 
-}  // namespace granflow
+}  // namespace granflow::dynamics

@@ -45,7 +45,7 @@ void add_driver_command(CLI::App& app, Action& action, const std::string& comman
 
 void add_md_command(CLI::App& app, Action& action, const std::string& command_line) {
   add_driver_command(app, action, command_line, "md", "Sheared molecular dynamics with Lees-Edwards boundaries",
-                     run_md);
+                     dynamics::run_md);
 }
 
 void add_aqs_command(CLI::App& app, Action& action, const std::string& command_line) {

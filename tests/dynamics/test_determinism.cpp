@@ -38,8 +38,8 @@ namespace fs = std::filesystem;
 constexpr double kRatio = 1.4;
 
 // gammadot t0 = 1e-3 (t0 = eta / k_s), dt = t_c / 50: the project's defaults.
-MdParameters sheared_parameters(double gammadot_t0 = 1e-3, ShearScheme scheme = ShearScheme::sllod) {
-  MdParameters par;
+dynamics::MdParameters sheared_parameters(double gammadot_t0 = 1e-3, ShearScheme scheme = ShearScheme::sllod) {
+  dynamics::MdParameters par;
   par.law = SpringDashpot::from_restitution(1.0, 0.7);
   par.dt = par.law.collision_time() / 50.0;
   par.gammadot = gammadot_t0 / par.law.time_unit();
@@ -48,9 +48,9 @@ MdParameters sheared_parameters(double gammadot_t0 = 1e-3, ShearScheme scheme = 
   return par;
 }
 
-MdSystem<3> dense_system(std::int64_t n, double phi, std::uint64_t seed, const MdParameters& par) {
+dynamics::MdSystem<3> dense_system(std::int64_t n, double phi, std::uint64_t seed, const dynamics::MdParameters& par) {
   Box<3> box{box_length_for<3>(n, kRatio, phi), 0.0};
-  MdSystem<3> sys(random_mixture<3>(n, kRatio, box, seed), box, par);
+  dynamics::MdSystem<3> sys(random_mixture<3>(n, kRatio, box, seed), box, par);
   sys.start();
   return sys;
 }
@@ -71,16 +71,16 @@ struct RunResult {
 };
 
 RunResult run_with_threads(int threads, std::int64_t n, double phi, std::uint64_t seed, int steps,
-                           const MdParameters& par, double perturb_ulps_of_first = 0) {
+                           const dynamics::MdParameters& par, double perturb_ulps_of_first = 0) {
   ThreadCount tc(threads);
   Box<3> box{box_length_for<3>(n, kRatio, phi), 0.0};
   Particles<3> p = random_mixture<3>(n, kRatio, box, seed);
   if (perturb_ulps_of_first > 0) p.position[0][0] = std::nextafter(p.position[0][0], 1e300);
-  MdSystem<3> sys(std::move(p), box, par);
+  dynamics::MdSystem<3> sys(std::move(p), box, par);
   sys.start();
   for (int s = 0; s < steps; ++s) sys.advance(false);
   RunResult r;
-  r.frame = md_frame(sys);
+  r.frame = dynamics::md_frame(sys);
   const auto& q = sys.particles();
   r.frame.position = io::all_rows(r.frame.position_rows, std::int64_t(q.size()), 3);
   r.frame.velocity = io::all_rows(r.frame.velocity_rows, std::int64_t(q.size()), 3);
@@ -139,7 +139,7 @@ constexpr double kPhi = 0.66;
 constexpr int kThreadsSteps = 2500;
 
 TEST(DeterminismThreads, SameTrajectoryFor1And2And3Threads) {
-  const MdParameters par = sheared_parameters();
+  const dynamics::MdParameters par = sheared_parameters();
   const RunResult one = run_with_threads(1, kThreadsN, kPhi, 101, kThreadsSteps, par);
   EXPECT_GT(one.builds, 20) << "the run must rebuild the list many times";
   // The offset must have been folded at a rebuild at least once (strain
@@ -167,7 +167,7 @@ TEST(DeterminismThreads, SameTrajectoryFor1And2And3Threads) {
 // this failed, the dynamics would be too tame for the 1e-9 thread-count
 // tolerance to mean "identical arithmetic".
 TEST(DeterminismThreads, ChaosAmplifiesOneUlp) {
-  const MdParameters par = sheared_parameters();
+  const dynamics::MdParameters par = sheared_parameters();
   const RunResult ref = run_with_threads(2, kThreadsN, kPhi, 101, kThreadsSteps, par);
   const RunResult bumped = run_with_threads(2, kThreadsN, kPhi, 101, kThreadsSteps, par, 1);
   const Difference dx = position_difference(ref, bumped);
@@ -209,7 +209,7 @@ Mismatch compare_exact(const char* what, const std::vector<Vec<3>>& a, const std
   return m;
 }
 
-void expect_same_state(const MdSystem<3>& a, const MdSystem<3>& b, const std::string& label) {
+void expect_same_state(const dynamics::MdSystem<3>& a, const dynamics::MdSystem<3>& b, const std::string& label) {
   SCOPED_TRACE(label);
   EXPECT_EQ(a.step(), b.step());
   EXPECT_EQ(a.time(), b.time());
@@ -238,11 +238,11 @@ class DeterminismCheckpoint : public ::testing::Test {
 };
 
 TEST_F(DeterminismCheckpoint, ResumeIsBitIdentical) {
-  const MdParameters par = sheared_parameters();
+  const dynamics::MdParameters par = sheared_parameters();
   // Pass 1: where does the run rebuild?
   std::vector<int> rebuilt_at(kResumeSteps + 1, 0);
   {
-    MdSystem<3> probe = dense_system(kResumeN, kPhi, 202, par);
+    dynamics::MdSystem<3> probe = dense_system(kResumeN, kPhi, 202, par);
     while (probe.step() < kResumeSteps) {
       const std::int64_t before = probe.pair_list().builds();
       probe.advance(false);
@@ -268,7 +268,7 @@ TEST_F(DeterminismCheckpoint, ResumeIsBitIdentical) {
   ASSERT_GT(k_fresh, 0);
 
   // Pass 2, the reference: same run (so it must rebuild at the same steps), taking the checkpoints.
-  MdSystem<3> ref = dense_system(kResumeN, kPhi, 202, par);
+  dynamics::MdSystem<3> ref = dense_system(kResumeN, kPhi, 202, par);
   std::optional<io::Checkpoint> quiet, fresh;
   std::int64_t builds_at_quiet = 0, builds_at_fresh = 0;
   const std::int64_t builds0 = ref.pair_list().builds();
@@ -278,11 +278,11 @@ TEST_F(DeterminismCheckpoint, ResumeIsBitIdentical) {
     ref.advance(false);
     rerun_differs += int(ref.pair_list().builds() != before) != rebuilt_at[ref.step()];
     if (ref.step() == k_quiet) {
-      quiet = md_checkpoint(ref);
+      quiet = dynamics::md_checkpoint(ref);
       builds_at_quiet = ref.pair_list().builds();
     }
     if (ref.step() == k_fresh) {
-      fresh = md_checkpoint(ref);
+      fresh = dynamics::md_checkpoint(ref);
       builds_at_fresh = ref.pair_list().builds();
     }
   }
@@ -301,7 +301,7 @@ TEST_F(DeterminismCheckpoint, ResumeIsBitIdentical) {
   EXPECT_NE(quiet->build_position, quiet->position);
 
   auto resume = [&](const io::Checkpoint& c, std::int64_t builds_at, const std::string& label) {
-    MdSystem<3> r = md_from_checkpoint<3>(c, par);
+    dynamics::MdSystem<3> r = dynamics::md_from_checkpoint<3>(c, par);
     // The restored build state is the checkpoint's.
     EXPECT_EQ(r.pair_list().build_strain(), c.build_strain) << label;
     EXPECT_EQ(r.pair_list().build_offset(), c.build_offset) << label;
@@ -332,19 +332,19 @@ TEST_F(DeterminismCheckpoint, ResumeIsBitIdentical) {
 // checkpoint: still bit-identical (the thread-count independence of (a)
 // applied across a restart).
 TEST_F(DeterminismCheckpoint, ResumeWithOtherThreadCount) {
-  const MdParameters par = sheared_parameters();
+  const dynamics::MdParameters par = sheared_parameters();
   std::optional<io::Checkpoint> c;
-  MdSystem<3> ref = [&] {
+  dynamics::MdSystem<3> ref = [&] {
     ThreadCount tc(2);
-    MdSystem<3> s = dense_system(kResumeN, kPhi, 203, par);
+    dynamics::MdSystem<3> s = dense_system(kResumeN, kPhi, 203, par);
     while (s.step() < kResumeSteps) {
       s.advance(false);
-      if (s.step() == 700) c = md_checkpoint(s);
+      if (s.step() == 700) c = dynamics::md_checkpoint(s);
     }
     return s;
   }();
   ThreadCount tc(1);
-  MdSystem<3> r = md_from_checkpoint<3>(*c, par);
+  dynamics::MdSystem<3> r = dynamics::md_from_checkpoint<3>(*c, par);
   while (r.step() < kResumeSteps) r.advance(false);
   expect_same_state(ref, r, "written with 2 threads, resumed with 1");
 }
@@ -355,9 +355,9 @@ TEST_F(DeterminismCheckpoint, ResumeWithOtherThreadCount) {
 // steps and at the end; forces and velocities too.
 
 TEST(DeterminismSampling, SumsDoNotPerturbTrajectory) {
-  const MdParameters par = sheared_parameters(1e-2);
-  MdSystem<3> a = dense_system(kResumeN, kPhi, 303, par);
-  MdSystem<3> b = dense_system(kResumeN, kPhi, 303, par);
+  const dynamics::MdParameters par = sheared_parameters(1e-2);
+  dynamics::MdSystem<3> a = dense_system(kResumeN, kPhi, 303, par);
+  dynamics::MdSystem<3> b = dense_system(kResumeN, kPhi, 303, par);
   std::int64_t contacts = 0;
   for (int s = 1; s <= 1200; ++s) {
     const auto sums = a.advance(true);

@@ -117,13 +117,13 @@ Particles<D> head_on_pair(double gap, double speed) {
 
 template <int D>
 double measured_restitution(double dt_over_tc, double gap) {
-  MdParameters par;
+  dynamics::MdParameters par;
   par.law = SpringDashpot::from_restitution(1.0, 0.7);
   const double tc = par.law.collision_time();
   par.dt = dt_over_tc * tc;
   par.gammadot = 0;
   const Vec<D> n = oblique_normal<D>();
-  MdSystem<D> s(head_on_pair<D>(gap, 1.0), Box<D>{20.0, 0.0}, par);
+  dynamics::MdSystem<D> s(head_on_pair<D>(gap, 1.0), Box<D>{20.0, 0.0}, par);
   s.start();
   const std::int64_t steps = std::int64_t(std::ceil((gap + tc + 1.0) / par.dt));
   for (std::int64_t k = 0; k < steps; ++k) s.advance(false);
@@ -193,10 +193,10 @@ TEST(Dynamics, BinaryCollisionRestitution3D) { check_restitution<3>(); }
 template <int D>
 Particles<D> relaxed_state(int n, double phi, double vs, std::uint64_t seed, Box<D>& box, int relax = 1500) {
   Particles<D> p = random_state<D>(n, phi, 0.0, seed, box);
-  MdParameters par;
+  dynamics::MdParameters par;
   par.law = SpringDashpot::from_restitution(1.0, 0.2);
   par.dt = par.law.collision_time() / 50;
-  MdSystem<D> s(p, box, par);
+  dynamics::MdSystem<D> s(p, box, par);
   s.start();
   for (int k = 0; k < relax; ++k) s.advance(false);
   p = s.particles();
@@ -218,12 +218,12 @@ double energy_error(int n, double phi, int divisions, std::uint64_t seed,
                     ContactLawKind kind = ContactLawKind::linear) {
   Box<D> box;
   Particles<D> p = relaxed_state<D>(n, phi, 1.0, seed, box, 500);
-  MdParameters par;
+  dynamics::MdParameters par;
   par.law = SpringDashpot::from_restitution(1.0, 1.0);
   par.contact_law = kind;
   EXPECT_EQ(par.law.damping, 0.0);
   par.dt = par.law.collision_time() / divisions;
-  MdSystem<D> s(p, box, par);
+  dynamics::MdSystem<D> s(p, box, par);
   s.start();
   const auto o0 = s.observe();
   const double e0 = o0.kinetic_energy + o0.potential_energy;
@@ -289,11 +289,11 @@ void check_momentum_no_shear(ShearScheme scheme) {
   drift[1] = -0.2;
   if constexpr (D == 3) drift[2] = 0.1;
   Particles<D> p = random_state<D>(64, D == 2 ? 0.85 : 0.64, 0.6, 21, box, 0.0, drift);
-  MdParameters par;
+  dynamics::MdParameters par;
   par.law = SpringDashpot::from_restitution(1.0, 0.7);
   par.dt = par.law.collision_time() / 50;
   par.scheme = scheme;
-  MdSystem<D> s(p, box, par);
+  dynamics::MdSystem<D> s(p, box, par);
   s.start();
   const Vec<D> p0 = total_momentum(s.particles());
   for (int k = 0; k < 300; ++k) {
@@ -326,12 +326,12 @@ void check_momentum_under_shear(ShearScheme scheme) {
   drift[1] = 0.25;
   if constexpr (D == 3) drift[2] = -0.15;
   Particles<D> p = random_state<D>(64, D == 2 ? 0.85 : 0.64, 0.6, 22, box, 0.47, drift);
-  MdParameters par;
+  dynamics::MdParameters par;
   par.law = SpringDashpot::from_restitution(1.0, 0.7);
   par.dt = par.law.collision_time() / 50;
   par.gammadot = 0.05;
   par.scheme = scheme;
-  MdSystem<D> s(p, box, par);
+  dynamics::MdSystem<D> s(p, box, par);
   s.start();
   const Vec<D> p0 = total_momentum(s.particles());
   ASSERT_GT(std::abs(p0[1]), 1.0);
@@ -458,11 +458,11 @@ void check_straddling_pair() {
     Particles<D> p = s.particles();
     p.position[0][0] += s.L;      // A one period to the right
     p.position[1][0] -= 2 * s.L;  // B two periods to the left
-    MdParameters par;
+    dynamics::MdParameters par;
     par.law = law;
     par.gammadot = s.gd;
     par.dt = 0.01;
-    MdSystem<D> sys(p, Box<D>{s.L, s.delta + s.L}, par);
+    dynamics::MdSystem<D> sys(p, Box<D>{s.L, s.delta + s.L}, par);
     sys.start();
     const auto& q = sys.particles();
     const auto idx = q.index_of_tag();
@@ -490,12 +490,12 @@ void check_images_co_move(ShearScheme scheme) {
   const StraddlingPair<D> s;
   Particles<D> p = s.particles();
   for (auto& v : p.velocity) v = Vec<D>{};
-  MdParameters par;
+  dynamics::MdParameters par;
   par.law = SpringDashpot{0.0, 0.0};
   par.gammadot = 0.1;
   par.dt = 0.05;
   par.scheme = scheme;
-  MdSystem<D> sys(p, Box<D>{s.L, s.delta}, par);
+  dynamics::MdSystem<D> sys(p, Box<D>{s.L, s.delta}, par);
   sys.start();
   for (int k = 0; k < 100; ++k) sys.advance(false);
   ASSERT_NEAR(sys.strain(), 0.5, 1e-12);
@@ -519,12 +519,12 @@ TEST(Dynamics, ImagesCoMoveWithAffineFlowAffineRemap2D) { check_images_co_move<2
 template <int D>
 std::vector<Vec<D>> sheared_velocities(const Particles<D>& p, const Box<D>& box, const SpringDashpot& law, double dt,
                                        double gd, ShearScheme scheme, int steps) {
-  MdParameters par;
+  dynamics::MdParameters par;
   par.law = law;
   par.dt = dt;
   par.gammadot = gd;
   par.scheme = scheme;
-  MdSystem<D> s(p, box, par);
+  dynamics::MdSystem<D> s(p, box, par);
   s.start();
   for (int k = 0; k < steps; ++k) s.advance(false);
   return velocities_by_tag(s.particles());
@@ -653,14 +653,14 @@ HertzCollision hertz_collision(double v0, double dt_over_tc) {
   const double k = 1.0, reff = 0.5 * 0.7 / 1.2, mu = 0.5, K = k * std::sqrt(reff);
   const double zmax = std::pow(5.0 * mu * v0 * v0 / (4.0 * K), 0.4);
   const double tc = 0.8 * std::tgamma(0.4) * std::tgamma(0.5) / std::tgamma(0.9) * zmax / v0;
-  MdParameters par;
+  dynamics::MdParameters par;
   par.law = SpringDashpot::from_restitution(k, 1.0);
   EXPECT_EQ(par.law.damping, 0.0);
   par.contact_law = ContactLawKind::hertz;
   par.dt = dt_over_tc * tc;
   const Vec<D> n = oblique_normal<D>();
   const double gap = 0.37 * v0 * par.dt;  // onset between two steps
-  MdSystem<D> s(head_on_pair<D>(gap, v0), Box<D>{20.0, 0.0}, par);
+  dynamics::MdSystem<D> s(head_on_pair<D>(gap, v0), Box<D>{20.0, 0.0}, par);
   s.start();
   const auto overlap = [&] {
     const auto& q = s.particles();

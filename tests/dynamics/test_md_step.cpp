@@ -16,13 +16,13 @@ namespace {
 
 template <int D>
 void nan_is_caught_in_its_own_step() {
-  MdParameters par;
+  dynamics::MdParameters par;
   par.law = SpringDashpot::from_restitution(1.0, 0.7);
   par.dt = par.law.collision_time() / 50;
   par.gammadot = 1e-3;
   const int n = 200;
   Box<D> box{box_length_for<D>(n, 1.4, D == 3 ? 0.6 : 0.8), 0.0};
-  MdSystem<D> s(random_mixture<D>(n, 1.4, box, 5), box, par);
+  dynamics::MdSystem<D> s(random_mixture<D>(n, 1.4, box, 5), box, par);
   s.start();
   for (int k = 0; k < 20; ++k) s.advance(false);
   const std::size_t victim = 17;

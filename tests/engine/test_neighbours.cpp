@@ -238,14 +238,14 @@ void check_sheared_run(std::int64_t n, double phi, ShearScheme scheme, std::uint
   Box<D> box{1.0, 0.0};
   Particles<D> p = dense_mixture<D>(n, phi, seed, box);
   const double L = box.L;
-  MdParameters par;
+  dynamics::MdParameters par;
   par.law = SpringDashpot::from_restitution(1.0, 0.7);
   par.dt = par.law.collision_time() / 50.0;
   const double strain_per_step = 0.005;
   par.gammadot = strain_per_step / par.dt;
   par.scheme = scheme;
   par.skin = kSkin;
-  MdSystem<D> sys(p, box, par);
+  dynamics::MdSystem<D> sys(p, box, par);
   sys.start();
 
   int flips = 0, wrapped_sign_changes = 0, unfolded_checks = 0, checks = 0;

@@ -174,11 +174,11 @@ void check_pressure_tensor_after_run(double phi, std::uint64_t seed) {
   std::mt19937_64 g(seed + 5);
   for (auto& v : p.velocity)
     for (int a = 0; a < D; ++a) v[a] = 0.4 * (unit_uniform(g) - 0.5);
-  MdParameters par;
+  dynamics::MdParameters par;
   par.law = SpringDashpot::from_restitution(1.0, 0.7);
   par.dt = par.law.collision_time() / 50;
   par.gammadot = 0.05;
-  MdSystem<D> s(p, box, par);
+  dynamics::MdSystem<D> s(p, box, par);
   s.start();
   for (int k = 0; k < 150; ++k) s.advance(false);
   const StateObservables o = s.observe();
