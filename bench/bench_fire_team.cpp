@@ -20,9 +20,9 @@ using namespace granflow;
 
 namespace {
 
-AqsSystem<3> sheared_state(std::int64_t n) {
+aqs::AqsSystem<3> sheared_state(std::int64_t n) {
   Box<3> box{box_length_for<3>(n, 1.4, 0.66), 0.0};
-  AqsSystem<3> s(random_mixture<3>(n, 1.4, box, 7), box, 0.2, Harmonic{1.0});
+  aqs::AqsSystem<3> s(random_mixture<3>(n, 1.4, box, 7), box, 0.2, Harmonic{1.0});
   s.start();
   minimisation::Fire fire;
   minimisation::MinimiserSettings settings;
@@ -45,7 +45,7 @@ class Threads {
 
 void BM_FireStep(benchmark::State& state) {
   const Threads threads(int(state.range(1)));
-  AqsSystem<3> s = sheared_state(state.range(0));
+  aqs::AqsSystem<3> s = sheared_state(state.range(0));
   minimisation::Fire fire;
   if (state.range(2) == 0) fire.team_policy(minimisation::Fire::TeamPolicy::full);
   minimisation::MinimiserSettings settings;
@@ -66,7 +66,7 @@ void BM_FireStep(benchmark::State& state) {
 
 void BM_TeamForcePass(benchmark::State& state) {
   const Threads threads(int(state.range(1)));
-  AqsSystem<3> s = sheared_state(state.range(0));
+  aqs::AqsSystem<3> s = sheared_state(state.range(0));
   Particles<3> p = s.particles();
   Box<3> box = s.box();
   PairList<3> list = s.pair_list();

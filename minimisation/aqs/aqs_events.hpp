@@ -10,7 +10,7 @@
 
 #include "box.hpp"
 
-namespace granflow {
+namespace granflow::aqs {
 
 struct EventMeasures {
   std::int64_t moved_particles = 0;
@@ -46,4 +46,4 @@ EventMeasures measure_event(const std::vector<Vec<D>>& du, const std::vector<Vec
   return m;
 }
 
-}  // namespace granflow
+}  // namespace granflow::aqs

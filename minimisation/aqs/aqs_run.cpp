@@ -26,7 +26,7 @@
 #include "run/stop_signal.hpp"
 #include "statistics.hpp"
 
-namespace granflow {
+namespace granflow::aqs {
 namespace {
 
 using minimisation::MinimiserResult;
@@ -418,4 +418,4 @@ int run_aqs(const run::DriverOptions& options) {
       [&](const Totals& t) { return summarise(ctx, t); });
 }
 
-}  // namespace granflow
+}  // namespace granflow::aqs

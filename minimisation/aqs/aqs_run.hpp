@@ -5,7 +5,7 @@
 #pragma once
 #include "run/driver_options.hpp"
 
-namespace granflow {
+namespace granflow::aqs {
 
 // 0 finished, 130 stopped by a signal (after a checkpoint). Bad input
 // throws ConfigError / IoError before any output is touched; a failed
@@ -13,4 +13,4 @@ namespace granflow {
 // state) after checkpointing the last good state.
 int run_aqs(const run::DriverOptions& options);
 
-}  // namespace granflow
+}  // namespace granflow::aqs

@@ -10,7 +10,7 @@
 #include "minimisation/gradient_flow.hpp"
 #include "minimisation/lbfgs.hpp"
 
-namespace granflow {
+namespace granflow::aqs {
 
 double reachable_force_tolerance(double stiffness, double max_radius) {
   return 16.0 * std::numeric_limits<double>::epsilon() * stiffness * 2.0 * max_radius;
@@ -86,4 +86,4 @@ AqsSetup derive_aqs_setup(const Config& c, double max_radius) {
   return s;
 }
 
-}  // namespace granflow
+}  // namespace granflow::aqs

@@ -10,7 +10,7 @@
 #include "minimisation/minimiser.hpp"
 #include "minimisation/settings.hpp"
 
-namespace granflow {
+namespace granflow::aqs {
 
 struct AqsSetup {
   Harmonic law;  // k; contact_law picks its form
@@ -35,4 +35,4 @@ AqsSetup derive_aqs_setup(const Config& config, double max_radius);
 // The minimiser aqs.minimiser names.
 std::unique_ptr<minimisation::Minimiser> make_minimiser(MinimiserKind kind);
 
-}  // namespace granflow
+}  // namespace granflow::aqs

@@ -17,7 +17,7 @@
 #include "particles.hpp"
 #include "shear.hpp"
 
-namespace granflow {
+namespace granflow::aqs {
 
 template <int D>
 class AqsSystem {
@@ -143,4 +143,4 @@ class AqsSystem {
   int threads_ = std::numeric_limits<int>::max();  // the last minimiser's team size
 };
 
-}  // namespace granflow
+}  // namespace granflow::aqs

@@ -50,7 +50,8 @@ void add_md_command(CLI::App& app, Action& action, const std::string& command_li
 
 void add_aqs_command(CLI::App& app, Action& action, const std::string& command_line) {
   add_driver_command(app, action, command_line, "aqs",
-                     "Athermal quasistatic shear: affine strain steps, each followed by energy minimisation", run_aqs);
+                     "Athermal quasistatic shear: affine strain steps, each followed by energy minimisation",
+                     aqs::run_aqs);
 }
 
 }  // namespace granflow::cli

@@ -106,7 +106,7 @@ Analytic<D> analytic(const Crystal<D>& c, double gamma) {
 
 template <int D>
 void affine_step_of_crystal(const Crystal<D>& c) {
-  AqsSystem<D> s(c.p, Box<D>{c.L, 0.0}, 0.2, Harmonic{1.0});
+  aqs::AqsSystem<D> s(c.p, Box<D>{c.L, 0.0}, 0.2, Harmonic{1.0});
   s.start();
   const auto unstrained = analytic(c, 0.0);
   ASSERT_GT(unstrained.energy, 0.0) << "the crystal must be compressed";
@@ -149,14 +149,14 @@ void minimisers_agree(int n, double phi) {
   std::vector<double> energy;
   std::vector<std::vector<Vec<D>>> position;
   std::vector<std::int64_t> contacts;
-  AqsSystem<D> reference(start, box, 0.2, Harmonic{1.0});
+  aqs::AqsSystem<D> reference(start, box, 0.2, Harmonic{1.0});
   reference.start();
   // A common start: a minimum, then a small strain step (no instability at this size, checked below).
   ASSERT_EQ(reference.minimise(*minimisation::make_minimiser("fire"), settings).status,
             minimisation::Status::converged);
   reference.apply_strain(1e-5);
   for (const char* name : {"fire", "lbfgs", "gradient-flow"}) {
-    AqsSystem<D> s = reference;
+    aqs::AqsSystem<D> s = reference;
     const auto r = s.minimise(*minimisation::make_minimiser(name), settings);
     ASSERT_EQ(r.status, minimisation::Status::converged) << name;
     EXPECT_LE(r.max_force, settings.convergence.tolerance) << name;
@@ -206,7 +206,7 @@ AqsTrace aqs_trace(int threads, minimisation::Fire::TeamPolicy policy, int steps
   const int saved = omp_get_max_threads();
   omp_set_num_threads(threads);
   Box<3> box{box_length_for<3>(1024, 1.4, 0.66), 0.0};
-  AqsSystem<3> s(random_mixture<3>(1024, 1.4, box, 5), box, 0.2, Harmonic{1.0});
+  aqs::AqsSystem<3> s(random_mixture<3>(1024, 1.4, box, 5), box, 0.2, Harmonic{1.0});
   s.start();
   minimisation::Fire fire;
   fire.team_policy(policy);
@@ -255,7 +255,7 @@ TEST(AqsThreads, ShortMinimisationsLeaveTheTeamSizeOpen) {
   const int saved = omp_get_max_threads();
   omp_set_num_threads(2);
   Box<3> box{box_length_for<3>(1024, 1.4, 0.66), 0.0};
-  AqsSystem<3> s(random_mixture<3>(1024, 1.4, box, 5), box, 0.2, Harmonic{1.0});
+  aqs::AqsSystem<3> s(random_mixture<3>(1024, 1.4, box, 5), box, 0.2, Harmonic{1.0});
   s.start();
   minimisation::MinimiserSettings settings;
   minimisation::Fire first;
@@ -272,7 +272,7 @@ TEST(Aqs, NonFinitePositionAtARebuildIsNonFiniteError) {
   Box<3> box{box_length_for<3>(64, 1.4, 0.66), 0.0};
   Particles<3> p = random_mixture<3>(64, 1.4, box, 3);
   p.position[5][1] = std::numeric_limits<double>::quiet_NaN();
-  AqsSystem<3> s(p, box, 0.2, Harmonic{1.0});
+  aqs::AqsSystem<3> s(p, box, 0.2, Harmonic{1.0});
   EXPECT_THROW(s.start(), NonFiniteError);
 }
 
