@@ -53,8 +53,9 @@ Particles<D> minimised_random_mixture(const Context& ctx, Box<D>& box) {
   settings.max_iterations = ctx.config.minimise.max_iterations;
   settings.interrupt = run::stop_requested;
   minimisation::Fire fire;
-  const auto r = with_law(ctx.setup.contact_law, Harmonic{ctx.config.contact.stiffness},
-                          [&](const auto& law) { return minimise_energy(p, box, list, law, 0.0, fire, settings); });
+  const auto r = with_law(ctx.setup.contact_law, Harmonic{ctx.config.contact.stiffness}, [&](const auto& law) {
+    return minimisation::minimise_energy(p, box, list, law, 0.0, fire, settings);
+  });
   if (r.status == minimisation::Status::interrupted) throw run::Interrupted{};
   if (r.status != minimisation::Status::converged)
     throw MinimisationError(

@@ -24,10 +24,10 @@
 #include "objective.hpp"
 #include "particles.hpp"
 
-namespace granflow {
+namespace granflow::minimisation {
 
 template <int D, ContactLaw Law = Harmonic>
-class EngineObjective final : public minimisation::Objective {
+class EngineObjective final : public Objective {
   static_assert(!Law::uses_velocity, "a minimiser's law is velocity-free");
 
  public:
@@ -214,4 +214,4 @@ class EngineObjective final : public minimisation::Objective {
   bool rebuilt_ = false;     // whether that test rebuilt the list, likewise
 };
 
-}  // namespace granflow
+}  // namespace granflow::minimisation

@@ -12,13 +12,12 @@
 #include "minimisation/engine_objective.hpp"
 #include "minimisation/minimiser.hpp"
 
-namespace granflow {
+namespace granflow::minimisation {
 
 template <int D, ContactLaw Law>
-minimisation::MinimiserResult minimise_energy(Particles<D>& p, Box<D>& box, PairList<D>& list, const Law& law,
-                                              double strain, minimisation::Minimiser& minimiser,
-                                              const minimisation::MinimiserSettings& settings,
-                                              ContactSums<D>* sums = nullptr) {
+MinimiserResult minimise_energy(Particles<D>& p, Box<D>& box, PairList<D>& list, const Law& law, double strain,
+                                Minimiser& minimiser, const MinimiserSettings& settings,
+                                ContactSums<D>* sums = nullptr) {
   EngineObjective<D, Law> objective(p, box, list, law, strain);
   std::vector<double> x = objective.positions();
   const auto r = minimiser.minimise(objective, x, settings);
@@ -30,4 +29,4 @@ minimisation::MinimiserResult minimise_energy(Particles<D>& p, Box<D>& box, Pair
   return r;
 }
 
-}  // namespace granflow
+}  // namespace granflow::minimisation

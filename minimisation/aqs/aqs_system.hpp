@@ -81,8 +81,9 @@ class AqsSystem {
   // team size (ThreadCap): on a loaded machine each of its few OpenMP
   // regions on two threads cost milliseconds.
   minimisation::MinimiserResult minimise(minimisation::Minimiser& m, const minimisation::MinimiserSettings& s) {
-    const auto r = with_law(
-        kind_, law_, [&](const auto& law) { return minimise_energy(p_, box_, list_, law, strain_, m, s, &sums_); });
+    const auto r = with_law(kind_, law_, [&](const auto& law) {
+      return minimisation::minimise_energy(p_, box_, list_, law, strain_, m, s, &sums_);
+    });
     threads_ = m.team_size(omp_get_max_threads());
     return r;
   }

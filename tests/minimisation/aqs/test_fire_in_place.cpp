@@ -49,7 +49,7 @@ Relaxed relax(const Particles<3>& start, const Box<3>& box, bool in_place) {
   Box<3> b = box;
   PairList<3> list(0.05, 2.0 * 0.7);
   list.rebuild(out.p, b, 0.0);
-  EngineObjective<3> engine(out.p, b, list, Harmonic{1.0}, 0.0);
+  minimisation::EngineObjective<3> engine(out.p, b, list, Harmonic{1.0}, 0.0);
   Copying copying(engine);
   out.x = engine.positions();
   minimisation::MinimiserSettings s;
