@@ -5,12 +5,12 @@
 #pragma once
 #include "run/driver_options.hpp"
 
-namespace granflow {
+namespace granflow::aqs {
 
 // 0 finished, 130 stopped by a signal (after a checkpoint). Bad input
 // throws ConfigError / IoError before any output is touched; a failed
 // minimisation throws MinimisationError (NonFiniteError for a non-finite
 // state) after checkpointing the last good state.
-int run_aqs(const DriverOptions& options);
+int run_aqs(const run::DriverOptions& options);
 
-}  // namespace granflow
+}  // namespace granflow::aqs

@@ -6,7 +6,7 @@
 #include <limits>
 #include <stdexcept>
 
-namespace granflow {
+namespace granflow::aqs {
 
 double reachable_force_tolerance(double stiffness, double max_radius) {
   return 16.0 * std::numeric_limits<double>::epsilon() * stiffness * 2.0 * max_radius;
@@ -70,4 +70,4 @@ AqsSetup derive_aqs_setup(const Config& c, double max_radius) {
   return s;
 }
 
-}  // namespace granflow
+}  // namespace granflow::aqs

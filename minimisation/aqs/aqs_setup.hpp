@@ -10,7 +10,7 @@
 #include "minimisation/minimiser.hpp"
 #include "minimisation/settings.hpp"
 
-namespace granflow {
+namespace granflow::aqs {
 
 struct AqsSetup {
   Harmonic law;  // k; contact_law picks its form
@@ -32,4 +32,4 @@ double reachable_force_tolerance(double stiffness, double max_radius);
 
 AqsSetup derive_aqs_setup(const Config& config, double max_radius);
 
-}  // namespace granflow
+}  // namespace granflow::aqs
