@@ -34,17 +34,8 @@ aqs::AqsSystem<3> sheared_state(std::int64_t n) {
   return s;
 }
 
-class Threads {
- public:
-  explicit Threads(int n) : saved_(omp_get_max_threads()) { omp_set_num_threads(n); }
-  ~Threads() { omp_set_num_threads(saved_); }
-
- private:
-  int saved_;
-};
-
 void BM_FireStep(benchmark::State& state) {
-  const Threads threads(int(state.range(1)));
+  const ThreadCount threads(int(state.range(1)));
   aqs::AqsSystem<3> s = sheared_state(state.range(0));
   minimisation::Fire fire;
   if (state.range(2) == 0) fire.team_policy(minimisation::Fire::TeamPolicy::full);
@@ -65,7 +56,7 @@ void BM_FireStep(benchmark::State& state) {
 }
 
 void BM_TeamForcePass(benchmark::State& state) {
-  const Threads threads(int(state.range(1)));
+  const ThreadCount threads(int(state.range(1)));
   aqs::AqsSystem<3> s = sheared_state(state.range(0));
   Particles<3> p = s.particles();
   Box<3> box = s.box();
@@ -85,7 +76,7 @@ void BM_TeamForcePass(benchmark::State& state) {
 }
 
 void BM_TeamBarrier(benchmark::State& state) {
-  const Threads threads(int(state.range(1)));
+  const ThreadCount threads(int(state.range(1)));
   for (auto _ : state) {
     run_team([&](const Team& team) {
       for (int k = 0; k < 1000; ++k) team.barrier();

@@ -14,6 +14,7 @@
 #include "analysis_options.hpp"
 #include "arrays.hpp"
 #include "bindings.hpp"
+#include "team.hpp"
 
 namespace granflow::python {
 

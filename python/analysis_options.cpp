@@ -1,7 +1,6 @@
 #include "analysis_options.hpp"
 
 #include <fmt/format.h>
-#include <omp.h>
 
 #include <variant>
 
@@ -49,12 +48,6 @@ AnalysisCall analysis_call(const py::kwargs& kwargs, const analysis::Parts& part
 analysis::AnalysisOptions resolved(const AnalysisCall& call, double mean_diameter) {
   return analysis::with_mean_diameter(call.options, mean_diameter, call.lengths_given);
 }
-
-ThreadCount::ThreadCount(int threads) : before_(omp_get_max_threads()) {
-  if (threads > 0) omp_set_num_threads(threads);
-}
-
-ThreadCount::~ThreadCount() { omp_set_num_threads(before_); }
 
 std::string analysis_keywords_help() {
   std::string out = "    threads: OpenMP and FFTW threads (0 or None: all cores)\n";

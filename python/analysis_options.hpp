@@ -28,18 +28,6 @@ AnalysisCall analysis_call(const py::kwargs& kwargs, const analysis::Parts& part
 // length defaults not given rescaled to it.
 analysis::AnalysisOptions resolved(const AnalysisCall& call, double mean_diameter);
 
-// Sets the OpenMP (and so FFTW) thread count for its lifetime; 0 leaves it.
-class ThreadCount {
- public:
-  explicit ThreadCount(int threads);
-  ~ThreadCount();
-  ThreadCount(const ThreadCount&) = delete;
-  ThreadCount& operator=(const ThreadCount&) = delete;
-
- private:
-  int before_;
-};
-
 // The help line of every keyword analysis_call takes, for the docstrings.
 std::string analysis_keywords_help();
 

@@ -260,6 +260,22 @@ class TeamSizeChoice {
   int interval_ = kFirstInterval, until_retry_ = 0;
 };
 
+// Exactly n threads (n >= 1) for the OpenMP regions and teams started in
+// this scope, the count before restored after (tests, benchmarks, the
+// Python module's threads=); n <= 0 leaves the count as it is.
+class ThreadCount {
+ public:
+  explicit ThreadCount(int n) : saved_(omp_get_max_threads()) {
+    if (n >= 1) omp_set_num_threads(n);
+  }
+  ~ThreadCount() { omp_set_num_threads(saved_); }
+  ThreadCount(const ThreadCount&) = delete;
+  ThreadCount& operator=(const ThreadCount&) = delete;
+
+ private:
+  int saved_;
+};
+
 // At most n threads for the OpenMP regions and teams started in this scope
 // (the work around a minimisation follows the minimiser's team size: on a
 // loaded machine each region of two threads waits milliseconds for a core).

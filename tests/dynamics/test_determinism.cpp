@@ -28,6 +28,7 @@
 #include "io/checkpoint.hpp"
 #include "packing.hpp"
 #include "particles.hpp"
+#include "team.hpp"
 #include "tests/support/temp_dir.hpp"
 
 namespace granflow {
@@ -54,13 +55,6 @@ dynamics::MdSystem<3> dense_system(std::int64_t n, double phi, std::uint64_t see
   sys.start();
   return sys;
 }
-
-// Restores the thread count on scope exit.
-struct ThreadCount {
-  int saved = omp_get_max_threads();
-  explicit ThreadCount(int n) { omp_set_num_threads(n); }
-  ~ThreadCount() { omp_set_num_threads(saved); }
-};
 
 struct RunResult {
   io::Frame frame;            // positions / velocities in tag order

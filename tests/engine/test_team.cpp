@@ -16,14 +16,8 @@
 namespace granflow {
 namespace {
 
-struct Threads {  // sets the thread count for one test
-  explicit Threads(int n) : before(omp_get_max_threads()) { omp_set_num_threads(n); }
-  ~Threads() { omp_set_num_threads(before); }
-  int before;
-};
-
 TEST(Team, OneThreadRunsTheBodyDirectly) {
-  Threads one(1);
+  ThreadCount one(1);
   int calls = 0;
   run_team([&](const Team& team) {
     ++calls;
@@ -37,7 +31,7 @@ TEST(Team, OneThreadRunsTheBodyDirectly) {
 
 TEST(Team, SharesCoverEveryIndexOnce) {
   for (int threads : {2, 3}) {
-    Threads t(threads);
+    ThreadCount t(threads);
     for (std::int64_t n : {0, 1, 2, 7, 1000, 1001}) {
       std::vector<std::atomic<int>> hits(static_cast<std::size_t>(n));
       std::atomic<int> size{0};
@@ -56,7 +50,7 @@ TEST(Team, SharesCoverEveryIndexOnce) {
 // through early would show an older round.
 TEST(Team, BarrierSeparatesPhases) {
   for (int threads : {2, 3}) {
-    Threads t(threads);
+    ThreadCount t(threads);
     std::vector<int> slot(std::size_t(threads), -1);
     std::atomic<int> wrong{0};
     run_team([&](const Team& team) {
@@ -72,7 +66,7 @@ TEST(Team, BarrierSeparatesPhases) {
 }
 
 TEST(Team, AnExceptionInOneThreadReachesTheCaller) {
-  Threads t(2);
+  ThreadCount t(2);
   std::atomic<int> reached_end{0};
   EXPECT_THROW(run_team([&](const Team& team) {
                  team.barrier();
@@ -92,7 +86,7 @@ TEST(Team, AnExceptionInOneThreadReachesTheCaller) {
 }
 
 TEST(Team, ATeamInsideATeamRunsAlone) {
-  Threads t(2);
+  ThreadCount t(2);
   std::atomic<int> inner_sizes{0};
   run_team([&](const Team&) { run_team([&](const Team& inner) { inner_sizes += inner.size(); }); });
   EXPECT_EQ(inner_sizes.load(), 2);
@@ -102,7 +96,7 @@ TEST(Team, ATeamInsideATeamRunsAlone) {
 // reported, and the split moves work towards the thread reported faster.
 TEST(BalancedShares, CoverEveryIndexOnceAndFollowTheSpeeds) {
   for (int threads : {2, 3}) {
-    Threads t(threads);
+    ThreadCount t(threads);
     BalancedShares shares;
     for (int team_run = 0; team_run < 3; ++team_run) {  // the state carries over between teams
       std::atomic<int> wrong{0};
@@ -137,7 +131,7 @@ TEST(BalancedShares, CoverEveryIndexOnceAndFollowTheSpeeds) {
 // must still follow the speeds measured in the teams before (it once read,
 // in every such team, a buffer no pass had written, and stayed even).
 TEST(BalancedShares, ATeamOfOnePassFollowsTheTeamsBefore) {
-  Threads t(2);
+  ThreadCount t(2);
   BalancedShares shares;
   constexpr std::int64_t n = 10000;
   std::vector<std::int64_t> share0(40);
@@ -165,16 +159,16 @@ TEST(BalancedShares, TeamsOfOtherSizesFromOtherCodeStillAgree) {
     shares.end_pass(team, s, (team.rank() + 1) * 1e-9 * double(s.end - s.begin) + 1e-12);  // unequal speeds
   };
   {
-    Threads t(3);
+    ThreadCount t(3);
     run_team([&](const Team& team) { one_pass(team); });
   }
   {
-    Threads t(2);
+    ThreadCount t(2);
     run_team([&](const Team& team) { one_pass(team); });
   }
   for (auto& h : hits) h = 0;
   {
-    Threads t(3);
+    ThreadCount t(3);
     run_team([&](const Team& team) { one_pass(team); });
   }
   int wrong = 0;

@@ -15,15 +15,6 @@
 namespace granflow::minimisation {
 namespace {
 
-class Threads {
- public:
-  explicit Threads(int n) : saved_(omp_get_max_threads()) { omp_set_num_threads(n); }
-  ~Threads() { omp_set_num_threads(saved_); }
-
- private:
-  int saved_;
-};
-
 std::vector<int> sizes_of_runs(ChosenTeam& team, int runs, std::int64_t evaluations) {
   std::vector<int> sizes;
   for (int k = 0; k < runs; ++k) {
@@ -40,7 +31,7 @@ std::vector<int> sizes_of_runs(ChosenTeam& team, int runs, std::int64_t evaluati
 }
 
 TEST(ChosenTeam, CapsEachRunAndKeepsTheFasterSize) {
-  const Threads two(2);
+  const ThreadCount two(2);
   ChosenTeam team;
   EXPECT_EQ(team.preferred(2), 2);
   EXPECT_EQ(sizes_of_runs(team, 5, 100), (std::vector<int>{2, 1, 1, 1, 1}));
@@ -49,7 +40,7 @@ TEST(ChosenTeam, CapsEachRunAndKeepsTheFasterSize) {
 }
 
 TEST(ChosenTeam, ShortRunsAreNotTimed) {
-  const Threads two(2);
+  const ThreadCount two(2);
   ChosenTeam team;
   EXPECT_EQ(sizes_of_runs(team, 3, TeamSizeChoice::kFewestTimed - 1), (std::vector<int>{2, 2, 2}));
   EXPECT_EQ(team.preferred(2), 2);
