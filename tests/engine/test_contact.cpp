@@ -260,8 +260,9 @@ Particles<D> dense_state(int n, double phi, double offset_fraction, std::uint64_
   return p;
 }
 
-// The elastic force is minus the gradient of U = sum k zeta^2 / 2 (as
-// reported by contact_sums): each coordinate of each particle is moved by
+// The elastic force of `law` is minus the gradient of its U (as reported by
+// contact_sums, or energy_and_forces for a minimiser's law; for the linear
+// law U = sum k zeta^2 / 2): each coordinate of each particle is moved by
 // +-h and -(U(+h) - U(-h)) / (2h) compared with the force from
 // compute_forces (velocities zero, so the dashpot does not contribute).
 // Tolerance: the central difference has truncation error h^2 |U'''| / 6 with
@@ -270,17 +271,23 @@ Particles<D> dense_state(int n, double phi, double offset_fraction, std::uint64_
 // margin, while a wrong sign, factor or direction gives errors ~|F| ~ 0.1.
 // (A contact exactly at zeta = 0 within +-h would add O(k h) = 1e-6: U' is
 // continuous there, only U'' jumps; random states avoid it with probability
-// ~1 - 1e-5.) The pair list built once stays valid for +-1e-6 moves.
-template <int D>
-void check_gradient(int n, double phi, std::uint64_t seed) {
+// ~1 - 1e-5.) The pair list built once stays valid for +-1e-6 moves. The
+// largest |F| must exceed min_force, so the state tests something.
+template <int D, class Law>
+void check_gradient(const Law& law, int n, double phi, std::uint64_t seed, double min_force) {
   Box<D> box;
   Particles<D> p = dense_state<D>(n, phi, 0.31, seed, box);
   PairList<D> list(0.3, 2 * max_radius(p));
   list.build(p, box, 0.0);
-  const SpringDashpot law{1.0, 0.7};
+  const auto energy = [&] {
+    if constexpr (Law::uses_velocity)
+      return contact_sums(p, box, list, law, 0.0).energy;
+    else
+      return energy_and_forces(p, box, list, law).energy;
+  };
   compute_forces(p, box, list, law, 0.0);
   const std::vector<Vec<D>> force = p.force;
-  const double u0 = contact_sums(p, box, list, law, 0.0).energy;
+  const double u0 = energy();
   ASSERT_GT(u0, 0.0);
   const double h = 1e-6, tol = 1e-7 * std::max(1.0, u0);
   double fmax = 0;
@@ -288,19 +295,19 @@ void check_gradient(int n, double phi, std::uint64_t seed) {
     for (int a = 0; a < D; ++a) {
       const double x0 = p.position[i][a];
       p.position[i][a] = x0 + h;
-      const double up = contact_sums(p, box, list, law, 0.0).energy;
+      const double up = energy();
       p.position[i][a] = x0 - h;
-      const double um = contact_sums(p, box, list, law, 0.0).energy;
+      const double um = energy();
       p.position[i][a] = x0;
       const double fd = -(up - um) / (2 * h);
       EXPECT_NEAR(force[i][a], fd, tol) << "particle " << i << " component " << a;
       fmax = std::max(fmax, std::abs(fd));
     }
-  EXPECT_GT(fmax, 0.05) << "the state should be dense enough for the test to mean something";
+  EXPECT_GT(fmax, min_force) << "the state should be dense enough for the test to mean something";
 }
 
-TEST(Contact, ElasticForceIsMinusGradientOfEnergy2D) { check_gradient<2>(24, 0.9, 11); }
-TEST(Contact, ElasticForceIsMinusGradientOfEnergy3D) { check_gradient<3>(32, 0.7, 12); }
+TEST(Contact, ElasticForceIsMinusGradientOfEnergy2D) { check_gradient<2>(SpringDashpot{1.0, 0.7}, 24, 0.9, 11, 0.05); }
+TEST(Contact, ElasticForceIsMinusGradientOfEnergy3D) { check_gradient<3>(SpringDashpot{1.0, 0.7}, 32, 0.7, 12, 0.05); }
 
 // Newton's third law per pair, including a pair that meets through the
 // Lees-Edwards image, with velocities and shear rate: computing the pair
@@ -449,47 +456,14 @@ TYPED_TEST(ContactTest, HertzPairMatchesHandValues) {
 // tiny overlap (~1e-10 even at zeta = 1e-6, h = 1e-6), round-off
 // ~ eps |U| / h; 1e-7 max(1, |U|), while a wrong exponent or factor gives
 // errors ~|F| > 0.02.
-template <int D, class Law>
-void check_hertz_gradient(const Law& law, int n, double phi, std::uint64_t seed) {
-  Box<D> box;
-  Particles<D> p = dense_state<D>(n, phi, 0.31, seed, box);
-  PairList<D> list(0.3, 2 * max_radius(p));
-  list.build(p, box, 0.0);
-  const auto energy = [&] {
-    if constexpr (Law::uses_velocity)
-      return contact_sums(p, box, list, law, 0.0).energy;
-    else
-      return energy_and_forces(p, box, list, law).energy;
-  };
-  compute_forces(p, box, list, law, 0.0);
-  const std::vector<Vec<D>> force = p.force;
-  const double u0 = energy();
-  ASSERT_GT(u0, 0.0);
-  const double h = 1e-6, tol = 1e-7 * std::max(1.0, u0);
-  double fmax = 0;
-  for (std::size_t i = 0; i < p.size(); ++i)
-    for (int a = 0; a < D; ++a) {
-      const double x0 = p.position[i][a];
-      p.position[i][a] = x0 + h;
-      const double up = energy();
-      p.position[i][a] = x0 - h;
-      const double um = energy();
-      p.position[i][a] = x0;
-      const double fd = -(up - um) / (2 * h);
-      EXPECT_NEAR(force[i][a], fd, tol) << "particle " << i << " component " << a;
-      fmax = std::max(fmax, std::abs(fd));
-    }
-  EXPECT_GT(fmax, 0.02) << "the state should be dense enough for the test to mean something";
-}
-
 TEST(Contact, HertzForceIsMinusGradientOfEnergy2D) {
-  check_hertz_gradient<2>(HertzSpringDashpot{1.3, 0.7}, 24, 0.9, 11);
+  check_gradient<2>(HertzSpringDashpot{1.3, 0.7}, 24, 0.9, 11, 0.02);
 }
 TEST(Contact, HertzForceIsMinusGradientOfEnergy3D) {
-  check_hertz_gradient<3>(HertzSpringDashpot{1.3, 0.7}, 32, 0.7, 12);
+  check_gradient<3>(HertzSpringDashpot{1.3, 0.7}, 32, 0.7, 12, 0.02);
 }
-TEST(Contact, HertzMinimiserForceIsMinusGradientOfEnergy2D) { check_hertz_gradient<2>(Hertz{0.8}, 24, 0.9, 13); }
-TEST(Contact, HertzMinimiserForceIsMinusGradientOfEnergy3D) { check_hertz_gradient<3>(Hertz{0.8}, 32, 0.7, 14); }
+TEST(Contact, HertzMinimiserForceIsMinusGradientOfEnergy2D) { check_gradient<2>(Hertz{0.8}, 24, 0.9, 13, 0.02); }
+TEST(Contact, HertzMinimiserForceIsMinusGradientOfEnergy3D) { check_gradient<3>(Hertz{0.8}, 32, 0.7, 14, 0.02); }
 
 // contact.law's choice: with_law hands the callee the linear law's k and eta
 // in the chosen form.
