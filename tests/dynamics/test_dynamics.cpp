@@ -21,17 +21,10 @@
 #include "neighbours.hpp"
 #include "packing.hpp"
 #include "particles.hpp"
+#include "tests/support/single_thread.hpp"
 
 namespace granflow {
 namespace {
-
-// The engine's results do not depend on the thread count (deterministic
-// sums), so these physics tests run single-threaded: on a shared 2-core
-// machine OpenMP barriers for 2-64 particles cost more than the physics.
-[[maybe_unused]] const int kSingleThread = [] {
-  omp_set_num_threads(1);
-  return 1;
-}();
 
 constexpr double kEps = 2.220446049250313e-16;
 

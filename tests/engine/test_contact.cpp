@@ -18,16 +18,10 @@
 #include "neighbours.hpp"
 #include "packing.hpp"
 #include "particles.hpp"
+#include "tests/support/single_thread.hpp"
 
 namespace granflow {
 namespace {
-
-// Results do not depend on the thread count (deterministic sums); the tiny
-// systems here run single-threaded, which is much faster on a shared machine.
-[[maybe_unused]] const int kSingleThread = [] {
-  omp_set_num_threads(1);
-  return 1;
-}();
 
 // Machine epsilon; round-off tolerances below are stated as multiples of it
 // times the magnitude of the quantity compared.

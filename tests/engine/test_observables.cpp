@@ -19,16 +19,10 @@
 #include "observables.hpp"
 #include "packing.hpp"
 #include "particles.hpp"
+#include "tests/support/single_thread.hpp"
 
 namespace granflow {
 namespace {
-
-// Results do not depend on the thread count; single-threaded keeps the small
-// systems fast on a shared machine.
-[[maybe_unused]] const int kSingleThread = [] {
-  omp_set_num_threads(1);
-  return 1;
-}();
 
 // Brute-force observables from the definitions: every pair i < j and every
 // lattice image n in {-1, 0, 1}^d of j (positions must lie in the cell, so
