@@ -4,9 +4,6 @@
 // Each minimisation runs under ThreadCap at the size TeamSizeChoice
 // prefers and is timed for the next; the result does not depend on it.
 #pragma once
-#include <omp.h>
-
-#include <algorithm>
 #include <chrono>
 
 #include "convergence.hpp"
@@ -18,7 +15,7 @@ class ChosenTeam {
  public:
   template <class Minimisation>
   MinimiserResult run(Minimisation&& minimisation) {
-    const int full = omp_in_parallel() ? 1 : std::min(omp_get_max_threads(), omp_get_thread_limit());
+    const int full = full_team_size();
     const int size = choice_.next(full);
     const auto start = std::chrono::steady_clock::now();
     MinimiserResult r;

@@ -395,7 +395,7 @@ MinimiserResult Fire::minimise(Objective& objective, std::span<double> x, const 
   if (objective.has_arrays()) {
     // The energy is needed at every evaluation only for the relative test's force scale.
     LentArrays state(objective, x, settings.convergence.kind == ToleranceKind::relative);
-    const int full = omp_in_parallel() ? 1 : std::min(omp_get_max_threads(), omp_get_thread_limit());
+    const int full = full_team_size();
     TeamRun run;
     run.size = policy_ == TeamPolicy::chosen ? team_size_.next(full) : full;
     if (policy_ == TeamPolicy::chosen && run.size > 1) run.beat = team_size_.rate(false);

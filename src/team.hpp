@@ -150,6 +150,11 @@ inline std::uint64_t next_team_id() {
 }
 }  // namespace detail
 
+// The most threads a team started here can have: one inside a parallel
+// region, else omp_get_max_threads() within the thread limit (the "full"
+// size the team-size choices weigh against one thread).
+inline int full_team_size() { return omp_in_parallel() ? 1 : std::min(omp_get_max_threads(), omp_get_thread_limit()); }
+
 // body(team) on every thread of a team of up to min(omp_get_max_threads(),
 // max_threads) threads (one, without an OpenMP region, when only one is
 // allowed or when called inside a parallel region). An exception in any
