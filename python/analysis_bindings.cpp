@@ -45,9 +45,12 @@ Frames<D> frames(const FrameArguments& a, const FrameShape& shape, const Analysi
   return f;
 }
 
-// All frames through one pipeline, pooled as analyze pools a run's frames.
+// All frames through one pipeline, pooled as analyze pools a run's frames,
+// on `threads` and without the GIL.
 template <int D>
-analysis::Pipeline pooled(const Frames<D>& f) {
+analysis::Pipeline pooled(const Frames<D>& f, int threads) {
+  py::gil_scoped_release released;
+  const ThreadCount count(threads);
   analysis::Pipeline p = f.pipeline();
   for (std::size_t i = 0; i < f.snapshots.size(); ++i)
     p.add(f.snapshots[i], {0, std::int64_t(i), 0, 0, f.snapshots[i].box.offset});
@@ -72,13 +75,8 @@ py::dict tail_fit(const analysis::TailFit& t) {
 template <int D>
 struct SpectrumBody {
   static py::dict run(const Frames<D>& f, const FrameShape&, int threads) {
-    std::optional<analysis::Pipeline> p;
-    {
-      py::gil_scoped_release released;
-      const ThreadCount count(threads);
-      p.emplace(pooled(f));
-    }
-    const analysis::SpectrumResults& r = p->find<analysis::SpectrumAccumulator>()->results();
+    const analysis::Pipeline p = pooled(f, threads);
+    const analysis::SpectrumResults& r = p.find<analysis::SpectrumAccumulator>()->results();
     return py::dict(
         "k"_a = to_numpy(r.k), "k_mean"_a = to_numpy(r.k_mean), "wavevectors"_a = to_numpy(r.k_count),
         "e"_a = to_numpy(r.e), "E"_a = to_numpy(r.E), "exponent"_a = r.beta, "exponent_stderr"_a = r.beta_stderr,
@@ -97,17 +95,12 @@ struct SpectrumBody {
 template <int D>
 struct CorrelationBody {
   static py::dict run(const Frames<D>& f, const FrameShape&, int threads) {
-    std::optional<analysis::Pipeline> p;
-    {
-      py::gil_scoped_release released;
-      const ThreadCount count(threads);
-      p.emplace(pooled(f));
-    }
-    const analysis::CorrelationResults& r = p->find<analysis::CorrelationAccumulator>()->results();
+    const analysis::Pipeline p = pooled(f, threads);
+    const analysis::CorrelationResults& r = p.find<analysis::CorrelationAccumulator>()->results();
     return py::dict("r"_a = to_numpy(r.r), "C"_a = to_numpy(r.c), "C_stderr"_a = to_numpy(r.c_stderr),
                     "C_pair"_a = to_numpy(r.c_pair), "C_pair_stderr"_a = to_numpy(r.c_pair_stderr),
                     "C_field"_a = to_numpy(r.c_field), "xi_s"_a = tail_fit(r.xi), "xi_s_pair"_a = tail_fit(r.xi_pair),
-                    "xi_s_field"_a = tail_fit(r.xi_field), "r_max"_a = p->setup().r_max, "dr"_a = f.options.dr,
+                    "xi_s_field"_a = tail_fit(r.xi_field), "r_max"_a = p.setup().r_max, "dr"_a = f.options.dr,
                     "snapshots"_a = f.snapshots.size());
   }
 };
